@@ -1,0 +1,10 @@
+/* gyrf.h: umbrella header of libgyrf, modelling and filtering of MEMS gyro
+ * random drift. Include this one header to get the whole public C API. */
+#ifndef GYRF_H
+#define GYRF_H
+
+#include <gyrf/gyrf-version.h>
+#include <gyrf/gyrf-common.h>
+#include <gyrf/gyrf-ar.h>
+
+#endif /* GYRF_H */

@@ -1,0 +1,7 @@
+version_h = configure_file(
+  input: 'gyrf-version.h.in',
+  output: 'gyrf-version.h',
+  configuration: conf)
+
+public_headers = files('gyrf.h', 'gyrf-common.h', 'gyrf-ar.h')
+install_headers(public_headers, version_h, subdir: 'gyrf')

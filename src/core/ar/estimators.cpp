@@ -1,0 +1,403 @@
+#include "ar/estimators.hpp"
+
+#include "filter/kalman_ar.hpp"
+#include "util/error.hpp"
+#include "util/minimize.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace gyrf::core {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Eigen::MatrixXd toeplitz(const Eigen::VectorXd &r, Eigen::Index p)
+{
+    Eigen::MatrixXd T(p, p);
+    for (Eigen::Index i = 0; i < p; ++i)
+        for (Eigen::Index j = 0; j < p; ++j)
+            T(i, j) = r[std::abs(i - j)];
+    return T;
+}
+
+// Asymptotic standard errors of Yule-Walker/Burg estimates: Cov(a) = var_w
+// Gamma_p^{-1} / n and sd(var_w) = var_w sqrt(2/n) (Brockwell & Davis 2016,
+// section 5.1.1, Gaussian case).
+void asymptotic_se(ArFit &fit, const Eigen::VectorXd &r, std::size_t n)
+{
+    const Eigen::Index p = fit.a.size();
+    const Eigen::MatrixXd inv = toeplitz(r, p).ldlt().solve(Eigen::MatrixXd::Identity(p, p));
+    fit.a_se = (fit.var_w * inv.diagonal() / static_cast<double>(n)).cwiseSqrt();
+    fit.var_w_se = fit.var_w * std::sqrt(2.0 / static_cast<double>(n));
+}
+
+void require_length(std::size_t n, std::size_t p)
+{
+    if (n < 3 * (p + 1) || n < 10)
+        fail(ErrorKind::not_enough_data, "AR(" + std::to_string(p) + ") needs at least " +
+                                             std::to_string(std::max<std::size_t>(10, 3 * (p + 1))) +
+                                             " samples, got " + std::to_string(n));
+}
+} // namespace
+
+double gaussian_loglik(double m, double var)
+{
+    return -0.5 * m * (std::log(2.0 * M_PI * var) + 1.0);
+}
+
+Eigen::VectorXd autocovariance_biased(const double *x, std::size_t n, std::size_t maxlag)
+{
+    Eigen::VectorXd r(static_cast<Eigen::Index>(maxlag) + 1);
+    for (std::size_t k = 0; k <= maxlag; ++k) {
+        double s = 0.0;
+        for (std::size_t t = k; t < n; ++t)
+            s += x[t] * x[t - k];
+        r[static_cast<Eigen::Index>(k)] = s / static_cast<double>(n);
+    }
+    return r;
+}
+
+Eigen::VectorXd reflection_to_ar(const Eigen::VectorXd &r)
+{
+    const Eigen::Index p = r.size();
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(p), prev(p);
+    for (Eigen::Index m = 0; m < p; ++m) {
+        prev = a;
+        a[m] = r[m];
+        for (Eigen::Index j = 0; j < m; ++j)
+            a[j] = prev[j] - r[m] * prev[m - 1 - j];
+    }
+    return a;
+}
+
+bool ar_to_reflection(const Eigen::VectorXd &a_in, Eigen::VectorXd &r)
+{
+    const Eigen::Index p = a_in.size();
+    r.resize(p);
+    Eigen::VectorXd a = a_in, prev(p);
+    for (Eigen::Index m = p - 1; m >= 0; --m) {
+        const double k = a[m];
+        r[m] = k;
+        if (!(std::abs(k) < 1.0))
+            return false;
+        prev = a;
+        for (Eigen::Index j = 0; j < m; ++j)
+            a[j] = (prev[j] + k * prev[m - 1 - j]) / (1.0 - k * k);
+    }
+    return true;
+}
+
+// ---- Yule-Walker: Levinson-Durbin on the biased autocovariance ----
+
+namespace {
+struct Levinson {
+    Eigen::VectorXd reflection; // r_1..r_pmax
+    std::vector<double> var;    // innovation variance of orders 1..pmax
+};
+
+Levinson levinson_durbin(const Eigen::VectorXd &r, std::size_t pmax)
+{
+    Levinson out;
+    out.reflection.resize(static_cast<Eigen::Index>(pmax));
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(pmax)), prev = a;
+    double v = r[0];
+    for (std::size_t m = 0; m < pmax; ++m) {
+        double acc = r[static_cast<Eigen::Index>(m) + 1];
+        for (std::size_t j = 0; j < m; ++j)
+            acc -= a[static_cast<Eigen::Index>(j)] * r[static_cast<Eigen::Index>(m - j)];
+        const double k = acc / v;
+        prev = a;
+        a[static_cast<Eigen::Index>(m)] = k;
+        for (std::size_t j = 0; j < m; ++j)
+            a[static_cast<Eigen::Index>(j)] = prev[static_cast<Eigen::Index>(j)] -
+                                              k * prev[static_cast<Eigen::Index>(m - 1 - j)];
+        v *= (1.0 - k * k);
+        out.reflection[static_cast<Eigen::Index>(m)] = k;
+        out.var.push_back(v);
+    }
+    return out;
+}
+} // namespace
+
+std::vector<double> yule_walker_variances(const double *x, std::size_t n, std::size_t pmax)
+{
+    require_length(n, pmax);
+    return levinson_durbin(autocovariance_biased(x, n, pmax), pmax).var;
+}
+
+ArFit yule_walker(const double *x, std::size_t n, std::size_t p)
+{
+    require_length(n, p);
+    const Eigen::VectorXd r = autocovariance_biased(x, n, p);
+    if (!(r[0] > 0.0))
+        fail(ErrorKind::bad_data, "series has zero variance");
+    const Levinson lev = levinson_durbin(r, p);
+    ArFit fit;
+    fit.a = reflection_to_ar(lev.reflection);
+    fit.var_w = lev.var.back();
+    fit.nobs = static_cast<double>(n);
+    fit.free_parameters = static_cast<double>(p) + 1.0;
+    fit.loglik = gaussian_loglik(fit.nobs, fit.var_w);
+    asymptotic_se(fit, r, n);
+    fit.residuals = ar_residuals(x, n, fit.a);
+    return fit;
+}
+
+// ---- Burg: lattice of forward/backward prediction errors ----
+
+namespace {
+struct BurgLattice {
+    Eigen::VectorXd reflection;
+    std::vector<double> var; // orders 1..pmax
+};
+
+// Stage m: k_m = 2 sum f_{m-1}(t) b_{m-1}(t-1) / sum (f_{m-1}(t)^2 + b_{m-1}(t-1)^2),
+// t = m..n-1; f_m(t) = f_{m-1}(t) - k_m b_{m-1}(t-1), b_m(t) = b_{m-1}(t-1) - k_m f_{m-1}(t).
+// var_m = sum_{t=m}^{n-1} (f_m(t)^2 + b_m(t)^2) / (2 (n - m)): the same quantity as
+// statsmodels' pacf_burg, (1 - k_m^2) d_m / (2 (n - m)), summed directly here.
+BurgLattice burg_lattice(const double *x, std::size_t n, std::size_t pmax)
+{
+    BurgLattice out;
+    out.reflection.resize(static_cast<Eigen::Index>(pmax));
+    std::vector<double> f(x, x + n), b(x, x + n);
+    for (std::size_t m = 1; m <= pmax; ++m) {
+        double num = 0.0, den = 0.0;
+        for (std::size_t t = m; t < n; ++t) {
+            num += f[t] * b[t - 1];
+            den += f[t] * f[t] + b[t - 1] * b[t - 1];
+        }
+        if (!(den > 0.0))
+            fail(ErrorKind::bad_data, "series has zero variance");
+        const double k = 2.0 * num / den;
+        // Update from the top so b[t-1] still holds stage m-1 when read.
+        double ss = 0.0;
+        for (std::size_t t = n - 1; t >= m; --t) {
+            const double ft = f[t], bt1 = b[t - 1];
+            f[t] = ft - k * bt1;
+            b[t] = bt1 - k * ft;
+            ss += f[t] * f[t] + b[t] * b[t];
+        }
+        out.reflection[static_cast<Eigen::Index>(m - 1)] = k;
+        out.var.push_back(ss / (2.0 * static_cast<double>(n - m)));
+    }
+    return out;
+}
+} // namespace
+
+std::vector<double> burg_variances(const double *x, std::size_t n, std::size_t pmax)
+{
+    require_length(n, pmax);
+    return burg_lattice(x, n, pmax).var;
+}
+
+ArFit burg(const double *x, std::size_t n, std::size_t p)
+{
+    require_length(n, p);
+    const BurgLattice lat = burg_lattice(x, n, p);
+    ArFit fit;
+    fit.a = reflection_to_ar(lat.reflection);
+    fit.var_w = lat.var.back();
+    fit.nobs = static_cast<double>(n);
+    fit.free_parameters = static_cast<double>(p) + 1.0;
+    fit.loglik = gaussian_loglik(fit.nobs, fit.var_w);
+    asymptotic_se(fit, autocovariance_biased(x, n, p), n);
+    fit.residuals = ar_residuals(x, n, fit.a);
+    return fit;
+}
+
+// ---- Conditional least squares ----
+
+std::vector<double> least_squares_rss_common(const double *x, std::size_t n, std::size_t pmax)
+{
+    require_length(n, pmax);
+    // QR of the augmented matrix [X y] on the common rows: for nested models of
+    // the first p columns, RSS_p = sum_{j=p}^{pmax} R(j, pmax)^2 (Golub & Van Loan,
+    // section 5.3), one factorisation for every order.
+    const Eigen::Index m = static_cast<Eigen::Index>(n - pmax);
+    const Eigen::Index q = static_cast<Eigen::Index>(pmax);
+    Eigen::MatrixXd M(m, q + 1);
+    for (Eigen::Index row = 0; row < m; ++row) {
+        const std::size_t t = pmax + static_cast<std::size_t>(row);
+        for (Eigen::Index j = 0; j < q; ++j)
+            M(row, j) = x[t - 1 - static_cast<std::size_t>(j)];
+        M(row, q) = x[t];
+    }
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(M);
+    const Eigen::MatrixXd &R = qr.matrixQR();
+    std::vector<double> rss(pmax);
+    for (std::size_t p = 1; p <= pmax; ++p) {
+        double s = 0.0;
+        for (Eigen::Index j = static_cast<Eigen::Index>(p); j <= q; ++j)
+            s += R(j, q) * R(j, q);
+        rss[p - 1] = s;
+    }
+    return rss;
+}
+
+ArFit least_squares(const double *x, std::size_t n, std::size_t p)
+{
+    require_length(n, p);
+    const Eigen::Index m = static_cast<Eigen::Index>(n - p);
+    const Eigen::Index q = static_cast<Eigen::Index>(p);
+    Eigen::MatrixXd X(m, q);
+    Eigen::VectorXd y(m);
+    for (Eigen::Index row = 0; row < m; ++row) {
+        const std::size_t t = p + static_cast<std::size_t>(row);
+        for (Eigen::Index j = 0; j < q; ++j)
+            X(row, j) = x[t - 1 - static_cast<std::size_t>(j)];
+        y[row] = x[t];
+    }
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+    if (qr.rank() < q)
+        fail(ErrorKind::numerical, "least squares: lagged regressors are collinear");
+    ArFit fit;
+    fit.a = qr.solve(y);
+    fit.residuals = ar_residuals(x, n, fit.a);
+    double rss = 0.0;
+    for (double e : fit.residuals)
+        rss += e * e;
+    const double dm = static_cast<double>(m);
+    fit.var_w = rss / dm;
+    fit.nobs = dm;
+    fit.free_parameters = static_cast<double>(p) + 1.0;
+    fit.loglik = gaussian_loglik(dm, fit.var_w);
+    // OLS covariance var_w (X^T X)^{-1}, from the normal matrix (p is small).
+    const Eigen::MatrixXd inv = (X.transpose() * X).ldlt().solve(Eigen::MatrixXd::Identity(q, q));
+    fit.a_se = (fit.var_w * inv.diagonal()).cwiseSqrt();
+    fit.var_w_se = fit.var_w * std::sqrt(2.0 / dm);
+    return fit;
+}
+
+std::vector<double> ar_residuals(const double *x, std::size_t n, const Eigen::VectorXd &a)
+{
+    const std::size_t p = static_cast<std::size_t>(a.size());
+    std::vector<double> e;
+    e.reserve(n > p ? n - p : 0);
+    for (std::size_t t = p; t < n; ++t) {
+        double fit = 0.0;
+        for (std::size_t i = 0; i < p; ++i)
+            fit += a[static_cast<Eigen::Index>(i)] * x[t - 1 - i];
+        e.push_back(x[t] - fit);
+    }
+    return e;
+}
+
+// ---- Exact maximum likelihood of AR(p) + white measurement noise ----
+
+namespace {
+
+// Unconstrained parameters theta = (atanh r_1..r_p, ln lambda), lambda = var_v/var_w.
+// The tanh map keeps every reflection coefficient in (-1, 1), i.e. the AR part
+// stationary (Jones 1980; Monahan 1984); var_w is concentrated out of the
+// likelihood: for fixed a and lambda its ML value is sum(e^2/f)/n with the
+// filter run at var_w = 1 (Harvey 1989, section 3.4).
+constexpr double kMaxAbsAtanh = 12.0;  // |r| < 1 - 7.6e-11
+constexpr double kMaxAbsLogRatio = 40.0;
+
+bool theta_to_model(const Eigen::VectorXd &theta, Eigen::Index p, Eigen::VectorXd &a, double &lambda)
+{
+    for (Eigen::Index i = 0; i < p; ++i)
+        if (!(std::abs(theta[i]) <= kMaxAbsAtanh))
+            return false;
+    if (!(std::abs(theta[p]) <= kMaxAbsLogRatio))
+        return false;
+    a = reflection_to_ar(theta.head(p).array().tanh().matrix());
+    lambda = std::exp(theta[p]);
+    return true;
+}
+
+double concentrated_negloglik_per_sample(const double *x, std::size_t n, const Eigen::VectorXd &theta,
+                                         Eigen::Index p, double *var_w_out = nullptr)
+{
+    Eigen::VectorXd a;
+    double lambda = 0.0;
+    if (!theta_to_model(theta, p, a, lambda))
+        return std::numeric_limits<double>::infinity();
+    const KalmanSums s = kalman_ar(a, 1.0, lambda, x, n, nullptr, nullptr, nullptr);
+    const double dn = static_cast<double>(n);
+    const double var_w = s.sum_e2_over_f / dn;
+    if (var_w_out)
+        *var_w_out = var_w;
+    if (!(var_w > 0.0) || !std::isfinite(s.sum_log_f))
+        return std::numeric_limits<double>::infinity();
+    const double loglik = -0.5 * dn * (std::log(2.0 * M_PI) + 1.0 + std::log(var_w)) - 0.5 * s.sum_log_f;
+    return -loglik / dn;
+}
+
+} // namespace
+
+ArFit max_likelihood(const double *x, std::size_t n, std::size_t p)
+{
+    require_length(n, p + 1);
+    const Eigen::Index ip = static_cast<Eigen::Index>(p);
+    // Start from the Yule-Walker AR fit (always stationary) and several noise
+    // ratios: the likelihood of AR + noise can have a local optimum that puts
+    // all the variance in v, so a single start is not enough.
+    const ArFit yw = yule_walker(x, n, p);
+    Eigen::VectorXd r0;
+    if (!ar_to_reflection(yw.a, r0))
+        r0 = Eigen::VectorXd::Zero(ip);
+    r0 = r0.cwiseMax(-0.99).cwiseMin(0.99);
+    auto objective = [&](const Eigen::VectorXd &theta) {
+        return concentrated_negloglik_per_sample(x, n, theta, ip);
+    };
+    MinimizeResult best;
+    best.value = std::numeric_limits<double>::infinity();
+    for (double ratio : {0.01, 0.3, 3.0}) {
+        Eigen::VectorXd theta0(ip + 1);
+        theta0.head(ip) = r0.array().atanh().matrix();
+        theta0[ip] = std::log(ratio);
+        MinimizeResult res = minimize_bfgs(objective, theta0, 400, 1e-14, 1e-9);
+        if (std::isfinite(res.value) && res.value < best.value)
+            best = res;
+    }
+    if (!std::isfinite(best.value))
+        fail(ErrorKind::numerical, "ML: likelihood could not be evaluated at any start point");
+    if (!best.converged)
+        fail(ErrorKind::numerical, "ML: optimiser did not converge for AR(" + std::to_string(p) + ")");
+
+    ArFit fit;
+    double lambda = 0.0;
+    theta_to_model(best.x, ip, fit.a, lambda);
+    concentrated_negloglik_per_sample(x, n, best.x, ip, &fit.var_w);
+    fit.var_v = lambda * fit.var_w;
+    fit.nobs = static_cast<double>(n);
+    fit.free_parameters = static_cast<double>(p) + 2.0;
+    fit.residuals.resize(n);
+    fit.loglik = kalman_ar(fit.a, fit.var_w, fit.var_v, x, n, nullptr, nullptr, fit.residuals.data()).loglik;
+
+    // Standard errors: inverse of the observed information, the numerical
+    // Hessian of -lnL in the natural parameters (a, var_w, var_v).
+    Eigen::VectorXd psi(ip + 2), h(ip + 2);
+    psi.head(ip) = fit.a;
+    psi[ip] = fit.var_w;
+    psi[ip + 1] = fit.var_v;
+    for (Eigen::Index i = 0; i < ip; ++i)
+        h[i] = 1e-4;
+    h[ip] = 1e-4 * fit.var_w;
+    h[ip + 1] = 1e-4 * std::max(fit.var_v, 1e-3 * fit.var_w);
+    auto negloglik = [&](const Eigen::VectorXd &v) {
+        if (!(v[ip] >= 0.0) || !(v[ip + 1] >= 0.0) || !ar_is_stationary(v.head(ip)))
+            return std::numeric_limits<double>::infinity();
+        return -kalman_ar(v.head(ip), v[ip], v[ip + 1], x, n, nullptr, nullptr, nullptr).loglik;
+    };
+    fit.a_se = Eigen::VectorXd::Constant(ip, kNaN);
+    fit.var_w_se = fit.var_v_se = kNaN;
+    if (fit.var_v > h[ip + 1]) { // interior optimum: the Hessian is defined
+        const Eigen::MatrixXd H = numerical_hessian(negloglik, psi, h);
+        if (H.allFinite()) {
+            Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+            if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0).all()) {
+                const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(ip + 2, ip + 2));
+                fit.a_se = cov.diagonal().head(ip).cwiseSqrt();
+                fit.var_w_se = std::sqrt(cov(ip, ip));
+                fit.var_v_se = std::sqrt(cov(ip + 1, ip + 1));
+            }
+        }
+    }
+    return fit;
+}
+
+} // namespace gyrf::core

@@ -1,0 +1,37 @@
+// The exact linear Kalman filter of an AR(p) drift observed in white noise, in
+// the companion state-space form of the method paper (eq. 12-13):
+//   x_k = A x_{k-1} + [w_k, 0, ..., 0]^T,  y_k = x_k[0] + v_k.
+// It is the likelihood engine of the ML estimator and the optimal reference the
+// particle filters are judged against.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <cstddef>
+
+namespace gyrf::core {
+
+// Autocovariances gamma(0..p-1) of the stationary AR(p) process with innovation
+// variance var_w: solves gamma(k) - sum_i a_i gamma(|k-i|) = var_w delta_k,
+// k = 0..p (Brockwell & Davis 2016, eq. 3.2.5). Throws numerical if singular.
+Eigen::VectorXd ar_autocovariance(const Eigen::VectorXd &a, double var_w, std::size_t lags);
+
+// True when every root of z^p - a_1 z^{p-1} - ... - a_p has modulus < 1.
+bool ar_is_stationary(const Eigen::VectorXd &a);
+
+struct KalmanSums {
+    double loglik = 0.0;        // sum -1/2 (ln(2 pi f) + e^2/f)
+    double sum_e2_over_f = 0.0; // sum e^2/f
+    double sum_log_f = 0.0;     // sum ln f
+};
+
+// Runs the filter over y[0..n-1] from the stationary prior. Optional outputs
+// (nullptr to skip): filtered z, its posterior sd, standardised innovation
+// e/sqrt(f). The model must be stationary (checked by the caller).
+// Once the error covariance has converged to its steady state (relative change
+// below 1e-15 in every entry), the remaining steps reuse the steady gain: the
+// Riccati recursion would reproduce the same numbers to rounding.
+KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
+                     std::size_t n, double *z, double *z_sd, double *std_innovation);
+
+} // namespace gyrf::core

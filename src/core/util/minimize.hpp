@@ -1,0 +1,40 @@
+// Unconstrained quasi-Newton minimisation (BFGS with a backtracking Armijo line
+// search and central-difference gradients).
+//
+// Written here because no Debian-packaged library fits: Eigen has no
+// general optimiser (its unsupported LevenbergMarquardt is for least squares),
+// and Boost.Math 1.74 has only one-dimensional minimisers. The ML estimator
+// needs a small (p + 1 parameters), smooth, derivative-free problem solved
+// reliably; this is Nocedal & Wright (2006), Algorithm 6.1 with their
+// update-skipping safeguard (eq. 6.17 curvature condition).
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <functional>
+
+namespace gyrf::core {
+
+struct MinimizeResult {
+    Eigen::VectorXd x;
+    double value = 0.0;
+    int iterations = 0;
+    bool converged = false;
+};
+
+// Minimises f from x0. f may return +inf or NaN for points outside its domain;
+// the line search then backs off. Stops when the step changes f by less than
+// ftol * (1 + |f|) twice in a row or the gradient's max-norm is below gtol.
+MinimizeResult minimize_bfgs(const std::function<double(const Eigen::VectorXd &)> &f,
+                             const Eigen::VectorXd &x0, int max_iterations = 500,
+                             double ftol = 1e-13, double gtol = 1e-9);
+
+// Central-difference gradient with steps h_i = step * max(1, |x_i|).
+Eigen::VectorXd numerical_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
+                                   const Eigen::VectorXd &x, double step = 1e-6);
+
+// Central-difference Hessian (symmetric) with steps h_i given per coordinate.
+Eigen::MatrixXd numerical_hessian(const std::function<double(const Eigen::VectorXd &)> &f,
+                                  const Eigen::VectorXd &x, const Eigen::VectorXd &h);
+
+} // namespace gyrf::core
