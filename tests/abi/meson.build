@@ -1,1 +1,22 @@
+sh = find_program('sh')
+sanitized = get_option('b_sanitize') != 'none'
 
+test('symbols', sh,
+  args: [files('check-symbols.sh'), libgyrf.get_shared_lib(), map_file, public_headers],
+  suite: 'abi')
+
+test('headers', sh,
+  args: [files('check-headers.sh'), cc.cmd_array()[0], cxx.cmd_array()[0],
+         meson.project_source_root() / 'include', meson.project_build_root() / 'include',
+         public_headers, version_h],
+  suite: 'abi')
+
+# A sanitized library cannot be linked by an unsanitized consumer: the install
+# check runs in the normal build only.
+if not sanitized
+  test('install-pkgconfig', sh,
+    args: [files('check-install.sh'), meson.project_build_root(), cc.cmd_array()[0], files('consumer.c')],
+    suite: 'abi',
+    is_parallel: false,
+    timeout: 120)
+endif

@@ -1,0 +1,27 @@
+#!/bin/sh
+# Installs the build into a temporary DESTDIR, then builds and runs a tiny C
+# consumer with nothing but `pkg-config --cflags --libs gyrf` from that tree.
+# Also: the installed .pc has no Requires (Eigen stays private), no installed
+# header mentions Eigen, and the installed library's SONAME is libgyrf.so.0.
+# usage: check-install.sh BUILD_DIR CC CONSUMER.c
+set -eu
+build=$1; cc=$2; consumer=$3
+dest=$(mktemp -d); trap 'rm -rf "$dest"' EXIT
+meson install -C "$build" --destdir "$dest" --no-rebuild --quiet >/dev/null
+pc=$(find "$dest" -name gyrf.pc | head -n 1)
+[ -n "$pc" ] || { echo "FAIL: gyrf.pc not installed"; exit 1; }
+if grep -Ei '^Requires|eigen' "$pc"; then echo "FAIL: gyrf.pc leaks a dependency"; exit 1; fi
+incdir=$(find "$dest" -type d -path '*/include/gyrf' | head -n 1)
+if grep -rlE 'Eigen/|Eigen::|eigen3' "$incdir"; then echo "FAIL: an installed header mentions Eigen"; exit 1; fi
+so=$(find "$dest" -name 'libgyrf.so.0' | head -n 1)
+[ -n "$so" ] || { echo "FAIL: libgyrf.so.0 not installed"; exit 1; }
+soname=$(objdump -p "$so" | awk '/SONAME/ { print $2 }')
+[ "$soname" = "libgyrf.so.0" ] || { echo "FAIL: SONAME is '$soname'"; exit 1; }
+
+export PKG_CONFIG_PATH="$(dirname "$pc")"
+export PKG_CONFIG_SYSROOT_DIR="$dest"
+flags=$(pkg-config --cflags --libs gyrf)
+echo "pkg-config: $flags"
+# shellcheck disable=SC2086
+$cc -std=c99 -pedantic -Werror -Wall -Wextra -o "$dest/consumer" "$consumer" $flags -lm
+LD_LIBRARY_PATH="$(dirname "$so")" "$dest/consumer"
