@@ -30,7 +30,7 @@ struct ParamSpec {
     const char *name;
 };
 
-bool param_spec(gyrf_ar_param key, ParamSpec &spec)
+bool param_spec(int key, ParamSpec &spec)
 {
     switch (key) {
     case GYRF_AR_PARAM_METHOD: spec = {0, 3, true, "method"}; return true;
@@ -74,7 +74,7 @@ extern "C" GYRF_API void gyrf_ar_destroy(gyrf_ar *ar)
 extern "C" GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double *hi)
 {
     ParamSpec spec{};
-    if (lo == nullptr || hi == nullptr || !param_spec(key, spec))
+    if (lo == nullptr || hi == nullptr || !param_spec(gyrf::api::raw_enum(key), spec))
         return GYRF_E_INVALID_ARG;
     *lo = spec.lo;
     *hi = spec.hi;
@@ -84,9 +84,10 @@ extern "C" GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *
 extern "C" GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key, double value)
 {
     return guard<kTagAr>(ar, [&] {
+        const int k = gyrf::api::raw_enum(key);
         ParamSpec spec{};
-        if (!param_spec(key, spec))
-            invalid("unknown parameter key " + std::to_string(static_cast<int>(key)));
+        if (!param_spec(k, spec))
+            invalid("unknown parameter key " + std::to_string(k));
         if (!std::isfinite(value) || value < spec.lo || value > spec.hi)
             invalid(std::string("parameter '") + spec.name + "' must be in [" + std::to_string(spec.lo) +
                     ", " + std::to_string(spec.hi) + "], got " + std::to_string(value));
@@ -95,7 +96,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key
                     std::to_string(value));
         core::IdentifySettings &s = ar->settings;
         const auto u = static_cast<std::size_t>(value);
-        switch (key) {
+        switch (k) {
         case GYRF_AR_PARAM_METHOD: s.method = static_cast<core::ArMethod>(u); break;
         case GYRF_AR_PARAM_ORDER: s.order = u; break;
         case GYRF_AR_PARAM_MAX_ORDER: s.max_order = u; break;
@@ -115,7 +116,8 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_par
     return guard<kTagAr>(h, [&] {
         require_nonnull(value, "value");
         const core::IdentifySettings &s = ar->settings;
-        switch (key) {
+        const int k = gyrf::api::raw_enum(key);
+        switch (k) {
         case GYRF_AR_PARAM_METHOD: *value = static_cast<double>(s.method); return;
         case GYRF_AR_PARAM_ORDER: *value = static_cast<double>(s.order); return;
         case GYRF_AR_PARAM_MAX_ORDER: *value = static_cast<double>(s.max_order); return;
@@ -126,7 +128,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_par
         case GYRF_AR_PARAM_OUTLIER_WINDOW: *value = static_cast<double>(s.outlier_window); return;
         case GYRF_AR_PARAM_LJUNG_BOX_LAGS: *value = static_cast<double>(s.ljung_box_lags); return;
         }
-        invalid("unknown parameter key " + std::to_string(static_cast<int>(key)));
+        invalid("unknown parameter key " + std::to_string(k));
     });
 }
 
@@ -148,7 +150,8 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get(const gyrf_ar *ar, gyrf_ar_value key
     return guard<kTagAr>(h, [&] {
         require_nonnull(value, "value");
         const core::Identification &r = result_of(ar);
-        switch (key) {
+        const int k = gyrf::api::raw_enum(key);
+        switch (k) {
         case GYRF_AR_N: *value = static_cast<double>(r.n); return;
         case GYRF_AR_RATE_HZ: *value = r.rate_hz; return;
         case GYRF_AR_MEAN: *value = r.mean; return;
@@ -177,7 +180,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get(const gyrf_ar *ar, gyrf_ar_value key
         case GYRF_AR_METHOD: *value = static_cast<double>(r.method); return;
         case GYRF_AR_CRITERION_VALUE: *value = r.criterion_value; return;
         }
-        invalid("unknown result key " + std::to_string(static_cast<int>(key)));
+        invalid("unknown result key " + std::to_string(k));
     });
 }
 
@@ -201,7 +204,8 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get_array(const gyrf_ar *ar, gyrf_ar_arr
         require_nonnull(count, "count");
         const core::Identification &r = result_of(ar);
         const std::size_t p = r.order;
-        switch (key) {
+        const int k = gyrf::api::raw_enum(key);
+        switch (k) {
         case GYRF_AR_COEF: copy_out([&](std::size_t i) { return r.coef[static_cast<Eigen::Index>(i)]; }, p, out, capacity, count); return;
         case GYRF_AR_COEF_SE: copy_out([&](std::size_t i) { return r.coef_se[static_cast<Eigen::Index>(i)]; }, p, out, capacity, count); return;
         case GYRF_AR_ROOTS_MODULUS: copy_out([&](std::size_t i) { return std::abs(r.roots[i]); }, p, out, capacity, count); return;
@@ -211,7 +215,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get_array(const gyrf_ar *ar, gyrf_ar_arr
         case GYRF_AR_RESIDUALS: copy_out([&](std::size_t i) { return r.residuals[i]; }, r.residuals.size(), out, capacity, count); return;
         case GYRF_AR_PRETREATED: copy_out([&](std::size_t i) { return r.pretreated[i]; }, r.pretreated.size(), out, capacity, count); return;
         }
-        invalid("unknown array key " + std::to_string(static_cast<int>(key)));
+        invalid("unknown array key " + std::to_string(k));
     });
 }
 

@@ -2,9 +2,11 @@
 #include "gyrf/gyrf-common.h"
 #include "gyrf/gyrf-version.h"
 
+#include "api/guard.hpp"
+
 extern "C" GYRF_API const char *gyrf_strerror(gyrf_status status)
 {
-    switch (status) {
+    switch (gyrf::api::raw_enum(status)) {
     case GYRF_OK: return "success";
     case GYRF_E_INVALID_ARG: return "invalid argument";
     case GYRF_E_NO_MEMORY: return "out of memory";

@@ -98,6 +98,18 @@ gyrf_status guard_stateless(F &&body) noexcept
     }
 }
 
+// The integer a C caller passed for an enum parameter. C lets any int through,
+// but in C++ loading an enum object outside its enumerators' range is undefined
+// (UBSan flags it), so the shim copies the bytes instead of reading the enum.
+template <class E>
+int raw_enum(const E &value) noexcept
+{
+    static_assert(sizeof(E) == sizeof(int), "C enums are int-sized");
+    int raw;
+    std::memcpy(&raw, &value, sizeof raw);
+    return raw;
+}
+
 [[noreturn]] inline void invalid(const std::string &what)
 {
     core::fail(core::ErrorKind::invalid_argument, what);

@@ -1,0 +1,4 @@
+test('cli-identify', find_program('bash'),
+  args: [files('test-identify.sh'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures',
+         find_program('/usr/bin/python3', 'python3').full_path()],
+  protocol: 'tap', suite: 'cli', timeout: 300)

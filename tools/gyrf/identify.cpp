@@ -1,0 +1,330 @@
+#include "identify.hpp"
+
+#include "input.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gyrf_tool {
+
+namespace {
+
+struct IdentifyOptions {
+    std::string file;
+    double rate_hz = 0.0;
+    std::string column;
+    std::string scale = "1";
+    std::string method = "yw";
+    int order = 0;
+    int max_order = 10;
+    std::string criterion = "bic";
+    std::string detrend = "mean";
+    std::string outliers = "flag";
+    double outlier_threshold = 5.0;
+    int outlier_window = 50;
+    int ljung_box_lags = 0;
+    bool json = false;
+};
+
+const std::map<std::string, gyrf_ar_method> kMethods = {
+    {"yw", GYRF_AR_YULE_WALKER}, {"burg", GYRF_AR_BURG}, {"ls", GYRF_AR_LEAST_SQUARES}, {"ml", GYRF_AR_MAX_LIKELIHOOD}};
+const std::map<std::string, gyrf_criterion> kCriteria = {{"aic", GYRF_CRITERION_AIC}, {"bic", GYRF_CRITERION_BIC}};
+const std::map<std::string, gyrf_detrend> kDetrend = {
+    {"none", GYRF_DETREND_NONE}, {"mean", GYRF_DETREND_MEAN}, {"linear", GYRF_DETREND_LINEAR}};
+const std::map<std::string, gyrf_outlier_mode> kOutliers = {{"off", GYRF_OUTLIERS_OFF},
+                                                            {"flag", GYRF_OUTLIERS_FLAG},
+                                                            {"replace", GYRF_OUTLIERS_REPLACE},
+                                                            {"reject", GYRF_OUTLIERS_REJECT}};
+const char *kMethodNames[] = {"Yule-Walker", "Burg", "conditional least squares", "exact maximum likelihood (AR + white noise)"};
+
+// A failure of the command with its exit status (2: bad input or usage, 1: other).
+struct CommandError {
+    int status;
+    std::string message;
+};
+
+// Owns a gyrf_ar handle (RAII over the C API).
+struct ArHandle {
+    gyrf_ar *h = nullptr;
+    ArHandle()
+    {
+        if (gyrf_ar_create(&h) != GYRF_OK)
+            throw CommandError{1, "out of memory"};
+    }
+    ~ArHandle() { gyrf_ar_destroy(h); }
+    ArHandle(const ArHandle &) = delete;
+    ArHandle &operator=(const ArHandle &) = delete;
+
+    void set(gyrf_ar_param key, double value)
+    {
+        if (gyrf_ar_set_param(h, key, value) != GYRF_OK)
+            throw CommandError{2, gyrf_ar_last_error(h)};
+    }
+    double get(gyrf_ar_value key) const
+    {
+        double v = NAN;
+        gyrf_ar_get(h, key, &v);
+        return v;
+    }
+    std::vector<double> array(gyrf_ar_array key) const
+    {
+        size_t count = 0;
+        gyrf_ar_get_array(h, key, nullptr, 0, &count);
+        std::vector<double> v(count);
+        gyrf_ar_get_array(h, key, v.data(), v.size(), &count);
+        return v;
+    }
+    std::vector<size_t> outliers() const
+    {
+        size_t count = 0;
+        gyrf_ar_outlier_indices(h, nullptr, 0, &count);
+        std::vector<size_t> v(count);
+        gyrf_ar_outlier_indices(h, v.data(), v.size(), &count);
+        return v;
+    }
+};
+
+int exit_status_of(gyrf_status st)
+{
+    switch (st) {
+    case GYRF_E_INVALID_ARG:
+    case GYRF_E_BAD_DATA:
+    case GYRF_E_NOT_ENOUGH_DATA: return 2;
+    default: return 1;
+    }
+}
+
+std::string fmt(const char *f, double v)
+{
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string join(const std::vector<double> &v, const char *f)
+{
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i)
+        s += (i ? ", " : "") + fmt(f, v[i]);
+    return s;
+}
+
+int run_identify(const IdentifyOptions &o)
+{
+    const double scale = parse_scale(o.scale);
+    Series series = read_series(o.file, o.column, scale);
+    double rate = o.rate_hz;
+    if (rate == 0.0) {
+        if (!series.rate_hz)
+            throw CommandError{2, o.file + ": no sample rate: give --rate HZ (the file has no Fs preamble)"};
+        rate = *series.rate_hz;
+        if (!(rate > 0.0) || !std::isfinite(rate))
+            throw CommandError{2, o.file + ": the file's sample rate is not > 0"};
+    } else if (series.rate_hz && std::abs(*series.rate_hz - rate) > 1e-9 * rate) {
+        std::cerr << "gyrf: warning: --rate " << rate << " overrides the file's rate " << *series.rate_hz << " Hz\n";
+    }
+    if (o.order > 0 && series.values.size() < static_cast<std::size_t>(std::max(10, 3 * (o.order + 1))))
+        throw CommandError{2, o.file + ": " + std::to_string(series.values.size()) + " samples are too few for AR(" +
+                                  std::to_string(o.order) + ") (at least " +
+                                  std::to_string(std::max(10, 3 * (o.order + 1))) + " needed)"};
+
+    ArHandle ar;
+    ar.set(GYRF_AR_PARAM_METHOD, kMethods.at(o.method));
+    ar.set(GYRF_AR_PARAM_ORDER, o.order);
+    ar.set(GYRF_AR_PARAM_MAX_ORDER, o.max_order);
+    ar.set(GYRF_AR_PARAM_CRITERION, kCriteria.at(o.criterion));
+    ar.set(GYRF_AR_PARAM_DETREND, kDetrend.at(o.detrend));
+    ar.set(GYRF_AR_PARAM_OUTLIERS, kOutliers.at(o.outliers));
+    ar.set(GYRF_AR_PARAM_OUTLIER_THRESHOLD, o.outlier_threshold);
+    ar.set(GYRF_AR_PARAM_OUTLIER_WINDOW, o.outlier_window);
+    ar.set(GYRF_AR_PARAM_LJUNG_BOX_LAGS, o.ljung_box_lags);
+    const gyrf_status st = gyrf_ar_identify(ar.h, series.values.data(), series.values.size(), rate);
+    if (st != GYRF_OK) {
+        std::string detail = gyrf_ar_last_error(ar.h);
+        // The library names sample indices; the user knows lines.
+        const std::string key = "at sample ";
+        const std::size_t pos = detail.find(key);
+        if (pos != std::string::npos) {
+            const std::size_t idx = std::stoul(detail.substr(pos + key.size()));
+            if (idx < series.lines.size())
+                detail += " (line " + std::to_string(series.lines[idx]) + ")";
+        }
+        throw CommandError{exit_status_of(st), o.file + ": " + gyrf_strerror(st) + ": " + detail};
+    }
+
+    const int p = static_cast<int>(ar.get(GYRF_AR_ORDER));
+    const std::vector<double> coef = ar.array(GYRF_AR_COEF);
+    const std::vector<double> coef_se = ar.array(GYRF_AR_COEF_SE);
+    const std::vector<double> roots_mod = ar.array(GYRF_AR_ROOTS_MODULUS);
+    const std::vector<size_t> outliers = ar.outliers();
+    const double var_w = ar.get(GYRF_AR_NOISE_VAR);
+    const double var_v = ar.get(GYRF_AR_MEASUREMENT_VAR);
+    const bool stationary = ar.get(GYRF_AR_STATIONARY) == 1.0;
+    std::vector<double> A(static_cast<std::size_t>(p * p)), Q(A.size()), C(static_cast<std::size_t>(p));
+    gyrf_ar_state_space(coef.data(), static_cast<size_t>(p), var_w, A.data(), Q.data(), C.data());
+
+    if (o.json) {
+        using nlohmann::json;
+        auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+        json j;
+        j["file"] = o.file;
+        j["column"] = series.column;
+        j["scale"] = scale;
+        j["n"] = series.values.size();
+        j["rate_hz"] = rate;
+        j["mean"] = ar.get(GYRF_AR_MEAN);
+        j["trend_slope"] = ar.get(GYRF_AR_TREND_SLOPE);
+        j["detrend"] = o.detrend;
+        j["method"] = o.method;
+        j["criterion"] = o.order > 0 ? json(nullptr) : json(o.criterion);
+        j["order"] = p;
+        j["coef"] = coef;
+        json se = json::array();
+        for (double v : coef_se)
+            se.push_back(num(v));
+        j["coef_se"] = se;
+        j["noise_var"] = var_w;
+        j["noise_var_se"] = num(ar.get(GYRF_AR_NOISE_VAR_SE));
+        j["measurement_var"] = var_v;
+        j["measurement_var_se"] = num(ar.get(GYRF_AR_MEASUREMENT_VAR_SE));
+        j["loglik"] = ar.get(GYRF_AR_LOGLIK);
+        j["aic"] = ar.get(GYRF_AR_AIC);
+        j["bic"] = ar.get(GYRF_AR_BIC);
+        json by_order = json::array();
+        for (double v : ar.array(GYRF_AR_CRITERION_BY_ORDER))
+            by_order.push_back(num(v));
+        j["criterion_by_order"] = by_order;
+        j["ljung_box"] = {{"lags", static_cast<int>(ar.get(GYRF_AR_LJUNG_BOX_LAGS))},
+                          {"q", num(ar.get(GYRF_AR_LJUNG_BOX_Q))},
+                          {"p", num(ar.get(GYRF_AR_LJUNG_BOX_P))}};
+        j["adf"] = {{"stat", num(ar.get(GYRF_AR_ADF_STAT))},
+                    {"p", num(ar.get(GYRF_AR_ADF_P))},
+                    {"lags", static_cast<int>(ar.get(GYRF_AR_ADF_LAGS))},
+                    {"regression", "c"}};
+        j["jarque_bera"] = {{"stat", num(ar.get(GYRF_AR_JB_STAT))}, {"p", num(ar.get(GYRF_AR_JB_P))}};
+        j["residual_jarque_bera"] = {{"stat", num(ar.get(GYRF_AR_RESID_JB_STAT))},
+                                     {"p", num(ar.get(GYRF_AR_RESID_JB_P))}};
+        j["outliers"] = {{"mode", o.outliers}, {"count", outliers.size()}, {"indices", outliers}};
+        j["roots_modulus"] = roots_mod;
+        j["stationary"] = stationary;
+        j["state_space"] = {{"A", A}, {"Q", Q}, {"C", C}, {"R", var_v}, {"layout", "row-major"}};
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+
+    const double adf_p = ar.get(GYRF_AR_ADF_P);
+    std::cout << "gyrf identify: " << o.file << ", " << series.column << " (scale " << fmt("%.8g", scale) << "), "
+              << series.values.size() << " samples at " << fmt("%g", rate) << " Hz ("
+              << fmt("%.1f", static_cast<double>(series.values.size()) / rate) << " s)\n";
+    std::cout << "pre-treatment\n";
+    if (o.detrend == "linear")
+        std::cout << "  linear trend removed: mean " << fmt("%.6g", ar.get(GYRF_AR_MEAN)) << ", slope "
+                  << fmt("%.6g", ar.get(GYRF_AR_TREND_SLOPE)) << " per s\n";
+    else if (o.detrend == "mean")
+        std::cout << "  mean removed: " << fmt("%.6g", ar.get(GYRF_AR_MEAN)) << "\n";
+    else
+        std::cout << "  no detrending\n";
+    if (o.outliers == "off")
+        std::cout << "  outliers: not checked\n";
+    else {
+        std::cout << "  outliers (Hampel, " << fmt("%g", o.outlier_threshold) << " robust sd, window +/-"
+                  << o.outlier_window << "): " << outliers.size()
+                  << (o.outliers == "replace" ? " replaced by the window median" : " flagged, data unchanged");
+        for (std::size_t i = 0; i < outliers.size() && i < 8; ++i)
+            std::cout << (i ? ", " : "; at line ") << series.lines[outliers[i]];
+        std::cout << (outliers.size() > 8 ? ", ..." : "") << "\n";
+    }
+    std::cout << "  stationarity: ADF tau = " << fmt("%.3f", ar.get(GYRF_AR_ADF_STAT)) << " ("
+              << static_cast<int>(ar.get(GYRF_AR_ADF_LAGS)) << " lags), p = " << fmt("%.4g", adf_p)
+              << (adf_p < 0.05 ? "  -> unit root rejected (stationary)" : "  -> unit root NOT rejected") << "\n";
+    std::cout << "  normality: Jarque-Bera = " << fmt("%.4g", ar.get(GYRF_AR_JB_STAT))
+              << ", p = " << fmt("%.4g", ar.get(GYRF_AR_JB_P)) << "\n";
+    std::cout << "model: AR(" << p << ") by " << kMethodNames[kMethods.at(o.method)];
+    if (o.order > 0)
+        std::cout << ", order fixed\n";
+    else
+        std::cout << ", order by " << (o.criterion == "aic" ? "AIC" : "BIC") << " over 1.." << o.max_order << "\n";
+    std::cout << "  z_k = ";
+    for (int i = 0; i < p; ++i)
+        std::cout << (i ? (coef[static_cast<std::size_t>(i)] < 0 ? " - " : " + ") : (coef[0] < 0 ? "-" : ""))
+                  << fmt("%.6f", std::abs(coef[static_cast<std::size_t>(i)])) << " z_{k-" << i + 1 << "}";
+    std::cout << " + w_k\n";
+    std::cout << "  standard errors: " << join(coef_se, "%.2g") << "\n";
+    std::cout << "  var(w) = " << fmt("%.6g", var_w) << ",  var(v) = " << fmt("%.6g", var_v)
+              << (o.method == "ml" ? "" : " (not estimated: use --method ml)") << "\n";
+    std::cout << "  lnL = " << fmt("%.3f", ar.get(GYRF_AR_LOGLIK)) << ", AIC = " << fmt("%.3f", ar.get(GYRF_AR_AIC))
+              << ", BIC = " << fmt("%.3f", ar.get(GYRF_AR_BIC)) << "\n";
+    std::cout << "diagnostics\n";
+    std::cout << "  Ljung-Box Q(" << static_cast<int>(ar.get(GYRF_AR_LJUNG_BOX_LAGS))
+              << ") = " << fmt("%.3f", ar.get(GYRF_AR_LJUNG_BOX_Q)) << ", p = " << fmt("%.4g", ar.get(GYRF_AR_LJUNG_BOX_P))
+              << "\n";
+    std::cout << "  residual Jarque-Bera = " << fmt("%.4g", ar.get(GYRF_AR_RESID_JB_STAT))
+              << ", p = " << fmt("%.4g", ar.get(GYRF_AR_RESID_JB_P)) << "\n";
+    std::cout << "  characteristic roots |z|: " << join(roots_mod, "%.4f") << " -> "
+              << (stationary ? "stationary" : "NOT stationary") << "\n";
+    std::cout << "state space (x_k = [z_k .. z_{k-" << p - 1 << "}], y_k = z_k + v_k)\n  A = [";
+    for (int i = 0; i < p; ++i) {
+        std::cout << (i ? "       " : "") << "[";
+        for (int k = 0; k < p; ++k)
+            std::cout << (k ? ", " : "") << fmt("%.6g", A[static_cast<std::size_t>(i * p + k)]);
+        std::cout << "]" << (i + 1 < p ? "\n" : "]\n");
+    }
+    std::cout << "  Q[0][0] = var(w), C = [1 0 ...], R = var(v)\n";
+    return 0;
+}
+
+} // namespace
+
+void add_identify_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<IdentifyOptions>();
+    CLI::App *cmd = app.add_subcommand("identify", "Identify the AR drift model of one recorded gyro axis");
+    cmd->add_option("FILE", o->file, "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin")
+        ->required();
+    cmd->add_option("--rate", o->rate_hz, "Sample rate in Hz (default: the file's Fs preamble)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--column", o->column, "Column by 0-based index or header name (default: first numeric)");
+    cmd->add_option("--scale", o->scale, "Multiply raw values, e.g. 0.05 or 1/131 (counts to units)");
+    cmd->add_option("--method", o->method, "Estimator: yw (Yule-Walker), burg, ls (least squares), ml (AR + noise)")
+        ->check(CLI::IsMember({"yw", "burg", "ls", "ml"}));
+    auto *order = cmd->add_option("--order", o->order, "Fixed AR order, 1..64")->check(CLI::Range(1, 64));
+    cmd->add_option("--max-order", o->max_order, "Largest order tried when selecting, 1..64 (default 10)")
+        ->check(CLI::Range(1, 64))
+        ->excludes(order);
+    cmd->add_option("--criterion", o->criterion, "Order selection: aic or bic (default bic)")
+        ->check(CLI::IsMember({"aic", "bic"}))
+        ->excludes(order);
+    cmd->add_option("--detrend", o->detrend, "none, mean (default) or linear")
+        ->check(CLI::IsMember({"none", "mean", "linear"}));
+    cmd->add_option("--outliers", o->outliers, "off, flag (default), replace or reject")
+        ->check(CLI::IsMember({"off", "flag", "replace", "reject"}));
+    cmd->add_option("--outlier-threshold", o->outlier_threshold, "Hampel threshold in robust sd (default 5)")
+        ->check(CLI::Range(1.0, 1e6));
+    cmd->add_option("--outlier-window", o->outlier_window, "Hampel half-window in samples, 0 = whole series (default 50)")
+        ->check(CLI::Range(0, 10000000));
+    cmd->add_option("--lb-lags", o->ljung_box_lags, "Ljung-Box lags (default: max(min(10, n/5), p+1))")
+        ->check(CLI::Range(0, 1000000));
+    cmd->add_flag("--json", o->json, "Print one JSON object instead of the summary");
+    cmd->callback([o, exit_status] {
+        try {
+            *exit_status = run_identify(*o);
+        } catch (const InputError &e) {
+            std::cerr << "gyrf: " << e.what() << "\n";
+            *exit_status = 2;
+        } catch (const CommandError &e) {
+            std::cerr << "gyrf: " << e.message << "\n";
+            *exit_status = e.status;
+        }
+    });
+}
+
+} // namespace gyrf_tool

@@ -1,0 +1,40 @@
+// Reading one gyro axis from a text recording: CSV, TSV, semicolon or
+// whitespace separated; '#' comment lines; an optional `key,value` preamble
+// (e.g. `Fs,100`); an optional header row; gzip-compressed files read directly
+// (zlib); "-" for standard input. Every failure names the file and line.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gyrf_tool {
+
+// A bad-input failure; what() is the complete message, e.g.
+// `data.csv:1234: not a number: "1.2.3"`.
+class InputError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct Series {
+    std::string file;                          // as given ("-" for stdin)
+    std::string column;                        // header name, or "column N"
+    std::size_t column_index = 0;              // 0-based
+    std::vector<double> values;                // scaled samples, finite
+    std::vector<std::size_t> lines;            // 1-based source line of each sample
+    std::map<std::string, std::string> preamble; // key -> value, in file order of keys
+    std::optional<double> rate_hz;             // from an `Fs`/`rate`/`sample_rate` preamble entry
+};
+
+// column: "" for the first numeric column, digits for a 0-based index, else a
+// header name. scale multiplies every value.
+Series read_series(const std::string &path, const std::string &column, double scale);
+
+// Parses a scale factor: a number ("0.05") or a ratio ("1/131").
+// Throws InputError naming the option on anything else.
+double parse_scale(const std::string &text);
+
+} // namespace gyrf_tool

@@ -1,0 +1,35 @@
+// gyrf: command-line front end of libgyrf. It uses only the installed C API.
+#include "identify.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+
+int main(int argc, char **argv)
+{
+    CLI::App app{"gyrf: model, filter and characterise MEMS gyro random drift (libgyrf " +
+                 std::string(gyrf_version_string()) + ")"};
+    app.set_version_flag("--version", std::string("gyrf ") + gyrf_version_string());
+    app.require_subcommand(1);
+    int exit_status = 0;
+    gyrf_tool::add_identify_command(app, &exit_status);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion &e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError &e) {
+        std::cerr << "gyrf: " << e.what() << "\n" << "Run 'gyrf --help' for usage.\n";
+        return 2;
+    } catch (const std::exception &e) {
+        std::cerr << "gyrf: internal error: " << e.what() << "\n";
+        return 1;
+    }
+    return exit_status;
+}

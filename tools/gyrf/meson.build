@@ -1,0 +1,16 @@
+cli11_dep = dependency('CLI11', required: get_option('tool'))
+json_dep = dependency('nlohmann_json', version: '>= 3.9', required: get_option('tool'))
+zlib_dep = dependency('zlib', required: get_option('tool'))
+
+if cli11_dep.found() and json_dep.found() and zlib_dep.found()
+  gyrf_exe = executable('gyrf',
+    'main.cpp', 'identify.cpp', 'input.cpp',
+    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep],
+    install: true)
+endif
+
+# The bundled default recording, installed beside the tool.
+install_data(meson.project_source_root() / 'data' / 'mpu6050-imucal-7min.csv.gz',
+  meson.project_source_root() / 'data' / 'README.md',
+  meson.project_source_root() / 'data' / 'LICENSE.mpu6050-imucal',
+  install_dir: get_option('datadir') / 'gyrf')
