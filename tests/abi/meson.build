@@ -17,6 +17,9 @@ if not sanitized
   test('install-pkgconfig', sh,
     args: [files('check-install.sh'), meson.project_build_root(), cc.cmd_array()[0], files('consumer.c')],
     suite: 'abi',
+    # `meson test` builds only what tests depend on; installing needs every
+    # installed target built.
+    depends: [libgyrf.get_shared_lib(), libgyrf.get_static_lib()] + (is_variable('gyrf_exe') ? [gyrf_exe] : []),
     is_parallel: false,
     timeout: 120)
 endif
