@@ -13,6 +13,10 @@ foreach name, src : api_tests
   test(name, exe, env: test_env, protocol: 'tap', suite: 'api', timeout: 300)
 endforeach
 
+core_test = executable('test-core', 'unit/test_core.cpp',
+  dependencies: [gyrf_core_dep, cmocka_dep])
+test('core', core_test, env: test_env, protocol: 'tap', suite: 'unit')
+
 subdir('abi')
 if get_option('tool').allowed() and is_variable('gyrf_exe')
   subdir('cli')

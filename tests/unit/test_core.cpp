@@ -1,0 +1,174 @@
+// Unit tests of core pieces against closed forms and brute-force references.
+#include "ar/diagnostics.hpp"
+#include "ar/estimators.hpp"
+#include "ar/pretreat.hpp"
+#include "filter/kalman_ar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+// cmocka last: it defines a fail() macro that would clash with the C++ headers.
+#include <cstdarg>
+#include <cstddef>
+#include <cstdint>
+#include <csetjmp>
+extern "C" {
+#include <cmocka.h>
+}
+
+using namespace gyrf::core;
+
+namespace {
+
+double brute_median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The Hampel rule written the obvious way: sort each window.
+std::vector<std::size_t> brute_hampel(const std::vector<double> &x, std::size_t h, double t)
+{
+    const std::size_t n = x.size();
+    std::vector<double> dev(n);
+    const double gmed = brute_median(x);
+    for (std::size_t i = 0; i < n; ++i)
+        dev[i] = std::abs(x[i] - gmed);
+    const double gmad = brute_median(dev);
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t lo = i >= h ? i - h : 0, hi = std::min(n, i + h + 1);
+        std::vector<double> w(x.begin() + static_cast<std::ptrdiff_t>(lo), x.begin() + static_cast<std::ptrdiff_t>(hi));
+        const double med = brute_median(w);
+        for (double &v : w)
+            v = std::abs(v - med);
+        double mad = brute_median(w);
+        if (mad == 0.0)
+            mad = gmad;
+        if (mad > 0.0 && std::abs(x[i] - med) > t * 1.4826 * mad)
+            out.push_back(i);
+    }
+    return out;
+}
+
+} // namespace
+
+static void test_hampel_matches_brute_force(void **)
+{
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int trial = 0; trial < 4; ++trial) {
+        std::vector<double> x(3000);
+        for (double &v : x)
+            v = trial % 2 ? std::round(2.0 * g(rng)) : g(rng); // odd trials: quantised, many ties
+        for (int k = 0; k < 30; ++k)
+            x[(static_cast<std::size_t>(k) * 97 + 13) % x.size()] += (k % 2 ? -1 : 1) * (3.0 + k);
+        const std::size_t h = trial < 2 ? 25 : 4;
+        const double t = trial < 2 ? 4.0 : 3.0;
+        const std::vector<std::size_t> want = brute_hampel(x, h, t);
+        const OutlierScan got = hampel_outliers(x, h, t);
+        assert_int_equal(got.indices.size(), want.size());
+        for (std::size_t i = 0; i < want.size(); ++i)
+            assert_int_equal(got.indices[i], want[i]);
+        assert_true(want.size() >= 20); // the spikes are there to be found
+    }
+}
+
+static void test_autocovariance_closed_forms(void **)
+{
+    // AR(1): gamma_0 = s2 / (1 - a^2), gamma_k = a^k gamma_0.
+    Eigen::VectorXd a1(1);
+    a1 << 0.8;
+    const Eigen::VectorXd g1 = ar_autocovariance(a1, 2.0, 4);
+    assert_true(std::abs(g1[0] - 2.0 / (1 - 0.64)) < 1e-12);
+    assert_true(std::abs(g1[3] - std::pow(0.8, 3) * g1[0]) < 1e-12);
+    // AR(2) (Box & Jenkins 1976, eq. 3.2.20): gamma_0 = (1 - a2) s2 / ((1 + a2)((1 - a2)^2 - a1^2)),
+    // rho_1 = a1 / (1 - a2).
+    Eigen::VectorXd a2(2);
+    a2 << 0.5235, -0.2411;
+    const Eigen::VectorXd g2 = ar_autocovariance(a2, 1.0, 3);
+    const double g0 = (1 - a2[1]) / ((1 + a2[1]) * ((1 - a2[1]) * (1 - a2[1]) - a2[0] * a2[0]));
+    assert_true(std::abs(g2[0] - g0) < 1e-12);
+    assert_true(std::abs(g2[1] / g2[0] - a2[0] / (1 - a2[1])) < 1e-12);
+}
+
+static void test_reflection_round_trip(void **)
+{
+    Eigen::VectorXd r(5);
+    r << 0.9, -0.5, 0.3, -0.2, 0.1;
+    const Eigen::VectorXd a = reflection_to_ar(r);
+    assert_true(ar_is_stationary(a));
+    Eigen::VectorXd back;
+    assert_true(ar_to_reflection(a, back));
+    assert_true((back - r).cwiseAbs().maxCoeff() < 1e-12);
+    // AR(1): the reflection coefficient is the coefficient.
+    Eigen::VectorXd one(1);
+    one << 0.3;
+    assert_true(reflection_to_ar(one)[0] == 0.3);
+    // A non-stationary model has some |r| >= 1.
+    Eigen::VectorXd bad(2);
+    bad << 1.5, -0.2;
+    assert_false(ar_to_reflection(bad, back));
+    assert_false(ar_is_stationary(bad));
+}
+
+static void test_kalman_scalar_closed_form(void **)
+{
+    // AR(1) with one observation: prior var P0 = q / (1 - a^2); posterior
+    // mean P0 / (P0 + r) y, variance P0 r / (P0 + r); lnL = log N(y; 0, P0 + r).
+    Eigen::VectorXd a(1);
+    a << 0.6;
+    const double q = 1.5, r = 0.7, y = 1.3;
+    double z = 0, sd = 0;
+    const KalmanSums s = kalman_ar(a, q, r, &y, 1, &z, &sd, nullptr);
+    const double P0 = q / (1 - 0.36);
+    assert_true(std::abs(z - P0 / (P0 + r) * y) < 1e-14);
+    assert_true(std::abs(sd - std::sqrt(P0 * r / (P0 + r))) < 1e-14);
+    assert_true(std::abs(s.loglik - (-0.5 * (std::log(2 * M_PI * (P0 + r)) + y * y / (P0 + r)))) < 1e-14);
+}
+
+static void test_mackinnon_branches(void **)
+{
+    // Values of MacKinnon's (1994) surface: tau at the switch point -1.61 from
+    // the small-p polynomial, beyond the table ends 0 and 1; monotone in tau.
+    assert_true(mackinnon_p_constant(-20.0) == 0.0);
+    assert_true(mackinnon_p_constant(3.0) == 1.0);
+    double prev = 0.0;
+    for (double tau = -18.0; tau < 2.7; tau += 0.1) {
+        const double p = mackinnon_p_constant(tau);
+        assert_true(p >= prev - 1e-12);
+        prev = p;
+    }
+    // The 5 % critical value of the DF tau with constant is about -2.86
+    // (MacKinnon 1994/2010); the surface must give p close to 0.05 there.
+    assert_true(std::abs(mackinnon_p_constant(-2.8621) - 0.05) < 0.002);
+}
+
+static void test_ljung_box_white_noise_closed_form(void **)
+{
+    // Alternating series: rho_1 = -(m-1)/m, rho_2 = (m-2)/m exactly (mean 0).
+    const std::size_t m = 100;
+    std::vector<double> e(m);
+    for (std::size_t t = 0; t < m; ++t)
+        e[t] = t % 2 ? 1.0 : -1.0;
+    const LjungBox lb = ljung_box(e.data(), m, 2, 0);
+    const double r1 = -(m - 1.0) / m, r2 = (m - 2.0) / m;
+    const double q = m * (m + 2.0) * (r1 * r1 / (m - 1.0) + r2 * r2 / (m - 2.0));
+    assert_true(std::abs(lb.q - q) < 1e-9);
+}
+
+int main()
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hampel_matches_brute_force),
+        cmocka_unit_test(test_autocovariance_closed_forms),
+        cmocka_unit_test(test_reflection_round_trip),
+        cmocka_unit_test(test_kalman_scalar_closed_form),
+        cmocka_unit_test(test_mackinnon_branches),
+        cmocka_unit_test(test_ljung_box_white_noise_closed_form),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
