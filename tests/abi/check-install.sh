@@ -3,9 +3,10 @@
 # consumer with nothing but `pkg-config --cflags --libs gyrf` from that tree.
 # Also: the installed .pc has no Requires (Eigen stays private), no installed
 # header mentions Eigen, and the installed library's SONAME is libgyrf.so.0.
-# usage: check-install.sh BUILD_DIR CC CONSUMER.c
+# The C example of the README is compiled and run the same way.
+# usage: check-install.sh BUILD_DIR CC CONSUMER.c README.md
 set -eu
-build=$1; cc=$2; consumer=$3
+build=$1; cc=$2; consumer=$3; readme=$4
 dest=$(mktemp -d); trap 'rm -rf "$dest"' EXIT
 meson install -C "$build" --destdir "$dest" --no-rebuild --quiet >/dev/null
 pc=$(find "$dest" -name gyrf.pc | head -n 1)
@@ -25,3 +26,24 @@ echo "pkg-config: $flags"
 # shellcheck disable=SC2086
 $cc -std=c99 -pedantic -Werror -Wall -Wextra -o "$dest/consumer" "$consumer" $flags -lm
 LD_LIBRARY_PATH="$(dirname "$so")" "$dest/consumer"
+
+# The README's C example, with a main that feeds it an AR(1) series.
+awk '/^```c$/ { f = 1; next } /^```$/ { f = 0 } f' "$readme" > "$dest/readme.c"
+[ "$(wc -l < "$dest/readme.c")" -le 10 ] || { echo "FAIL: README C example is longer than 10 lines"; exit 1; }
+cat >> "$dest/readme.c" <<'EOC'
+int main(void)
+{
+    static double x[3000];
+    double z = 0.0;
+    unsigned long s = 99u;
+    for (int k = 0; k < 3000; ++k) {
+        s = s * 1103515245u + 12345u;
+        z = 0.6 * z + ((double)((s >> 8) % 10000u) / 10000.0 - 0.5);
+        x[k] = z;
+    }
+    return print_drift_model(x, 3000, 100.0);
+}
+EOC
+# shellcheck disable=SC2086
+$cc -std=c99 -pedantic -Werror -Wall -Wextra -o "$dest/readme" "$dest/readme.c" $flags
+LD_LIBRARY_PATH="$(dirname "$so")" "$dest/readme" | grep -E '^AR\(1\): a1 = 0\.(5[5-9]|6[0-5])' || { echo "FAIL: README example output"; exit 1; }

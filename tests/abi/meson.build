@@ -15,7 +15,8 @@ test('headers', sh,
 # check runs in the normal build only.
 if not sanitized
   test('install-pkgconfig', sh,
-    args: [files('check-install.sh'), meson.project_build_root(), cc.cmd_array()[0], files('consumer.c')],
+    args: [files('check-install.sh'), meson.project_build_root(), cc.cmd_array()[0], files('consumer.c'),
+           meson.project_source_root() / 'README.md'],
     suite: 'abi',
     # `meson test` builds only what tests depend on; installing needs every
     # installed target built.

@@ -271,7 +271,8 @@ int run_identify(const IdentifyOptions &o)
               << ", p = " << fmt("%.4g", ar.get(GYRF_AR_RESID_JB_P)) << "\n";
     std::cout << "  characteristic roots |z|: " << join(roots_mod, "%.4f") << " -> "
               << (stationary ? "stationary" : "NOT stationary") << "\n";
-    std::cout << "state space (x_k = [z_k .. z_{k-" << p - 1 << "}], y_k = z_k + v_k)\n  A = [";
+    std::cout << "state space (x_k = " << (p == 1 ? std::string("z_k") : p == 2 ? std::string("[z_k, z_{k-1}]") : "[z_k .. z_{k-" + std::to_string(p - 1) + "}]")
+              << ", y_k = z_k + v_k)\n  A = [";
     for (int i = 0; i < p; ++i) {
         std::cout << (i ? "       " : "") << "[";
         for (int k = 0; k < p; ++k)

@@ -369,31 +369,31 @@ ArFit max_likelihood(const double *x, std::size_t n, std::size_t p)
     fit.loglik = kalman_ar(fit.a, fit.var_w, fit.var_v, x, n, nullptr, nullptr, fit.residuals.data()).loglik;
 
     // Standard errors: inverse of the observed information, the numerical
-    // Hessian of -lnL in the natural parameters (a, var_w, var_v).
-    Eigen::VectorXd psi(ip + 2), h(ip + 2);
+    // Hessian of -lnL in (a, ln var_w, ln var_v), mapped to (a, var_w, var_v) by
+    // the delta method (Jacobian diag(1, .., 1, var_w, var_v)). Log variances
+    // keep the finite-difference steps inside the domain and scaled to the
+    // parameter whatever its size; steps of 1e-3 keep the rounding noise of lnL
+    // (about 1e-13 n) far below the curvature being measured.
+    Eigen::VectorXd psi(ip + 2), h = Eigen::VectorXd::Constant(ip + 2, 1e-3);
     psi.head(ip) = fit.a;
-    psi[ip] = fit.var_w;
-    psi[ip + 1] = fit.var_v;
-    for (Eigen::Index i = 0; i < ip; ++i)
-        h[i] = 1e-4;
-    h[ip] = 1e-4 * fit.var_w;
-    h[ip + 1] = 1e-4 * std::max(fit.var_v, 1e-3 * fit.var_w);
+    psi[ip] = std::log(fit.var_w);
+    psi[ip + 1] = std::log(std::max(fit.var_v, 1e-300));
     auto negloglik = [&](const Eigen::VectorXd &v) {
-        if (!(v[ip] >= 0.0) || !(v[ip + 1] >= 0.0) || !ar_is_stationary(v.head(ip)))
+        if (!ar_is_stationary(v.head(ip)))
             return std::numeric_limits<double>::infinity();
-        return -kalman_ar(v.head(ip), v[ip], v[ip + 1], x, n, nullptr, nullptr, nullptr).loglik;
+        return -kalman_ar(v.head(ip), std::exp(v[ip]), std::exp(v[ip + 1]), x, n, nullptr, nullptr, nullptr).loglik;
     };
     fit.a_se = Eigen::VectorXd::Constant(ip, kNaN);
     fit.var_w_se = fit.var_v_se = kNaN;
-    if (fit.var_v > h[ip + 1]) { // interior optimum: the Hessian is defined
+    if (fit.var_v > 0.0) {
         const Eigen::MatrixXd H = numerical_hessian(negloglik, psi, h);
         if (H.allFinite()) {
             Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-            if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0).all()) {
+            if (ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all()) {
                 const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(ip + 2, ip + 2));
                 fit.a_se = cov.diagonal().head(ip).cwiseSqrt();
-                fit.var_w_se = std::sqrt(cov(ip, ip));
-                fit.var_v_se = std::sqrt(cov(ip + 1, ip + 1));
+                fit.var_w_se = fit.var_w * std::sqrt(cov(ip, ip));
+                fit.var_v_se = fit.var_v * std::sqrt(cov(ip + 1, ip + 1));
             }
         }
     }
