@@ -11,6 +11,10 @@ core_sources = files(
   'core/ar/estimators.cpp',
   'core/ar/diagnostics.cpp',
   'core/ar/identify.cpp',
+  'core/allan/statistics.cpp',
+  'core/allan/confidence.cpp',
+  'core/allan/noise_terms.cpp',
+  'core/allan/stream.cpp',
 )
 gyrf_core = static_library('gyrf-core', core_sources,
   include_directories: [inc, core_inc],
@@ -23,7 +27,7 @@ gyrf_core_dep = declare_dependency(
   include_directories: [inc, core_inc],
   dependencies: [eigen_dep, boost_dep])
 
-api_sources = files('api/common.cpp', 'api/ar.cpp')
+api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,

@@ -6,5 +6,6 @@
 #include <gyrf/gyrf-version.h>
 #include <gyrf/gyrf-common.h>
 #include <gyrf/gyrf-ar.h>
+#include <gyrf/gyrf-allan.h>
 
 #endif /* GYRF_H */

@@ -1,0 +1,203 @@
+/* gyrf-allan.h: Allan-family stability statistics of a gyro record with
+ * confidence intervals, IEEE Std 952 noise terms, and a streaming accumulator.
+ *
+ * Input: a rate series (gyro output, frequency-like, unit U/s of any angle unit U,
+ * e.g. deg/s) or an angle series (integrated output, phase-like, unit U),
+ * uniformly sampled every tau0 = 1/rate_hz seconds. Rate input is turned into
+ * angle by x_0 = 0, x_{k+1} = x_k + (y_k - mean(y)) tau0 (compensated sum; the
+ * mean removal changes no statistic and avoids cancellation with a large bias).
+ * Deviations are in rate units U/s (TDEV: angle units U).
+ *
+ * Statistics (NIST SP 1065, section 5.2; N angle samples, m the averaging
+ * factor, tau = m tau0):
+ *   ADEV   non-overlapping Allan, count floor((N-1)/m) - 1
+ *   OADEV  overlapping Allan, count N - 2m (the default)
+ *   MDEV   modified Allan, count N - 3m + 1
+ *   TDEV   time deviation tau/sqrt(3) MDEV (angle units)
+ *   HDEV   non-overlapping Hadamard, count floor((N-1)/m) - 2
+ *   OHDEV  overlapping Hadamard, count N - 3m
+ *   TOTDEV total deviation (doubly reflected series), count N - 2
+ *
+ * Confidence intervals: chi-squared with the equivalent degrees of freedom of
+ * Greenhall & Riley (2004), "Uncertainty of stability variances based on finite
+ * differences" (ADEV, OADEV, MDEV, TDEV, HDEV, OHDEV) and of NIST SP 1065 Table
+ * 7 (TOTDEV), for the power-law noise alpha (S_y ~ f^alpha, +2 white PM .. -2
+ * random-walk FM) identified at each tau by the lag-1 autocorrelation method
+ * (Riley & Greenhall 2004), or by the B1 ratio (Barnes 1969; SP 1065 section
+ * 5.6) where fewer than 30 decimated points remain. Interval at level c:
+ * [dev sqrt(edf / chi2_{(1+c)/2}), dev sqrt(edf / chi2_{(1-c)/2})].
+ *
+ * Thread-safety: handles are used by one thread at a time; distinct handles are
+ * independent; stateless functions are thread-safe.
+ */
+#ifndef GYRF_ALLAN_H
+#define GYRF_ALLAN_H
+
+#include <gyrf/gyrf-common.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* An Allan analysis: settings and, after gyrf_allan_compute(), its result. */
+typedef struct gyrf_allan gyrf_allan;
+/* A streaming overlapping-ADEV accumulator at octave averaging factors. */
+typedef struct gyrf_allan_stream gyrf_allan_stream;
+
+/* Statistics. Pinned values. */
+typedef enum gyrf_allan_stat {
+    GYRF_ALLAN_OADEV = 0,
+    GYRF_ALLAN_ADEV = 1,
+    GYRF_ALLAN_MDEV = 2,
+    GYRF_ALLAN_HDEV = 3,
+    GYRF_ALLAN_OHDEV = 4,
+    GYRF_ALLAN_TDEV = 5,
+    GYRF_ALLAN_TOTDEV = 6
+} gyrf_allan_stat;
+
+/* Input kind. Pinned values. */
+typedef enum gyrf_allan_input {
+    GYRF_ALLAN_INPUT_RATE = 0,   /* rate (frequency-like): gyro output */
+    GYRF_ALLAN_INPUT_ANGLE = 1   /* angle (phase-like): integrated output */
+} gyrf_allan_input;
+
+/* Averaging-factor sets. Pinned values. */
+typedef enum gyrf_allan_taus {
+    GYRF_ALLAN_TAUS_OCTAVE = 0,     /* m = 1, 2, 4, 8, ... */
+    GYRF_ALLAN_TAUS_DECADE = 1,     /* m = 1, 2, 4, 10, 20, 40, 100, ... */
+    GYRF_ALLAN_TAUS_ALL = 2,        /* every m */
+    GYRF_ALLAN_TAUS_PER_DECADE = 3, /* GYRF_ALLAN_PARAM_POINTS_PER_DECADE log-spaced m, rounded, distinct */
+    GYRF_ALLAN_TAUS_EXPLICIT = 4    /* the list given to gyrf_allan_set_taus() */
+} gyrf_allan_taus;
+
+/* Settings, set with gyrf_allan_set_param(). Pinned values. */
+typedef enum gyrf_allan_param {
+    GYRF_ALLAN_PARAM_STAT = 0,             /* gyrf_allan_stat; default OADEV */
+    GYRF_ALLAN_PARAM_INPUT = 1,            /* gyrf_allan_input; default RATE */
+    GYRF_ALLAN_PARAM_TAUS = 2,             /* gyrf_allan_taus; default OCTAVE */
+    GYRF_ALLAN_PARAM_POINTS_PER_DECADE = 3,/* 1..1000; default 10 */
+    GYRF_ALLAN_PARAM_CI_LEVEL = 4          /* confidence level in (0, 1); default 0.683 */
+} gyrf_allan_param;
+
+/* Per-tau results, read with gyrf_allan_get_array(). Pinned values. */
+typedef enum gyrf_allan_array {
+    GYRF_ALLAN_AF = 0,          /* averaging factor m */
+    GYRF_ALLAN_TAU = 1,         /* tau = m tau0, s */
+    GYRF_ALLAN_DEV = 2,         /* deviation, U/s (TDEV: U) */
+    GYRF_ALLAN_CI_LOW = 3,      /* confidence interval, same unit */
+    GYRF_ALLAN_CI_HIGH = 4,
+    GYRF_ALLAN_EDF = 5,         /* equivalent degrees of freedom */
+    GYRF_ALLAN_COUNT = 6,       /* number of terms in the estimate */
+    GYRF_ALLAN_ALPHA = 7,       /* identified noise exponent alpha (integer -2..2) */
+    GYRF_ALLAN_SIMPLE_ERROR = 8,/* dev / sqrt(count): the simple error bar, not a CI */
+    GYRF_ALLAN_SKIPPED_AF = 9   /* requested m outside 1..(largest valid): not computed */
+} gyrf_allan_array;
+
+/* IEEE Std 952-1997 Annex C noise terms of a rate gyro. Pinned values.
+ * Units for a rate input in U/s (tau in s): Q in U, N in U/sqrt(s), B in U/s,
+ * K in U/s/sqrt(s), R in U/s^2. For deg/s input: multiply N by 60 for deg/sqrt(h),
+ * B by 3600 for deg/h, K by 3600^1.5 for deg/h/sqrt(h), R by 3600^2 for deg/h^2. */
+typedef enum gyrf_noise_term {
+    GYRF_NOISE_Q = 0, /* quantization noise */
+    GYRF_NOISE_N = 1, /* angle random walk */
+    GYRF_NOISE_B = 2, /* bias instability */
+    GYRF_NOISE_K = 3, /* rate random walk */
+    GYRF_NOISE_R = 4  /* rate ramp */
+} gyrf_noise_term;
+
+/* How the noise terms are read off the Allan variance. Pinned values.
+ * FIT: weighted least squares of
+ *   sigma^2(tau) = 3Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2 + K^2 tau/3 + R^2 tau^2/2
+ *   with all coefficients >= 0 (exact non-negative solution by enumerating
+ *   active sets), weights edf / (2 sigma^4) from the chi-squared variance of
+ *   each point; the uncertainty from the weighted normal matrix.
+ * SLOPES: the asymptote of slope -1, -1/2, 0, +1/2, +1 drawn through the point
+ *   whose local log-log slope is closest to it (within 0.25), read at tau = sqrt(3),
+ *   1, the minimum, 3, sqrt(2) s; uncertainty from that point's interval. A
+ *   term whose slope does not occur is reported as 0 with status GYRF_E_NUMERICAL. */
+typedef enum gyrf_noise_method {
+    GYRF_NOISE_FIT = 0,
+    GYRF_NOISE_SLOPES = 1
+} gyrf_noise_method;
+
+/* Create an analysis with default settings (OADEV, rate input, octave taus,
+ * 68.3 %). Caller owns *out. Errors: GYRF_E_INVALID_ARG, GYRF_E_NO_MEMORY.
+ * Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out);
+
+/* Free an analysis; NULL is a no-op. Since 0.1. */
+GYRF_API void gyrf_allan_destroy(gyrf_allan *a);
+
+/* Change one setting. Errors: GYRF_E_INVALID_ARG (unknown key, value out of
+ * range); the setting is then unchanged. Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value);
+
+/* Averaging factors for GYRF_ALLAN_TAUS_EXPLICIT: n positive integers (copied).
+ * Errors: GYRF_E_INVALID_ARG (NULL with n > 0, a value not a positive integer).
+ * Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t n);
+
+/* Compute the statistic of x[0..n-1] sampled at rate_hz > 0 for the configured
+ * averaging factors; factors too large for n are listed in
+ * GYRF_ALLAN_SKIPPED_AF, not an error. The array is read, not kept. On error
+ * the previous result is kept. Errors: GYRF_E_INVALID_ARG (NULL, rate_hz),
+ * GYRF_E_BAD_DATA (non-finite sample: the message names the index),
+ * GYRF_E_NOT_ENOUGH_DATA (fewer than 3 samples, or no valid tau), GYRF_E_NO_MEMORY.
+ * Cost O(n) per tau (TOTDEV and noise identification included). Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz);
+
+/* Copy a per-tau result, two-call idiom (see gyrf-common.h). Errors:
+ * GYRF_E_INVALID_ARG, GYRF_E_STATE (no result yet). Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_allan_array key, double *out,
+                                          size_t capacity, size_t *count);
+
+/* One IEEE 952 noise term of the last result (OADEV, ADEV or TOTDEV of a rate
+ * input, or any statistic: the fit uses whatever deviation was computed) with its
+ * 1-sigma uncertainty, units above. Errors: GYRF_E_INVALID_ARG, GYRF_E_STATE,
+ * GYRF_E_NUMERICAL (the term cannot be read: see gyrf_noise_method; *value and
+ * *sigma are then 0 and NaN). Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise_method method, gyrf_noise_term term,
+                                      double *value, double *sigma);
+
+/* Last error message of the handle, never NULL. Since 0.1. */
+GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a);
+
+/* Equivalent degrees of freedom of statistic stat at averaging factor m for N
+ * angle samples and noise exponent alpha (integer -2..2; Greenhall & Riley 2004,
+ * or SP 1065 Table 7 for TOTDEV). Errors: GYRF_E_INVALID_ARG (NULL, m or N out of
+ * range, alpha not an integer in -2..2 or invalid for the statistic).
+ * Thread-safe. Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, size_t m, size_t N, double *edf);
+
+/* Chi-squared confidence interval of a deviation dev with edf degrees of freedom
+ * at level in (0, 1). Errors: GYRF_E_INVALID_ARG. Thread-safe. Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level, double *low, double *high);
+
+/* Create a streaming accumulator of octave-tau overlapping ADEV for a rate
+ * input at rate_hz, for m = 1, 2, 4, ..., 2^(max_octave) (max_octave 0..40).
+ * Memory: one ring buffer of 2^(max_octave+1) + 1 angle values shared by every
+ * tau (8 bytes each) plus O(1) per tau: 16 MiB for max_octave = 20. Results
+ * equal the batch OADEV of the same samples to about 1e-12 relative.
+ * Errors: GYRF_E_INVALID_ARG, GYRF_E_NO_MEMORY. Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave);
+
+/* Free an accumulator; NULL is a no-op. Since 0.1. */
+GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s);
+
+/* Add n rate samples. Errors: GYRF_E_INVALID_ARG (NULL), GYRF_E_BAD_DATA (a
+ * non-finite sample: nothing of this block is added). Allocates nothing.
+ * Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n);
+
+/* Current OADEV at the octave taus that have at least one term: tau (s), dev
+ * (U/s) and count into caller arrays of the given capacity (any may be NULL);
+ * *count the number of taus (two-call idiom). Errors: GYRF_E_INVALID_ARG.
+ * Since 0.1. */
+GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream *s, double *tau, double *dev,
+                                              double *terms, size_t capacity, size_t *count);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GYRF_ALLAN_H */

@@ -1,0 +1,310 @@
+// C shim of gyrf-allan.h: validation and result storage; the numerics live in
+// core/allan.
+#include "gyrf/gyrf-allan.h"
+
+#include "allan/confidence.hpp"
+#include "allan/noise_terms.hpp"
+#include "allan/statistics.hpp"
+#include "allan/stream.hpp"
+#include "api/guard.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+using gyrf::api::guard;
+using gyrf::api::guard_stateless;
+using gyrf::api::invalid;
+using gyrf::api::raw_enum;
+using gyrf::api::require_nonnull;
+namespace core = gyrf::core;
+
+namespace {
+constexpr std::uint32_t kTagAllan = 0x6779616cu;  // "gyal"
+constexpr std::uint32_t kTagStream = 0x67796173u; // "gyas"
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct AllanResult {
+    std::vector<double> af, tau, dev, lo, hi, edf, count, alpha, simple, skipped;
+    core::NoiseTerms fit, slopes;
+};
+} // namespace
+
+struct gyrf_allan : gyrf::api::HandleBase {
+    gyrf_allan() : HandleBase(kTagAllan) {}
+    int stat = GYRF_ALLAN_OADEV;
+    int input = GYRF_ALLAN_INPUT_RATE;
+    int taus = GYRF_ALLAN_TAUS_OCTAVE;
+    int per_decade = 10;
+    double level = 0.683;
+    std::vector<std::size_t> explicit_m;
+    std::unique_ptr<AllanResult> result;
+};
+
+struct gyrf_allan_stream : gyrf::api::HandleBase {
+    gyrf_allan_stream(double rate, unsigned oct) : HandleBase(kTagStream), acc(rate, oct) {}
+    core::AllanStream acc;
+};
+
+extern "C" GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out)
+{
+    if (out == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *out = nullptr;
+    return guard_stateless([&] { *out = new gyrf_allan(); });
+}
+
+extern "C" GYRF_API void gyrf_allan_destroy(gyrf_allan *a)
+{
+    if (a == nullptr || a->tag != kTagAllan)
+        return;
+    a->tag = gyrf::api::kTagDead;
+    delete a;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value)
+{
+    return guard<kTagAllan>(a, [&] {
+        const int k = raw_enum(key);
+        auto need_int = [&](double lo, double hi, const char *name) {
+            if (!std::isfinite(value) || value < lo || value > hi || value != std::floor(value))
+                invalid(std::string(name) + " must be an integer in [" + std::to_string(static_cast<int>(lo)) + ", " +
+                        std::to_string(static_cast<int>(hi)) + "], got " + std::to_string(value));
+            return static_cast<int>(value);
+        };
+        switch (k) {
+        case GYRF_ALLAN_PARAM_STAT: a->stat = need_int(0, 6, "statistic"); return;
+        case GYRF_ALLAN_PARAM_INPUT: a->input = need_int(0, 1, "input"); return;
+        case GYRF_ALLAN_PARAM_TAUS: a->taus = need_int(0, 4, "taus"); return;
+        case GYRF_ALLAN_PARAM_POINTS_PER_DECADE: a->per_decade = need_int(1, 1000, "points_per_decade"); return;
+        case GYRF_ALLAN_PARAM_CI_LEVEL:
+            if (!(value > 0.0 && value < 1.0))
+                invalid("ci_level must be in (0, 1), got " + std::to_string(value));
+            a->level = value;
+            return;
+        }
+        invalid("unknown parameter key " + std::to_string(k));
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t n)
+{
+    return guard<kTagAllan>(a, [&] {
+        if (n > 0)
+            require_nonnull(m, "m");
+        std::vector<std::size_t> list;
+        for (size_t i = 0; i < n; ++i) {
+            if (!std::isfinite(m[i]) || m[i] < 1.0 || m[i] != std::floor(m[i]) || m[i] > 1e15)
+                invalid("m[" + std::to_string(i) + "] must be a positive integer, got " + std::to_string(m[i]));
+            list.push_back(static_cast<std::size_t>(m[i]));
+        }
+        a->explicit_m = std::move(list);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz)
+{
+    return guard<kTagAllan>(a, [&] {
+        require_nonnull(x, "x");
+        if (!std::isfinite(rate_hz) || !(rate_hz > 0.0))
+            invalid("argument 'rate_hz' must be finite and > 0, got " + std::to_string(rate_hz));
+        if (n < 3)
+            core::fail(core::ErrorKind::not_enough_data, "Allan analysis needs at least 3 samples, got " + std::to_string(n));
+        for (size_t i = 0; i < n; ++i)
+            if (!std::isfinite(x[i]))
+                core::fail(core::ErrorKind::bad_data, "sample " + std::to_string(i) + " is not finite");
+        const double tau0 = 1.0 / rate_hz;
+        const auto stat = static_cast<core::AllanStat>(a->stat);
+        const std::vector<double> angle =
+            a->input == GYRF_ALLAN_INPUT_RATE ? core::rate_to_angle(x, n, tau0) : std::vector<double>(x, x + n);
+        const std::size_t N = angle.size();
+        const std::size_t max_m = core::max_averaging_factor(stat, N);
+        std::vector<std::size_t> factors;
+        auto r = std::make_unique<AllanResult>();
+        if (a->taus == GYRF_ALLAN_TAUS_EXPLICIT) {
+            for (std::size_t m : a->explicit_m) {
+                if (m <= max_m)
+                    factors.push_back(m);
+                else
+                    r->skipped.push_back(static_cast<double>(m));
+            }
+        } else {
+            factors = core::averaging_factors(a->taus, max_m, a->per_decade);
+        }
+        if (factors.empty())
+            core::fail(core::ErrorKind::not_enough_data,
+                       "no averaging factor fits " + std::to_string(N) + " angle samples (largest valid m: " +
+                           std::to_string(max_m) + ")");
+        const bool hadamard = stat == core::AllanStat::hdev || stat == core::AllanStat::ohdev;
+        for (std::size_t m : factors) {
+            const core::DevPoint p = core::allan_deviation(stat, angle, m, tau0);
+            const double avar = stat == core::AllanStat::oadev
+                                    ? p.dev * p.dev
+                                    : std::pow(core::allan_deviation(core::AllanStat::oadev, angle,
+                                                                     std::min(m, core::max_averaging_factor(core::AllanStat::oadev, N)), tau0)
+                                                   .dev,
+                                               2);
+            const int alpha = core::identify_noise(angle, m, tau0, hadamard, avar);
+            double edf = kNaN, lo = kNaN, hi = kNaN;
+            try {
+                edf = core::equivalent_dof(stat, alpha, m, N);
+                if (edf > 0.0 && std::isfinite(edf))
+                    core::chi2_interval(p.dev, edf, a->level, lo, hi);
+            } catch (const core::Error &) {
+                // EDF undefined for this (alpha, m, N): the interval stays NaN.
+            }
+            r->af.push_back(static_cast<double>(m));
+            r->tau.push_back(static_cast<double>(m) * tau0);
+            r->dev.push_back(p.dev);
+            r->count.push_back(p.count);
+            r->alpha.push_back(alpha);
+            r->edf.push_back(edf);
+            r->lo.push_back(lo);
+            r->hi.push_back(hi);
+            r->simple.push_back(p.count > 0 ? p.dev / std::sqrt(p.count) : kNaN);
+        }
+        r->fit = core::fit_noise_terms(r->tau, r->dev, r->edf);
+        r->slopes = core::slope_noise_terms(r->tau, r->dev, r->lo, r->hi);
+        a->result = std::move(r);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_allan_array key, double *out,
+                                                     size_t capacity, size_t *count)
+{
+    gyrf_allan *h = const_cast<gyrf_allan *>(a);
+    return guard<kTagAllan>(h, [&] {
+        require_nonnull(count, "count");
+        if (!a->result)
+            core::fail(core::ErrorKind::state, "no result yet: call gyrf_allan_compute first");
+        const AllanResult &r = *a->result;
+        const std::vector<double> *v = nullptr;
+        switch (raw_enum(key)) {
+        case GYRF_ALLAN_AF: v = &r.af; break;
+        case GYRF_ALLAN_TAU: v = &r.tau; break;
+        case GYRF_ALLAN_DEV: v = &r.dev; break;
+        case GYRF_ALLAN_CI_LOW: v = &r.lo; break;
+        case GYRF_ALLAN_CI_HIGH: v = &r.hi; break;
+        case GYRF_ALLAN_EDF: v = &r.edf; break;
+        case GYRF_ALLAN_COUNT: v = &r.count; break;
+        case GYRF_ALLAN_ALPHA: v = &r.alpha; break;
+        case GYRF_ALLAN_SIMPLE_ERROR: v = &r.simple; break;
+        case GYRF_ALLAN_SKIPPED_AF: v = &r.skipped; break;
+        default: invalid("unknown array key " + std::to_string(raw_enum(key)));
+        }
+        *count = v->size();
+        if (out != nullptr && capacity >= v->size())
+            std::copy(v->begin(), v->end(), out);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise_method method, gyrf_noise_term term,
+                                                 double *value, double *sigma)
+{
+    gyrf_allan *h = const_cast<gyrf_allan *>(a);
+    return guard<kTagAllan>(h, [&] {
+        require_nonnull(value, "value");
+        require_nonnull(sigma, "sigma");
+        if (!a->result)
+            core::fail(core::ErrorKind::state, "no result yet: call gyrf_allan_compute first");
+        const int mth = raw_enum(method), t = raw_enum(term);
+        if (mth < 0 || mth > 1)
+            invalid("unknown noise method " + std::to_string(mth));
+        if (t < 0 || t > 4)
+            invalid("unknown noise term " + std::to_string(t));
+        const core::NoiseTerms &nt = mth == GYRF_NOISE_FIT ? a->result->fit : a->result->slopes;
+        if (!nt.found[static_cast<std::size_t>(t)]) {
+            *value = 0.0;
+            *sigma = kNaN;
+            core::fail(core::ErrorKind::numerical, "noise term cannot be read from this curve");
+        }
+        *value = nt.value[static_cast<std::size_t>(t)];
+        *sigma = nt.sigma[static_cast<std::size_t>(t)];
+    });
+}
+
+extern "C" GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a)
+{
+    if (a == nullptr)
+        return "gyrf_allan handle is NULL";
+    if (a->tag != kTagAllan)
+        return "not a live gyrf_allan handle";
+    return a->message;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, size_t m, size_t N, double *edf)
+{
+    return guard_stateless([&] {
+        require_nonnull(edf, "edf");
+        const int s = raw_enum(stat);
+        if (s < 0 || s > 6)
+            invalid("unknown statistic");
+        if (m < 1 || N < 3 || m > core::max_averaging_factor(static_cast<core::AllanStat>(s), N))
+            invalid("m out of range for N");
+        *edf = core::equivalent_dof(static_cast<core::AllanStat>(s), alpha, m, N);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level, double *low, double *high)
+{
+    return guard_stateless([&] {
+        require_nonnull(low, "low");
+        require_nonnull(high, "high");
+        if (!std::isfinite(dev) || dev < 0.0 || !(edf > 0.0) || !std::isfinite(edf) || !(level > 0.0 && level < 1.0))
+            invalid("dev >= 0, edf > 0 and level in (0, 1) required");
+        core::chi2_interval(dev, edf, level, *low, *high);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave)
+{
+    if (out == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *out = nullptr;
+    if (!std::isfinite(rate_hz) || !(rate_hz > 0.0) || max_octave > 40)
+        return GYRF_E_INVALID_ARG;
+    return guard_stateless([&] { *out = new gyrf_allan_stream(rate_hz, max_octave); });
+}
+
+extern "C" GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s)
+{
+    if (s == nullptr || s->tag != kTagStream)
+        return;
+    s->tag = gyrf::api::kTagDead;
+    delete s;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n)
+{
+    return guard<kTagStream>(s, [&] {
+        if (n > 0)
+            require_nonnull(y, "y");
+        for (size_t i = 0; i < n; ++i)
+            if (!std::isfinite(y[i]))
+                core::fail(core::ErrorKind::bad_data, "sample " + std::to_string(i) + " of the block is not finite");
+        s->acc.push(y, n);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream *s, double *tau, double *dev,
+                                                         double *terms, size_t capacity, size_t *count)
+{
+    gyrf_allan_stream *h = const_cast<gyrf_allan_stream *>(s);
+    return guard<kTagStream>(h, [&] {
+        require_nonnull(count, "count");
+        const auto pts = s->acc.result();
+        *count = pts.size();
+        if (capacity < pts.size())
+            return;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            if (tau)
+                tau[i] = pts[i].tau;
+            if (dev)
+                dev[i] = pts[i].dev;
+            if (terms)
+                terms[i] = pts[i].count;
+        }
+    });
+}

@@ -1,0 +1,329 @@
+#include "allan/confidence.hpp"
+
+#include "util/error.hpp"
+
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace gyrf::core {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Greenhall & Riley (2004), eq. (7): the generalised autocovariance kernel of
+// power-law noise of exponent alpha (here alpha may reach +4 through eq. 8's
+// F = infinity limit, which uses sw(t, alpha + 2)).
+double sw(double t, int alpha)
+{
+    const double a = std::abs(t);
+    switch (alpha) {
+    case 2: return -a;
+    case 1: return t == 0.0 ? 0.0 : t * t * std::log(a);
+    case 0: return a * a * a;
+    case -1: return t == 0.0 ? 0.0 : std::pow(t, 4) * std::log(a);
+    case -2: return std::pow(a, 5);
+    case -3: return t == 0.0 ? 0.0 : std::pow(t, 6) * std::log(a);
+    case -4: return std::pow(a, 7);
+    default: break;
+    }
+    fail(ErrorKind::invalid_argument, "noise exponent out of range: " + std::to_string(alpha));
+}
+
+// Eq. (8): response through the averaging filter of factor F (F = inf: none).
+double sx(double t, double F, int alpha)
+{
+    if (std::isinf(F))
+        return sw(t, alpha + 2);
+    return F * F * (2.0 * sw(t, alpha) - sw(t - 1.0 / F, alpha) - sw(t + 1.0 / F, alpha));
+}
+
+// Eq. (9): d-th difference, binomial weights.
+double sz(double t, double F, int alpha, int d)
+{
+    static const double w1[] = {2, -1}, w2[] = {6, -4, 1}, w3[] = {20, -15, 6, -1};
+    const double *w = d == 1 ? w1 : d == 2 ? w2 : w3;
+    double s = w[0] * sx(t, F, alpha);
+    for (int k = 1; k <= d; ++k)
+        s += w[k] * (sx(t - k, F, alpha) + sx(t + k, F, alpha));
+    return s;
+}
+
+// Eq. (10).
+double basic_sum(double J, double M, double S, double F, int alpha, int d)
+{
+    double s = std::pow(sz(0.0, F, alpha, d), 2) + (1.0 - J / M) * std::pow(sz(J / S, F, alpha, d), 2);
+    for (int j = 1; j < static_cast<int>(J); ++j)
+        s += 2.0 * (1.0 - j / M) * std::pow(sz(j / S, F, alpha, d), 2);
+    return s;
+}
+
+// Tables 1-3 of Greenhall & Riley (2004): (a0, a1) for large r, per alpha
+// (+2..-4, row) and d (1..3, column); NaN where the case does not exist.
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+struct Pair {
+    double a0, a1;
+};
+const Pair kTable1[7][3] = { // modified variances
+    {{2.0 / 3, 1.0 / 3}, {7.0 / 9, 0.5}, {22.0 / 25, 2.0 / 3}},
+    {{0.840, 0.345}, {0.997, 0.616}, {1.141, 0.843}},
+    {{1.079, 0.368}, {1.033, 0.607}, {1.184, 0.848}},
+    {{kNaN, kNaN}, {1.048, 0.534}, {1.180, 0.816}},
+    {{kNaN, kNaN}, {1.302, 0.535}, {1.175, 0.777}},
+    {{kNaN, kNaN}, {kNaN, kNaN}, {1.194, 0.703}},
+    {{kNaN, kNaN}, {kNaN, kNaN}, {1.489, 0.702}},
+};
+const Pair kTable2[7][3] = { // unmodified variances
+    {{1.5, 0.5}, {35.0 / 18, 1.0}, {231.0 / 100, 1.5}},
+    {{78.6, 25.2}, {790.0, 410.0}, {9950.0, 6520.0}},
+    {{2.0 / 3, 1.0 / 6}, {2.0 / 3, 1.0 / 3}, {7.0 / 9, 0.5}},
+    {{kNaN, kNaN}, {0.852, 0.375}, {0.997, 0.617}},
+    {{kNaN, kNaN}, {1.079, 0.368}, {1.033, 0.607}},
+    {{kNaN, kNaN}, {kNaN, kNaN}, {1.053, 0.553}},
+    {{kNaN, kNaN}, {kNaN, kNaN}, {1.302, 0.535}},
+};
+const Pair kTable3[3] = {{6.0, 4.0}, {15.23, 12.0}, {47.8, 40.0}}; // alpha = 1, unmodified
+
+double inverse_edf_from_sum(double J, double M, double S, double F, int alpha, int d)
+{
+    return basic_sum(J, M, S, F, alpha, d) / (std::pow(sz(0.0, F, alpha, d), 2) * M);
+}
+
+// Greenhall & Riley (2004), section 4 ("the algorithm"): cases by variance
+// type and alpha, with the J <= J_max exact sum and the large-r tables.
+double greenhall_edf(int alpha, int d, double m, double N, bool overlapping, bool modified)
+{
+    const double F = modified ? 1.0 : m;
+    const double S = overlapping ? m : 1.0;
+    if (!(alpha + 2 * d > 1))
+        fail(ErrorKind::invalid_argument, "EDF undefined for alpha + 2d <= 1");
+    const double L = m / F + m * d;
+    if (N < L)
+        fail(ErrorKind::invalid_argument, "averaging factor too large for the series");
+    const double M = 1.0 + std::floor(S * (N - L) / m);
+    const double J = std::min(M, (d + 1) * S);
+    const double J_max = 100.0;
+    const double r = M / S;
+    const int row = 2 - alpha;
+    double inv = 0.0;
+    if (modified) {
+        if (J <= J_max)
+            inv = inverse_edf_from_sum(J, M, S, 1.0, alpha, d);
+        else if (r > d + 1) {
+            const Pair p = kTable1[row][d - 1];
+            inv = (1.0 / r) * (p.a0 - p.a1 / r);
+        } else
+            inv = inverse_edf_from_sum(J_max, J_max, J_max / r, 1.0, alpha, d);
+    } else if (alpha <= 0) {
+        if (J <= J_max) {
+            const double mp = m * (d + 1) <= J_max ? m : kInf;
+            inv = inverse_edf_from_sum(J, M, S, mp, alpha, d);
+        } else if (r > d + 1) {
+            const Pair p = kTable2[row][d - 1];
+            inv = (1.0 / r) * (p.a0 - p.a1 / r);
+        } else
+            inv = inverse_edf_from_sum(J_max, J_max, J_max / r, kInf, alpha, d);
+    } else if (alpha == 1) {
+        if (J <= J_max)
+            inv = inverse_edf_from_sum(J, M, S, m, 1, d);
+        else if (r > d + 1) {
+            const Pair p = kTable2[row][d - 1];
+            const Pair b = kTable3[d - 1];
+            inv = (p.a0 - p.a1 / r) / (std::pow(b.a0 + b.a1 * std::log(m), 2) * r);
+        } else {
+            const Pair b = kTable3[d - 1];
+            const double mp = J_max / r;
+            inv = basic_sum(J_max, J_max, mp, mp, 1, d) / (std::pow(b.a0 + b.a1 * std::log(m), 2) * J_max);
+        }
+    } else { // alpha == 2, unmodified
+        const double K = std::ceil(r);
+        if (K <= d) {
+            // Short-series case of the paper's eq. (16) is not tabulated here:
+            // fall back to the exact sum, which is valid for every J.
+            inv = inverse_edf_from_sum(J, M, S, m, 2, d);
+        } else {
+            // a0 = C(4d, 2d) / C(2d, d)^2, a1 = d/2.
+            auto binom = [](int nn, int k) {
+                double b = 1.0;
+                for (int i = 1; i <= k; ++i)
+                    b = b * (nn - k + i) / i;
+                return b;
+            };
+            const double a0 = binom(4 * d, 2 * d) / std::pow(binom(2 * d, d), 2);
+            inv = (1.0 / M) * (a0 - (d / 2.0) / r);
+        }
+    }
+    if (!(inv > 0.0) || !std::isfinite(inv))
+        fail(ErrorKind::numerical, "EDF computation failed");
+    return 1.0 / inv;
+}
+
+// NIST SP 1065 Table 5 (simple approximations, Stein 1985) for N angle samples.
+double simple_edf(int alpha, double m, double N)
+{
+    switch (alpha) {
+    case 2: return (N + 1) * (N - 2 * m) / (2 * (N - m));
+    case 1: return std::exp(std::sqrt(std::log((N - 1) / (2 * m)) * std::log((2 * m + 1) * (N - 1) / 4)));
+    case 0: return (3 * (N - 1) / (2 * m) - 2 * (N - 2) / N) * (4 * m * m) / (4 * m * m + 5);
+    case -1: return m == 1 ? 2 * (N - 2) / (2.3 * N - 4.9) : 5 * N * N / (4 * m * (N + 3 * m));
+    case -2: return (N - 2) / (m * std::pow(N - 3, 2)) * (std::pow(N - 1, 2) - 3 * m * (N - 1) + 4 * m * m);
+    default: break;
+    }
+    return N - 1;
+}
+
+} // namespace
+
+double equivalent_dof(AllanStat stat, int alpha, std::size_t m_, std::size_t N_)
+{
+    if (alpha < -2 || alpha > 2)
+        fail(ErrorKind::invalid_argument, "noise exponent alpha must be in -2..2, got " + std::to_string(alpha));
+    const double m = static_cast<double>(m_), N = static_cast<double>(N_);
+    switch (stat) {
+    case AllanStat::adev: return greenhall_edf(alpha, 2, m, N, false, false);
+    case AllanStat::oadev: return greenhall_edf(alpha, 2, m, N, true, false);
+    case AllanStat::mdev:
+    case AllanStat::tdev: return greenhall_edf(alpha, 2, m, N, true, true);
+    case AllanStat::hdev: return greenhall_edf(alpha, 3, m, N, false, false);
+    case AllanStat::ohdev: return greenhall_edf(alpha, 3, m, N, true, false);
+    case AllanStat::totdev: {
+        // SP 1065 Table 7: edf = b (T / tau) - c, T / tau = N / m.
+        static const Pair kTable7[3] = {{1.50, 0.0}, {1.17, 0.22}, {0.93, 0.36}};
+        if (alpha <= 0) {
+            const Pair p = kTable7[-alpha];
+            return p.a0 * N / m - p.a1;
+        }
+        // Table 7 covers FM noise only; for PM noise SP 1065 gives no TOTDEV
+        // EDF, and the Table 5 simple forms are used (Stable32 uses a method
+        // of its own there: up to 5 % apart in EDF at the largest taus).
+        return simple_edf(alpha, m, N);
+    }
+    }
+    fail(ErrorKind::invalid_argument, "unknown statistic");
+}
+
+void chi2_interval(double dev, double edf, double level, double &low, double &high)
+{
+    const boost::math::chi_squared_distribution<double> chi2(edf);
+    const double tail = 0.5 * (1.0 - level);
+    const double q_lo = boost::math::quantile(chi2, tail);
+    const double q_hi = boost::math::quantile(boost::math::complement(chi2, tail));
+    low = dev * std::sqrt(edf / q_hi);
+    high = dev * std::sqrt(edf / q_lo);
+}
+
+namespace {
+
+// Residuals of the least-squares quadratic in the index (normal equations on a
+// centred, scaled abscissa: a 3x3 system, one pass, no n-by-3 matrix).
+std::vector<double> detrend_quadratic(std::vector<double> v)
+{
+    const std::size_t n = v.size();
+    const double c = 0.5 * static_cast<double>(n - 1), h = std::max(1.0, c);
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double t = (static_cast<double>(i) - c) / h;
+        const Eigen::Vector3d phi(1.0, t, t * t);
+        G.noalias() += phi * phi.transpose();
+        r += phi * v[i];
+    }
+    const Eigen::Vector3d coef = G.ldlt().solve(r);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double t = (static_cast<double>(i) - c) / h;
+        v[i] -= coef[0] + t * (coef[1] + t * coef[2]);
+    }
+    return v;
+}
+
+double lag1_autocorrelation(const std::vector<double> &v)
+{
+    double mean = 0.0;
+    for (double e : v)
+        mean += e;
+    mean /= static_cast<double>(v.size());
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const double a = v[i] - mean;
+        den += a * a;
+        if (i + 1 < v.size())
+            num += a * (v[i + 1] - mean);
+    }
+    return den > 0.0 ? num / den : 0.0;
+}
+
+// Barnes' B1 bias function for M averaged points and exponent mu (SP 1065 section 5.6).
+double b1_theory(double M, int mu)
+{
+    switch (mu) {
+    case 2: return M * (M + 1.0) / 6.0;
+    case 1: return M / 2.0;
+    case 0: return M * std::log(M) / (2.0 * (M - 1.0) * std::log(2.0));
+    case -1: return 1.0;
+    case -2: return (M * M - 1.0) / (1.5 * M * (M - 1.0));
+    default: break;
+    }
+    return M * (1.0 - std::pow(M, mu)) / (2.0 * (M - 1.0) * (1.0 - std::pow(2.0, mu)));
+}
+
+} // namespace
+
+int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, bool hadamard, double avar_m)
+{
+    const int dmax = hadamard ? 3 : 2;
+    // Decimate the angle series by m, remove a quadratic (frequency offset and drift).
+    std::vector<double> v;
+    for (std::size_t i = 0; i < x.size(); i += m)
+        v.push_back(x[i]);
+    if (v.size() >= 30) {
+        v = detrend_quadratic(std::move(v));
+        for (int d = 0;; ++d) {
+            const double r1 = lag1_autocorrelation(v);
+            const double rho = r1 / (1.0 + r1);
+            if (rho < 0.25 || d >= dmax) {
+                // alpha = 2 - 2 (rho + d), rounded to the nearest integer exponent.
+                const int alpha = static_cast<int>(-std::round(2.0 * rho)) - 2 * d + 2;
+                return std::max(-2, std::min(2, alpha));
+            }
+            for (std::size_t i = 0; i + 1 < v.size(); ++i)
+                v[i] = v[i + 1] - v[i];
+            v.pop_back();
+        }
+    }
+    // B1 ratio: standard variance of the m-averaged rate over the Allan variance,
+    // compared with its theoretical value for each mu (alpha = -mu - 1 for
+    // mu = -1..1; mu = -2 covers alpha = 1 and 2, which B1 cannot tell apart).
+    const std::size_t M = (x.size() - 1) / m;
+    if (M < 2 || !(avar_m > 0.0))
+        return 0;
+    std::vector<double> ybar(M);
+    for (std::size_t k = 0; k < M; ++k)
+        ybar[k] = (x[(k + 1) * m] - x[k * m]) / (static_cast<double>(m) * tau0);
+    double mean = 0.0;
+    for (double e : ybar)
+        mean += e;
+    mean /= static_cast<double>(M);
+    double var = 0.0;
+    for (double e : ybar)
+        var += (e - mean) * (e - mean);
+    var /= static_cast<double>(M - 1);
+    const double b1 = var / avar_m;
+    const double dM = static_cast<double>(M);
+    // From mu = 1 (random-walk FM) down: pick the first whose boundary (geometric
+    // mean of neighbouring theoretical values) the observed ratio exceeds.
+    const int mus[] = {1, 0, -1, -2};
+    const int alphas[] = {-2, -1, 0, 1};
+    for (int k = 0; k < 3; ++k) {
+        const double boundary = std::sqrt(b1_theory(dM, mus[k]) * b1_theory(dM, mus[k + 1]));
+        if (b1 > boundary)
+            return alphas[k];
+    }
+    return alphas[3];
+}
+
+} // namespace gyrf::core
