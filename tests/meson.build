@@ -5,6 +5,7 @@ test_env.set('CMOCKA_MESSAGE_OUTPUT', 'TAP')
 api_tests = {
   'common': 'api/test_common.c',
   'ar': 'api/test_ar.c',
+  'allan': 'api/test_allan.c',
 }
 foreach name, src : api_tests
   exe = executable('test-' + name, src,

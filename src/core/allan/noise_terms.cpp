@@ -87,7 +87,19 @@ NoiseTerms fit_noise_terms(const std::vector<double> &tau, const std::vector<dou
     // reduced chi-square when the model does not fit within the error bars.
     const Eigen::MatrixXd cov0 = (As.transpose() * As).inverse();
     const double dof = static_cast<double>(rows) - static_cast<double>(cols.size());
-    const double scale = dof > 0 ? std::max(1.0, best_rss / dof) : 1.0;
+    double scale = dof > 0 ? std::max(1.0, best_rss / dof) : 1.0;
+    // The points are not independent: estimates at taus closer than an octave
+    // share most of their data. Counting one independent point per octave
+    // spanned (measured: octave sets give z-scores within +-2.5 on synthetic
+    // series, 10 points per decade without this correction up to 10) inflates
+    // the covariance by the density of points per octave.
+    double tmin = tau[0], tmax = tau[0];
+    for (double t : tau) {
+        tmin = std::min(tmin, t);
+        tmax = std::max(tmax, t);
+    }
+    const double octaves = std::log2(tmax / tmin) + 1.0;
+    scale *= std::max(1.0, static_cast<double>(rows) / octaves);
     for (std::size_t j = 0; j < cols.size(); ++j) {
         const int k = cols[j];
         const double c2 = best_c[static_cast<Eigen::Index>(j)];
