@@ -1,5 +1,6 @@
 #include "identify.hpp"
 
+#include "common.hpp"
 #include "input.hpp"
 
 #include <gyrf/gyrf.h>
@@ -46,12 +47,6 @@ const std::map<std::string, gyrf_outlier_mode> kOutliers = {{"off", GYRF_OUTLIER
                                                             {"reject", GYRF_OUTLIERS_REJECT}};
 const char *kMethodNames[] = {"Yule-Walker", "Burg", "conditional least squares", "exact maximum likelihood (AR + white noise)"};
 
-// A failure of the command with its exit status (2: bad input or usage, 1: other).
-struct CommandError {
-    int status;
-    std::string message;
-};
-
 // Owns a gyrf_ar handle (RAII over the C API).
 struct ArHandle {
     gyrf_ar *h = nullptr;
@@ -93,16 +88,6 @@ struct ArHandle {
     }
 };
 
-int exit_status_of(gyrf_status st)
-{
-    switch (st) {
-    case GYRF_E_INVALID_ARG:
-    case GYRF_E_BAD_DATA:
-    case GYRF_E_NOT_ENOUGH_DATA: return 2;
-    default: return 1;
-    }
-}
-
 std::string fmt(const char *f, double v)
 {
     char buf[64];
@@ -122,16 +107,7 @@ int run_identify(const IdentifyOptions &o)
 {
     const double scale = parse_scale(o.scale);
     Series series = read_series(o.file, o.column, scale);
-    double rate = o.rate_hz;
-    if (rate == 0.0) {
-        if (!series.rate_hz)
-            throw CommandError{2, o.file + ": no sample rate: give --rate HZ (the file has no Fs preamble)"};
-        rate = *series.rate_hz;
-        if (!(rate > 0.0) || !std::isfinite(rate))
-            throw CommandError{2, o.file + ": the file's sample rate is not > 0"};
-    } else if (series.rate_hz && std::abs(*series.rate_hz - rate) > 1e-9 * rate) {
-        std::cerr << "gyrf: warning: --rate " << rate << " overrides the file's rate " << *series.rate_hz << " Hz\n";
-    }
+    const double rate = resolve_rate(o.rate_hz, series);
     if (o.order > 0 && series.values.size() < static_cast<std::size_t>(std::max(10, 3 * (o.order + 1))))
         throw CommandError{2, o.file + ": " + std::to_string(series.values.size()) + " samples are too few for AR(" +
                                   std::to_string(o.order) + ") (at least " +
@@ -315,17 +291,7 @@ void add_identify_command(CLI::App &app, int *exit_status)
     cmd->add_option("--lb-lags", o->ljung_box_lags, "Ljung-Box lags (default: max(min(10, n/5), p+1))")
         ->check(CLI::Range(0, 1000000));
     cmd->add_flag("--json", o->json, "Print one JSON object instead of the summary");
-    cmd->callback([o, exit_status] {
-        try {
-            *exit_status = run_identify(*o);
-        } catch (const InputError &e) {
-            std::cerr << "gyrf: " << e.what() << "\n";
-            *exit_status = 2;
-        } catch (const CommandError &e) {
-            std::cerr << "gyrf: " << e.message << "\n";
-            *exit_status = e.status;
-        }
-    });
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_identify(*o); }); });
 }
 
 } // namespace gyrf_tool

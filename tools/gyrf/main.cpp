@@ -1,4 +1,5 @@
 // gyrf: command-line front end of libgyrf. It uses only the installed C API.
+#include "allan.hpp"
 #include "identify.hpp"
 
 #include <gyrf/gyrf.h>
@@ -16,6 +17,7 @@ int main(int argc, char **argv)
     app.require_subcommand(1);
     int exit_status = 0;
     gyrf_tool::add_identify_command(app, &exit_status);
+    gyrf_tool::add_allan_command(app, &exit_status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp &e) {

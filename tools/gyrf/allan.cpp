@@ -1,0 +1,292 @@
+#include "allan.hpp"
+
+#include "common.hpp"
+#include "input.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace gyrf_tool {
+
+namespace {
+
+struct AllanOptions {
+    std::string file;
+    double rate_hz = 0.0;
+    std::string input = "rate";
+    std::string stat = "oadev";
+    std::string taus = "octave";
+    double ci = 0.683;
+    std::string column;
+    std::string scale = "1";
+    std::string units;
+    bool json = false;
+    bool csv = false;
+};
+
+const std::map<std::string, gyrf_allan_stat> kStats = {
+    {"oadev", GYRF_ALLAN_OADEV}, {"adev", GYRF_ALLAN_ADEV}, {"mdev", GYRF_ALLAN_MDEV}, {"hdev", GYRF_ALLAN_HDEV},
+    {"ohdev", GYRF_ALLAN_OHDEV}, {"tdev", GYRF_ALLAN_TDEV}, {"totdev", GYRF_ALLAN_TOTDEV}};
+
+// Noise names by power-law exponent alpha (S_y ~ f^alpha).
+std::string noise_name(double alpha)
+{
+    switch (static_cast<int>(alpha)) {
+    case 2: return "white PM";
+    case 1: return "flicker PM";
+    case 0: return "white FM";
+    case -1: return "flicker FM";
+    case -2: return "random-walk FM";
+    default: return "unknown";
+    }
+}
+
+struct TermUnit {
+    const char *name;
+    double factor; // from the library's base units (rate unit U/s, tau in s)
+    std::string unit;
+};
+
+// IEEE Std 952 units for a rate input in deg/s or rad/s; for any other input
+// the base units of the rate unit "u" with time in seconds.
+std::vector<TermUnit> term_units(const std::string &units)
+{
+    if (units == "deg/s" || units == "rad/s") {
+        const std::string a = units == "deg/s" ? "deg" : "rad";
+        return {{"Q", 1.0, a},
+                {"N", 60.0, a + "/sqrt(h)"},
+                {"B", 3600.0, a + "/h"},
+                {"K", std::pow(3600.0, 1.5), a + "/h/sqrt(h)"},
+                {"R", 3600.0 * 3600.0, a + "/h^2"}};
+    }
+    return {{"Q", 1.0, "u*s"}, {"N", 1.0, "u*sqrt(s)"}, {"B", 1.0, "u"}, {"K", 1.0, "u/sqrt(s)"}, {"R", 1.0, "u/s"}};
+}
+
+std::vector<double> get_array(gyrf_allan *a, gyrf_allan_array key)
+{
+    size_t count = 0;
+    gyrf_allan_get_array(a, key, nullptr, 0, &count);
+    std::vector<double> v(count);
+    gyrf_allan_get_array(a, key, v.data(), v.size(), &count);
+    return v;
+}
+
+struct AllanHandle {
+    gyrf_allan *h = nullptr;
+    AllanHandle()
+    {
+        if (gyrf_allan_create(&h) != GYRF_OK)
+            throw CommandError{1, "out of memory"};
+    }
+    ~AllanHandle() { gyrf_allan_destroy(h); }
+    AllanHandle(const AllanHandle &) = delete;
+    AllanHandle &operator=(const AllanHandle &) = delete;
+    void set(gyrf_allan_param k, double v)
+    {
+        if (gyrf_allan_set_param(h, k, v) != GYRF_OK)
+            throw CommandError{2, gyrf_allan_last_error(h)};
+    }
+};
+
+// --taus: octave|decade|all|N (points per decade)|t1,t2,... (seconds).
+void configure_taus(AllanHandle &a, const std::string &spec, double rate)
+{
+    if (spec == "octave" || spec == "decade" || spec == "all") {
+        a.set(GYRF_ALLAN_PARAM_TAUS, spec == "octave" ? GYRF_ALLAN_TAUS_OCTAVE
+                                     : spec == "decade" ? GYRF_ALLAN_TAUS_DECADE
+                                                        : GYRF_ALLAN_TAUS_ALL);
+        return;
+    }
+    if (spec.find(',') == std::string::npos && !spec.empty() &&
+        spec.find_first_not_of("0123456789") == std::string::npos) {
+        const int per = std::stoi(spec);
+        if (per < 1 || per > 1000)
+            throw CommandError{2, "--taus: points per decade must be 1..1000, got " + spec};
+        a.set(GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_PER_DECADE);
+        a.set(GYRF_ALLAN_PARAM_POINTS_PER_DECADE, per);
+        return;
+    }
+    std::vector<double> m;
+    std::stringstream ss(spec);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        char *end = nullptr;
+        const double t = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(t) || !(t > 0.0))
+            throw CommandError{2, "--taus: not a positive tau in seconds: \"" + item + "\""};
+        const double af = t * rate;
+        const double r = std::round(af);
+        if (r < 1.0 || std::abs(af - r) > 1e-6 * std::max(1.0, af))
+            throw CommandError{2, "--taus: " + item + " s is not a multiple of the sample period " +
+                                      std::to_string(1.0 / rate) + " s"};
+        m.push_back(r);
+    }
+    a.set(GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_EXPLICIT);
+    if (gyrf_allan_set_taus(a.h, m.data(), m.size()) != GYRF_OK)
+        throw CommandError{2, gyrf_allan_last_error(a.h)};
+}
+
+int run_allan(const AllanOptions &o)
+{
+    if (!(o.ci > 0.0 && o.ci < 1.0))
+        throw CommandError{2, "--ci must be in (0, 1)"};
+    const double scale = parse_scale(o.scale);
+    const Series series = read_series(o.file, o.column, scale);
+    const double rate = resolve_rate(o.rate_hz, series);
+    AllanHandle a;
+    a.set(GYRF_ALLAN_PARAM_STAT, kStats.at(o.stat));
+    a.set(GYRF_ALLAN_PARAM_INPUT, o.input == "rate" ? GYRF_ALLAN_INPUT_RATE : GYRF_ALLAN_INPUT_ANGLE);
+    a.set(GYRF_ALLAN_PARAM_CI_LEVEL, o.ci);
+    configure_taus(a, o.taus, rate);
+    const gyrf_status st = gyrf_allan_compute(a.h, series.values.data(), series.values.size(), rate);
+    if (st != GYRF_OK) {
+        std::string detail = gyrf_allan_last_error(a.h);
+        const std::string key = "sample ";
+        const std::size_t pos = detail.find(key);
+        if (pos != std::string::npos) {
+            const std::size_t idx = std::stoul(detail.substr(pos + key.size()));
+            if (idx < series.lines.size())
+                detail += " (line " + std::to_string(series.lines[idx]) + ")";
+        }
+        throw CommandError{exit_status_of(st), o.file + ": " + gyrf_strerror(st) + ": " + detail};
+    }
+    const auto tau = get_array(a.h, GYRF_ALLAN_TAU), dev = get_array(a.h, GYRF_ALLAN_DEV),
+               lo = get_array(a.h, GYRF_ALLAN_CI_LOW), hi = get_array(a.h, GYRF_ALLAN_CI_HIGH),
+               edf = get_array(a.h, GYRF_ALLAN_EDF), count = get_array(a.h, GYRF_ALLAN_COUNT),
+               alpha = get_array(a.h, GYRF_ALLAN_ALPHA), skipped = get_array(a.h, GYRF_ALLAN_SKIPPED_AF);
+    if (!skipped.empty()) {
+        std::cerr << "gyrf: warning: " << skipped.size() << " tau(s) outside 1.." << "n/2 sample periods skipped:";
+        for (double m : skipped)
+            std::cerr << " " << m / rate << " s";
+        std::cerr << "\n";
+    }
+    const std::vector<TermUnit> units = term_units(o.units);
+    const bool rate_gyro = o.input == "rate";
+    struct Term {
+        double value, sigma;
+        bool ok;
+    };
+    auto term = [&](gyrf_noise_method m, int k) {
+        Term t{0.0, NAN, false};
+        t.ok = gyrf_allan_noise(a.h, m, static_cast<gyrf_noise_term>(k), &t.value, &t.sigma) == GYRF_OK;
+        t.value *= units[static_cast<std::size_t>(k)].factor;
+        t.sigma *= units[static_cast<std::size_t>(k)].factor;
+        return t;
+    };
+    const std::string unit_label = o.units.empty() ? "input unit" : o.units;
+
+    if (o.csv) {
+        std::printf("tau,dev,ci_low,ci_high,edf,count\n");
+        for (std::size_t i = 0; i < tau.size(); ++i)
+            std::printf("%.17g,%.17g,%.17g,%.17g,%.17g,%.0f\n", tau[i], dev[i], lo[i], hi[i], edf[i], count[i]);
+        return 0;
+    }
+    if (o.json) {
+        using nlohmann::json;
+        auto arr = [](const std::vector<double> &v) {
+            json j = json::array();
+            for (double x : v)
+                j.push_back(std::isfinite(x) ? json(x) : json(nullptr));
+            return j;
+        };
+        json j;
+        j["statistic"] = o.stat;
+        j["input"] = o.input;
+        j["file"] = o.file;
+        j["column"] = series.column;
+        j["n"] = series.values.size();
+        j["rate_hz"] = rate;
+        j["units"] = o.units.empty() ? json(nullptr) : json(o.units);
+        j["ci_level"] = o.ci;
+        j["taus"] = arr(tau);
+        j["dev"] = arr(dev);
+        j["ci_low"] = arr(lo);
+        j["ci_high"] = arr(hi);
+        j["edf"] = arr(edf);
+        j["count"] = arr(count);
+        j["simple_error"] = arr(get_array(a.h, GYRF_ALLAN_SIMPLE_ERROR));
+        json names = json::array();
+        for (double al : alpha)
+            names.push_back(noise_name(al));
+        j["noise_type"] = names;
+        j["alpha"] = arr(alpha);
+        json skipped_taus = json::array();
+        for (double m : skipped)
+            skipped_taus.push_back(m / rate);
+        j["skipped_taus"] = skipped_taus;
+        if (rate_gyro) {
+            for (int method = 0; method < 2; ++method) {
+                json block;
+                for (int k = 0; k < 5; ++k) {
+                    const Term t = term(static_cast<gyrf_noise_method>(method), k);
+                    block[units[static_cast<std::size_t>(k)].name] = {
+                        {"value", t.ok ? json(t.value) : json(nullptr)},
+                        {"unit", units[static_cast<std::size_t>(k)].unit},
+                        {"sigma", t.ok && std::isfinite(t.sigma) ? json(t.sigma) : json(nullptr)}};
+                }
+                j["noise"][method == 0 ? "fit" : "slopes"] = block;
+            }
+        } else {
+            j["noise"] = nullptr; // IEEE 952 terms are defined for a rate input
+        }
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("gyrf allan: %s, %s, %zu samples at %g Hz (%.1f s), %s of the %s, %.1f %% intervals\n",
+                o.file.c_str(), series.column.c_str(), series.values.size(), rate,
+                static_cast<double>(series.values.size()) / rate, o.stat.c_str(), o.input.c_str(), 100.0 * o.ci);
+    std::printf("%12s %14s %14s %14s %10s %10s  %s\n", "tau [s]", "dev", "ci_low", "ci_high", "edf", "count", "noise");
+    for (std::size_t i = 0; i < tau.size(); ++i)
+        std::printf("%12.6g %14.6g %14.6g %14.6g %10.4g %10.0f  %s\n", tau[i], dev[i], lo[i], hi[i], edf[i],
+                    count[i], noise_name(alpha[i]).c_str());
+    std::printf("(dev in %s%s)\n", unit_label.c_str(), o.stat == "tdev" ? " x s" : "");
+    if (rate_gyro) {
+        std::printf("IEEE Std 952 noise terms        %-28s %-28s\n", "weighted fit", "slope lines");
+        const char *labels[5] = {"quantization Q", "angle random walk N", "bias instability B", "rate random walk K",
+                                 "rate ramp R"};
+        for (int k = 0; k < 5; ++k) {
+            const Term f = term(GYRF_NOISE_FIT, k), s = term(GYRF_NOISE_SLOPES, k);
+            char fb[64], sb[64];
+            std::snprintf(fb, sizeof fb, f.ok ? "%.4g +- %.2g" : "-", f.value, f.sigma);
+            std::snprintf(sb, sizeof sb, s.ok ? "%.4g +- %.2g" : "-", s.value, s.sigma);
+            std::printf("  %-22s %-28s %-28s %s\n", labels[k], fb, sb, units[static_cast<std::size_t>(k)].unit.c_str());
+        }
+    }
+    return 0;
+}
+
+} // namespace
+
+void add_allan_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<AllanOptions>();
+    CLI::App *cmd = app.add_subcommand("allan", "Allan deviation with confidence intervals and IEEE 952 noise terms");
+    cmd->add_option("FILE", o->file, "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin")->required();
+    cmd->add_option("--rate", o->rate_hz, "Sample rate in Hz (default: the file's Fs preamble)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--input", o->input, "rate (gyro output, default) or angle (integrated output)")
+        ->check(CLI::IsMember({"rate", "angle"}));
+    cmd->add_option("--stat", o->stat, "oadev (default), adev, mdev, hdev, ohdev, tdev or totdev")
+        ->check(CLI::IsMember({"oadev", "adev", "mdev", "hdev", "ohdev", "tdev", "totdev"}));
+    cmd->add_option("--taus", o->taus, "octave (default), decade, all, N points per decade, or t1,t2,... in s (one tau: t1,)");
+    cmd->add_option("--ci", o->ci, "Confidence level of the intervals (default 0.683)");
+    cmd->add_option("--column", o->column, "Column by 0-based index or header name (default: first numeric)");
+    cmd->add_option("--scale", o->scale, "Multiply raw values, e.g. 0.05 or 1/131 (counts to units)");
+    cmd->add_option("--units", o->units, "Unit of the (scaled) rate: deg/s or rad/s, for the noise-term units")
+        ->check(CLI::IsMember({"deg/s", "rad/s"}));
+    auto *json = cmd->add_flag("--json", o->json, "Print one JSON object");
+    cmd->add_flag("--csv", o->csv, "Print CSV: tau,dev,ci_low,ci_high,edf,count")->excludes(json);
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_allan(*o); }); });
+}
+
+} // namespace gyrf_tool

@@ -1,0 +1,63 @@
+// Pieces every gyrf subcommand shares: failures with exit status, and running
+// a command body so that each failure becomes one message on stderr.
+#pragma once
+
+#include "input.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <iostream>
+#include <string>
+
+namespace gyrf_tool {
+
+// A failure of a command with its exit status (2: bad input or usage, 1: other).
+struct CommandError {
+    int status;
+    std::string message;
+};
+
+// Exit status for a library status: bad input is 2, everything else 1.
+inline int exit_status_of(gyrf_status st)
+{
+    switch (st) {
+    case GYRF_E_INVALID_ARG:
+    case GYRF_E_BAD_DATA:
+    case GYRF_E_NOT_ENOUGH_DATA: return 2;
+    default: return 1;
+    }
+}
+
+// Runs body() (returning an exit status); input and command failures become
+// "gyrf: <message>" on stderr and their exit status.
+template <class F>
+int run_command(F &&body)
+{
+    try {
+        return body();
+    } catch (const InputError &e) {
+        std::cerr << "gyrf: " << e.what() << "\n";
+        return 2;
+    } catch (const CommandError &e) {
+        std::cerr << "gyrf: " << e.message << "\n";
+        return e.status;
+    }
+}
+
+// Sample rate from --rate (0 = not given) or the file's preamble.
+inline double resolve_rate(double option_rate, const Series &series)
+{
+    if (option_rate == 0.0) {
+        if (!series.rate_hz)
+            throw CommandError{2, series.file + ": no sample rate: give --rate HZ (the file has no Fs preamble)"};
+        if (!(*series.rate_hz > 0.0))
+            throw CommandError{2, series.file + ": the file's sample rate is not > 0"};
+        return *series.rate_hz;
+    }
+    if (series.rate_hz && std::abs(*series.rate_hz - option_rate) > 1e-9 * option_rate)
+        std::cerr << "gyrf: warning: --rate " << option_rate << " overrides the file's rate " << *series.rate_hz
+                  << " Hz\n";
+    return option_rate;
+}
+
+} // namespace gyrf_tool
