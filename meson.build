@@ -49,6 +49,10 @@ endif
 
 subdir('docs')
 
+if get_option('bench').allowed()
+  subdir('bench')
+endif
+
 if get_option('tests').allowed()
   cmocka_dep = dependency('cmocka', required: get_option('tests'))
   if cmocka_dep.found()

@@ -41,6 +41,7 @@ struct gyrf_allan : gyrf::api::HandleBase {
     double level = 0.683;
     std::vector<std::size_t> explicit_m;
     std::unique_ptr<AllanResult> result;
+    std::vector<double> angle; // work buffer, kept so repeated analyses reuse it
 };
 
 struct gyrf_allan_stream : gyrf::api::HandleBase {
@@ -117,8 +118,11 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
                 core::fail(core::ErrorKind::bad_data, "sample " + std::to_string(i) + " is not finite");
         const double tau0 = 1.0 / rate_hz;
         const auto stat = static_cast<core::AllanStat>(a->stat);
-        const std::vector<double> angle =
-            a->input == GYRF_ALLAN_INPUT_RATE ? core::rate_to_angle(x, n, tau0) : std::vector<double>(x, x + n);
+        std::vector<double> &angle = a->angle;
+        if (a->input == GYRF_ALLAN_INPUT_RATE)
+            core::rate_to_angle(x, n, tau0, angle);
+        else
+            angle.assign(x, x + n);
         const std::size_t N = angle.size();
         const std::size_t max_m = core::max_averaging_factor(stat, N);
         std::vector<std::size_t> factors;

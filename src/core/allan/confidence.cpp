@@ -219,43 +219,81 @@ void chi2_interval(double dev, double edf, double level, double &low, double &hi
 
 namespace {
 
-// Residuals of the least-squares quadratic in the index (normal equations on a
-// centred, scaled abscissa: a 3x3 system, one pass, no n-by-3 matrix).
-std::vector<double> detrend_quadratic(std::vector<double> v)
-{
-    const std::size_t n = v.size();
-    const double c = 0.5 * static_cast<double>(n - 1), h = std::max(1.0, c);
-    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d r = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
-        const double t = (static_cast<double>(i) - c) / h;
-        const Eigen::Vector3d phi(1.0, t, t * t);
-        G.noalias() += phi * phi.transpose();
-        r += phi * v[i];
+// The lag-1 autocorrelation of the d-th difference of the residuals of a
+// least-squares quadratic (in the index) through v_i = x[i m], i = 0..L-1:
+// everything in streaming passes over the strided samples, no copy, so the
+// identification costs a few reads of the series per tau instead of copies and
+// an L-by-3 least-squares problem.
+class DecimatedResiduals {
+public:
+    DecimatedResiduals(const std::vector<double> &x, std::size_t m) : x_(x.data()), m_(m), L_((x.size() + m - 1) / m)
+    {
+        // Centred, scaled abscissa keeps the 3x3 normal equations well conditioned.
+        c_ = 0.5 * static_cast<double>(L_ - 1);
+        h_ = std::max(1.0, c_);
+        inv_h_ = 1.0 / h_;
+        Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d r = Eigen::Vector3d::Zero();
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, r0 = 0, r1 = 0, r2 = 0;
+        for (std::size_t i = 0; i < L_; ++i) {
+            const double t = (static_cast<double>(i) - c_) * inv_h_, t2 = t * t, v = x_[i * m_];
+            s0 += 1.0;
+            s1 += t;
+            s2 += t2;
+            s3 += t2 * t;
+            s4 += t2 * t2;
+            r0 += v;
+            r1 += t * v;
+            r2 += t2 * v;
+        }
+        G << s0, s1, s2, s1, s2, s3, s2, s3, s4;
+        r << r0, r1, r2;
+        coef_ = G.ldlt().solve(r);
     }
-    const Eigen::Vector3d coef = G.ldlt().solve(r);
-    for (std::size_t i = 0; i < n; ++i) {
-        const double t = (static_cast<double>(i) - c) / h;
-        v[i] -= coef[0] + t * (coef[1] + t * coef[2]);
+    std::size_t size() const { return L_; }
+    double residual(std::size_t i) const
+    {
+        const double t = (static_cast<double>(i) - c_) * inv_h_;
+        return x_[i * m_] - (coef_[0] + t * (coef_[1] + t * coef_[2]));
     }
-    return v;
-}
+    // Lag-1 autocorrelation (Riley & Greenhall 2004, eq. 2) of the d-th
+    // difference, from running sums in one pass. The differences are formed
+    // from freshly computed residuals (no carried window), which keeps the loop
+    // free of dependencies for the vectoriser.
+    double lag1_of_difference(int d) const
+    {
+        const std::size_t len = L_ - static_cast<std::size_t>(d);
+        auto v = [&](std::size_t i) {
+            switch (d) {
+            case 0: return residual(i);
+            case 1: return residual(i + 1) - residual(i);
+            case 2: return residual(i + 2) - 2.0 * residual(i + 1) + residual(i);
+            default: return residual(i + 3) - 3.0 * residual(i + 2) + 3.0 * residual(i + 1) - residual(i);
+            }
+        };
+        double sum = 0.0, sumsq = 0.0, cross = 0.0;
+        for (std::size_t i = 0; i + 1 < len; ++i) {
+            const double a = v(i), b = v(i + 1);
+            sum += a;
+            sumsq += a * a;
+            cross += a * b;
+        }
+        const double first = v(0), last = v(len - 1);
+        sum += last;
+        sumsq += last * last;
+        const double n = static_cast<double>(len), mu = sum / n;
+        const double den = sumsq - n * mu * mu;
+        // sum_{i<len-1} (v_i - mu)(v_{i+1} - mu) = cross - mu (2 sum - first - last) + (len - 1) mu^2
+        const double num = cross - mu * (2.0 * sum - first - last) + (n - 1.0) * mu * mu;
+        return den > 0.0 ? num / den : 0.0;
+    }
 
-double lag1_autocorrelation(const std::vector<double> &v)
-{
-    double mean = 0.0;
-    for (double e : v)
-        mean += e;
-    mean /= static_cast<double>(v.size());
-    double num = 0.0, den = 0.0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-        const double a = v[i] - mean;
-        den += a * a;
-        if (i + 1 < v.size())
-            num += a * (v[i + 1] - mean);
-    }
-    return den > 0.0 ? num / den : 0.0;
-}
+private:
+    const double *x_;
+    std::size_t m_, L_;
+    double c_ = 0.0, h_ = 1.0, inv_h_ = 1.0;
+    Eigen::Vector3d coef_;
+};
 
 // Barnes' B1 bias function for M averaged points and exponent mu (SP 1065 section 5.6).
 double b1_theory(double M, int mu)
@@ -276,23 +314,19 @@ double b1_theory(double M, int mu)
 int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, bool hadamard, double avar_m)
 {
     const int dmax = hadamard ? 3 : 2;
-    // Decimate the angle series by m, remove a quadratic (frequency offset and drift).
-    std::vector<double> v;
-    for (std::size_t i = 0; i < x.size(); i += m)
-        v.push_back(x[i]);
-    if (v.size() >= 30) {
-        v = detrend_quadratic(std::move(v));
+    // Decimate the angle series by m, remove a quadratic (frequency offset and
+    // drift), then difference until the lag-1 ACF says the series is
+    // stationary enough (delta < 0.25) or d_max is reached.
+    const DecimatedResiduals dec(x, m);
+    if (dec.size() >= 30) {
         for (int d = 0;; ++d) {
-            const double r1 = lag1_autocorrelation(v);
+            const double r1 = dec.lag1_of_difference(d);
             const double rho = r1 / (1.0 + r1);
             if (rho < 0.25 || d >= dmax) {
                 // alpha = 2 - 2 (rho + d), rounded to the nearest integer exponent.
                 const int alpha = static_cast<int>(-std::round(2.0 * rho)) - 2 * d + 2;
                 return std::max(-2, std::min(2, alpha));
             }
-            for (std::size_t i = 0; i + 1 < v.size(); ++i)
-                v[i] = v[i + 1] - v[i];
-            v.pop_back();
         }
     }
     // B1 ratio: standard variance of the m-averaged rate over the Allan variance,

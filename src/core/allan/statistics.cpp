@@ -5,7 +5,7 @@
 
 namespace gyrf::core {
 
-std::vector<double> rate_to_angle(const double *y, std::size_t n, double tau0)
+void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &x)
 {
     double mean = 0.0;
     for (std::size_t i = 0; i < n; ++i)
@@ -16,7 +16,7 @@ std::vector<double> rate_to_angle(const double *y, std::size_t n, double tau0)
     for (std::size_t i = 0; i < n; ++i)
         resid += y[i] - mean;
     mean += resid / static_cast<double>(n);
-    std::vector<double> x(n + 1);
+    x.resize(n + 1);
     double sum = 0.0, comp = 0.0; // Neumaier summation
     x[0] = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -29,7 +29,6 @@ std::vector<double> rate_to_angle(const double *y, std::size_t n, double tau0)
         sum = t;
         x[i + 1] = sum + comp;
     }
-    return x;
 }
 
 std::size_t max_averaging_factor(AllanStat stat, std::size_t N)

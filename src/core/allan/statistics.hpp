@@ -13,7 +13,9 @@ enum class AllanStat { oadev = 0, adev = 1, mdev = 2, hdev = 3, ohdev = 4, tdev 
 // Angle series from rate samples: x_0 = 0, x_{k+1} = x_k + (y_k - mean) tau0,
 // Neumaier-compensated so that the running sum adds no error beyond one
 // rounding of each x_k.
-std::vector<double> rate_to_angle(const double *y, std::size_t n, double tau0);
+// Writes into out (resized to n + 1; reusing its capacity, so repeated calls
+// on one handle allocate and touch no new memory).
+void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &out);
 
 // Largest averaging factor the statistic accepts for N angle samples (0: none).
 std::size_t max_averaging_factor(AllanStat stat, std::size_t N);
