@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -228,70 +229,114 @@ class DecimatedResiduals {
 public:
     DecimatedResiduals(const std::vector<double> &x, std::size_t m) : x_(x.data()), m_(m), L_((x.size() + m - 1) / m)
     {
-        // Centred, scaled abscissa keeps the 3x3 normal equations well conditioned.
-        c_ = 0.5 * static_cast<double>(L_ - 1);
-        h_ = std::max(1.0, c_);
-        inv_h_ = 1.0 / h_;
-        Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d r = Eigen::Vector3d::Zero();
-        double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, r0 = 0, r1 = 0, r2 = 0;
-        for (std::size_t i = 0; i < L_; ++i) {
-            const double t = (static_cast<double>(i) - c_) * inv_h_, t2 = t * t, v = x_[i * m_];
-            s0 += 1.0;
-            s1 += t;
-            s2 += t2;
-            s3 += t2 * t;
-            s4 += t2 * t2;
+        // Centred, scaled abscissa t_i = (i - c) / h keeps the 3x3 normal
+        // equations well conditioned; its power sums have closed forms
+        // (sum t = sum t^3 = 0 by symmetry, sum (i - c)^2 = L (L^2 - 1) / 12,
+        // sum (i - c)^4 = L (L^2 - 1)(3 L^2 - 7) / 240), so only the three data
+        // moments need a pass.
+        const double L = static_cast<double>(L_);
+        c_ = 0.5 * (L - 1.0);
+        const double h = std::max(1.0, c_);
+        inv_h_ = 1.0 / h;
+        const double s2 = L * (L * L - 1.0) / 12.0 / (h * h);
+        const double s4 = L * (L * L - 1.0) * (3.0 * L * L - 7.0) / 240.0 / (h * h * h * h);
+        // Two interleaved sets of accumulators: the loop is bound by the add
+        // latency, not by memory.
+        double r0 = 0, r1 = 0, r2 = 0, q0 = 0, q1 = 0, q2 = 0;
+        std::size_t i = 0;
+        for (; i + 1 < L_; i += 2) {
+            const double t = (static_cast<double>(i) - c_) * inv_h_, v = x_[i * m_];
+            const double u = t + inv_h_, w = x_[(i + 1) * m_];
             r0 += v;
             r1 += t * v;
-            r2 += t2 * v;
+            r2 += t * t * v;
+            q0 += w;
+            q1 += u * w;
+            q2 += u * u * w;
         }
-        G << s0, s1, s2, s1, s2, s3, s2, s3, s4;
-        r << r0, r1, r2;
-        coef_ = G.ldlt().solve(r);
+        for (; i < L_; ++i) {
+            const double t = (static_cast<double>(i) - c_) * inv_h_, v = x_[i * m_];
+            r0 += v;
+            r1 += t * v;
+            r2 += t * t * v;
+        }
+        r0 += q0;
+        r1 += q1;
+        r2 += q2;
+        Eigen::Matrix3d G;
+        G << L, 0.0, s2, 0.0, s2, 0.0, s2, 0.0, s4;
+        coef_ = G.ldlt().solve(Eigen::Vector3d(r0, r1, r2));
     }
     std::size_t size() const { return L_; }
-    double residual(std::size_t i) const
+
+    // Lag-1 autocorrelations (Riley & Greenhall 2004, eq. 2) of the residuals
+    // and of their differences up to order dmax, from running sums in one pass:
+    // each residual is computed once and the differences are carried along.
+    std::array<double, 4> lag1_of_differences(int dmax) const
     {
-        const double t = (static_cast<double>(i) - c_) * inv_h_;
-        return x_[i * m_] - (coef_[0] + t * (coef_[1] + t * coef_[2]));
-    }
-    // Lag-1 autocorrelation (Riley & Greenhall 2004, eq. 2) of the d-th
-    // difference, from running sums in one pass. The differences are formed
-    // from freshly computed residuals (no carried window), which keeps the loop
-    // free of dependencies for the vectoriser.
-    double lag1_of_difference(int d) const
-    {
-        const std::size_t len = L_ - static_cast<std::size_t>(d);
-        auto v = [&](std::size_t i) {
-            switch (d) {
-            case 0: return residual(i);
-            case 1: return residual(i + 1) - residual(i);
-            case 2: return residual(i + 2) - 2.0 * residual(i + 1) + residual(i);
-            default: return residual(i + 3) - 3.0 * residual(i + 2) + 3.0 * residual(i + 1) - residual(i);
-            }
-        };
-        double sum = 0.0, sumsq = 0.0, cross = 0.0;
-        for (std::size_t i = 0; i + 1 < len; ++i) {
-            const double a = v(i), b = v(i + 1);
-            sum += a;
-            sumsq += a * a;
-            cross += a * b;
-        }
-        const double first = v(0), last = v(len - 1);
-        sum += last;
-        sumsq += last * last;
-        const double n = static_cast<double>(len), mu = sum / n;
-        const double den = sumsq - n * mu * mu;
-        // sum_{i<len-1} (v_i - mu)(v_{i+1} - mu) = cross - mu (2 sum - first - last) + (len - 1) mu^2
-        const double num = cross - mu * (2.0 * sum - first - last) + (n - 1.0) * mu * mu;
-        return den > 0.0 ? num / den : 0.0;
+        return dmax == 2 ? lag1_impl<2>() : dmax == 3 ? lag1_impl<3>() : dmax == 1 ? lag1_impl<1>() : lag1_impl<0>();
     }
 
 private:
+    // Running sums of one differenced series: plain members, so the compiler
+    // keeps them in registers (arrays indexed by d ended up in memory).
+    struct Acc {
+        double sum = 0, sumsq = 0, cross = 0, first = 0, prev = 0;
+        void add(double v, bool is_first)
+        {
+            if (is_first)
+                first = v;
+            else
+                cross += prev * v;
+            sum += v;
+            sumsq += v * v;
+            prev = v;
+        }
+        double lag1(double n) const
+        {
+            const double mu = sum / n;
+            const double den = sumsq - n * mu * mu;
+            // sum_{i<n-1} (v_i - mu)(v_{i+1} - mu) = cross - mu (2 sum - first - last) + (n - 1) mu^2
+            const double num = cross - mu * (2.0 * sum - first - prev) + (n - 1.0) * mu * mu;
+            return den > 0.0 ? num / den : 0.0;
+        }
+    };
+
+    template <int DMAX>
+    std::array<double, 4> lag1_impl() const
+    {
+        Acc a0, a1, a2, a3;
+        double r_prev = 0, d1_prev = 0, d2_prev = 0;
+        for (std::size_t i = 0; i < L_; ++i) {
+            const double t = (static_cast<double>(i) - c_) * inv_h_;
+            const double r = x_[i * m_] - (coef_[0] + t * (coef_[1] + t * coef_[2]));
+            a0.add(r, i == 0);
+            if constexpr (DMAX >= 1) {
+                const double d1 = r - r_prev;
+                if (i >= 1)
+                    a1.add(d1, i == 1);
+                if constexpr (DMAX >= 2) {
+                    const double d2 = d1 - d1_prev;
+                    if (i >= 2)
+                        a2.add(d2, i == 2);
+                    if constexpr (DMAX >= 3) {
+                        if (i >= 3)
+                            a3.add(d2 - d2_prev, i == 3);
+                    }
+                    d2_prev = d2;
+                }
+                d1_prev = d1;
+            }
+            r_prev = r;
+        }
+        const double L = static_cast<double>(L_);
+        return {a0.lag1(L), DMAX >= 1 ? a1.lag1(L - 1) : 0.0, DMAX >= 2 ? a2.lag1(L - 2) : 0.0,
+                DMAX >= 3 ? a3.lag1(L - 3) : 0.0};
+    }
+
     const double *x_;
     std::size_t m_, L_;
-    double c_ = 0.0, h_ = 1.0, inv_h_ = 1.0;
+    double c_ = 0.0, inv_h_ = 1.0;
     Eigen::Vector3d coef_;
 };
 
@@ -319,8 +364,9 @@ int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, boo
     // stationary enough (delta < 0.25) or d_max is reached.
     const DecimatedResiduals dec(x, m);
     if (dec.size() >= 30) {
+        const std::array<double, 4> r1_of = dec.lag1_of_differences(dmax);
         for (int d = 0;; ++d) {
-            const double r1 = dec.lag1_of_difference(d);
+            const double r1 = r1_of[static_cast<std::size_t>(d)];
             const double rho = r1 / (1.0 + r1);
             if (rho < 0.25 || d >= dmax) {
                 // alpha = 2 - 2 (rho + d), rounded to the nearest integer exponent.

@@ -1,5 +1,8 @@
 #include "allan/statistics.hpp"
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -7,27 +10,32 @@ namespace gyrf::core {
 
 void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &x)
 {
-    double mean = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-        mean += y[i];
-    mean /= static_cast<double>(n);
+    const Eigen::Map<const Eigen::ArrayXd> ya(y, static_cast<Eigen::Index>(n));
+    double mean = ya.sum() / static_cast<double>(n);
     // Second pass: the mean of the residuals, so a large bias leaves nothing behind.
-    double resid = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-        resid += y[i] - mean;
-    mean += resid / static_cast<double>(n);
+    mean += (ya - mean).sum() / static_cast<double>(n);
     x.resize(n + 1);
-    double sum = 0.0, comp = 0.0; // Neumaier summation
     x[0] = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double v = (y[i] - mean) * tau0;
-        const double t = sum + v;
-        if (std::abs(sum) >= std::abs(v))
-            comp += (sum - t) + v;
+    // Prefix sum in blocks: within a block a plain running sum (short chains,
+    // little rounding), each block started from an offset kept in
+    // Neumaier-compensated form, so the rounding does not grow with n. The
+    // stored x_k still carries one rounding of its own, eps |x_k|.
+    constexpr std::size_t kBlock = 256;
+    double offset = 0.0, comp = 0.0;
+    for (std::size_t b = 0; b < n; b += kBlock) {
+        const std::size_t e = std::min(n, b + kBlock);
+        const double start = offset + comp;
+        double local = 0.0;
+        for (std::size_t i = b; i < e; ++i) {
+            local += (y[i] - mean) * tau0;
+            x[i + 1] = start + local;
+        }
+        const double t = offset + local;
+        if (std::abs(offset) >= std::abs(local))
+            comp += (offset - t) + local;
         else
-            comp += (v - t) + sum;
-        sum = t;
-        x[i + 1] = sum + comp;
+            comp += (local - t) + offset;
+        offset = t;
     }
 }
 
@@ -49,26 +57,35 @@ std::size_t max_averaging_factor(AllanStat stat, std::size_t N)
 
 namespace {
 
-// Sum of squares with four independent accumulators: lets the compiler keep
-// the loop in registers and pipelines; the order of summation differs from a
-// naive loop only at rounding level.
-template <class F>
-double sum_squares(std::size_t count, F term)
+using Strided = Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<>>;
+
+// Sums of squared second (third) differences x_{i+2m} - 2 x_{i+m} + x_i over
+// i = 0, s, 2s, ... (count terms). Eigen's vectorised reductions (packets and
+// several accumulators) make these the memory-bound loops they should be.
+using Contiguous = Eigen::Map<const Eigen::ArrayXd>;
+
+double sum_sq_second(const double *x, std::size_t m, std::size_t stride, std::size_t count)
 {
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    std::size_t i = 0;
-    for (; i + 4 <= count; i += 4) {
-        const double a = term(i), b = term(i + 1), c = term(i + 2), d = term(i + 3);
-        s0 += a * a;
-        s1 += b * b;
-        s2 += c * c;
-        s3 += d * d;
+    const auto n = static_cast<Eigen::Index>(count);
+    if (stride == 1) { // contiguous maps vectorise; a dynamic inner stride does not
+        const Contiguous a(x + 2 * m, n), b(x + m, n), c(x, n);
+        return (a - 2.0 * b + c).square().sum();
     }
-    for (; i < count; ++i) {
-        const double a = term(i);
-        s0 += a * a;
+    const Eigen::InnerStride<> st(static_cast<Eigen::Index>(stride));
+    const Strided a(x + 2 * m, n, st), b(x + m, n, st), c(x, n, st);
+    return (a - 2.0 * b + c).square().sum();
+}
+
+double sum_sq_third(const double *x, std::size_t m, std::size_t stride, std::size_t count)
+{
+    const auto n = static_cast<Eigen::Index>(count);
+    if (stride == 1) {
+        const Contiguous a(x + 3 * m, n), b(x + 2 * m, n), c(x + m, n), d(x, n);
+        return (a - 3.0 * b + 3.0 * c - d).square().sum();
     }
-    return (s0 + s1) + (s2 + s3);
+    const Eigen::InnerStride<> st(static_cast<Eigen::Index>(stride));
+    const Strided a(x + 3 * m, n, st), b(x + 2 * m, n, st), c(x + m, n, st), d(x, n, st);
+    return (a - 3.0 * b + 3.0 * c - d).square().sum();
 }
 
 } // namespace
@@ -82,36 +99,28 @@ DevPoint allan_deviation(AllanStat stat, const std::vector<double> &xv, std::siz
     switch (stat) {
     case AllanStat::oadev: {
         const std::size_t M = N - 2 * m;
-        const double s = sum_squares(M, [&](std::size_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; });
+        const double s = sum_sq_second(x, m, 1, M);
         p.count = static_cast<double>(M);
         p.dev = std::sqrt(s / (2.0 * static_cast<double>(M) * tau * tau));
         return p;
     }
     case AllanStat::adev: {
         const std::size_t M = (N - 1) / m - 1;
-        const double s = sum_squares(M, [&](std::size_t k) {
-            const std::size_t i = k * m;
-            return x[i + 2 * m] - 2.0 * x[i + m] + x[i];
-        });
+        const double s = sum_sq_second(x, m, m, M);
         p.count = static_cast<double>(M);
         p.dev = std::sqrt(s / (2.0 * static_cast<double>(M) * tau * tau));
         return p;
     }
     case AllanStat::hdev: {
         const std::size_t M = (N - 1) / m - 2;
-        const double s = sum_squares(M, [&](std::size_t k) {
-            const std::size_t i = k * m;
-            return x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
-        });
+        const double s = sum_sq_third(x, m, m, M);
         p.count = static_cast<double>(M);
         p.dev = std::sqrt(s / (6.0 * static_cast<double>(M) * tau * tau));
         return p;
     }
     case AllanStat::ohdev: {
         const std::size_t M = N - 3 * m;
-        const double s = sum_squares(M, [&](std::size_t i) {
-            return x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
-        });
+        const double s = sum_sq_third(x, m, 1, M);
         p.count = static_cast<double>(M);
         p.dev = std::sqrt(s / (6.0 * static_cast<double>(M) * tau * tau));
         return p;
