@@ -16,8 +16,12 @@ core_sources = files(
   'core/allan/noise_terms.cpp',
   'core/allan/stream.cpp',
 )
+# -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
+# Allan loops) without linking any OpenMP runtime.
+core_args = cxx.get_supported_arguments('-fopenmp-simd')
 gyrf_core = static_library('gyrf-core', core_sources,
   include_directories: [inc, core_inc],
+  cpp_args: core_args,
   dependencies: [eigen_dep, boost_dep],
   pic: true,
   gnu_symbol_visibility: 'hidden',

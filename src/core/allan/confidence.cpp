@@ -225,6 +225,31 @@ namespace {
 // everything in streaming passes over the strided samples, no copy, so the
 // identification costs a few reads of the series per tau instead of copies and
 // an L-by-3 least-squares problem.
+#if defined(__x86_64__) && defined(__ELF__) && !defined(__SANITIZE_ADDRESS__)
+#define GYRF_HOT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GYRF_HOT_CLONES
+#endif
+
+// sum v, sum t v, sum t^2 v over v_i = x[i m], t_i = (i - c) / h: one of the hot
+// loops (see statistics.cpp on target_clones and the simd pragma).
+GYRF_HOT_CLONES
+void data_moments(const double *x, std::size_t m, std::size_t L, double c, double inv_h, double &r0, double &r1,
+                  double &r2)
+{
+    double s0 = 0, s1 = 0, s2 = 0;
+#pragma omp simd reduction(+ : s0, s1, s2)
+    for (std::size_t i = 0; i < L; ++i) {
+        const double t = (static_cast<double>(i) - c) * inv_h, v = x[i * m];
+        s0 += v;
+        s1 += t * v;
+        s2 += t * t * v;
+    }
+    r0 = s0;
+    r1 = s1;
+    r2 = s2;
+}
+
 class DecimatedResiduals {
 public:
     DecimatedResiduals(const std::vector<double> &x, std::size_t m) : x_(x.data()), m_(m), L_((x.size() + m - 1) / m)
@@ -240,29 +265,8 @@ public:
         inv_h_ = 1.0 / h;
         const double s2 = L * (L * L - 1.0) / 12.0 / (h * h);
         const double s4 = L * (L * L - 1.0) * (3.0 * L * L - 7.0) / 240.0 / (h * h * h * h);
-        // Two interleaved sets of accumulators: the loop is bound by the add
-        // latency, not by memory.
-        double r0 = 0, r1 = 0, r2 = 0, q0 = 0, q1 = 0, q2 = 0;
-        std::size_t i = 0;
-        for (; i + 1 < L_; i += 2) {
-            const double t = (static_cast<double>(i) - c_) * inv_h_, v = x_[i * m_];
-            const double u = t + inv_h_, w = x_[(i + 1) * m_];
-            r0 += v;
-            r1 += t * v;
-            r2 += t * t * v;
-            q0 += w;
-            q1 += u * w;
-            q2 += u * u * w;
-        }
-        for (; i < L_; ++i) {
-            const double t = (static_cast<double>(i) - c_) * inv_h_, v = x_[i * m_];
-            r0 += v;
-            r1 += t * v;
-            r2 += t * t * v;
-        }
-        r0 += q0;
-        r1 += q1;
-        r2 += q2;
+        double r0 = 0, r1 = 0, r2 = 0;
+        data_moments(x_, m_, L_, c_, inv_h_, r0, r1, r2);
         Eigen::Matrix3d G;
         G << L, 0.0, s2, 0.0, s2, 0.0, s2, 0.0, s4;
         coef_ = G.ldlt().solve(Eigen::Vector3d(r0, r1, r2));
@@ -292,6 +296,13 @@ private:
             sumsq += v * v;
             prev = v;
         }
+        void push(double v) // not the first value
+        {
+            cross += prev * v;
+            sum += v;
+            sumsq += v * v;
+            prev = v;
+        }
         double lag1(double n) const
         {
             const double mu = sum / n;
@@ -307,22 +318,38 @@ private:
     {
         Acc a0, a1, a2, a3;
         double r_prev = 0, d1_prev = 0, d2_prev = 0;
-        for (std::size_t i = 0; i < L_; ++i) {
+        auto residual = [&](std::size_t i) {
             const double t = (static_cast<double>(i) - c_) * inv_h_;
-            const double r = x_[i * m_] - (coef_[0] + t * (coef_[1] + t * coef_[2]));
+            return x_[i * m_] - (coef_[0] + t * (coef_[1] + t * coef_[2]));
+        };
+        // The first DMAX + 1 samples start the differenced series (with
+        // branches); the main loop after them has none.
+        const std::size_t head = std::min<std::size_t>(L_, DMAX + 1);
+        for (std::size_t i = 0; i < head; ++i) {
+            const double r = residual(i);
             a0.add(r, i == 0);
+            const double d1 = r - r_prev, d2 = d1 - d1_prev;
+            if (DMAX >= 1 && i >= 1)
+                a1.add(d1, i == 1);
+            if (DMAX >= 2 && i >= 2)
+                a2.add(d2, i == 2);
+            if (DMAX >= 3 && i >= 3)
+                a3.add(d2 - d2_prev, i == 3);
+            r_prev = r;
+            d1_prev = d1;
+            d2_prev = d2;
+        }
+        for (std::size_t i = head; i < L_; ++i) {
+            const double r = residual(i);
+            a0.push(r);
             if constexpr (DMAX >= 1) {
                 const double d1 = r - r_prev;
-                if (i >= 1)
-                    a1.add(d1, i == 1);
+                a1.push(d1);
                 if constexpr (DMAX >= 2) {
                     const double d2 = d1 - d1_prev;
-                    if (i >= 2)
-                        a2.add(d2, i == 2);
-                    if constexpr (DMAX >= 3) {
-                        if (i >= 3)
-                            a3.add(d2 - d2_prev, i == 3);
-                    }
+                    a2.push(d2);
+                    if constexpr (DMAX >= 3)
+                        a3.push(d2 - d2_prev);
                     d2_prev = d2;
                 }
                 d1_prev = d1;

@@ -62,15 +62,46 @@ using Strided = Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<>>;
 // Sums of squared second (third) differences x_{i+2m} - 2 x_{i+m} + x_i over
 // i = 0, s, 2s, ... (count terms). Eigen's vectorised reductions (packets and
 // several accumulators) make these the memory-bound loops they should be.
-using Contiguous = Eigen::Map<const Eigen::ArrayXd>;
+// The hottest loops of the library (octave OADEV on 1e7 samples runs ~23 of
+// them): compiled twice, for AVX2 and for the baseline ISA, and picked at load
+// time (GCC/Clang target_clones, an ifunc), with the reduction vectorised by
+// an OpenMP simd pragma (-fopenmp-simd: no OpenMP runtime) rather than
+// -ffast-math, so the rest of the code keeps strict IEEE semantics.
+#if defined(__x86_64__) && defined(__ELF__) && !defined(__SANITIZE_ADDRESS__)
+#define GYRF_HOT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GYRF_HOT_CLONES
+#endif
+
+GYRF_HOT_CLONES
+double sum_sq_second_contiguous(const double *x, std::size_t m, std::size_t count)
+{
+    double s = 0.0;
+#pragma omp simd reduction(+ : s)
+    for (std::size_t i = 0; i < count; ++i) {
+        const double d = x[i + 2 * m] - 2.0 * x[i + m] + x[i];
+        s += d * d;
+    }
+    return s;
+}
+
+GYRF_HOT_CLONES
+double sum_sq_third_contiguous(const double *x, std::size_t m, std::size_t count)
+{
+    double s = 0.0;
+#pragma omp simd reduction(+ : s)
+    for (std::size_t i = 0; i < count; ++i) {
+        const double d = x[i + 3 * m] - 3.0 * x[i + 2 * m] + 3.0 * x[i + m] - x[i];
+        s += d * d;
+    }
+    return s;
+}
 
 double sum_sq_second(const double *x, std::size_t m, std::size_t stride, std::size_t count)
 {
     const auto n = static_cast<Eigen::Index>(count);
-    if (stride == 1) { // contiguous maps vectorise; a dynamic inner stride does not
-        const Contiguous a(x + 2 * m, n), b(x + m, n), c(x, n);
-        return (a - 2.0 * b + c).square().sum();
-    }
+    if (stride == 1)
+        return sum_sq_second_contiguous(x, m, count);
     const Eigen::InnerStride<> st(static_cast<Eigen::Index>(stride));
     const Strided a(x + 2 * m, n, st), b(x + m, n, st), c(x, n, st);
     return (a - 2.0 * b + c).square().sum();
@@ -79,10 +110,8 @@ double sum_sq_second(const double *x, std::size_t m, std::size_t stride, std::si
 double sum_sq_third(const double *x, std::size_t m, std::size_t stride, std::size_t count)
 {
     const auto n = static_cast<Eigen::Index>(count);
-    if (stride == 1) {
-        const Contiguous a(x + 3 * m, n), b(x + 2 * m, n), c(x + m, n), d(x, n);
-        return (a - 3.0 * b + 3.0 * c - d).square().sum();
-    }
+    if (stride == 1)
+        return sum_sq_third_contiguous(x, m, count);
     const Eigen::InnerStride<> st(static_cast<Eigen::Index>(stride));
     const Strided a(x + 3 * m, n, st), b(x + 2 * m, n, st), c(x + m, n, st), d(x, n, st);
     return (a - 3.0 * b + 3.0 * c - d).square().sum();

@@ -1,5 +1,11 @@
 #include "ar/estimators.hpp"
 
+// GCC 12 reports a false -Wuse-after-free inside Eigen's aligned_free for the
+// Eigen temporaries of this file (GCC bug 104475 family); Eigen is not at fault.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
+#pragma GCC diagnostic ignored "-Wuse-after-free"
+#endif
+
 #include "filter/kalman_ar.hpp"
 #include "util/error.hpp"
 #include "util/minimize.hpp"
