@@ -250,6 +250,77 @@ void data_moments(const double *x, std::size_t m, std::size_t L, double c, doubl
     r2 = s2;
 }
 
+// r[j] = x[(i0 + j) m] - (c0 + t (c1 + t c2)), t = (i0 + j - c) / h, j < n.
+GYRF_HOT_CLONES
+void residual_block(const double *x, std::size_t m, std::size_t i0, std::size_t n, double c, double inv_h,
+                    double c0, double c1, double c2, double *r)
+{
+#pragma omp simd
+    for (std::size_t j = 0; j < n; ++j) {
+        const double t = (static_cast<double>(i0 + j) - c) * inv_h;
+        r[j] = x[(i0 + j) * m] - (c0 + t * (c1 + t * c2));
+    }
+}
+
+// Running sums of v_j = (d-th difference of r starting at j): sum and sum of
+// squares over j < len, and sum v_j v_{j+1} over j < pairs (pairs <= len; r
+// must hold len + d + (pairs == len) values).
+GYRF_HOT_CLONES
+void difference_sums(const double *r, int d, std::size_t len, std::size_t pairs, double &sum, double &sumsq,
+                     double &cross)
+{
+    double s = 0, q = 0, x = 0;
+    switch (d) {
+    case 0:
+#pragma omp simd reduction(+ : s, q)
+        for (std::size_t j = 0; j < len; ++j) {
+            s += r[j];
+            q += r[j] * r[j];
+        }
+#pragma omp simd reduction(+ : x)
+        for (std::size_t j = 0; j < pairs; ++j)
+            x += r[j] * r[j + 1];
+        break;
+    case 1:
+#pragma omp simd reduction(+ : s, q)
+        for (std::size_t j = 0; j < len; ++j) {
+            const double v = r[j + 1] - r[j];
+            s += v;
+            q += v * v;
+        }
+#pragma omp simd reduction(+ : x)
+        for (std::size_t j = 0; j < pairs; ++j)
+            x += (r[j + 1] - r[j]) * (r[j + 2] - r[j + 1]);
+        break;
+    case 2:
+#pragma omp simd reduction(+ : s, q)
+        for (std::size_t j = 0; j < len; ++j) {
+            const double v = r[j + 2] - 2.0 * r[j + 1] + r[j];
+            s += v;
+            q += v * v;
+        }
+#pragma omp simd reduction(+ : x)
+        for (std::size_t j = 0; j < pairs; ++j)
+            x += (r[j + 2] - 2.0 * r[j + 1] + r[j]) * (r[j + 3] - 2.0 * r[j + 2] + r[j + 1]);
+        break;
+    default:
+#pragma omp simd reduction(+ : s, q)
+        for (std::size_t j = 0; j < len; ++j) {
+            const double v = r[j + 3] - 3.0 * r[j + 2] + 3.0 * r[j + 1] - r[j];
+            s += v;
+            q += v * v;
+        }
+#pragma omp simd reduction(+ : x)
+        for (std::size_t j = 0; j < pairs; ++j)
+            x += (r[j + 3] - 3.0 * r[j + 2] + 3.0 * r[j + 1] - r[j]) *
+                 (r[j + 4] - 3.0 * r[j + 3] + 3.0 * r[j + 2] - r[j + 1]);
+        break;
+    }
+    sum += s;
+    sumsq += q;
+    cross += x;
+}
+
 class DecimatedResiduals {
 public:
     DecimatedResiduals(const std::vector<double> &x, std::size_t m) : x_(x.data()), m_(m), L_((x.size() + m - 1) / m)
@@ -282,83 +353,48 @@ public:
     }
 
 private:
-    // Running sums of one differenced series: plain members, so the compiler
-    // keeps them in registers (arrays indexed by d ended up in memory).
-    struct Acc {
-        double sum = 0, sumsq = 0, cross = 0, first = 0, prev = 0;
-        void add(double v, bool is_first)
-        {
-            if (is_first)
-                first = v;
-            else
-                cross += prev * v;
-            sum += v;
-            sumsq += v * v;
-            prev = v;
-        }
-        void push(double v) // not the first value
-        {
-            cross += prev * v;
-            sum += v;
-            sumsq += v * v;
-            prev = v;
-        }
-        double lag1(double n) const
-        {
-            const double mu = sum / n;
-            const double den = sumsq - n * mu * mu;
-            // sum_{i<n-1} (v_i - mu)(v_{i+1} - mu) = cross - mu (2 sum - first - last) + (n - 1) mu^2
-            const double num = cross - mu * (2.0 * sum - first - prev) + (n - 1.0) * mu * mu;
-            return den > 0.0 ? num / den : 0.0;
-        }
-    };
-
     template <int DMAX>
     std::array<double, 4> lag1_impl() const
     {
-        Acc a0, a1, a2, a3;
-        double r_prev = 0, d1_prev = 0, d2_prev = 0;
-        auto residual = [&](std::size_t i) {
-            const double t = (static_cast<double>(i) - c_) * inv_h_;
-            return x_[i * m_] - (coef_[0] + t * (coef_[1] + t * coef_[2]));
-        };
-        // The first DMAX + 1 samples start the differenced series (with
-        // branches); the main loop after them has none.
-        const std::size_t head = std::min<std::size_t>(L_, DMAX + 1);
-        for (std::size_t i = 0; i < head; ++i) {
-            const double r = residual(i);
-            a0.add(r, i == 0);
-            const double d1 = r - r_prev, d2 = d1 - d1_prev;
-            if (DMAX >= 1 && i >= 1)
-                a1.add(d1, i == 1);
-            if (DMAX >= 2 && i >= 2)
-                a2.add(d2, i == 2);
-            if (DMAX >= 3 && i >= 3)
-                a3.add(d2 - d2_prev, i == 3);
-            r_prev = r;
-            d1_prev = d1;
-            d2_prev = d2;
-        }
-        for (std::size_t i = head; i < L_; ++i) {
-            const double r = residual(i);
-            a0.push(r);
-            if constexpr (DMAX >= 1) {
-                const double d1 = r - r_prev;
-                a1.push(d1);
-                if constexpr (DMAX >= 2) {
-                    const double d2 = d1 - d1_prev;
-                    a2.push(d2);
-                    if constexpr (DMAX >= 3)
-                        a3.push(d2 - d2_prev);
-                    d2_prev = d2;
-                }
-                d1_prev = d1;
+        // Residuals in blocks (vectorised), each block extended by DMAX + 1
+        // values so differences and lag-1 products reach across the boundary.
+        constexpr std::size_t kBlock = 2048;
+        double buf[kBlock + 8];
+        double sum[4] = {0, 0, 0, 0}, sumsq[4] = {0, 0, 0, 0}, cross[4] = {0, 0, 0, 0};
+        double first[4] = {0, 0, 0, 0}, last[4] = {0, 0, 0, 0};
+        for (std::size_t i0 = 0; i0 < L_; i0 += kBlock) {
+            const std::size_t nr = std::min<std::size_t>(kBlock + DMAX + 1, L_ - i0);
+            residual_block(x_, m_, i0, nr, c_, inv_h_, coef_[0], coef_[1], coef_[2], buf);
+            for (std::size_t d = 0; d <= static_cast<std::size_t>(DMAX); ++d) {
+                const std::size_t total = L_ - d; // length of the d-th difference
+                if (i0 >= total)
+                    continue;
+                const std::size_t len = std::min<std::size_t>(kBlock, total - i0);
+                const std::size_t pairs = (i0 + len < total) ? len : len - 1;
+                difference_sums(buf, static_cast<int>(d), len, pairs, sum[d], sumsq[d], cross[d]);
+                auto value_at = [&](std::size_t j) {
+                    const double *r = buf + j;
+                    switch (d) {
+                    case 0: return r[0];
+                    case 1: return r[1] - r[0];
+                    case 2: return r[2] - 2.0 * r[1] + r[0];
+                    default: return r[3] - 3.0 * r[2] + 3.0 * r[1] - r[0];
+                    }
+                };
+                if (i0 == 0)
+                    first[d] = value_at(0);
+                last[d] = value_at(len - 1);
             }
-            r_prev = r;
         }
-        const double L = static_cast<double>(L_);
-        return {a0.lag1(L), DMAX >= 1 ? a1.lag1(L - 1) : 0.0, DMAX >= 2 ? a2.lag1(L - 2) : 0.0,
-                DMAX >= 3 ? a3.lag1(L - 3) : 0.0};
+        std::array<double, 4> out{};
+        for (int d = 0; d <= DMAX; ++d) {
+            const double n = static_cast<double>(L_ - static_cast<std::size_t>(d)), mu = sum[d] / n;
+            const double den = sumsq[d] - n * mu * mu;
+            // sum_{i<n-1} (v_i - mu)(v_{i+1} - mu) = cross - mu (2 sum - first - last) + (n - 1) mu^2
+            const double num = cross[d] - mu * (2.0 * sum[d] - first[d] - last[d]) + (n - 1.0) * mu * mu;
+            out[static_cast<std::size_t>(d)] = den > 0.0 ? num / den : 0.0;
+        }
+        return out;
     }
 
     const double *x_;
