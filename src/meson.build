@@ -15,6 +15,8 @@ core_sources = files(
   'core/allan/confidence.cpp',
   'core/allan/noise_terms.cpp',
   'core/allan/stream.cpp',
+  'core/filter/resample.cpp',
+  'core/filter/drift_filters.cpp',
 )
 # -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
 # Allan loops) without linking any OpenMP runtime.
@@ -31,7 +33,7 @@ gyrf_core_dep = declare_dependency(
   include_directories: [inc, core_inc],
   dependencies: [eigen_dep, boost_dep])
 
-api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp')
+api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,

@@ -6,6 +6,7 @@ api_tests = {
   'common': 'api/test_common.c',
   'ar': 'api/test_ar.c',
   'allan': 'api/test_allan.c',
+  'estimator': 'api/test_estimator.c',
 }
 foreach name, src : api_tests
   exe = executable('test-' + name, src,

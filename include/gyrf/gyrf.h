@@ -7,5 +7,6 @@
 #include <gyrf/gyrf-common.h>
 #include <gyrf/gyrf-ar.h>
 #include <gyrf/gyrf-allan.h>
+#include <gyrf/gyrf-estimator.h>
 
 #endif /* GYRF_H */

@@ -1,0 +1,133 @@
+/* gyrf-estimator.h: streaming drift estimation with the exact Kalman filter
+ * (KF), the unscented Kalman filter (UKF), the sequential-importance-resampling
+ * particle filter (PF), the regularized particle filter (RPF, the method
+ * paper's) and the particle filter with the locally optimal proposal (OPF).
+ *
+ * Model per axis (see gyrf-ar.h): z_k = a_1 z_{k-1} + ... + a_p z_{k-p} + w_k,
+ * y_k = z_k + v_k, state x_k = [z_k .. z_{k-p+1}], started from its stationary
+ * distribution. One handle filters 1..16 axes, each with its own model (all of
+ * the same order p; pad shorter models with zero coefficients).
+ *
+ * The per-sample path (gyrf_push_sample, gyrf_push_block, gyrf_estimate)
+ * allocates nothing, takes no lock and does no I/O: every buffer is sized at
+ * creation or when a setting that changes sizes is applied.
+ *
+ * Randomness: one xoshiro256++ generator per handle, seeded by
+ * GYRF_PARAM_SEED; the same seed, settings and samples give bit-identical
+ * output. No global state: handles used from different threads are
+ * independent. One handle is used by one thread at a time.
+ */
+#ifndef GYRF_ESTIMATOR_H
+#define GYRF_ESTIMATOR_H
+
+#include <gyrf/gyrf-common.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A drift estimator for one or more gyro axes (named gyrf_estimator, not
+ * gyrf, so that C++ code can keep a namespace gyrf). */
+typedef struct gyrf_estimator gyrf_estimator;
+
+/* Estimation methods. Pinned values. */
+typedef enum gyrf_method {
+    GYRF_METHOD_KF = 0,  /* exact linear Kalman filter: optimal for this model */
+    GYRF_METHOD_UKF = 1, /* unscented Kalman filter (scaled sigma points) */
+    GYRF_METHOD_PF = 2,  /* SIR particle filter, prior proposal (the paper's "PF") */
+    GYRF_METHOD_RPF = 3, /* regularized PF: Epanechnikov jitter after resampling (the paper's method) */
+    GYRF_METHOD_OPF = 4  /* PF with the locally optimal proposal (closed form for this model) */
+} gyrf_method;
+
+/* Resampling schemes. Pinned values. */
+typedef enum gyrf_resampler {
+    GYRF_RESAMPLE_SYSTEMATIC = 0,  /* default */
+    GYRF_RESAMPLE_STRATIFIED = 1,
+    GYRF_RESAMPLE_MULTINOMIAL = 2,
+    GYRF_RESAMPLE_RESIDUAL = 3
+} gyrf_resampler;
+
+/* Settings, with gyrf_set_param(). Pinned values. Changing PARTICLES,
+ * SEED, RESAMPLER or an UKF parameter resets the filter (gyrf_reset). */
+typedef enum gyrf_param {
+    GYRF_PARAM_PARTICLES = 0,     /* particles per axis, 1..1e15 (bounded in practice by memory: GYRF_E_NO_MEMORY); default 200 */
+    GYRF_PARAM_SEED = 1,          /* RNG seed, integer 0..2^53; default 1 */
+    GYRF_PARAM_RESAMPLER = 2,     /* gyrf_resampler; default SYSTEMATIC */
+    GYRF_PARAM_ESS_THRESHOLD = 3, /* resample when ESS < threshold N, 0..1; default 0.5 (1 = every step) */
+    GYRF_PARAM_UKF_ALPHA = 4,     /* sigma-point spread, (0, 1]; default 1e-3 */
+    GYRF_PARAM_UKF_BETA = 5,      /* prior knowledge, >= 0; default 2 (Gaussian) */
+    GYRF_PARAM_UKF_KAPPA = 6      /* secondary scaling, >= 0; default 0 */
+} gyrf_param;
+
+/* Estimate of one axis after the last sample. Size-versioned: set
+ * struct_size = sizeof(gyrf_state) before calling; fields added in later
+ * releases go at the end, and an older caller's smaller struct is filled only
+ * up to its size. */
+typedef struct gyrf_state {
+    size_t struct_size;
+    double drift;          /* filtered drift z_k (unit of y) */
+    double drift_std;      /* its posterior standard deviation */
+    double compensated;    /* y_k - drift: the drift-compensated gyro output */
+    double ess;            /* effective sample size before resampling (particle methods), else 0 */
+    uint64_t resamples;    /* resampling steps so far (particle methods) */
+    uint64_t samples;      /* samples pushed (prediction-only gap steps not counted) */
+    uint64_t gap_steps;    /* prediction-only steps run for gaps in the time stamps */
+} gyrf_state;
+
+/* Create an estimator for `axes` axes (1..16) with method `method`, all of AR
+ * order p (1..64): coef holds axes * p coefficients, row-major (axis 0's a_1..a_p
+ * first, sign convention of gyrf-ar.h), var_w and var_v one value per axis (> 0
+ * and >= 0 respectively, unit of y squared), rate_hz the sample rate (> 0).
+ * Arrays are copied. Non-stationary models are refused unless force_nonstationary
+ * is 1 (the prior is then a wide diagonal covariance, 1e6 var_w).
+ * Errors: GYRF_E_INVALID_ARG (any argument out of range: the status only, *out
+ * NULL), GYRF_E_NO_MEMORY. Since 0.1. */
+GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method method, size_t axes, const double *coef, size_t p,
+                                 const double *var_w, const double *var_v, double rate_hz, int force_nonstationary);
+
+/* Free an estimator. NULL is a no-op. Since 0.1. */
+GYRF_API void gyrf_destroy(gyrf_estimator *g);
+
+/* Change a setting (see gyrf_param). May allocate (PARTICLES); not for the
+ * per-sample path. Errors: GYRF_E_INVALID_ARG (unknown key, value out of range,
+ * a particle setting on a KF/UKF handle is accepted and ignored),
+ * GYRF_E_NO_MEMORY (the previous size is kept). Since 0.1. */
+GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value);
+
+/* Back to the stationary prior, sample count 0, RNG reseeded. Keeps
+ * allocations. Since 0.1. */
+GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g);
+
+/* One sample of every axis, y[0..axes-1], taken at t_s seconds. Time stamps
+ * must increase: a step of k sample periods (rounded; k >= 2) runs k - 1
+ * prediction-only steps first (a dropout). A time stamp less than half a period
+ * after the previous one, a non-finite t_s or y: GYRF_E_BAD_DATA, state
+ * unchanged. The first sample's time stamp is free. RT-safe. Since 0.1. */
+GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y);
+
+/* n uniformly spaced samples, y row-major n x axes; the first at the next
+ * sample period (or at t = 0 for a fresh handle). drift_out (n x axes, may be
+ * NULL) receives the filtered drift after each sample. All samples are checked
+ * first: a non-finite value rejects the block (GYRF_E_BAD_DATA, message names
+ * the index) and changes nothing. RT-safe. Since 0.1. */
+GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double *y, size_t n, double *drift_out);
+
+/* The estimate of axis `axis` (see gyrf_state). Errors: GYRF_E_INVALID_ARG (NULL,
+ * axis out of range, struct_size < the size of its first member), GYRF_E_STATE
+ * (no sample yet). RT-safe. Since 0.1. */
+GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t axis, gyrf_state *out);
+
+/* Last error message of the handle, never NULL. Since 0.1. */
+GYRF_API const char *gyrf_last_error(const gyrf_estimator *g);
+
+/* Name of a method ("kf", "ukf", "pf", "rpf", "opf"), or NULL for an unknown
+ * value; and the reverse (returns GYRF_E_INVALID_ARG for an unknown name).
+ * Thread-safe. Since 0.1. */
+GYRF_API const char *gyrf_method_name(gyrf_method method);
+GYRF_API gyrf_status gyrf_method_from_name(const char *name, gyrf_method *method);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GYRF_ESTIMATOR_H */

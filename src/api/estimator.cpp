@@ -1,0 +1,289 @@
+// C shim of gyrf-estimator.h: the streaming estimator handle, one drift filter
+// per axis, time-stamp handling (dropouts), validation before any change.
+#include "gyrf/gyrf-estimator.h"
+
+#include "api/guard.hpp"
+#include "filter/drift_filters.hpp"
+#include "filter/kalman_ar.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+using gyrf::api::guard;
+using gyrf::api::guard_stateless;
+using gyrf::api::invalid;
+using gyrf::api::raw_enum;
+using gyrf::api::require_nonnull;
+namespace core = gyrf::core;
+
+namespace {
+constexpr std::uint32_t kTagEstimator = 0x67796573u; // "gyes"
+constexpr std::size_t kMaxAxes = 16;
+
+struct AxisState {
+    std::unique_ptr<core::DriftFilter> filter;
+    double last_y = 0.0;
+};
+} // namespace
+
+struct gyrf_estimator : gyrf::api::HandleBase {
+    gyrf_estimator() : HandleBase(kTagEstimator) {}
+    core::FilterMethod method = core::FilterMethod::kf;
+    std::vector<core::DriftModel> models;
+    core::ParticleSettings particles;
+    core::UkfSettings ukf;
+    std::uint64_t seed = 1;
+    core::Rng rng;
+    double period = 0.0;
+    std::vector<AxisState> axes;
+    bool started = false;
+    double t_last = 0.0;
+    std::uint64_t samples = 0, gap_steps = 0;
+
+    // (Re)build every axis filter: allocation happens here, never per sample.
+    void build()
+    {
+        rng.reseed(seed);
+        std::vector<AxisState> fresh(models.size());
+        for (std::size_t i = 0; i < models.size(); ++i)
+            fresh[i].filter = core::make_drift_filter(method, models[i], particles, ukf, rng);
+        axes = std::move(fresh);
+        started = false;
+        samples = gap_steps = 0;
+    }
+};
+
+extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method method, size_t n_axes, const double *coef, size_t p,
+                                            const double *var_w, const double *var_v, double rate_hz,
+                                            int force_nonstationary)
+{
+    if (out == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *out = nullptr;
+    return guard_stateless([&] {
+        const int m = raw_enum(method);
+        if (m < 0 || m > 4)
+            invalid("unknown method");
+        if (n_axes < 1 || n_axes > kMaxAxes)
+            invalid("axes must be 1..16");
+        if (p < 1 || p > 64)
+            invalid("order p must be 1..64");
+        require_nonnull(coef, "coef");
+        require_nonnull(var_w, "var_w");
+        require_nonnull(var_v, "var_v");
+        if (!std::isfinite(rate_hz) || !(rate_hz > 0.0))
+            invalid("rate_hz must be > 0");
+        auto g = std::make_unique<gyrf_estimator>();
+        g->method = static_cast<core::FilterMethod>(m);
+        g->period = 1.0 / rate_hz;
+        for (size_t a = 0; a < n_axes; ++a) {
+            core::DriftModel model;
+            model.a = Eigen::Map<const Eigen::VectorXd>(coef + a * p, static_cast<Eigen::Index>(p));
+            if (!model.a.allFinite())
+                invalid("coefficients of axis " + std::to_string(a) + " are not finite");
+            if (!std::isfinite(var_w[a]) || !(var_w[a] > 0.0))
+                invalid("var_w of axis " + std::to_string(a) + " must be > 0");
+            if (!std::isfinite(var_v[a]) || var_v[a] < 0.0)
+                invalid("var_v of axis " + std::to_string(a) + " must be >= 0");
+            if (g->method != core::FilterMethod::kf && g->method != core::FilterMethod::ukf && !(var_v[a] > 0.0))
+                invalid("particle filters need var_v > 0 (axis " + std::to_string(a) + ")");
+            model.var_w = var_w[a];
+            model.var_v = var_v[a];
+            model.force_nonstationary = force_nonstationary != 0;
+            if (!core::ar_is_stationary(model.a) && !model.force_nonstationary)
+                invalid("AR model of axis " + std::to_string(a) + " is not stationary (pass force_nonstationary)");
+            g->models.push_back(model);
+        }
+        g->build();
+        *out = g.release();
+    });
+}
+
+extern "C" GYRF_API void gyrf_destroy(gyrf_estimator *g)
+{
+    if (g == nullptr || g->tag != kTagEstimator)
+        return;
+    g->tag = gyrf::api::kTagDead;
+    delete g;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value)
+{
+    return guard<kTagEstimator>(g, [&] {
+        const int k = raw_enum(key);
+        if (!std::isfinite(value))
+            invalid("parameter value must be finite");
+        auto integer = [&](double lo, double hi, const char *name) {
+            if (value < lo || value > hi || value != std::floor(value))
+                invalid(std::string(name) + " out of range or not an integer: " + std::to_string(value));
+        };
+        const core::ParticleSettings ps = g->particles;
+        const core::UkfSettings us = g->ukf;
+        const std::uint64_t seed = g->seed;
+        switch (k) {
+        case GYRF_PARAM_PARTICLES: integer(1, 1e15, "particles"); g->particles.particles = static_cast<std::size_t>(value); break;
+        case GYRF_PARAM_SEED: integer(0, 9007199254740992.0, "seed"); g->seed = static_cast<std::uint64_t>(value); break;
+        case GYRF_PARAM_RESAMPLER: integer(0, 3, "resampler"); g->particles.resampler = static_cast<core::Resampler>(static_cast<int>(value)); break;
+        case GYRF_PARAM_ESS_THRESHOLD:
+            if (value < 0.0 || value > 1.0)
+                invalid("ess_threshold must be in [0, 1]");
+            g->particles.ess_threshold = value;
+            break;
+        case GYRF_PARAM_UKF_ALPHA:
+            if (!(value > 0.0) || value > 1.0)
+                invalid("ukf alpha must be in (0, 1]");
+            g->ukf.alpha = value;
+            break;
+        case GYRF_PARAM_UKF_BETA:
+            if (value < 0.0)
+                invalid("ukf beta must be >= 0");
+            g->ukf.beta = value;
+            break;
+        case GYRF_PARAM_UKF_KAPPA:
+            if (value < 0.0)
+                invalid("ukf kappa must be >= 0");
+            g->ukf.kappa = value;
+            break;
+        default: invalid("unknown parameter key " + std::to_string(k));
+        }
+        // Every setting is baked into the filters: rebuild (a reset). On failure
+        // (out of memory) the previous settings come back with the old filters.
+        try {
+            g->build();
+        } catch (...) {
+            g->particles = ps;
+            g->ukf = us;
+            g->seed = seed;
+            throw;
+        }
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g)
+{
+    return guard<kTagEstimator>(g, [&] {
+        g->rng.reseed(g->seed);
+        for (auto &ax : g->axes)
+            ax.filter->reset();
+        g->started = false;
+        g->samples = g->gap_steps = 0;
+    });
+}
+
+namespace {
+void check_values(const double *y, std::size_t n, const char *what)
+{
+    for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(y[i]))
+            core::fail(core::ErrorKind::bad_data, std::string(what) + "[" + std::to_string(i) + "] is not finite");
+}
+} // namespace
+
+extern "C" GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y)
+{
+    return guard<kTagEstimator>(g, [&] {
+        require_nonnull(y, "y");
+        if (!std::isfinite(t_s))
+            core::fail(core::ErrorKind::bad_data, "time stamp is not finite");
+        check_values(y, g->axes.size(), "y");
+        std::uint64_t k = 1;
+        if (g->started) {
+            const double steps = (t_s - g->t_last) / g->period;
+            if (!(steps >= 0.5))
+                core::fail(core::ErrorKind::bad_data, "time stamp does not increase by a sample period (step of " +
+                                                          std::to_string(steps) + " periods)");
+            k = static_cast<std::uint64_t>(std::llround(steps));
+        }
+        for (std::uint64_t s = 1; s < k; ++s) // dropout: prediction-only steps
+            for (auto &ax : g->axes)
+                ax.filter->predict();
+        for (std::size_t a = 0; a < g->axes.size(); ++a) {
+            g->axes[a].filter->step(y[a]);
+            g->axes[a].last_y = y[a];
+        }
+        g->gap_steps += k - 1;
+        g->t_last = t_s;
+        g->started = true;
+        ++g->samples;
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double *y, size_t n, double *drift_out)
+{
+    return guard<kTagEstimator>(g, [&] {
+        if (n == 0)
+            return;
+        require_nonnull(y, "y");
+        const std::size_t A = g->axes.size();
+        check_values(y, n * A, "y");
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t a = 0; a < A; ++a) {
+                g->axes[a].filter->step(y[i * A + a]);
+                g->axes[a].last_y = y[i * A + a];
+                if (drift_out)
+                    drift_out[i * A + a] = g->axes[a].filter->mean();
+            }
+            g->t_last = g->started ? g->t_last + g->period : 0.0;
+            g->started = true;
+            ++g->samples;
+        }
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t axis, gyrf_state *out)
+{
+    gyrf_estimator *h = const_cast<gyrf_estimator *>(g);
+    return guard<kTagEstimator>(h, [&] {
+        require_nonnull(out, "out");
+        if (out->struct_size < sizeof(size_t))
+            invalid("out->struct_size must be set to sizeof(gyrf_state)");
+        if (axis >= g->axes.size())
+            invalid("axis " + std::to_string(axis) + " out of range");
+        if (g->samples == 0)
+            core::fail(core::ErrorKind::state, "no sample pushed yet");
+        gyrf_state s;
+        s.struct_size = sizeof s;
+        const core::DriftFilter &f = *g->axes[axis].filter;
+        s.drift = f.mean();
+        s.drift_std = f.stddev();
+        s.compensated = g->axes[axis].last_y - s.drift;
+        s.ess = f.ess();
+        s.resamples = f.resamples();
+        s.samples = g->samples;
+        s.gap_steps = g->gap_steps;
+        const std::size_t n = out->struct_size < sizeof s ? out->struct_size : sizeof s;
+        std::memcpy(out, &s, n);
+        out->struct_size = n;
+    });
+}
+
+extern "C" GYRF_API const char *gyrf_last_error(const gyrf_estimator *g)
+{
+    if (g == nullptr)
+        return "gyrf handle is NULL";
+    if (g->tag != kTagEstimator)
+        return "not a live gyrf handle";
+    return g->message;
+}
+
+extern "C" GYRF_API const char *gyrf_method_name(gyrf_method method)
+{
+    static const char *names[] = {"kf", "ukf", "pf", "rpf", "opf"};
+    const int m = raw_enum(method);
+    return m >= 0 && m <= 4 ? names[m] : nullptr;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_method_from_name(const char *name, gyrf_method *method)
+{
+    if (name == nullptr || method == nullptr)
+        return GYRF_E_INVALID_ARG;
+    for (int m = 0; m <= 4; ++m)
+        if (std::strcmp(name, gyrf_method_name(static_cast<gyrf_method>(m))) == 0) {
+            *method = static_cast<gyrf_method>(m);
+            return GYRF_OK;
+        }
+    return GYRF_E_INVALID_ARG;
+}

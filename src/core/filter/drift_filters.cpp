@@ -1,0 +1,400 @@
+#include "filter/drift_filters.hpp"
+
+#include "filter/kalman_ar.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace gyrf::core {
+
+Eigen::MatrixXd prior_covariance(const DriftModel &m)
+{
+    const Eigen::Index p = m.a.size();
+    if (m.force_nonstationary && !ar_is_stationary(m.a))
+        return Eigen::MatrixXd::Identity(p, p) * (1e6 * m.var_w);
+    const Eigen::VectorXd g = ar_autocovariance(m.a, m.var_w, static_cast<std::size_t>(p));
+    Eigen::MatrixXd P(p, p);
+    for (Eigen::Index i = 0; i < p; ++i)
+        for (Eigen::Index j = 0; j < p; ++j)
+            P(i, j) = g[std::abs(i - j)];
+    return P;
+}
+
+double epanechnikov_bandwidth(int n, std::size_t N)
+{
+    const double dn = n;
+    const double cn = std::pow(M_PI, dn / 2.0) / std::tgamma(dn / 2.0 + 1.0);
+    const double A = std::pow(8.0 * (dn + 4.0) * std::pow(2.0 * std::sqrt(M_PI), dn) / cn, 1.0 / (dn + 4.0));
+    return A * std::pow(static_cast<double>(N), -1.0 / (dn + 4.0));
+}
+
+void epanechnikov_draw(Rng &rng, int n, double *out, double *g)
+{
+    const int m = n + 2;
+    double norm2 = 0.0;
+    for (int i = 0; i < m; ++i) {
+        g[i] = rng.normal();
+        norm2 += g[i] * g[i];
+    }
+    const double radius = std::pow(rng.uniform_open0(), 1.0 / m) / std::sqrt(norm2);
+    for (int i = 0; i < n; ++i)
+        out[i] = g[i] * radius;
+}
+
+namespace {
+
+// ---- exact Kalman filter, companion structure: O(p^2) per step ----
+class Kalman final : public DriftFilter {
+public:
+    explicit Kalman(const DriftModel &m) : m_(m), p_(m.a.size())
+    {
+        P0_ = prior_covariance(m);
+        x_.resize(p_);
+        P_.resize(p_, p_);
+        Pp_.resize(p_, p_);
+        aP_.resize(p_);
+        K_.resize(p_);
+        reset();
+    }
+    void reset() override
+    {
+        x_.setZero();
+        P_ = P0_;
+    }
+    void predict() override
+    {
+        // x- = A x; P- = A P A^T + Q, using the shift structure of A.
+        const double z = m_.a.dot(x_);
+        for (Eigen::Index i = p_ - 1; i >= 1; --i)
+            x_[i] = x_[i - 1];
+        x_[0] = z;
+        aP_.noalias() = P_ * m_.a;
+        Pp_(0, 0) = m_.a.dot(aP_) + m_.var_w;
+        for (Eigen::Index j = 1; j < p_; ++j)
+            Pp_(0, j) = Pp_(j, 0) = aP_[j - 1];
+        if (p_ > 1)
+            Pp_.bottomRightCorner(p_ - 1, p_ - 1) = P_.topLeftCorner(p_ - 1, p_ - 1);
+        P_ = Pp_;
+    }
+    void step(double y) override
+    {
+        predict();
+        const double f = P_(0, 0) + m_.var_v;
+        K_ = P_.col(0) / f;
+        const double e = y - x_[0];
+        x_ += K_ * e;
+        Pp_.noalias() = K_ * P_.row(0);
+        P_ -= Pp_;
+    }
+    double mean() const override { return x_[0]; }
+    double stddev() const override { return std::sqrt(std::max(P_(0, 0), 0.0)); }
+
+private:
+    DriftModel m_;
+    Eigen::Index p_;
+    Eigen::VectorXd x_, aP_, K_;
+    Eigen::MatrixXd P_, Pp_, P0_;
+};
+
+// ---- unscented Kalman filter, scaled sigma points (Julier 2002; Wan & van der Merwe 2000) ----
+class Unscented final : public DriftFilter {
+public:
+    Unscented(const DriftModel &m, const UkfSettings &s) : m_(m), n_(m.a.size())
+    {
+        const double n = static_cast<double>(n_);
+        const double lambda = s.alpha * s.alpha * (n + s.kappa) - n;
+        c_ = n + lambda;
+        wm0_ = lambda / c_;
+        wc0_ = wm0_ + (1.0 - s.alpha * s.alpha + s.beta);
+        wi_ = 1.0 / (2.0 * c_);
+        P0_ = prior_covariance(m);
+        x_.resize(n_);
+        P_.resize(n_, n_);
+        S_.resize(n_, n_);
+        L_.resize(n_, n_);
+        X_.resize(n_, 2 * n_ + 1);
+        Y_.resize(2 * n_ + 1);
+        dx_.resize(n_);
+        Pxy_.resize(n_);
+        llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
+        reset();
+    }
+    void reset() override
+    {
+        x_.setZero();
+        P_ = P0_;
+    }
+    void predict() override
+    {
+        sigma_points();
+        // Propagate through the (linear) state model; then mean and covariance.
+        for (Eigen::Index k = 0; k < X_.cols(); ++k) {
+            const double z = m_.a.dot(X_.col(k));
+            for (Eigen::Index i = n_ - 1; i >= 1; --i)
+                X_(i, k) = X_(i - 1, k);
+            X_(0, k) = z;
+        }
+        // Mean as X_0 + sum_k W_k (X_k - X_0) (the weights sum to 1): the same
+        // value without the cancellation of W_0 ~ -1/alpha^2 against the rest.
+        x_ = X_.col(0);
+        for (Eigen::Index k = 1; k < X_.cols(); ++k)
+            x_ += wi_ * (X_.col(k) - X_.col(0));
+        dx_ = X_.col(0) - x_;
+        P_.noalias() = wc0_ * dx_ * dx_.transpose();
+        for (Eigen::Index k = 1; k < X_.cols(); ++k) {
+            dx_ = X_.col(k) - x_;
+            P_.noalias() += wi_ * dx_ * dx_.transpose();
+        }
+        P_(0, 0) += m_.var_w;
+    }
+    void step(double y) override
+    {
+        predict();
+        sigma_points();
+        // Measurement y = x[0] + v through the sigma points.
+        double yhat = X_(0, 0);
+        for (Eigen::Index k = 1; k < X_.cols(); ++k)
+            yhat += wi_ * (X_(0, k) - X_(0, 0));
+        double Pyy = m_.var_v;
+        Pxy_.setZero();
+        for (Eigen::Index k = 0; k < X_.cols(); ++k) {
+            const double w = k == 0 ? wc0_ : wi_;
+            const double dy = X_(0, k) - yhat;
+            Pyy += w * dy * dy;
+            Pxy_ += w * dy * (X_.col(k) - x_);
+        }
+        x_ += Pxy_ * ((y - yhat) / Pyy);
+        dx_ = Pxy_ / Pyy;
+        P_.noalias() -= dx_ * Pxy_.transpose();
+    }
+    double mean() const override { return x_[0]; }
+    double stddev() const override { return std::sqrt(std::max(P_(0, 0), 0.0)); }
+
+private:
+    void sigma_points()
+    {
+        S_ = P_;
+        llt_.compute(S_);
+        if (llt_.info() != Eigen::Success) { // numerically semi-definite: tiny jitter keeps it usable
+            S_.diagonal().array() += 1e-12 * std::max(P_.diagonal().maxCoeff(), 1e-300);
+            llt_.compute(S_);
+        }
+        L_ = llt_.matrixL(); // into the preallocated matrix: no temporary
+        const double sc = std::sqrt(c_);
+        X_.col(0) = x_;
+        for (Eigen::Index i = 0; i < n_; ++i) {
+            X_.col(1 + i) = x_ + sc * L_.col(i);
+            X_.col(1 + n_ + i) = x_ - sc * L_.col(i);
+        }
+    }
+    DriftModel m_;
+    Eigen::Index n_;
+    double c_ = 0, wm0_ = 0, wc0_ = 0, wi_ = 0;
+    Eigen::VectorXd x_, Y_, dx_, Pxy_;
+    Eigen::MatrixXd P_, P0_, S_, X_, L_;
+    Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+// ---- particle filters: SIR with the prior proposal (PF), regularized (RPF),
+// locally optimal proposal (OPF) ----
+class Particles final : public DriftFilter {
+public:
+    Particles(FilterMethod method, const DriftModel &m, const ParticleSettings &s, Rng &rng)
+        : method_(method), m_(m), s_(s), rng_(rng), p_(m.a.size()), N_(s.particles)
+    {
+        X_.resize(p_, static_cast<Eigen::Index>(N_));
+        Xn_.resize(p_, static_cast<Eigen::Index>(N_));
+        logw_.resize(N_);
+        w_.resize(N_);
+        scratch_.resize(N_);
+        anc_.resize(N_);
+        mean_x_.resize(p_);
+        dv_.resize(p_);
+        S_.resize(p_, p_);
+        D_.resize(p_, p_);
+        eps_.resize(static_cast<std::size_t>(p_));
+        gauss_.resize(static_cast<std::size_t>(p_) + 2);
+        llt_ = Eigen::LLT<Eigen::MatrixXd>(p_);
+        const Eigen::MatrixXd P0 = prior_covariance(m);
+        L0_ = P0.llt().matrixL();
+        h_ = epanechnikov_bandwidth(static_cast<int>(p_), N_);
+        sq_w_ = std::sqrt(m.var_w);
+        reset();
+    }
+    void reset() override
+    {
+        // Particles from the stationary prior N(0, P0).
+        for (std::size_t j = 0; j < N_; ++j) {
+            for (Eigen::Index i = 0; i < p_; ++i)
+                eps_[static_cast<std::size_t>(i)] = rng_.normal();
+            const Eigen::Map<const Eigen::VectorXd> e(eps_.data(), p_);
+            X_.col(static_cast<Eigen::Index>(j)).noalias() = L0_ * e;
+        }
+        std::fill(logw_.begin(), logw_.end(), 0.0);
+        normalise();
+        resamples_ = 0;
+    }
+    void predict() override
+    {
+        for (std::size_t j = 0; j < N_; ++j) {
+            double *x = X_.col(static_cast<Eigen::Index>(j)).data();
+            const double z = dot(x) + sq_w_ * rng_.normal();
+            shift_in(x, z);
+        }
+        normalise();
+    }
+    void step(double y) override
+    {
+        const double r = m_.var_v, q = m_.var_w;
+        if (method_ == FilterMethod::opf) {
+            // Locally optimal proposal p(x_k | x_{k-1}, y_k): z ~ N((mu r + y q)/(q + r), q r/(q + r)),
+            // weight update p(y_k | x_{k-1}) = N(y; mu, q + r) (Doucet, Godsill & Andrieu 2000, sec. II.D).
+            const double s = q + r, sd = std::sqrt(q * r / s), inv2s = 0.5 / s;
+            for (std::size_t j = 0; j < N_; ++j) {
+                double *x = X_.col(static_cast<Eigen::Index>(j)).data();
+                const double mu = dot(x);
+                const double e = y - mu;
+                logw_[j] -= e * e * inv2s;
+                shift_in(x, (mu * r + y * q) / s + sd * rng_.normal());
+            }
+        } else {
+            const double inv2r = 0.5 / r;
+            for (std::size_t j = 0; j < N_; ++j) {
+                double *x = X_.col(static_cast<Eigen::Index>(j)).data();
+                const double z = dot(x) + sq_w_ * rng_.normal();
+                shift_in(x, z);
+                const double e = y - z;
+                logw_[j] -= e * e * inv2r; // log-domain weights: no underflow at any var_v
+            }
+        }
+        normalise();
+        if (ess_ < s_.ess_threshold * static_cast<double>(N_) || s_.ess_threshold >= 1.0)
+            resample_step();
+    }
+    double mean() const override { return mean_; }
+    double stddev() const override { return sd_; }
+
+private:
+    double dot(const double *x) const
+    {
+        double s = 0.0;
+        for (Eigen::Index i = 0; i < p_; ++i)
+            s += m_.a[i] * x[i];
+        return s;
+    }
+    void shift_in(double *x, double z) const
+    {
+        for (Eigen::Index i = p_ - 1; i >= 1; --i)
+            x[i] = x[i - 1];
+        x[0] = z;
+    }
+    // Normalised weights, ESS = 1 / sum w^2, weighted mean and sd of z (eq. 8-9).
+    void normalise()
+    {
+        double mx = -std::numeric_limits<double>::infinity();
+        for (double l : logw_)
+            mx = std::max(mx, l);
+        double sum = 0.0;
+        for (std::size_t j = 0; j < N_; ++j) {
+            w_[j] = std::exp(logw_[j] - mx);
+            sum += w_[j];
+        }
+        double sq = 0.0, mean = 0.0;
+        for (std::size_t j = 0; j < N_; ++j) {
+            w_[j] /= sum;
+            logw_[j] = std::log(w_[j]); // keep the log weights normalised (bounded range)
+            sq += w_[j] * w_[j];
+            mean += w_[j] * X_(0, static_cast<Eigen::Index>(j));
+        }
+        double var = 0.0;
+        for (std::size_t j = 0; j < N_; ++j) {
+            const double d = X_(0, static_cast<Eigen::Index>(j)) - mean;
+            var += w_[j] * d * d;
+        }
+        ess_ = 1.0 / sq;
+        mean_ = mean;
+        sd_ = std::sqrt(var);
+    }
+    void resample_step()
+    {
+        if (method_ == FilterMethod::rpf) {
+            // Empirical covariance S_k of the weighted particles and D_k D_k^T = S_k
+            // (method paper, section 2.3, steps 4-6).
+            mean_x_.setZero();
+            for (std::size_t j = 0; j < N_; ++j)
+                mean_x_ += w_[j] * X_.col(static_cast<Eigen::Index>(j));
+            S_.setZero();
+            for (std::size_t j = 0; j < N_; ++j) {
+                dv_ = X_.col(static_cast<Eigen::Index>(j)) - mean_x_;
+                S_.noalias() += w_[j] * dv_ * dv_.transpose();
+            }
+        }
+        resample(s_.resampler, w_.data(), N_, rng_, anc_.data(), scratch_.data());
+        for (std::size_t j = 0; j < N_; ++j)
+            Xn_.col(static_cast<Eigen::Index>(j)) = X_.col(static_cast<Eigen::Index>(anc_[j]));
+        X_.swap(Xn_);
+        if (method_ == FilterMethod::rpf)
+            jitter();
+        std::fill(logw_.begin(), logw_.end(), -std::log(static_cast<double>(N_)));
+        std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(N_));
+        ++resamples_;
+    }
+    void jitter()
+    {
+        // D_k from the Cholesky factor of S_k. The companion state's components
+        // are shifted copies, so S_k is often (numerically) singular: fall back to
+        // the factor of S_k + eps I, then to the diagonal square roots.
+        llt_.compute(S_);
+        bool ok = llt_.info() == Eigen::Success;
+        if (!ok) {
+            const double eps = 1e-10 * std::max(S_.diagonal().maxCoeff(), 1e-300);
+            S_.diagonal().array() += eps;
+            llt_.compute(S_);
+            ok = llt_.info() == Eigen::Success;
+        }
+        if (ok)
+            D_ = llt_.matrixL();
+        else {
+            D_.setZero();
+            D_.diagonal() = S_.diagonal().cwiseMax(0.0).cwiseSqrt();
+        }
+        // x_j += h D eps_j, eps_j from the Epanechnikov kernel (lower-triangular D).
+        for (std::size_t j = 0; j < N_; ++j) {
+            epanechnikov_draw(rng_, static_cast<int>(p_), eps_.data(), gauss_.data());
+            double *x = X_.col(static_cast<Eigen::Index>(j)).data();
+            for (Eigen::Index i = 0; i < p_; ++i) {
+                double s = 0.0;
+                for (Eigen::Index k = 0; k <= i; ++k)
+                    s += D_(i, k) * eps_[static_cast<std::size_t>(k)];
+                x[i] += h_ * s;
+            }
+        }
+    }
+
+    FilterMethod method_;
+    DriftModel m_;
+    ParticleSettings s_;
+    Rng &rng_;
+    Eigen::Index p_;
+    std::size_t N_;
+    Eigen::MatrixXd X_, Xn_, S_, D_, L0_;
+    Eigen::VectorXd mean_x_, dv_;
+    std::vector<double> logw_, w_, scratch_, eps_, gauss_;
+    std::vector<std::size_t> anc_;
+    Eigen::LLT<Eigen::MatrixXd> llt_;
+    double h_ = 0, sq_w_ = 0, mean_ = 0, sd_ = 0;
+};
+
+} // namespace
+
+std::unique_ptr<DriftFilter> make_drift_filter(FilterMethod method, const DriftModel &model,
+                                               const ParticleSettings &ps, const UkfSettings &us, Rng &rng)
+{
+    switch (method) {
+    case FilterMethod::kf: return std::make_unique<Kalman>(model);
+    case FilterMethod::ukf: return std::make_unique<Unscented>(model, us);
+    default: return std::make_unique<Particles>(method, model, ps, rng);
+    }
+}
+
+} // namespace gyrf::core

@@ -1,0 +1,69 @@
+// Streaming drift filters of one axis (KF, UKF, PF, RPF, OPF) for the
+// companion-form AR model. Every buffer is sized in the constructor; step()
+// and predict() allocate nothing.
+#pragma once
+
+#include "filter/resample.hpp"
+#include "filter/rng.hpp"
+
+#include <Eigen/Dense>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace gyrf::core {
+
+enum class FilterMethod { kf = 0, ukf = 1, pf = 2, rpf = 3, opf = 4 };
+
+struct DriftModel {
+    Eigen::VectorXd a; // a_1..a_p
+    double var_w = 1.0, var_v = 1.0;
+    bool force_nonstationary = false;
+};
+
+struct ParticleSettings {
+    std::size_t particles = 200;
+    Resampler resampler = Resampler::systematic;
+    double ess_threshold = 0.5;
+};
+
+struct UkfSettings {
+    double alpha = 1e-3, beta = 2.0, kappa = 0.0;
+};
+
+class DriftFilter {
+public:
+    virtual ~DriftFilter() = default;
+    virtual void reset() = 0;
+    virtual void predict() = 0;      // a prediction-only step (no measurement)
+    virtual void step(double y) = 0; // predict, then update with y
+    virtual double mean() const = 0;
+    virtual double stddev() const = 0;
+    double ess() const { return ess_; }
+    std::uint64_t resamples() const { return resamples_; }
+
+protected:
+    double ess_ = 0.0;
+    std::uint64_t resamples_ = 0;
+};
+
+// Stationary prior covariance (Toeplitz of the autocovariances), or 1e6 var_w I
+// for a forced non-stationary model.
+Eigen::MatrixXd prior_covariance(const DriftModel &m);
+
+// Optimal kernel bandwidth for the Epanechnikov kernel in dimension n with N
+// particles (Musso, Oudjane & Le Gland 2001, eq. 2.3):
+// h = A N^(-1/(n+4)), A = [8 (n+4) (2 sqrt(pi))^n / c_n]^(1/(n+4)), c_n the unit n-ball volume.
+double epanechnikov_bandwidth(int n, std::size_t N);
+
+// One draw from the Epanechnikov kernel on the unit ball of dimension n,
+// K(x) ~ (1 - |x|^2): the first n coordinates of a uniform point of the unit
+// (n+2)-ball (that projection has exactly this density). Covariance I/(n+4).
+// scratch: n + 2 doubles.
+void epanechnikov_draw(Rng &rng, int n, double *out, double *scratch);
+
+std::unique_ptr<DriftFilter> make_drift_filter(FilterMethod method, const DriftModel &model,
+                                               const ParticleSettings &ps, const UkfSettings &us, Rng &rng);
+
+} // namespace gyrf::core

@@ -1,0 +1,318 @@
+/* Drift estimators through the C API: KF against statsmodels, UKF against KF,
+ * particle filters against the KF bound, dropouts, multi-axis, determinism and
+ * bad input. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gyrf/gyrf.h>
+
+#include "fixture.h"
+
+static uint64_t rng_state;
+static double uniform01(void)
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gauss(void) { return sqrt(-2.0 * log(uniform01())) * cos(6.283185307179586 * uniform01()); }
+
+static const double kA[2] = {0.5235, -0.2411}; /* the method paper's AR(2), eq. 11 */
+
+/* Truth z and measurement y of AR(2) + noise, stationary start (burn-in). */
+static void simulate(double q, double r, size_t n, double *z, double *y)
+{
+    double z1 = 0, z2 = 0;
+    for (int k = 0; k < 500; ++k) {
+        const double zn = kA[0] * z1 + kA[1] * z2 + sqrt(q) * gauss();
+        z2 = z1;
+        z1 = zn;
+    }
+    for (size_t k = 0; k < n; ++k) {
+        const double zn = kA[0] * z1 + kA[1] * z2 + sqrt(q) * gauss();
+        z2 = z1;
+        z1 = zn;
+        z[k] = zn;
+        y[k] = zn + sqrt(r) * gauss();
+    }
+}
+
+static gyrf_estimator *make(gyrf_method m, double q, double r, size_t particles, double seed)
+{
+    gyrf_estimator *g = NULL;
+    gyrf_status st = gyrf_create(&g, m, 1, kA, 2, &q, &r, 10.0, 0);
+    assert_int_equal(st, GYRF_OK);
+    if (m >= GYRF_METHOD_PF) {
+        assert_int_equal(gyrf_set_param(g, GYRF_PARAM_PARTICLES, (double)particles), GYRF_OK);
+        assert_int_equal(gyrf_set_param(g, GYRF_PARAM_SEED, seed), GYRF_OK);
+    }
+    return g;
+}
+
+/* The streaming KF equals statsmodels' state-space filter (fixture) to 1e-10. */
+static void test_kf_matches_statsmodels(void **state)
+{
+    (void)state;
+    size_t n = 0, nr = 0;
+    double *y = fixture_column("ar2_noise.csv", 0, &n);
+    double *zref = fixture_column("ar2_noise_kf.csv", 0, &nr);
+    double *sdref = fixture_column("ar2_noise_kf.csv", 1, &nr);
+    const double q = 1.0, r = 0.5;
+    gyrf_estimator *g = NULL;
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, kA, 2, &q, &r, 10.0, 0), GYRF_OK);
+    double worst = 0, worst_sd = 0;
+    gyrf_state s;
+    s.struct_size = sizeof s;
+    for (size_t k = 0; k < n; ++k) {
+        assert_int_equal(gyrf_push_sample(g, 0.1 * (double)k, &y[k]), GYRF_OK);
+        assert_int_equal(gyrf_estimate(g, 0, &s), GYRF_OK);
+        worst = fmax(worst, fabs(s.drift - zref[k]));
+        worst_sd = fmax(worst_sd, fabs(s.drift_std - sdref[k]));
+    }
+    printf("# KF vs statsmodels: max |dz| %.2e, max |dsd| %.2e\n", worst, worst_sd);
+    assert_true(worst < 1e-10 && worst_sd < 1e-10);
+    assert_true(s.samples == n && s.gap_steps == 0);
+    assert_true(fabs(s.compensated - (y[n - 1] - s.drift)) == 0.0);
+    gyrf_destroy(g);
+    free(y);
+    free(zref);
+    free(sdref);
+}
+
+/* On this linear model the UKF is the KF up to rounding (1e-9). */
+static void test_ukf_equals_kf(void **state)
+{
+    (void)state;
+    rng_state = 11;
+    const size_t n = 3000;
+    double *z = malloc(n * sizeof *z), *y = malloc(n * sizeof *y);
+    simulate(45.0, 0.3, n, z, y);
+    gyrf_estimator *kf = make(GYRF_METHOD_KF, 45.0, 0.3, 0, 0), *ukf = make(GYRF_METHOD_UKF, 45.0, 0.3, 0, 0);
+    double worst = 0, worst_sd = 0;
+    gyrf_state a, b;
+    a.struct_size = b.struct_size = sizeof a;
+    for (size_t k = 0; k < n; ++k) {
+        gyrf_push_sample(kf, 0.1 * (double)k, &y[k]);
+        gyrf_push_sample(ukf, 0.1 * (double)k, &y[k]);
+        gyrf_estimate(kf, 0, &a);
+        gyrf_estimate(ukf, 0, &b);
+        worst = fmax(worst, fabs(a.drift - b.drift));
+        worst_sd = fmax(worst_sd, fabs(a.drift_std - b.drift_std));
+    }
+    printf("# UKF vs KF: max |dz| %.2e, max |dsd| %.2e\n", worst, worst_sd);
+    assert_true(worst < 1e-9 && worst_sd < 1e-9);
+    gyrf_destroy(kf);
+    gyrf_destroy(ukf);
+    free(z);
+    free(y);
+}
+
+/* RMSE over runs (the paper's eq. 14) of method m against the truth. */
+static double rmse(gyrf_method m, double q, double r, size_t particles, int runs, size_t n, uint64_t seed0)
+{
+    double *z = malloc(n * sizeof *z), *y = malloc(n * sizeof *y), *est = malloc(n * sizeof *est);
+    double se = 0;
+    for (int run = 0; run < runs; ++run) {
+        rng_state = seed0 + (uint64_t)run; /* the same data for every method */
+        simulate(q, r, n, z, y);
+        gyrf_estimator *g = make(m, q, r, particles, (double)(run + 1));
+        assert_int_equal(gyrf_push_block(g, y, n, est), GYRF_OK);
+        for (size_t k = 0; k < n; ++k)
+            se += (est[k] - z[k]) * (est[k] - z[k]);
+        gyrf_destroy(g);
+    }
+    free(z);
+    free(y);
+    free(est);
+    return sqrt(se / ((double)runs * (double)n));
+}
+
+/* Particle filters with N = 1000 come within 5 % of the exact KF (the optimal
+ * bound on this linear-Gaussian model) on a benign and a peaked-likelihood
+ * setup; OPF already at N = 50 on the peaked one. 8 runs x 2000 samples, the
+ * same data for every filter, so the ratio's own noise is well under 1 %. */
+static void test_particle_filters_reach_kf_bound(void **state)
+{
+    (void)state;
+    const int runs = 8;
+    const size_t n = 2000;
+    const double setups[2][2] = {{1.0, 1.0}, {45.0, 0.3}};
+    for (int s = 0; s < 2; ++s) {
+        const double q = setups[s][0], r = setups[s][1];
+        const double kf = rmse(GYRF_METHOD_KF, q, r, 0, runs, n, 1000);
+        const double pf = rmse(GYRF_METHOD_PF, q, r, 1000, runs, n, 1000);
+        const double rpf = rmse(GYRF_METHOD_RPF, q, r, 1000, runs, n, 1000);
+        const double opf = rmse(GYRF_METHOD_OPF, q, r, 1000, runs, n, 1000);
+        printf("# var(w) = %g, var(v) = %g: RMSE KF %.4f, PF %.4f (%.3f), RPF %.4f (%.3f), OPF %.4f (%.3f)\n", q, r,
+               kf, pf, pf / kf, rpf, rpf / kf, opf, opf / kf);
+        assert_true(pf >= kf * 0.999 && pf <= 1.05 * kf);
+        assert_true(rpf >= kf * 0.999 && rpf <= 1.05 * kf);
+        assert_true(opf >= kf * 0.999 && opf <= 1.05 * kf);
+        if (s == 1) {
+            const double opf50 = rmse(GYRF_METHOD_OPF, q, r, 50, runs, n, 1000);
+            printf("# peaked: OPF N = 50 RMSE %.4f (%.3f of KF)\n", opf50, opf50 / kf);
+            assert_true(opf50 <= 1.05 * kf);
+        }
+    }
+}
+
+/* Same seed, same output bit for bit; another seed, another output. */
+static void test_determinism(void **state)
+{
+    (void)state;
+    rng_state = 5;
+    const size_t n = 500;
+    double z[500], y[500], e1[500], e2[500], e3[500];
+    simulate(1.0, 1.0, n, z, y);
+    for (int m = GYRF_METHOD_PF; m <= GYRF_METHOD_OPF; ++m) {
+        gyrf_estimator *a = make((gyrf_method)m, 1, 1, 100, 7), *b = make((gyrf_method)m, 1, 1, 100, 7),
+                       *c = make((gyrf_method)m, 1, 1, 100, 8);
+        gyrf_push_block(a, y, n, e1);
+        gyrf_push_block(b, y, n, e2);
+        gyrf_push_block(c, y, n, e3);
+        assert_memory_equal(e1, e2, sizeof e1);
+        assert_true(memcmp(e1, e3, sizeof e1) != 0);
+        /* reset: back to the start, same output again */
+        assert_int_equal(gyrf_reset(a), GYRF_OK);
+        gyrf_push_block(a, y, n, e2);
+        assert_memory_equal(e1, e2, sizeof e1);
+        gyrf_destroy(a);
+        gyrf_destroy(b);
+        gyrf_destroy(c);
+    }
+}
+
+/* A gap of k periods runs k - 1 prediction steps: counted, and the posterior
+ * widens (for the KF the sd after a gap is the prediction sd, larger than the
+ * filtered sd without the gap). */
+static void test_dropout(void **state)
+{
+    (void)state;
+    const double q = 1, r = 1;
+    gyrf_estimator *g = make(GYRF_METHOD_KF, q, r, 0, 0), *h = make(GYRF_METHOD_KF, q, r, 0, 0);
+    double yv = 0.3;
+    for (int k = 0; k < 50; ++k) {
+        gyrf_push_sample(g, 0.1 * k, &yv);
+        gyrf_push_sample(h, 0.1 * k, &yv);
+    }
+    gyrf_state a, b;
+    a.struct_size = b.struct_size = sizeof a;
+    assert_int_equal(gyrf_push_sample(g, 4.9 + 0.4, &yv), GYRF_OK); /* 4 periods later: 3 predictions */
+    assert_int_equal(gyrf_push_sample(h, 4.9 + 0.1, &yv), GYRF_OK);
+    gyrf_estimate(g, 0, &a);
+    gyrf_estimate(h, 0, &b);
+    assert_true(a.gap_steps == 3 && b.gap_steps == 0);
+    assert_true(a.samples == 51);
+    assert_true(a.drift_std > b.drift_std);
+    gyrf_destroy(g);
+    gyrf_destroy(h);
+}
+
+/* Three axes, each its own model, equal three single-axis handles. */
+static void test_three_axes(void **state)
+{
+    (void)state;
+    const double coef[6] = {0.5235, -0.2411, 0.9, 0.0, 0.2, 0.1};
+    const double q[3] = {1.0, 0.2, 3.0}, r[3] = {0.5, 0.1, 2.0};
+    gyrf_estimator *g = NULL, *single[3];
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 3, coef, 2, q, r, 100.0, 0), GYRF_OK);
+    for (int a = 0; a < 3; ++a)
+        assert_int_equal(gyrf_create(&single[a], GYRF_METHOD_KF, 1, coef + 2 * a, 2, q + a, r + a, 100.0, 0), GYRF_OK);
+    rng_state = 3;
+    for (int k = 0; k < 300; ++k) {
+        double y[3] = {gauss(), gauss(), gauss()};
+        assert_int_equal(gyrf_push_sample(g, 0.01 * k, y), GYRF_OK);
+        for (int a = 0; a < 3; ++a)
+            gyrf_push_sample(single[a], 0.01 * k, &y[a]);
+    }
+    for (int a = 0; a < 3; ++a) {
+        gyrf_state s, t;
+        s.struct_size = t.struct_size = sizeof s;
+        gyrf_estimate(g, (size_t)a, &s);
+        gyrf_estimate(single[a], 0, &t);
+        assert_true(s.drift == t.drift && s.drift_std == t.drift_std);
+        gyrf_destroy(single[a]);
+    }
+    gyrf_state s;
+    s.struct_size = sizeof s;
+    assert_int_equal(gyrf_estimate(g, 3, &s), GYRF_E_INVALID_ARG);
+    gyrf_destroy(g);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    const double q = 1, r = 1, zero = 0, neg = -1;
+    gyrf_estimator *g = NULL;
+    assert_int_equal(gyrf_create(&g, (gyrf_method)9, 1, kA, 2, &q, &r, 10, 0), GYRF_E_INVALID_ARG);
+    assert_null(g);
+    gyrf_method m;
+    assert_int_equal(gyrf_method_from_name("foo", &m), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_method_from_name("rpf", &m), GYRF_OK);
+    assert_int_equal(m, GYRF_METHOD_RPF);
+    assert_string_equal(gyrf_method_name(GYRF_METHOD_OPF), "opf");
+    assert_null(gyrf_method_name((gyrf_method)17));
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, kA, 2, &zero, &r, 10, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, kA, 2, &neg, &r, 10, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, kA, 2, &q, &neg, 10, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_PF, 1, kA, 2, &q, &zero, 10, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, kA, 2, &q, &r, 0, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 0, kA, 2, &q, &r, 10, 0), GYRF_E_INVALID_ARG);
+    const double unstable[2] = {1.2, 0.1};
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, unstable, 2, &q, &r, 10, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 1, unstable, 2, &q, &r, 10, 1), GYRF_OK); /* forced */
+    gyrf_destroy(g);
+
+    g = make(GYRF_METHOD_PF, 1, 1, 100, 1);
+    assert_int_equal(gyrf_set_param(g, GYRF_PARAM_PARTICLES, 0), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_set_param(g, GYRF_PARAM_ESS_THRESHOLD, 1.5), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_set_param(g, (gyrf_param)42, 1), GYRF_E_INVALID_ARG);
+    /* Far too many particles for memory: a clear status, the old filter kept. */
+    assert_int_equal(gyrf_set_param(g, GYRF_PARAM_PARTICLES, 1e12), GYRF_E_NO_MEMORY);
+    double yv = 0.5;
+    assert_int_equal(gyrf_push_sample(g, 0.0, &yv), GYRF_OK);
+    gyrf_state before, after;
+    before.struct_size = after.struct_size = sizeof before;
+    gyrf_estimate(g, 0, &before);
+    double bad = NAN;
+    assert_int_equal(gyrf_push_sample(g, 0.1, &bad), GYRF_E_BAD_DATA);
+    assert_non_null(strstr(gyrf_last_error(g), "not finite"));
+    assert_int_equal(gyrf_push_sample(g, -0.1, &yv), GYRF_E_BAD_DATA); /* time going backwards */
+    assert_non_null(strstr(gyrf_last_error(g), "time stamp"));
+    assert_int_equal(gyrf_push_sample(g, 0.0, &yv), GYRF_E_BAD_DATA);  /* no time step */
+    assert_int_equal(gyrf_push_sample(g, INFINITY, &yv), GYRF_E_BAD_DATA);
+    double block[3] = {1, NAN, 2};
+    assert_int_equal(gyrf_push_block(g, block, 3, NULL), GYRF_E_BAD_DATA);
+    gyrf_estimate(g, 0, &after);
+    assert_memory_equal(&before, &after, sizeof before); /* nothing changed */
+    assert_true(after.samples == 1);
+    gyrf_destroy(g);
+    gyrf_destroy(NULL);
+    g = make(GYRF_METHOD_KF, 1, 1, 0, 0);
+    assert_int_equal(gyrf_estimate(g, 0, &after), GYRF_E_STATE); /* no sample yet */
+    gyrf_destroy(g);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_kf_matches_statsmodels),
+        cmocka_unit_test(test_ukf_equals_kf),
+        cmocka_unit_test(test_particle_filters_reach_kf_bound),
+        cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_dropout),
+        cmocka_unit_test(test_three_axes),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
