@@ -18,6 +18,9 @@ endforeach
 core_test = executable('test-core', 'unit/test_core.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('core', core_test, env: test_env, protocol: 'tap', suite: 'unit')
+particles_test = executable('test-particles', 'unit/test_particles.cpp',
+  dependencies: [gyrf_core_dep, cmocka_dep])
+test('particles', particles_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 300)
 
 # Tests against the team's shared reference collection (beside the project root).
 shared_dir = meson.project_source_root() / '..' / 'shared'
@@ -26,6 +29,17 @@ allan_ref = executable('test-allan-reference', 'api/test_allan_reference.c',
   c_args: ['-DGYRF_SHARED_DIR="' + shared_dir + '"'],
   dependencies: [gyrf_dep, cmocka_dep, zlib_test_dep, cc.find_library('m', required: false)])
 test('allan-reference', allan_ref, env: test_env, protocol: 'tap', suite: 'api', timeout: 600)
+
+threads_dep = dependency('threads')
+threads_test = executable('test-estimator-threads', 'api/test_estimator_threads.c',
+  dependencies: [gyrf_dep, cmocka_dep, threads_dep, cc.find_library('m', required: false)])
+test('estimator-threads', threads_test, env: test_env, protocol: 'tap', suite: 'threads', timeout: 300)
+# Counting malloc interposition clashes with the sanitizers' own.
+if get_option('b_sanitize') == 'none'
+  noalloc_test = executable('test-estimator-noalloc', 'api/test_estimator_noalloc.c',
+    dependencies: [gyrf_dep, cmocka_dep, cc.find_library('m', required: false)])
+  test('estimator-noalloc', noalloc_test, env: test_env, protocol: 'tap', suite: 'api')
+endif
 
 subdir('abi')
 if get_option('tool').allowed() and is_variable('gyrf_exe')

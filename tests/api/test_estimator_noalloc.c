@@ -1,0 +1,100 @@
+/* The per-sample path allocates nothing: malloc, calloc and realloc are
+ * interposed and counted while samples are pushed and estimates read, for
+ * every method (glibc's __libc_* entry points do the real work). Not built
+ * under sanitizers, which interpose malloc themselves. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <gyrf/gyrf.h>
+
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void __libc_free(void *);
+
+static volatile int counting = 0;
+static volatile long allocations = 0;
+
+void *malloc(size_t n)
+{
+    if (counting)
+        ++allocations;
+    return __libc_malloc(n);
+}
+void *calloc(size_t a, size_t b)
+{
+    if (counting)
+        ++allocations;
+    return __libc_calloc(a, b);
+}
+void *realloc(void *p, size_t n)
+{
+    if (counting)
+        ++allocations;
+    return __libc_realloc(p, n);
+}
+void free(void *p) { __libc_free(p); }
+
+static void test_no_allocation_per_sample(void **state)
+{
+    (void)state;
+    /* Control: the counter does see the library's allocations (creating a handle allocates). */
+    {
+        const double a1 = 0.5, q1 = 1, r1 = 1;
+        gyrf_estimator *c = NULL;
+        allocations = 0;
+        counting = 1;
+        assert_int_equal(gyrf_create(&c, GYRF_METHOD_PF, 1, &a1, 1, &q1, &r1, 10.0, 0), GYRF_OK);
+        counting = 0;
+        assert_true(allocations > 0);
+        gyrf_destroy(c);
+    }
+    const double a[3] = {0.5235, -0.2411, 0.05}, q[3] = {45, 1, 2}, r[3] = {0.3, 1, 0.5};
+    const double coef[9] = {a[0], a[1], a[2], 0.9, 0, 0, 0.2, 0.1, 0};
+    for (int m = 0; m <= 4; ++m) {
+        gyrf_estimator *g = NULL;
+        assert_int_equal(gyrf_create(&g, (gyrf_method)m, 3, coef, 3, q, r, 100.0, 0), GYRF_OK);
+        if (m >= GYRF_METHOD_PF) {
+            assert_int_equal(gyrf_set_param(g, GYRF_PARAM_PARTICLES, 500), GYRF_OK);
+            assert_int_equal(gyrf_set_param(g, GYRF_PARAM_ESS_THRESHOLD, 1.0), GYRF_OK); /* resample every step */
+        }
+        double y[3], block[300], out[300];
+        for (int i = 0; i < 300; ++i)
+            block[i] = sin(0.1 * i);
+        gyrf_state s;
+        s.struct_size = sizeof s;
+        allocations = 0;
+        counting = 1;
+        for (int k = 0; k < 200; ++k) {
+            y[0] = sin(0.05 * k);
+            y[1] = cos(0.03 * k);
+            y[2] = 0.1 * k;
+            /* every 50th sample after a gap of 3 periods: the dropout path too */
+            const double t = 0.01 * k + (k >= 100 ? 0.03 : 0.0);
+            if (gyrf_push_sample(g, t, y) != GYRF_OK)
+                break;
+            gyrf_estimate(g, 1, &s);
+        }
+        gyrf_push_block(g, block, 100, out);
+        counting = 0;
+        printf("# %s: %ld allocations in 300 samples\n", gyrf_method_name((gyrf_method)m), allocations);
+        assert_int_equal(allocations, 0);
+        assert_true(s.samples == 200 && s.gap_steps == 3);
+        gyrf_destroy(g);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_no_allocation_per_sample),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
