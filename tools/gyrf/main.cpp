@@ -1,5 +1,6 @@
 // gyrf: command-line front end of libgyrf. It uses only the installed C API.
 #include "allan.hpp"
+#include "estimate_cmds.hpp"
 #include "identify.hpp"
 
 #include <gyrf/gyrf.h>
@@ -18,6 +19,7 @@ int main(int argc, char **argv)
     int exit_status = 0;
     gyrf_tool::add_identify_command(app, &exit_status);
     gyrf_tool::add_allan_command(app, &exit_status);
+    gyrf_tool::add_estimator_commands(app, &exit_status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp &e) {

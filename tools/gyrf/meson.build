@@ -4,8 +4,8 @@ zlib_dep = dependency('zlib', required: get_option('tool'))
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found()
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'input.cpp',
-    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep],
+    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp',
+    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, dependency('threads')],
     install: true)
 endif
 
