@@ -5,3 +5,9 @@ if benchmark_dep.found()
     cpp_args: ['-O3'],
     install: false)
 endif
+if benchmark_dep.found()
+  bench_estimators = executable('bench-estimators', 'bench_estimators.cpp',
+    dependencies: [gyrf_dep, benchmark_dep],
+    cpp_args: ['-O3'],
+    install: false)
+endif

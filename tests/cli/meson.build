@@ -6,3 +6,7 @@ test('cli-allan', find_program('bash'),
   args: [files('test-allan.sh'), gyrf_exe, meson.project_source_root() / '..' / 'shared',
          find_program('/usr/bin/python3', 'python3').full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
+test('cli-estimators', find_program('bash'),
+  args: [files('test-estimators.sh'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures',
+         find_program('/usr/bin/python3', 'python3').full_path()],
+  protocol: 'tap', suite: 'cli', timeout: 300)

@@ -1,0 +1,73 @@
+#!/bin/bash
+# `gyrf simulate`, `gyrf filter`, `gyrf mc` through their command lines. TAP.
+# usage: test-estimators.sh GYRF FIXTURE_DIR PYTHON
+set -u
+gyrf=$1; fixtures=$2; python=$3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+n=0; failed=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+not_ok() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+expect_fail() {
+    local desc=$1 want=$2 pattern=$3; shift 3
+    "$gyrf" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+    local got=$?
+    if [ "$got" -eq "$want" ] && grep -qE -- "$pattern" "$tmp/err"; then ok "$desc"
+    else not_ok "$desc" "exit $got (want $want)" "stderr: $(cat "$tmp/err")"; fi
+}
+
+"$gyrf" simulate --n 1000 --q 2 --r 0.5 --seed 4 > "$tmp/a.csv"
+"$gyrf" simulate --n 1000 --q 2 --r 0.5 --seed 4 > "$tmp/b.csv"
+"$gyrf" simulate --n 1000 --q 2 --r 0.5 --seed 5 > "$tmp/c.csv"
+if head -n 1 "$tmp/a.csv" | grep -qx "t,truth,measurement" && [ "$(wc -l < "$tmp/a.csv")" -eq 1001 ] &&
+   cmp -s "$tmp/a.csv" "$tmp/b.csv" && ! cmp -s "$tmp/a.csv" "$tmp/c.csv"; then ok "simulate: header, rows, seed"; else not_ok "simulate: header, rows, seed"; fi
+# Sample statistics of the simulated AR(2): var(y - truth) ~ r, truth variance ~ gamma_0 (closed form).
+if "$python" - "$tmp/a.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+z = [float(r["truth"]) for r in rows]; y = [float(r["measurement"]) for r in rows]
+a1, a2, q, r = 0.5235, -0.2411, 2.0, 0.5
+g0 = (1 - a2) * q / ((1 + a2) * ((1 - a2) ** 2 - a1 ** 2))
+vz = sum(v * v for v in z) / len(z); vv = sum((b - a) ** 2 for a, b in zip(z, y)) / len(z)
+sys.exit(0 if abs(vz / g0 - 1) < 0.15 and abs(vv / r - 1) < 0.15 else 1)
+PY
+then ok "simulate: variances match the model"; else not_ok "simulate: variances match the model"; fi
+
+# filter --method kf with the true model equals statsmodels' Kalman filter (fixture) to 1e-10.
+"$gyrf" filter "$fixtures/ar2_noise.csv" --column y --rate 10 --method kf --ar 0.5235,-0.2411 --q 1 --r 0.5 --detrend none > "$tmp/kf.csv"
+if "$python" - "$tmp/kf.csv" "$fixtures/ar2_noise_kf.csv" <<'PY'
+import csv, sys
+ours = list(csv.DictReader(open(sys.argv[1]))); ref = list(csv.DictReader(open(sys.argv[2])))
+assert len(ours) == len(ref) == 5000
+worst = max(max(abs(float(o["estimate"]) - float(r["z_filtered"])), abs(float(o["std"]) - float(r["z_sd"]))) for o, r in zip(ours, ref))
+sys.exit(0 if worst < 1e-10 else 1)
+PY
+then ok "filter kf equals the statsmodels Kalman filter"; else not_ok "filter kf equals the statsmodels Kalman filter" "$(head -3 "$tmp/kf.csv")"; fi
+if head -n 1 "$tmp/kf.csv" | grep -qx "t,measurement,estimate,std"; then ok "filter: CSV header"; else not_ok "filter: CSV header"; fi
+"$gyrf" filter "$fixtures/ar2_noise.csv" --column y --rate 10 --method rpf --particles 300 --seed 2 > "$tmp/rpf.csv" 2>"$tmp/err"
+if grep -q "model by ML: AR(" "$tmp/err" && [ "$(wc -l < "$tmp/rpf.csv")" -eq 5001 ]; then ok "filter: model identified by ML by default"; else not_ok "filter: model identified by ML by default" "$(cat "$tmp/err")"; fi
+
+"$gyrf" mc --runs 4 --n 500 --particles 30,60 --methods kf,ukf,pf,rpf,opf --json --quiet > "$tmp/mc.json"
+if "$python" - "$tmp/mc.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+r = j["rmse"]; s = j["seconds"]
+ok = set(r) == {"kf", "ukf", "pf", "rpf", "opf"} and set(r["pf"]) == {"30", "60"} and set(s["rpf"]) == {"30", "60"}
+ok = ok and abs(r["kf"] - r["ukf"]) < 1e-9 * r["kf"] and all(r[m][k] >= 0.99 * r["kf"] for m in ("pf", "rpf", "opf") for k in ("30", "60"))
+ok = ok and j["settings"]["runs"] == 4 and j["settings"]["n"] == 500
+sys.exit(0 if ok else 1)
+PY
+then ok "mc: JSON shape, UKF = KF, no filter below the KF bound"; else not_ok "mc: JSON shape" "$(head -c 600 "$tmp/mc.json")"; fi
+"$gyrf" mc --runs 3 --n 300 --particles 20 --methods pf --json --quiet > "$tmp/m1.json"
+"$gyrf" mc --runs 3 --n 300 --particles 20 --methods pf --json --quiet > "$tmp/m2.json"
+if "$python" -c "import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); sys.exit(0 if a['rmse']==b['rmse'] else 1)" "$tmp/m1.json" "$tmp/m2.json"; then ok "mc: deterministic for a seed"; else not_ok "mc: deterministic for a seed"; fi
+
+expect_fail "unknown method" 2 "method" filter "$fixtures/ar2_noise.csv" --rate 10 --method foo
+expect_fail "mc: unknown method" 2 'unknown method "abc"' mc --runs 1 --n 10 --methods kf,abc
+expect_fail "non-stationary model" 2 "stationary" mc --runs 1 --n 10 --ar 1.2,0.1
+expect_fail "negative variance" 2 "q" filter "$fixtures/ar2_noise.csv" --rate 10 --ar 0.5 --q -1 --r 1
+printf 'y\n1\n2\nnan\n' > "$tmp/nan.csv"
+expect_fail "NaN sample names the line" 2 "nan.csv:4: not a finite number" filter "$tmp/nan.csv" --rate 10 --ar 0.5 --q 1 --r 1
+expect_fail "missing file" 2 "cannot open" filter "$tmp/none.csv" --rate 10
+
+echo "1..$n"
+[ "$failed" -eq 0 ]
