@@ -30,13 +30,39 @@ double epanechnikov_bandwidth(int n, std::size_t N)
 
 void epanechnikov_draw(Rng &rng, int n, double *out, double *g)
 {
+    if (n == 1) {
+        // Devroye (1986, p. 237): of three U(-1, 1), return the second if the
+        // third has the largest modulus, else the third; density 3/4 (1 - x^2).
+        const double u1 = 2.0 * rng.uniform() - 1.0, u2 = 2.0 * rng.uniform() - 1.0, u3 = 2.0 * rng.uniform() - 1.0;
+        out[0] = (std::abs(u3) >= std::abs(u2) && std::abs(u3) >= std::abs(u1)) ? u2 : u3;
+        return;
+    }
+    if (n == 2) {
+        // Polar form: a uniform direction (a point of the unit disk by
+        // rejection, normalised: cheaper than sin/cos) and r^2 ~ Beta(1, 2),
+        // i.e. r^2 = 1 - sqrt(U) (density of r: 4 r (1 - r^2) on [0, 1]).
+        double u, v, s2;
+        do {
+            u = 2.0 * rng.uniform() - 1.0;
+            v = 2.0 * rng.uniform() - 1.0;
+            s2 = u * u + v * v;
+        } while (s2 >= 1.0 || s2 == 0.0);
+        const double r = std::sqrt(1.0 - std::sqrt(rng.uniform())) / std::sqrt(s2);
+        out[0] = r * u;
+        out[1] = r * v;
+        return;
+    }
     const int m = n + 2;
     double norm2 = 0.0;
     for (int i = 0; i < m; ++i) {
         g[i] = rng.normal();
         norm2 += g[i] * g[i];
     }
-    const double radius = std::pow(rng.uniform_open0(), 1.0 / m) / std::sqrt(norm2);
+    // Radius U^(1/m) of a uniform point in the m-ball; sqrt/cbrt for the
+    // common small m (p = 1, 2: m = 3, 4) are much cheaper than pow.
+    const double u = rng.uniform_open0();
+    const double root = m == 3 ? std::cbrt(u) : m == 4 ? std::sqrt(std::sqrt(u)) : std::pow(u, 1.0 / m);
+    const double radius = root / std::sqrt(norm2);
     for (int i = 0; i < n; ++i)
         out[i] = g[i] * radius;
 }
@@ -302,7 +328,7 @@ private:
         double sq = 0.0, mean = 0.0;
         for (std::size_t j = 0; j < N_; ++j) {
             w_[j] /= sum;
-            logw_[j] = std::log(w_[j]); // keep the log weights normalised (bounded range)
+            logw_[j] -= mx; // keep the log weights bounded (max 0) without a log per particle
             sq += w_[j] * w_[j];
             mean += w_[j] * X_(0, static_cast<Eigen::Index>(j));
         }
@@ -320,18 +346,38 @@ private:
         if (method_ == FilterMethod::rpf) {
             // Empirical covariance S_k of the weighted particles and D_k D_k^T = S_k
             // (method paper, section 2.3, steps 4-6).
-            mean_x_.setZero();
+            // Plain loops: Eigen's dynamic-size expressions cost more than the
+            // arithmetic for p = 2 and N particles per step.
+            const double *X = X_.data();
+            double *mu = mean_x_.data();
+            for (Eigen::Index i = 0; i < p_; ++i)
+                mu[i] = 0.0;
             for (std::size_t j = 0; j < N_; ++j)
-                mean_x_ += w_[j] * X_.col(static_cast<Eigen::Index>(j));
+                for (Eigen::Index i = 0; i < p_; ++i)
+                    mu[i] += w_[j] * X[j * static_cast<std::size_t>(p_) + static_cast<std::size_t>(i)];
             S_.setZero();
+            double *S = S_.data();
             for (std::size_t j = 0; j < N_; ++j) {
-                dv_ = X_.col(static_cast<Eigen::Index>(j)) - mean_x_;
-                S_.noalias() += w_[j] * dv_ * dv_.transpose();
+                const double *x = X + j * static_cast<std::size_t>(p_);
+                for (Eigen::Index a = 0; a < p_; ++a) {
+                    const double da = w_[j] * (x[a] - mu[a]);
+                    for (Eigen::Index b = 0; b <= a; ++b)
+                        S[a + b * p_] += da * (x[b] - mu[b]);
+                }
             }
+            for (Eigen::Index a = 0; a < p_; ++a)
+                for (Eigen::Index b = 0; b < a; ++b)
+                    S[b + a * p_] = S[a + b * p_];
         }
         resample(s_.resampler, w_.data(), N_, rng_, anc_.data(), scratch_.data());
-        for (std::size_t j = 0; j < N_; ++j)
-            Xn_.col(static_cast<Eigen::Index>(j)) = X_.col(static_cast<Eigen::Index>(anc_[j]));
+        {
+            const auto p = static_cast<std::size_t>(p_);
+            const double *src = X_.data();
+            double *dst = Xn_.data();
+            for (std::size_t j = 0; j < N_; ++j)
+                for (std::size_t i = 0; i < p; ++i)
+                    dst[j * p + i] = src[anc_[j] * p + i];
+        }
         X_.swap(Xn_);
         if (method_ == FilterMethod::rpf)
             jitter();

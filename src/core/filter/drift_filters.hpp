@@ -58,9 +58,10 @@ Eigen::MatrixXd prior_covariance(const DriftModel &m);
 double epanechnikov_bandwidth(int n, std::size_t N);
 
 // One draw from the Epanechnikov kernel on the unit ball of dimension n,
-// K(x) ~ (1 - |x|^2): the first n coordinates of a uniform point of the unit
-// (n+2)-ball (that projection has exactly this density). Covariance I/(n+4).
-// scratch: n + 2 doubles.
+// K(x) ~ (1 - |x|^2), covariance I/(n+4): for n = 1 Devroye's three-uniform
+// rule, for n = 2 the polar form, otherwise the first n coordinates of a
+// uniform point of the unit (n+2)-ball (that projection has exactly this
+// density). scratch: n + 2 doubles.
 void epanechnikov_draw(Rng &rng, int n, double *out, double *scratch);
 
 std::unique_ptr<DriftFilter> make_drift_filter(FilterMethod method, const DriftModel &model,
