@@ -146,6 +146,37 @@ static void test_jitter_covariance_is_h2_S_over_n_plus_4(void **)
     assert_true((C - want).cwiseAbs().maxCoeff() < 0.02 * want.cwiseAbs().maxCoeff());
 }
 
+static void test_normal_generator(void **)
+{
+    // Ziggurat normals: moments and tail probabilities of N(0, 1) over 2e6 draws
+    // (tolerances 5 standard errors).
+    Rng rng(2024);
+    const int n = 2000000;
+    double s1 = 0, s2 = 0, s3 = 0, s4 = 0;
+    int beyond2 = 0, beyond3 = 0, beyond_r = 0;
+    for (int i = 0; i < n; ++i) {
+        const double z = rng.normal();
+        s1 += z;
+        s2 += z * z;
+        s3 += z * z * z;
+        s4 += z * z * z * z;
+        beyond2 += std::abs(z) > 2.0;
+        beyond3 += std::abs(z) > 3.0;
+        beyond_r += std::abs(z) > 3.442619855899;
+    }
+    const double dn = n;
+    assert_true(std::abs(s1 / dn) < 5.0 / std::sqrt(dn));
+    assert_true(std::abs(s2 / dn - 1.0) < 5.0 * std::sqrt(2.0 / dn));
+    assert_true(std::abs(s3 / dn) < 5.0 * std::sqrt(15.0 / dn));
+    assert_true(std::abs(s4 / dn - 3.0) < 5.0 * std::sqrt(96.0 / dn));
+    auto check_tail = [&](int count, double p) { // P(|Z| > t), binomial tolerance
+        assert_true(std::abs(count / dn - p) < 5.0 * std::sqrt(p * (1 - p) / dn));
+    };
+    check_tail(beyond2, 0.04550026389635842);
+    check_tail(beyond3, 0.002699796063260207);
+    check_tail(beyond_r, 5.761e-4); // the ziggurat's tail branch: 2 (1 - Phi(3.4426))
+}
+
 static void test_bandwidth_constant(void **)
 {
     // n = 1: A = (8 * 5 * 2 sqrt(pi) / 2)^(1/5) = 2.3449, the Epanechnikov
@@ -162,6 +193,7 @@ int main()
         cmocka_unit_test(test_epanechnikov_covariance),
         cmocka_unit_test(test_jitter_covariance_is_h2_S_over_n_plus_4),
         cmocka_unit_test(test_bandwidth_constant),
+        cmocka_unit_test(test_normal_generator),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

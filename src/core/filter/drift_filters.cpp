@@ -123,102 +123,141 @@ private:
 };
 
 // ---- unscented Kalman filter, scaled sigma points (Julier 2002; Wan & van der Merwe 2000) ----
+// Plain arrays and loops: for the small p of drift models, Eigen's dynamic-size
+// machinery costs more than the arithmetic (measured: 2x per sample).
 class Unscented final : public DriftFilter {
 public:
-    Unscented(const DriftModel &m, const UkfSettings &s) : m_(m), n_(m.a.size())
+    Unscented(const DriftModel &m, const UkfSettings &s) : m_(m), n_(static_cast<std::size_t>(m.a.size()))
     {
         const double n = static_cast<double>(n_);
         const double lambda = s.alpha * s.alpha * (n + s.kappa) - n;
         c_ = n + lambda;
-        wm0_ = lambda / c_;
-        wc0_ = wm0_ + (1.0 - s.alpha * s.alpha + s.beta);
+        wc0_ = lambda / c_ + (1.0 - s.alpha * s.alpha + s.beta);
         wi_ = 1.0 / (2.0 * c_);
-        P0_ = prior_covariance(m);
-        x_.resize(n_);
-        P_.resize(n_, n_);
-        S_.resize(n_, n_);
-        L_.resize(n_, n_);
-        X_.resize(n_, 2 * n_ + 1);
-        Y_.resize(2 * n_ + 1);
-        dx_.resize(n_);
-        Pxy_.resize(n_);
-        llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
+        const Eigen::MatrixXd P0 = prior_covariance(m);
+        P0_.assign(P0.data(), P0.data() + n_ * n_);
+        x_.assign(n_, 0.0);
+        P_.assign(n_ * n_, 0.0);
+        L_.assign(n_ * n_, 0.0);
+        X_.assign(n_ * (2 * n_ + 1), 0.0);
+        pxy_.assign(n_, 0.0);
         reset();
     }
     void reset() override
     {
-        x_.setZero();
+        std::fill(x_.begin(), x_.end(), 0.0);
         P_ = P0_;
     }
     void predict() override
     {
         sigma_points();
-        // Propagate through the (linear) state model; then mean and covariance.
-        for (Eigen::Index k = 0; k < X_.cols(); ++k) {
-            const double z = m_.a.dot(X_.col(k));
-            for (Eigen::Index i = n_ - 1; i >= 1; --i)
-                X_(i, k) = X_(i - 1, k);
-            X_(0, k) = z;
+        const std::size_t n = n_, cols = 2 * n_ + 1;
+        for (std::size_t k = 0; k < cols; ++k) { // propagate through the (linear) state model
+            double *c = &X_[k * n];
+            double z = 0.0;
+            for (std::size_t i = 0; i < n; ++i)
+                z += m_.a[static_cast<Eigen::Index>(i)] * c[i];
+            for (std::size_t i = n - 1; i >= 1; --i)
+                c[i] = c[i - 1];
+            c[0] = z;
         }
-        // Mean as X_0 + sum_k W_k (X_k - X_0) (the weights sum to 1): the same
-        // value without the cancellation of W_0 ~ -1/alpha^2 against the rest.
-        x_ = X_.col(0);
-        for (Eigen::Index k = 1; k < X_.cols(); ++k)
-            x_ += wi_ * (X_.col(k) - X_.col(0));
-        dx_ = X_.col(0) - x_;
-        P_.noalias() = wc0_ * dx_ * dx_.transpose();
-        for (Eigen::Index k = 1; k < X_.cols(); ++k) {
-            dx_ = X_.col(k) - x_;
-            P_.noalias() += wi_ * dx_ * dx_.transpose();
+        // Mean as X_0 + sum_k W_k (X_k - X_0) (the weights sum to 1): no
+        // cancellation of W_0 ~ -1/alpha^2 against the rest.
+        for (std::size_t i = 0; i < n; ++i) {
+            double acc = 0.0;
+            for (std::size_t k = 1; k < cols; ++k)
+                acc += X_[k * n + i] - X_[i];
+            x_[i] = X_[i] + wi_ * acc;
         }
-        P_(0, 0) += m_.var_w;
+        std::fill(P_.begin(), P_.end(), 0.0);
+        for (std::size_t k = 0; k < cols; ++k) {
+            const double w = k == 0 ? wc0_ : wi_;
+            const double *c = &X_[k * n];
+            for (std::size_t a = 0; a < n; ++a) {
+                const double da = w * (c[a] - x_[a]);
+                for (std::size_t b = 0; b < n; ++b)
+                    P_[a + b * n] += da * (c[b] - x_[b]);
+            }
+        }
+        P_[0] += m_.var_w;
     }
     void step(double y) override
     {
         predict();
         sigma_points();
+        const std::size_t n = n_, cols = 2 * n_ + 1;
         // Measurement y = x[0] + v through the sigma points.
-        double yhat = X_(0, 0);
-        for (Eigen::Index k = 1; k < X_.cols(); ++k)
-            yhat += wi_ * (X_(0, k) - X_(0, 0));
+        double acc = 0.0;
+        for (std::size_t k = 1; k < cols; ++k)
+            acc += X_[k * n] - X_[0];
+        const double yhat = X_[0] + wi_ * acc;
         double Pyy = m_.var_v;
-        Pxy_.setZero();
-        for (Eigen::Index k = 0; k < X_.cols(); ++k) {
+        std::fill(pxy_.begin(), pxy_.end(), 0.0);
+        for (std::size_t k = 0; k < cols; ++k) {
             const double w = k == 0 ? wc0_ : wi_;
-            const double dy = X_(0, k) - yhat;
+            const double *c = &X_[k * n];
+            const double dy = c[0] - yhat;
             Pyy += w * dy * dy;
-            Pxy_ += w * dy * (X_.col(k) - x_);
+            for (std::size_t i = 0; i < n; ++i)
+                pxy_[i] += w * dy * (c[i] - x_[i]);
         }
-        x_ += Pxy_ * ((y - yhat) / Pyy);
-        dx_ = Pxy_ / Pyy;
-        P_.noalias() -= dx_ * Pxy_.transpose();
+        const double e = (y - yhat) / Pyy;
+        for (std::size_t i = 0; i < n; ++i)
+            x_[i] += pxy_[i] * e;
+        for (std::size_t a = 0; a < n; ++a)
+            for (std::size_t b = 0; b < n; ++b)
+                P_[a + b * n] -= pxy_[a] * pxy_[b] / Pyy;
     }
     double mean() const override { return x_[0]; }
-    double stddev() const override { return std::sqrt(std::max(P_(0, 0), 0.0)); }
+    double stddev() const override { return std::sqrt(std::max(P_[0], 0.0)); }
 
 private:
+    // Cholesky P = L L^T (column-major, lower). Returns false if not positive definite.
+    bool cholesky(double jitter)
+    {
+        const std::size_t n = n_;
+        for (std::size_t j = 0; j < n; ++j) {
+            double d = P_[j + j * n] + jitter;
+            for (std::size_t k = 0; k < j; ++k)
+                d -= L_[j + k * n] * L_[j + k * n];
+            if (!(d > 0.0))
+                return false;
+            const double ljj = std::sqrt(d);
+            L_[j + j * n] = ljj;
+            for (std::size_t i = j + 1; i < n; ++i) {
+                double v = P_[i + j * n];
+                for (std::size_t k = 0; k < j; ++k)
+                    v -= L_[i + k * n] * L_[j + k * n];
+                L_[i + j * n] = v / ljj;
+            }
+            for (std::size_t i = 0; i < j; ++i)
+                L_[i + j * n] = 0.0;
+        }
+        return true;
+    }
     void sigma_points()
     {
-        S_ = P_;
-        llt_.compute(S_);
-        if (llt_.info() != Eigen::Success) { // numerically semi-definite: tiny jitter keeps it usable
-            S_.diagonal().array() += 1e-12 * std::max(P_.diagonal().maxCoeff(), 1e-300);
-            llt_.compute(S_);
+        if (!cholesky(0.0)) { // numerically semi-definite: a tiny jitter keeps it usable
+            double mx = 0.0;
+            for (std::size_t i = 0; i < n_; ++i)
+                mx = std::max(mx, P_[i + i * n_]);
+            if (!cholesky(1e-12 * std::max(mx, 1e-300)))
+                std::fill(L_.begin(), L_.end(), 0.0);
         }
-        L_ = llt_.matrixL(); // into the preallocated matrix: no temporary
         const double sc = std::sqrt(c_);
-        X_.col(0) = x_;
-        for (Eigen::Index i = 0; i < n_; ++i) {
-            X_.col(1 + i) = x_ + sc * L_.col(i);
-            X_.col(1 + n_ + i) = x_ - sc * L_.col(i);
-        }
+        const std::size_t n = n_;
+        for (std::size_t i = 0; i < n; ++i)
+            X_[i] = x_[i];
+        for (std::size_t j = 0; j < n; ++j)
+            for (std::size_t i = 0; i < n; ++i) {
+                X_[(1 + j) * n + i] = x_[i] + sc * L_[i + j * n];
+                X_[(1 + n + j) * n + i] = x_[i] - sc * L_[i + j * n];
+            }
     }
     DriftModel m_;
-    Eigen::Index n_;
-    double c_ = 0, wm0_ = 0, wc0_ = 0, wi_ = 0;
-    Eigen::VectorXd x_, Y_, dx_, Pxy_;
-    Eigen::MatrixXd P_, P0_, S_, X_, L_;
-    Eigen::LLT<Eigen::MatrixXd> llt_;
+    std::size_t n_;
+    double c_ = 0, wc0_ = 0, wi_ = 0;
+    std::vector<double> x_, P_, P0_, L_, X_, pxy_;
 };
 
 // ---- particle filters: SIR with the prior proposal (PF), regularized (RPF),

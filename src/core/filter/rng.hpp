@@ -5,6 +5,7 @@
 // distributions are implementation-defined.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -41,8 +42,35 @@ public:
     double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
     // Uniform on (0, 1]: safe for log.
     double uniform_open0() { return (static_cast<double>(next() >> 11) + 1.0) * 0x1.0p-53; }
-    // Standard normal, Marsaglia's polar method (two variates per accepted pair).
+    // Standard normal by the ziggurat method (Marsaglia & Tsang 2000, 128
+    // layers), in the double-precision form of Doornik (2005, "An improved
+    // ziggurat method"): layer index and abscissa from separate bits of one
+    // 64-bit draw. About 99 % of draws cost one multiply and one compare.
     double normal()
+    {
+        const Ziggurat &z = ziggurat();
+        for (;;) {
+            const std::uint64_t bits = next();
+            const unsigned i = static_cast<unsigned>(bits & 127u);
+            const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0; // (-1, 1)
+            const double x = u * z.x[i];
+            if (std::abs(u) < z.ratio[i])
+                return x; // inside the layer's rectangle below the curve
+            if (i == 0) { // base layer beyond r: the tail, Marsaglia (1964)
+                double a, b;
+                do {
+                    a = -std::log(uniform_open0()) / kR;
+                    b = -std::log(uniform_open0());
+                } while (2.0 * b < a * a);
+                return u < 0.0 ? -(kR + a) : kR + a;
+            }
+            const double f_lo = z.f[i], f_hi = z.f[i + 1];
+            if (f_lo + uniform() * (f_hi - f_lo) < std::exp(-0.5 * x * x))
+                return x;
+        }
+    }
+    // Standard normal, Marsaglia's polar method (two variates per accepted pair).
+    double normal_polar()
     {
         if (has_spare_) {
             has_spare_ = false;
@@ -63,6 +91,30 @@ public:
     double exponential() { return -std::log(uniform_open0()); }
 
 private:
+    static constexpr double kR = 3.442619855899;            // Marsaglia & Tsang (2000), 128 layers
+    static constexpr double kV = 9.91256303526217e-3;       // area of each layer
+    struct Ziggurat {
+        std::array<double, 129> x{}; // x[0] = v / f(r), x[1] = r, ..., x[128] = 0
+        std::array<double, 129> f{}; // f(x[i]) = exp(-x[i]^2 / 2)
+        std::array<double, 128> ratio{};
+        Ziggurat()
+        {
+            x[0] = kV / std::exp(-0.5 * kR * kR);
+            x[1] = kR;
+            for (int i = 1; i < 127; ++i)
+                x[i + 1] = std::sqrt(-2.0 * std::log(kV / x[i] + std::exp(-0.5 * x[i] * x[i])));
+            x[128] = 0.0;
+            for (int i = 0; i <= 128; ++i)
+                f[i] = std::exp(-0.5 * x[i] * x[i]);
+            for (int i = 0; i < 128; ++i)
+                ratio[i] = x[i + 1] / x[i];
+        }
+    };
+    static const Ziggurat &ziggurat()
+    {
+        static const Ziggurat table; // immutable after construction (thread-safe init)
+        return table;
+    }
     static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
     std::uint64_t s_[4];
     double spare_ = 0.0;
