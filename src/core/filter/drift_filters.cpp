@@ -311,6 +311,7 @@ public:
     void step(double y) override
     {
         const double r = m_.var_v, q = m_.var_w;
+        double mx = -std::numeric_limits<double>::infinity();
         if (method_ == FilterMethod::opf) {
             // Locally optimal proposal p(x_k | x_{k-1}, y_k): z ~ N((mu r + y q)/(q + r), q r/(q + r)),
             // weight update p(y_k | x_{k-1}) = N(y; mu, q + r) (Doucet, Godsill & Andrieu 2000, sec. II.D).
@@ -320,6 +321,7 @@ public:
                 const double mu = dot(x);
                 const double e = y - mu;
                 logw_[j] -= e * e * inv2s;
+                mx = std::max(mx, logw_[j]);
                 shift_in(x, (mu * r + y * q) / s + sd * rng_.normal());
             }
         } else {
@@ -330,9 +332,10 @@ public:
                 shift_in(x, z);
                 const double e = y - z;
                 logw_[j] -= e * e * inv2r; // log-domain weights: no underflow at any var_v
+                mx = std::max(mx, logw_[j]);
             }
         }
-        normalise();
+        normalise(mx);
         if (ess_ < s_.ess_threshold * static_cast<double>(N_) || s_.ess_threshold >= 1.0)
             resample_step();
     }
@@ -353,35 +356,42 @@ private:
             x[i] = x[i - 1];
         x[0] = z;
     }
-    // Normalised weights, ESS = 1 / sum w^2, weighted mean and sd of z (eq. 8-9).
-    void normalise()
+    // One pass: w_j = exp(logw_j - max) (max over the particles, tracked by
+    // the caller's loop or found here), the log weights shifted to max 0 so
+    // they stay bounded, and the sums for ESS = (sum w)^2 / sum w^2 and the
+    // weighted mean and sd of z (eq. 8-9). w_ is left unnormalised; the sum is
+    // kept for resampling.
+    void normalise(double mx = std::numeric_limits<double>::quiet_NaN())
     {
-        double mx = -std::numeric_limits<double>::infinity();
-        for (double l : logw_)
-            mx = std::max(mx, l);
-        double sum = 0.0;
-        for (std::size_t j = 0; j < N_; ++j) {
-            w_[j] = std::exp(logw_[j] - mx);
-            sum += w_[j];
+        if (std::isnan(mx)) {
+            mx = -std::numeric_limits<double>::infinity();
+            for (double l : logw_)
+                mx = std::max(mx, l);
         }
-        double sq = 0.0, mean = 0.0;
+        const auto p = static_cast<std::size_t>(p_);
+        const double *X = X_.data();
+        double sum = 0.0, sq = 0.0, m1 = 0.0, m2 = 0.0;
         for (std::size_t j = 0; j < N_; ++j) {
-            w_[j] /= sum;
-            logw_[j] -= mx; // keep the log weights bounded (max 0) without a log per particle
-            sq += w_[j] * w_[j];
-            mean += w_[j] * X_(0, static_cast<Eigen::Index>(j));
+            const double l = logw_[j] - mx;
+            logw_[j] = l;
+            const double w = std::exp(l);
+            w_[j] = w;
+            const double z = X[j * p];
+            sum += w;
+            sq += w * w;
+            m1 += w * z;
+            m2 += w * z * z;
         }
-        double var = 0.0;
-        for (std::size_t j = 0; j < N_; ++j) {
-            const double d = X_(0, static_cast<Eigen::Index>(j)) - mean;
-            var += w_[j] * d * d;
-        }
-        ess_ = 1.0 / sq;
-        mean_ = mean;
-        sd_ = std::sqrt(var);
+        wsum_ = sum;
+        ess_ = sum * sum / sq;
+        mean_ = m1 / sum;
+        sd_ = std::sqrt(std::max(m2 / sum - mean_ * mean_, 0.0));
     }
     void resample_step()
     {
+        const double inv = 1.0 / wsum_;
+        for (std::size_t j = 0; j < N_; ++j)
+            w_[j] *= inv;
         if (method_ == FilterMethod::rpf) {
             // Empirical covariance S_k of the weighted particles and D_k D_k^T = S_k
             // (method paper, section 2.3, steps 4-6).
@@ -420,8 +430,7 @@ private:
         X_.swap(Xn_);
         if (method_ == FilterMethod::rpf)
             jitter();
-        std::fill(logw_.begin(), logw_.end(), -std::log(static_cast<double>(N_)));
-        std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(N_));
+        std::fill(logw_.begin(), logw_.end(), 0.0); // uniform weights (log 1, max 0)
         ++resamples_;
     }
     void jitter()
@@ -467,7 +476,7 @@ private:
     std::vector<double> logw_, w_, scratch_, eps_, gauss_;
     std::vector<std::size_t> anc_;
     Eigen::LLT<Eigen::MatrixXd> llt_;
-    double h_ = 0, sq_w_ = 0, mean_ = 0, sd_ = 0;
+    double h_ = 0, sq_w_ = 0, mean_ = 0, sd_ = 0, wsum_ = 1.0;
 };
 
 } // namespace
