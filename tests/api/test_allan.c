@@ -14,20 +14,7 @@
 
 #include <gyrf/gyrf.h>
 
-/* splitmix64 + Box-Muller: a small, independent Gaussian source for the tests. */
-static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
-static double uniform01(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
-}
-static double gauss(void)
-{
-    return sqrt(-2.0 * log(uniform01())) * cos(6.283185307179586 * uniform01());
-}
+#include "testrng.h"
 
 static gyrf_allan *analyse(const double *y, size_t n, double rate, gyrf_allan_taus taus)
 {
@@ -172,6 +159,7 @@ static void test_stream_equals_batch(void **state)
 {
     (void)state;
     const size_t n = 1000000;
+    rng_state = 4u;
     double *y = malloc(n * sizeof *y), w = 0.0;
     for (size_t i = 0; i < n; ++i) {
         w += 1e-4 * gauss();
@@ -228,6 +216,7 @@ static void test_tau_sets(void **state)
 {
     (void)state;
     double y[1000];
+    rng_state = 5u;
     for (int i = 0; i < 1000; ++i)
         y[i] = gauss();
     double af[1000];
@@ -270,6 +259,7 @@ static void test_bad_input(void **state)
     gyrf_allan *a = NULL;
     assert_int_equal(gyrf_allan_create(&a), GYRF_OK);
     double y[100];
+    rng_state = 6u;
     for (int i = 0; i < 100; ++i)
         y[i] = gauss();
     assert_int_equal(gyrf_allan_compute(a, y, 2, 10.0), GYRF_E_NOT_ENOUGH_DATA);

@@ -16,16 +16,7 @@
 
 #include "fixture.h"
 
-static uint64_t rng_state;
-static double uniform01(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
-}
-static double gauss(void) { return sqrt(-2.0 * log(uniform01())) * cos(6.283185307179586 * uniform01()); }
+#include "testrng.h"
 
 static const double kA[2] = {0.5235, -0.2411}; /* the method paper's AR(2), eq. 11 */
 

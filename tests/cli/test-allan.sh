@@ -5,9 +5,7 @@
 set -u
 gyrf=$1; shared=$2; python=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-n=0; failed=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-not_ok() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+. "$(dirname "$0")/tap.sh"
 check() { # check DESC PYTHON_EXPR ARGS... (runs gyrf allan ARGS --json)
     local desc=$1 expr=$2; shift 2
     if "$gyrf" allan "$@" --json >"$tmp/j.json" 2>"$tmp/err" &&
@@ -16,13 +14,6 @@ check() { # check DESC PYTHON_EXPR ARGS... (runs gyrf allan ARGS --json)
     else
         not_ok "$desc" "stderr: $(cat "$tmp/err")" "json: $(head -c 800 "$tmp/j.json")"
     fi
-}
-expect_fail() {
-    local desc=$1 want=$2 pattern=$3; shift 3
-    "$gyrf" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-    local got=$?
-    if [ "$got" -eq "$want" ] && grep -qE -- "$pattern" "$tmp/err"; then ok "$desc"
-    else not_ok "$desc" "exit $got (want $want)" "stderr: $(cat "$tmp/err")"; fi
 }
 
 nbs=$shared/reference/allan/nbs14
@@ -59,5 +50,4 @@ expect_fail "tau not a multiple of the sample period" 2 "not a multiple" allan "
 expect_fail "bad --ci" 2 "ci" allan "$nbs/nbs14_1000point_freq.txt" --rate 1 --ci 1.5
 expect_fail "all taus too large" 2 "no averaging factor" allan "$nbs/nbs14_1000point_freq.txt" --rate 1 --taus 5000,6000
 
-echo "1..$n"
-[ "$failed" -eq 0 ]
+finish

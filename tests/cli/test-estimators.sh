@@ -4,16 +4,7 @@
 set -u
 gyrf=$1; fixtures=$2; python=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-n=0; failed=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-not_ok() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
-expect_fail() {
-    local desc=$1 want=$2 pattern=$3; shift 3
-    "$gyrf" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-    local got=$?
-    if [ "$got" -eq "$want" ] && grep -qE -- "$pattern" "$tmp/err"; then ok "$desc"
-    else not_ok "$desc" "exit $got (want $want)" "stderr: $(cat "$tmp/err")"; fi
-}
+. "$(dirname "$0")/tap.sh"
 
 "$gyrf" simulate --n 1000 --q 2 --r 0.5 --seed 4 > "$tmp/a.csv"
 "$gyrf" simulate --n 1000 --q 2 --r 0.5 --seed 4 > "$tmp/b.csv"
@@ -69,5 +60,4 @@ printf 'y\n1\n2\nnan\n' > "$tmp/nan.csv"
 expect_fail "NaN sample names the line" 2 "nan.csv:4: not a finite number" filter "$tmp/nan.csv" --rate 10 --ar 0.5 --q 1 --r 1
 expect_fail "missing file" 2 "cannot open" filter "$tmp/none.csv" --rate 10
 
-echo "1..$n"
-[ "$failed" -eq 0 ]
+finish

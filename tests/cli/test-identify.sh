@@ -5,22 +5,8 @@
 set -u
 gyrf=$1; fixtures=$2; python=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-n=0; failed=0
+. "$(dirname "$0")/tap.sh"
 
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-not_ok() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
-
-# expect_fail DESC STATUS PATTERN ARGS...: exit status and a stderr message matching PATTERN.
-expect_fail() {
-    local desc=$1 want=$2 pattern=$3; shift 3
-    "$gyrf" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-    local got=$?
-    if [ "$got" -eq "$want" ] && grep -qE -- "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then
-        ok "$desc"
-    else
-        not_ok "$desc" "exit $got (want $want)" "stderr: $(cat "$tmp/err")" "stdout: $(head -c 300 "$tmp/out")"
-    fi
-}
 
 # json_check DESC PYTHON_EXPR ARGS...: run with --json, evaluate EXPR on j.
 json_check() {
@@ -104,5 +90,4 @@ expect_fail "no subcommand" 2 ""
 { echo "gx"; for i in $(seq 1 300); do echo $((i % 7)); done; echo 900; for i in $(seq 1 300); do echo $((i % 5)); done; } > "$tmp/spike.csv"
 expect_fail "outliers with reject name the line" 2 "first at sample 300 .*\(line 302\)" identify "$tmp/spike.csv" --rate 10 --outliers reject
 
-echo "1..$n"
-[ "$failed" -eq 0 ]
+finish

@@ -150,14 +150,7 @@ int run_allan(const AllanOptions &o)
     configure_taus(a, o.taus, rate);
     const gyrf_status st = gyrf_allan_compute(a.h, series.values.data(), series.values.size(), rate);
     if (st != GYRF_OK) {
-        std::string detail = gyrf_allan_last_error(a.h);
-        const std::string key = "sample ";
-        const std::size_t pos = detail.find(key);
-        if (pos != std::string::npos) {
-            const std::size_t idx = std::stoul(detail.substr(pos + key.size()));
-            if (idx < series.lines.size())
-                detail += " (line " + std::to_string(series.lines[idx]) + ")";
-        }
+        const std::string detail = with_source_line(gyrf_allan_last_error(a.h), "sample ", series);
         throw CommandError{exit_status_of(st), o.file + ": " + gyrf_strerror(st) + ": " + detail};
     }
     const auto tau = get_array(a.h, GYRF_ALLAN_TAU), dev = get_array(a.h, GYRF_ALLAN_DEV),

@@ -44,6 +44,19 @@ int run_command(F &&body)
     }
 }
 
+// A library message that names a sample ("... sample 17 ...") gets the
+// source line of that sample appended: the user knows lines, not indices.
+inline std::string with_source_line(std::string detail, const std::string &key, const Series &series)
+{
+    const std::size_t pos = detail.find(key);
+    if (pos != std::string::npos) {
+        const std::size_t idx = std::stoul(detail.substr(pos + key.size()));
+        if (idx < series.lines.size())
+            detail += " (line " + std::to_string(series.lines[idx]) + ")";
+    }
+    return detail;
+}
+
 // Sample rate from --rate (0 = not given) or the file's preamble.
 inline double resolve_rate(double option_rate, const Series &series)
 {

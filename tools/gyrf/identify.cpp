@@ -125,15 +125,7 @@ int run_identify(const IdentifyOptions &o)
     ar.set(GYRF_AR_PARAM_LJUNG_BOX_LAGS, o.ljung_box_lags);
     const gyrf_status st = gyrf_ar_identify(ar.h, series.values.data(), series.values.size(), rate);
     if (st != GYRF_OK) {
-        std::string detail = gyrf_ar_last_error(ar.h);
-        // The library names sample indices; the user knows lines.
-        const std::string key = "at sample ";
-        const std::size_t pos = detail.find(key);
-        if (pos != std::string::npos) {
-            const std::size_t idx = std::stoul(detail.substr(pos + key.size()));
-            if (idx < series.lines.size())
-                detail += " (line " + std::to_string(series.lines[idx]) + ")";
-        }
+        const std::string detail = with_source_line(gyrf_ar_last_error(ar.h), "at sample ", series);
         throw CommandError{exit_status_of(st), o.file + ": " + gyrf_strerror(st) + ": " + detail};
     }
 

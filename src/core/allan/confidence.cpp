@@ -1,6 +1,7 @@
 #include "allan/confidence.hpp"
 
 #include "util/error.hpp"
+#include "util/hot_loops.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -225,14 +226,9 @@ namespace {
 // everything in streaming passes over the strided samples, no copy, so the
 // identification costs a few reads of the series per tau instead of copies and
 // an L-by-3 least-squares problem.
-#if defined(__x86_64__) && defined(__ELF__) && !defined(__SANITIZE_ADDRESS__)
-#define GYRF_HOT_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define GYRF_HOT_CLONES
-#endif
 
 // sum v, sum t v, sum t^2 v over v_i = x[i m], t_i = (i - c) / h: one of the hot
-// loops (see statistics.cpp on target_clones and the simd pragma).
+// loops (util/hot_loops.hpp).
 GYRF_HOT_CLONES
 void data_moments(const double *x, std::size_t m, std::size_t L, double c, double inv_h, double &r0, double &r1,
                   double &r2)

@@ -1,5 +1,7 @@
 #include "allan/statistics.hpp"
 
+#include "util/hot_loops.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -60,19 +62,8 @@ namespace {
 using Strided = Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<>>;
 
 // Sums of squared second (third) differences x_{i+2m} - 2 x_{i+m} + x_i over
-// i = 0, s, 2s, ... (count terms). Eigen's vectorised reductions (packets and
-// several accumulators) make these the memory-bound loops they should be.
-// The hottest loops of the library (octave OADEV on 1e7 samples runs ~23 of
-// them): compiled twice, for AVX2 and for the baseline ISA, and picked at load
-// time (GCC/Clang target_clones, an ifunc), with the reduction vectorised by
-// an OpenMP simd pragma (-fopenmp-simd: no OpenMP runtime) rather than
-// -ffast-math, so the rest of the code keeps strict IEEE semantics.
-#if defined(__x86_64__) && defined(__ELF__) && !defined(__SANITIZE_ADDRESS__)
-#define GYRF_HOT_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define GYRF_HOT_CLONES
-#endif
-
+// i = 0, s, 2s, ... (count terms): contiguous ones as hot loops (see
+// util/hot_loops.hpp), strided ones through Eigen maps.
 GYRF_HOT_CLONES
 double sum_sq_second_contiguous(const double *x, std::size_t m, std::size_t count)
 {

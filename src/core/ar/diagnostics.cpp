@@ -1,5 +1,6 @@
 #include "ar/diagnostics.hpp"
 
+#include "filter/kalman_ar.hpp"
 #include "util/distributions.hpp"
 #include "util/error.hpp"
 
@@ -42,11 +43,7 @@ LjungBox ljung_box(const double *e, std::size_t m, std::size_t lags, std::size_t
 std::vector<std::complex<double>> characteristic_roots(const Eigen::VectorXd &a)
 {
     const Eigen::Index p = a.size();
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(p, p);
-    A.row(0) = a.transpose();
-    for (Eigen::Index i = 1; i < p; ++i)
-        A(i, i - 1) = 1.0;
-    Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+    Eigen::EigenSolver<Eigen::MatrixXd> es(companion_matrix(a), false);
     if (es.info() != Eigen::Success)
         fail(ErrorKind::numerical, "eigenvalues of the companion matrix did not converge");
     std::vector<std::complex<double>> roots(es.eigenvalues().data(), es.eigenvalues().data() + p);

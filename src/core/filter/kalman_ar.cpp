@@ -33,14 +33,19 @@ Eigen::VectorXd ar_autocovariance(const Eigen::VectorXd &a, double var_w, std::s
     return out;
 }
 
-bool ar_is_stationary(const Eigen::VectorXd &a)
+Eigen::MatrixXd companion_matrix(const Eigen::VectorXd &a)
 {
     const Eigen::Index p = a.size();
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(p, p);
     A.row(0) = a.transpose();
     for (Eigen::Index i = 1; i < p; ++i)
         A(i, i - 1) = 1.0;
-    Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+    return A;
+}
+
+bool ar_is_stationary(const Eigen::VectorXd &a)
+{
+    Eigen::EigenSolver<Eigen::MatrixXd> es(companion_matrix(a), false);
     if (es.info() != Eigen::Success)
         return false;
     return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;

@@ -16,6 +16,9 @@ namespace gyrf::core {
 // k = 0..p (Brockwell & Davis 2016, eq. 3.2.5). Throws numerical if singular.
 Eigen::VectorXd ar_autocovariance(const Eigen::VectorXd &a, double var_w, std::size_t lags);
 
+// Companion matrix of the AR(p) model: first row a_1..a_p, shifted identity below.
+Eigen::MatrixXd companion_matrix(const Eigen::VectorXd &a);
+
 // True when every root of z^p - a_1 z^{p-1} - ... - a_p has modulus < 1.
 bool ar_is_stationary(const Eigen::VectorXd &a);
 
