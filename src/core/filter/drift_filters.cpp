@@ -265,7 +265,7 @@ private:
 class Particles final : public DriftFilter {
 public:
     Particles(FilterMethod method, const DriftModel &m, const ParticleSettings &s, Rng &rng)
-        : method_(method), m_(m), s_(s), rng_(rng), p_(m.a.size()), N_(s.particles)
+        : method_(method), m_(m), s_(s), rng_(rng), p_(m.a.size()), N_(s.particles), llt_(m.a.size())
     {
         X_.resize(p_, static_cast<Eigen::Index>(N_));
         Xn_.resize(p_, static_cast<Eigen::Index>(N_));
@@ -279,7 +279,6 @@ public:
         D_.resize(p_, p_);
         eps_.resize(static_cast<std::size_t>(p_));
         gauss_.resize(static_cast<std::size_t>(p_) + 2);
-        llt_ = Eigen::LLT<Eigen::MatrixXd>(p_);
         const Eigen::MatrixXd P0 = prior_covariance(m);
         L0_ = P0.llt().matrixL();
         h_ = epanechnikov_bandwidth(static_cast<int>(p_), N_);
