@@ -1,2 +1,2 @@
-# docs/: Markdown guides (method.md, identify.md). Nothing is generated yet.
-install_data('method.md', 'identify.md', install_dir: get_option('datadir') / 'doc' / 'libgyrf')
+# docs/: Markdown guides, installed as they are. Nothing is generated yet.
+install_data('method.md', 'identify.md', 'allan.md', 'estimators.md', install_dir: get_option('datadir') / 'doc' / 'libgyrf')
