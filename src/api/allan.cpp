@@ -59,10 +59,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out)
 
 extern "C" GYRF_API void gyrf_allan_destroy(gyrf_allan *a)
 {
-    if (a == nullptr || a->tag != kTagAllan)
-        return;
-    a->tag = gyrf::api::kTagDead;
-    delete a;
+    gyrf::api::destroy_handle<kTagAllan>(a);
 }
 
 extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value)
@@ -274,10 +271,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out
 
 extern "C" GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s)
 {
-    if (s == nullptr || s->tag != kTagStream)
-        return;
-    s->tag = gyrf::api::kTagDead;
-    delete s;
+    gyrf::api::destroy_handle<kTagStream>(s);
 }
 
 extern "C" GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n)

@@ -65,10 +65,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_create(gyrf_ar **out)
 
 extern "C" GYRF_API void gyrf_ar_destroy(gyrf_ar *ar)
 {
-    if (ar == nullptr || ar->tag != kTagAr)
-        return;
-    ar->tag = gyrf::api::kTagDead;
-    delete ar;
+    gyrf::api::destroy_handle<kTagAr>(ar);
 }
 
 extern "C" GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double *hi)

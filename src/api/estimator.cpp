@@ -104,10 +104,7 @@ extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method me
 
 extern "C" GYRF_API void gyrf_destroy(gyrf_estimator *g)
 {
-    if (g == nullptr || g->tag != kTagEstimator)
-        return;
-    g->tag = gyrf::api::kTagDead;
-    delete g;
+    gyrf::api::destroy_handle<kTagEstimator>(g);
 }
 
 extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value)

@@ -86,6 +86,17 @@ gyrf_status guard(H *h, F &&body) noexcept
     }
 }
 
+// destroy(): NULL and stale handles are no-ops; the tag is poisoned before the
+// memory goes, so a later use of the pointer is caught by guard() (in practice).
+template <std::uint32_t T, class H>
+void destroy_handle(H *h) noexcept
+{
+    if (h == nullptr || h->tag != T)
+        return;
+    h->tag = kTagDead;
+    delete h;
+}
+
 // For calls that have no handle to keep a message in.
 template <class F>
 gyrf_status guard_stateless(F &&body) noexcept
