@@ -184,23 +184,16 @@ public:
     void step(double y) override
     {
         predict();
-        sigma_points();
-        const std::size_t n = n_, cols = 2 * n_ + 1;
-        // Measurement y = x[0] + v through the sigma points.
-        double acc = 0.0;
-        for (std::size_t k = 1; k < cols; ++k)
-            acc += X_[k * n] - X_[0];
-        const double yhat = X_[0] + wi_ * acc;
-        double Pyy = m_.var_v;
-        std::fill(pxy_.begin(), pxy_.end(), 0.0);
-        for (std::size_t k = 0; k < cols; ++k) {
-            const double w = k == 0 ? wc0_ : wi_;
-            const double *c = &X_[k * n];
-            const double dy = c[0] - yhat;
-            Pyy += w * dy * dy;
-            for (std::size_t i = 0; i < n; ++i)
-                pxy_[i] += w * dy * (c[i] - x_[i]);
-        }
+        // Update through the propagated sigma points (no second factorisation):
+        // for the measurement y = x[0] + v and additive process noise Q, their
+        // transformed moments plus Q are Pyy = P-[0][0] + var_v and
+        // Pxy = P-[:, 0] exactly (Wan & van der Merwe 2000, additive-noise form),
+        // and P- already holds sum W (X_k - x-)(X_k - x-)^T + Q.
+        const std::size_t n = n_;
+        const double yhat = x_[0];
+        const double Pyy = P_[0] + m_.var_v;
+        for (std::size_t i = 0; i < n; ++i)
+            pxy_[i] = P_[i]; // column 0 of P-
         const double e = (y - yhat) / Pyy;
         for (std::size_t i = 0; i < n; ++i)
             x_[i] += pxy_[i] * e;
