@@ -12,12 +12,7 @@ Eigen::MatrixXd prior_covariance(const DriftModel &m)
     const Eigen::Index p = m.a.size();
     if (m.force_nonstationary && !ar_is_stationary(m.a))
         return Eigen::MatrixXd::Identity(p, p) * (1e6 * m.var_w);
-    const Eigen::VectorXd g = ar_autocovariance(m.a, m.var_w, static_cast<std::size_t>(p));
-    Eigen::MatrixXd P(p, p);
-    for (Eigen::Index i = 0; i < p; ++i)
-        for (Eigen::Index j = 0; j < p; ++j)
-            P(i, j) = g[std::abs(i - j)];
-    return P;
+    return stationary_covariance(m.a, m.var_w);
 }
 
 double epanechnikov_bandwidth(int n, std::size_t N)
@@ -89,17 +84,8 @@ public:
     }
     void predict() override
     {
-        // x- = A x; P- = A P A^T + Q, using the shift structure of A.
-        const double z = m_.a.dot(x_);
-        for (Eigen::Index i = p_ - 1; i >= 1; --i)
-            x_[i] = x_[i - 1];
-        x_[0] = z;
-        aP_.noalias() = P_ * m_.a;
-        Pp_(0, 0) = m_.a.dot(aP_) + m_.var_w;
-        for (Eigen::Index j = 1; j < p_; ++j)
-            Pp_(0, j) = Pp_(j, 0) = aP_[j - 1];
-        if (p_ > 1)
-            Pp_.bottomRightCorner(p_ - 1, p_ - 1) = P_.topLeftCorner(p_ - 1, p_ - 1);
+        predict_state(m_.a, x_);
+        predict_covariance(m_.a, m_.var_w, P_, Pp_, aP_);
         P_ = Pp_;
     }
     void step(double y) override

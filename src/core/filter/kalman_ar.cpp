@@ -51,43 +51,58 @@ bool ar_is_stationary(const Eigen::VectorXd &a)
     return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
 }
 
-KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
-                     std::size_t n, double *z, double *z_sd, double *std_innovation)
+Eigen::MatrixXd stationary_covariance(const Eigen::VectorXd &a, double var_w)
 {
     const Eigen::Index p = a.size();
-    static const double kLog2Pi = std::log(2.0 * M_PI);
     const Eigen::VectorXd gamma = ar_autocovariance(a, var_w, static_cast<std::size_t>(p));
     Eigen::MatrixXd P(p, p);
     for (Eigen::Index i = 0; i < p; ++i)
         for (Eigen::Index j = 0; j < p; ++j)
             P(i, j) = gamma[std::abs(i - j)];
+    return P;
+}
+
+void predict_state(const Eigen::VectorXd &a, Eigen::VectorXd &x)
+{
+    const double z = a.dot(x);
+    for (Eigen::Index i = a.size() - 1; i >= 1; --i)
+        x[i] = x[i - 1];
+    x[0] = z;
+}
+
+void predict_covariance(const Eigen::VectorXd &a, double var_w, const Eigen::MatrixXd &P, Eigen::MatrixXd &Pp,
+                        Eigen::VectorXd &aP)
+{
+    const Eigen::Index p = a.size();
+    aP.noalias() = P * a; // P symmetric: (a^T P)^T
+    Pp(0, 0) = a.dot(aP) + var_w;
+    for (Eigen::Index j = 1; j < p; ++j)
+        Pp(0, j) = Pp(j, 0) = aP[j - 1];
+    if (p > 1)
+        Pp.bottomRightCorner(p - 1, p - 1) = P.topLeftCorner(p - 1, p - 1);
+}
+
+KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
+                     std::size_t n, double *z, double *z_sd, double *std_innovation)
+{
+    const Eigen::Index p = a.size();
+    static const double kLog2Pi = std::log(2.0 * M_PI);
+    Eigen::MatrixXd P = stationary_covariance(a, var_w);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(p);
-    Eigen::VectorXd xp(p), aP(p), K(p);
+    Eigen::VectorXd aP(p), K(p);
     Eigen::MatrixXd Pp(p, p), Pold(p, p);
     KalmanSums sums;
     bool steady = false;
     double f = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
-        // Predict, using the companion structure (O(p^2), not O(p^3)):
-        // x- = [a.x, x_0..x_{p-2}];  P- = A P A^T + Q.
-        const double zp = a.dot(x);
-        for (Eigen::Index i = p - 1; i >= 1; --i)
-            xp[i] = x[i - 1];
-        xp[0] = zp;
+        predict_state(a, x);
         if (!steady) {
-            aP.noalias() = P * a; // P symmetric: (a^T P)^T
-            Pp(0, 0) = a.dot(aP) + var_w;
-            for (Eigen::Index j = 1; j < p; ++j) {
-                Pp(0, j) = aP[j - 1];
-                Pp(j, 0) = aP[j - 1];
-            }
-            if (p > 1)
-                Pp.bottomRightCorner(p - 1, p - 1) = P.topLeftCorner(p - 1, p - 1);
+            predict_covariance(a, var_w, P, Pp, aP);
             f = Pp(0, 0) + var_v;
             K = Pp.col(0) / f;
         }
-        const double e = y[k] - xp[0];
-        x = xp + K * e;
+        const double e = y[k] - x[0];
+        x += K * e;
         if (!steady) {
             Pold = P;
             P.noalias() = Pp - K * Pp.row(0);

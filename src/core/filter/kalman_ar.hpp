@@ -22,6 +22,19 @@ Eigen::MatrixXd companion_matrix(const Eigen::VectorXd &a);
 // True when every root of z^p - a_1 z^{p-1} - ... - a_p has modulus < 1.
 bool ar_is_stationary(const Eigen::VectorXd &a);
 
+// Stationary covariance of the companion state: the Toeplitz matrix of the
+// autocovariances gamma(|i - j|), i, j < p.
+Eigen::MatrixXd stationary_covariance(const Eigen::VectorXd &a, double var_w);
+
+// The two halves of the prediction step for the companion form, in O(p^2)
+// using the shift structure of A (shared by the batch filter below and the
+// streaming KF of filter/drift_filters):
+// x <- A x, in place;
+void predict_state(const Eigen::VectorXd &a, Eigen::VectorXd &x);
+// Pp = A P A^T + Q (Q = var_w at [0][0]); aP is a p-vector of workspace.
+void predict_covariance(const Eigen::VectorXd &a, double var_w, const Eigen::MatrixXd &P, Eigen::MatrixXd &Pp,
+                        Eigen::VectorXd &aP);
+
 struct KalmanSums {
     double loglik = 0.0;        // sum -1/2 (ln(2 pi f) + e^2/f)
     double sum_e2_over_f = 0.0; // sum e^2/f
