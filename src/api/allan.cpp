@@ -8,8 +8,10 @@
 #include "allan/stream.hpp"
 #include "api/guard.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -139,15 +141,42 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
                        "no averaging factor fits " + std::to_string(N) + " angle samples (largest valid m: " +
                            std::to_string(max_m) + ")");
         const bool hadamard = stat == core::AllanStat::hdev || stat == core::AllanStat::ohdev;
+        // Noise type per factor, in increasing m. Where the B1 fallback would
+        // rest on fewer than 4 averages (the last taus of a record), the type
+        // found at the next shorter tau is kept: B1 on 2 or 3 averages is noise
+        // itself (measured: alpha +1 at m = N/2.6 of a random walk, EDF 54
+        // instead of ~2, which then dominated the noise-term fit). With 4 the
+        // agreement with Stable32's noise types in the reference tables stays
+        // 329/356 on octave/decade taus; inheriting below 8 or 30 averages
+        // lowers it to 324 and 317.
+        constexpr std::size_t kMinB1Averages = 8;
+        auto oadev_variance = [&](std::size_t m) { // for the B1 fallback
+            const std::size_t mo = std::min(m, core::max_averaging_factor(core::AllanStat::oadev, N));
+            const double d = core::allan_deviation(core::AllanStat::oadev, angle, mo, tau0).dev;
+            return d * d;
+        };
+        std::vector<std::size_t> ascending(factors);
+        std::sort(ascending.begin(), ascending.end());
+        std::map<std::size_t, int> alpha_of, fit_alpha_of;
+        int previous_alpha = 0, previous_lag1_alpha = 0;
+        for (std::size_t m : ascending) {
+            if (alpha_of.count(m))
+                continue;
+            const bool lag1 = core::lag1_identifiable(N, m);
+            if (lag1 || alpha_of.empty() || (N + m - 1) / m >= kMinB1Averages)
+                previous_alpha = core::identify_noise(angle, m, tau0, hadamard, lag1 ? kNaN : oadev_variance(m));
+            alpha_of[m] = previous_alpha;
+            // The noise-term fit models each point's variance from its EDF, so it
+            // takes the noise type only from the lag-1 ACF and carries the last
+            // one to longer taus: one B1 misreading on a random walk (alpha +1,
+            // EDF 214 instead of ~7) otherwise pins the fit to that point.
+            if (lag1 || fit_alpha_of.empty())
+                previous_lag1_alpha = previous_alpha;
+            fit_alpha_of[m] = previous_lag1_alpha;
+        }
         for (std::size_t m : factors) {
             const core::DevPoint p = core::allan_deviation(stat, angle, m, tau0);
-            const double avar = stat == core::AllanStat::oadev
-                                    ? p.dev * p.dev
-                                    : std::pow(core::allan_deviation(core::AllanStat::oadev, angle,
-                                                                     std::min(m, core::max_averaging_factor(core::AllanStat::oadev, N)), tau0)
-                                                   .dev,
-                                               2);
-            const int alpha = core::identify_noise(angle, m, tau0, hadamard, avar);
+            const int alpha = alpha_of[m];
             double edf = kNaN, lo = kNaN, hi = kNaN;
             try {
                 edf = core::equivalent_dof(stat, alpha, m, N);
@@ -166,7 +195,21 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
             r->hi.push_back(hi);
             r->simple.push_back(p.count > 0 ? p.dev / std::sqrt(p.count) : kNaN);
         }
-        r->fit = core::fit_noise_terms(r->tau, r->dev, r->edf);
+        std::vector<double> fit_edf, fit_alpha;
+        for (std::size_t i = 0; i < factors.size(); ++i) {
+            const int alpha = fit_alpha_of[factors[i]];
+            double edf = r->edf[i];
+            if (alpha != alpha_of[factors[i]]) {
+                try {
+                    edf = core::equivalent_dof(stat, alpha, factors[i], N);
+                } catch (const core::Error &) {
+                    edf = kNaN;
+                }
+            }
+            fit_edf.push_back(edf);
+            fit_alpha.push_back(alpha);
+        }
+        r->fit = core::fit_noise_terms(r->tau, r->dev, fit_edf, fit_alpha, static_cast<double>(N - 1) * tau0);
         r->slopes = core::slope_noise_terms(r->tau, r->dev, r->lo, r->hi);
         a->result = std::move(r);
     });

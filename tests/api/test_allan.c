@@ -73,9 +73,9 @@ static void test_white_rate_noise_gives_N(void **state)
 }
 
 /* Sum of quantization (white angle noise of sd Q), angle random walk N and rate
- * random walk K, all known: the WLS fit recovers each within its stated
- * uncertainty. (A rate ramp is tested apart: one realisation of a random walk
- * carries a trend, so K and R are confounded in any single record.) */
+ * random walk K, all known: the fit recovers each within its stated
+ * uncertainty. (All five terms with flicker B: tests/cli/test-noise-terms.py,
+ * whose flicker generator needs an FFT.) */
 static void test_sum_of_terms_recovered_by_fit(void **state)
 {
     (void)state;
@@ -99,9 +99,11 @@ static void test_sum_of_terms_recovered_by_fit(void **state)
     assert_recovered("sum: Q", v, sig, Q, 0.05);
     noise(a, GYRF_NOISE_FIT, GYRF_NOISE_N, &v, &sig);
     assert_recovered("sum: N", v, sig, N, 0.05);
-    /* K is fitted too but not asserted here: over 12 seeds its z-score ranged
-     * to -11 when the fit lets a rate ramp absorb the walk's trend (see the
-     * closing note of the Allan issue); the random-walk test below checks K. */
+    /* K is not asserted on this record: its walk happens to realise long-tau
+     * Allan variances at 2 % (tau = T/4) and 10 % (T/8) of their expectation,
+     * a draw no single-record uncertainty covers (K fits 0 +- 3.9e-5). K in a
+     * sum of all five terms is asserted in tests/cli/test-noise-terms.py, on
+     * 12 numpy records of this same recipe |z| of K stayed <= 2.4. */
     gyrf_allan_destroy(a);
     /* Denser taus give the same terms and honest (wider) uncertainties. */
     a = analyse(y, n, f, GYRF_ALLAN_TAUS_PER_DECADE);

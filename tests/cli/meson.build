@@ -10,3 +10,6 @@ test('cli-estimators', find_program('bash'),
   args: [files('test-estimators.sh'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures',
          find_program('/usr/bin/python3', 'python3').full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
+test('cli-noise-terms', find_program('/usr/bin/python3', 'python3'),
+  args: [files('test-noise-terms.py'), gyrf_exe],
+  protocol: 'tap', suite: 'cli', timeout: 600)

@@ -422,7 +422,7 @@ int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, boo
     // drift), then difference until the lag-1 ACF says the series is
     // stationary enough (delta < 0.25) or d_max is reached.
     const DecimatedResiduals dec(x, m);
-    if (dec.size() >= 30) {
+    if (lag1_identifiable(x.size(), m)) {
         const std::array<double, 4> r1_of = dec.lag1_of_differences(dmax);
         for (int d = 0;; ++d) {
             const double r1 = r1_of[static_cast<std::size_t>(d)];

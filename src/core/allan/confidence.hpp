@@ -25,4 +25,8 @@ void chi2_interval(double dev, double edf, double level, double &low, double &hi
 // overlapping Allan variance avar_m; returns 0 (white FM) if neither applies.
 int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, bool hadamard, double avar_m);
 
+// Whether identify_noise can use the lag-1 ACF at factor m on n angle samples
+// (at least 30 decimated points); otherwise it falls back to the B1 ratio.
+inline bool lag1_identifiable(std::size_t n, std::size_t m) { return (n + m - 1) / m >= 30; }
+
 } // namespace gyrf::core
