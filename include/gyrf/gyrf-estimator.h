@@ -94,6 +94,12 @@ GYRF_API void gyrf_destroy(gyrf_estimator *g);
  * GYRF_E_NO_MEMORY (the previous size is kept). Since 0.1. */
 GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value);
 
+/* The handle's shape: method, number of axes and AR order p (any output may be
+ * NULL). Lets a caller (or a language binding) size the arrays it passes to
+ * gyrf_push_sample and gyrf_push_block. Errors: GYRF_E_INVALID_ARG (g NULL or
+ * not an estimator). Thread-safety as for gyrf_estimate. Since 0.2. */
+GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, size_t *axes, size_t *order);
+
 /* Back to the stationary prior, sample count 0, RNG reseeded. Keeps
  * allocations. Since 0.1. */
 GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g);

@@ -159,6 +159,19 @@ extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key
     });
 }
 
+extern "C" GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, size_t *axes, size_t *order)
+{
+    gyrf_estimator *h = const_cast<gyrf_estimator *>(g); // the error message is the only state written
+    return guard<kTagEstimator>(h, [&] {
+        if (method)
+            *method = static_cast<gyrf_method>(g->method);
+        if (axes)
+            *axes = g->models.size();
+        if (order)
+            *order = g->models.empty() ? 0 : static_cast<std::size_t>(g->models.front().a.size());
+    });
+}
+
 extern "C" GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g)
 {
     return guard<kTagEstimator>(g, [&] {

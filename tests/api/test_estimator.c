@@ -217,6 +217,13 @@ static void test_three_axes(void **state)
     const double q[3] = {1.0, 0.2, 3.0}, r[3] = {0.5, 0.1, 2.0};
     gyrf_estimator *g = NULL, *single[3];
     assert_int_equal(gyrf_create(&g, GYRF_METHOD_KF, 3, coef, 2, q, r, 100.0, 0), GYRF_OK);
+    gyrf_method method = GYRF_METHOD_RPF;
+    size_t axes = 0, order = 0;
+    assert_int_equal(gyrf_shape(g, &method, &axes, &order), GYRF_OK);
+    assert_int_equal(method, GYRF_METHOD_KF);
+    assert_int_equal(axes, 3);
+    assert_int_equal(order, 2);
+    assert_int_equal(gyrf_shape(NULL, &method, NULL, NULL), GYRF_E_INVALID_ARG);
     for (int a = 0; a < 3; ++a)
         assert_int_equal(gyrf_create(&single[a], GYRF_METHOD_KF, 1, coef + 2 * a, 2, q + a, r + a, 100.0, 0), GYRF_OK);
     rng_state = 3;
