@@ -47,6 +47,7 @@ if get_option('tool').allowed()
   subdir('tools/gyrf')
 endif
 
+subdir('bindings')
 subdir('docs')
 
 if get_option('bench').allowed()

@@ -45,3 +45,9 @@ subdir('abi')
 if get_option('tool').allowed() and is_variable('gyrf_exe')
   subdir('cli')
 endif
+if python_binding_dir != ''
+  subdir('python')
+endif
+if octave_binding_dir != '' and octave_cli.found()
+  subdir('octave')
+endif

@@ -109,7 +109,18 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
         for (std::size_t p = 1; p <= pmax; ++p) {
             double crit;
             if (s.method == ArMethod::max_likelihood) {
-                ArFit f = max_likelihood(y.data(), n, p);
+                // An order whose likelihood surface has no usable optimum (e.g.
+                // high orders on white data drive var_w to 0 and the stationary
+                // covariance singular) is left out of the selection (NaN in
+                // criterion_by_order) instead of failing the whole identification.
+                ArFit f;
+                try {
+                    f = max_likelihood(y.data(), n, p);
+                } catch (const Error &e) {
+                    if (e.kind() != ErrorKind::numerical || (p == pmax && best == 0))
+                        throw;
+                    continue;
+                }
                 crit = -2.0 * f.loglik + penalty(s.criterion, f.free_parameters, f.nobs);
                 if (best == 0 || crit < id.criterion_by_order[best - 1])
                     best_fit = std::move(f);

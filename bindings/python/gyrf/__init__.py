@@ -1,0 +1,302 @@
+"""gyrf: MEMS gyro drift modelling, filtering and Allan analysis (libgyrf).
+
+Three lines from a numpy array of static gyro output to a drift model, its
+filtered drift and its noise terms::
+
+    import gyrf
+    model = gyrf.identify(x, rate=100.0, method="ml")
+    drift = gyrf.Filter(model, method="rpf", particles=200, seed=1).run(x)
+    print(gyrf.allan(x, rate=100.0).noise["N"])
+
+Everything runs in the C library (same numbers as its C API, bit for bit); the
+GIL is released during identification, Allan analysis and block filtering, so
+Python threads can run several at once. Errors are exceptions carrying the
+library's message: ValueError (bad argument), gyrf.DataError (non-finite or too
+few samples; also a ValueError), MemoryError, OSError, gyrf.Error (the rest; a
+RuntimeError). The low-level classes are in gyrf.capi.
+"""
+from dataclasses import dataclass, field
+from typing import Dict, Optional, Tuple
+
+import numpy as np
+
+from . import capi
+from ._capi import DataError, Error  # created by the C module at import
+
+__version__ = capi.gyrf_version_string()
+__all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "Error", "DataError", "capi", "__version__"]
+
+_AR_METHODS = {"yw": capi.GYRF_AR_YULE_WALKER, "burg": capi.GYRF_AR_BURG,
+               "ls": capi.GYRF_AR_LEAST_SQUARES, "ml": capi.GYRF_AR_MAX_LIKELIHOOD}
+_DETREND = {"none": capi.GYRF_DETREND_NONE, "mean": capi.GYRF_DETREND_MEAN, "linear": capi.GYRF_DETREND_LINEAR}
+_OUTLIERS = {"off": capi.GYRF_OUTLIERS_OFF, "flag": capi.GYRF_OUTLIERS_FLAG,
+             "replace": capi.GYRF_OUTLIERS_REPLACE, "reject": capi.GYRF_OUTLIERS_REJECT}
+_CRITERIA = {"aic": capi.GYRF_CRITERION_AIC, "bic": capi.GYRF_CRITERION_BIC}
+_FILTERS = {"kf": capi.GYRF_METHOD_KF, "ukf": capi.GYRF_METHOD_UKF, "pf": capi.GYRF_METHOD_PF,
+            "rpf": capi.GYRF_METHOD_RPF, "opf": capi.GYRF_METHOD_OPF}
+_RESAMPLERS = {"systematic": capi.GYRF_RESAMPLE_SYSTEMATIC, "stratified": capi.GYRF_RESAMPLE_STRATIFIED,
+               "multinomial": capi.GYRF_RESAMPLE_MULTINOMIAL, "residual": capi.GYRF_RESAMPLE_RESIDUAL}
+_STATS = {"oadev": capi.GYRF_ALLAN_OADEV, "adev": capi.GYRF_ALLAN_ADEV, "mdev": capi.GYRF_ALLAN_MDEV,
+          "hdev": capi.GYRF_ALLAN_HDEV, "ohdev": capi.GYRF_ALLAN_OHDEV, "tdev": capi.GYRF_ALLAN_TDEV,
+          "totdev": capi.GYRF_ALLAN_TOTDEV}
+_TAUS = {"octave": capi.GYRF_ALLAN_TAUS_OCTAVE, "decade": capi.GYRF_ALLAN_TAUS_DECADE,
+         "all": capi.GYRF_ALLAN_TAUS_ALL}
+_TERMS = {"Q": capi.GYRF_NOISE_Q, "N": capi.GYRF_NOISE_N, "B": capi.GYRF_NOISE_B,
+          "K": capi.GYRF_NOISE_K, "R": capi.GYRF_NOISE_R}
+
+
+def _choice(table, value, what):
+    try:
+        return table[value.lower() if isinstance(value, str) else value]
+    except (KeyError, AttributeError):
+        raise ValueError(f"unknown {what} {value!r}; one of {', '.join(sorted(table))}") from None
+
+
+def _samples(x, what="x"):
+    """x as a 1-D float64 array (converted if needed); empty input is a ValueError."""
+    a = np.ascontiguousarray(x, dtype=np.float64)
+    if a.ndim != 1:
+        raise ValueError(f"{what} must be one-dimensional, got shape {a.shape}")
+    if a.size == 0:
+        raise ValueError(f"{what} is empty")
+    return a
+
+
+@dataclass
+class Model:
+    """An identified AR(p) drift model: z_k = sum a_i z_{k-i} + w_k, y_k = z_k + v_k.
+
+    coef: a_1..a_p (numpy array); noise_var: var_w; measurement_var: var_v (0
+    unless method "ml"); rate: sample rate in Hz; mean: the mean (or line value)
+    removed before fitting, in the input unit. Other results (standard errors,
+    Ljung-Box, ADF, Jarque-Bera, roots, outliers) are attributes too.
+    """
+    coef: np.ndarray
+    noise_var: float
+    measurement_var: float
+    rate: float
+    mean: float = 0.0
+    trend_slope: float = 0.0
+    coef_se: np.ndarray = field(default_factory=lambda: np.empty(0))
+    noise_var_se: float = float("nan")
+    measurement_var_se: float = float("nan")
+    loglik: float = float("nan")
+    aic: float = float("nan")
+    bic: float = float("nan")
+    ljung_box: Tuple[float, float, int] = (float("nan"), float("nan"), 0)
+    adf: Tuple[float, float, int] = (float("nan"), float("nan"), 0)
+    jarque_bera: Tuple[float, float] = (float("nan"), float("nan"))
+    roots_modulus: np.ndarray = field(default_factory=lambda: np.empty(0))
+    stationary: bool = True
+    outliers: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.uintp))
+    residuals: np.ndarray = field(default_factory=lambda: np.empty(0))
+
+    @property
+    def order(self) -> int:
+        """The AR order p."""
+        return len(self.coef)
+
+
+def identify(x, rate, method="yw", order=0, max_order=10, criterion="bic", detrend="mean",
+             outliers="flag", outlier_threshold=None, outlier_window=None) -> Model:
+    """Identify an AR drift model from static gyro output.
+
+    x: 1-D array of samples (any unit U; any dtype numpy converts to float64).
+    rate: sample rate in Hz. method: "yw" (Yule-Walker), "burg", "ls" or "ml"
+    (exact maximum likelihood of AR(p) + white measurement noise). order: a fixed
+    p (1..64), or 0 to select by criterion ("bic" or "aic") up to max_order.
+    detrend: "none", "mean" or "linear". outliers: "off", "flag", "replace" or
+    "reject" (Hampel filter; threshold in robust sds, window half-width in
+    samples). Returns a Model. Raises ValueError (bad settings), gyrf.DataError
+    (non-finite or too few samples), gyrf.Error (numerical failure).
+    """
+    a = _samples(x)
+    ar = capi.gyrf_ar()
+    ar.set_param(capi.GYRF_AR_PARAM_METHOD, _choice(_AR_METHODS, method, "method"))
+    ar.set_param(capi.GYRF_AR_PARAM_ORDER, order)
+    ar.set_param(capi.GYRF_AR_PARAM_MAX_ORDER, max_order)
+    ar.set_param(capi.GYRF_AR_PARAM_CRITERION, _choice(_CRITERIA, criterion, "criterion"))
+    ar.set_param(capi.GYRF_AR_PARAM_DETREND, _choice(_DETREND, detrend, "detrend"))
+    ar.set_param(capi.GYRF_AR_PARAM_OUTLIERS, _choice(_OUTLIERS, outliers, "outlier mode"))
+    if outlier_threshold is not None:
+        ar.set_param(capi.GYRF_AR_PARAM_OUTLIER_THRESHOLD, outlier_threshold)
+    if outlier_window is not None:
+        ar.set_param(capi.GYRF_AR_PARAM_OUTLIER_WINDOW, outlier_window)
+    ar.identify(a, float(rate))
+    g = ar.get
+    return Model(
+        coef=ar.get_array(capi.GYRF_AR_COEF), noise_var=g(capi.GYRF_AR_NOISE_VAR),
+        measurement_var=g(capi.GYRF_AR_MEASUREMENT_VAR), rate=g(capi.GYRF_AR_RATE_HZ),
+        mean=g(capi.GYRF_AR_MEAN), trend_slope=g(capi.GYRF_AR_TREND_SLOPE),
+        coef_se=ar.get_array(capi.GYRF_AR_COEF_SE), noise_var_se=g(capi.GYRF_AR_NOISE_VAR_SE),
+        measurement_var_se=g(capi.GYRF_AR_MEASUREMENT_VAR_SE), loglik=g(capi.GYRF_AR_LOGLIK),
+        aic=g(capi.GYRF_AR_AIC), bic=g(capi.GYRF_AR_BIC),
+        ljung_box=(g(capi.GYRF_AR_LJUNG_BOX_Q), g(capi.GYRF_AR_LJUNG_BOX_P), int(g(capi.GYRF_AR_LJUNG_BOX_LAGS))),
+        adf=(g(capi.GYRF_AR_ADF_STAT), g(capi.GYRF_AR_ADF_P), int(g(capi.GYRF_AR_ADF_LAGS))),
+        jarque_bera=(g(capi.GYRF_AR_JB_STAT), g(capi.GYRF_AR_JB_P)),
+        roots_modulus=ar.get_array(capi.GYRF_AR_ROOTS_MODULUS), stationary=bool(g(capi.GYRF_AR_STATIONARY)),
+        outliers=ar.outlier_indices(), residuals=ar.get_array(capi.GYRF_AR_RESIDUALS))
+
+
+class Filter:
+    """A streaming drift estimator for one or more axes.
+
+    Filter(model, method="rpf", particles=200, seed=1, ...): model is a Model
+    (one axis) or a sequence of Models (one per axis, padded to a common order);
+    or pass coef=, noise_var=, measurement_var=, rate= directly. method: "kf",
+    "ukf", "pf", "rpf" (the paper's regularized PF) or "opf". particles, seed,
+    resampler ("systematic", "stratified", "multinomial", "residual") and
+    ess_threshold apply to the particle methods. The same seed, settings and
+    samples give bit-identical output.
+
+    push(t, y): one sample per axis at time t (s; a gap of k periods runs k-1
+    predictions). run(y): a block (n,) or (n, axes) of evenly spaced samples;
+    returns the filtered drift, same shape (GIL released). estimate: the last
+    axis-0 state (drift, drift_std, compensated, ess, resamples, samples,
+    gap_steps); estimate_axis(i) for others. Models identified with the mean
+    removed filter x - model.mean: run() subtracts it and adds it back.
+    """
+
+    def __init__(self, model=None, method="rpf", particles=200, seed=1, resampler=None,
+                 ess_threshold=None, coef=None, noise_var=None, measurement_var=None, rate=None,
+                 force_nonstationary=False):
+        if model is not None:
+            models = [model] if isinstance(model, Model) else list(model)
+            p = max(m.order for m in models)
+            coef = np.array([np.pad(m.coef, (0, p - m.order)) for m in models])
+            noise_var = [m.noise_var for m in models]
+            measurement_var = [m.measurement_var for m in models]
+            rate = models[0].rate
+            self.offset = np.array([m.mean for m in models])
+        elif coef is None or noise_var is None or measurement_var is None or rate is None:
+            raise ValueError("Filter needs a model, or coef, noise_var, measurement_var and rate")
+        else:
+            self.offset = None
+        coef = np.atleast_2d(np.asarray(coef, dtype=np.float64))
+        axes = coef.shape[0]
+        var_w = np.broadcast_to(np.asarray(noise_var, dtype=np.float64), (axes,))
+        var_v = np.broadcast_to(np.asarray(measurement_var, dtype=np.float64), (axes,))
+        if self.offset is None:
+            self.offset = np.zeros(axes)
+        self.method = method
+        self._g = capi.gyrf_estimator(_choice(_FILTERS, method, "filter method"), coef, var_w, var_v,
+                                      float(rate), int(bool(force_nonstationary)))
+        self.axes = axes
+        if method != "kf" and method != "ukf":
+            self._g.set_param(capi.GYRF_PARAM_PARTICLES, particles)
+            self._g.set_param(capi.GYRF_PARAM_SEED, seed)
+            if resampler is not None:
+                self._g.set_param(capi.GYRF_PARAM_RESAMPLER, _choice(_RESAMPLERS, resampler, "resampler"))
+            if ess_threshold is not None:
+                self._g.set_param(capi.GYRF_PARAM_ESS_THRESHOLD, ess_threshold)
+
+    def push(self, t, y):
+        """Push one sample (a number, or one per axis) taken at t seconds."""
+        self._g.push_sample(float(t), np.atleast_1d(np.asarray(y, dtype=np.float64)) - self.offset)
+
+    def run(self, y):
+        """Filter a block of evenly spaced samples; returns the drift (same shape as y)."""
+        a = np.ascontiguousarray(y, dtype=np.float64)
+        if a.size == 0:
+            raise ValueError("y is empty")
+        shaped = a.reshape(-1, self.axes) if a.ndim == 1 and self.axes > 1 else a
+        out = self._g.push_block(shaped - (self.offset if shaped.ndim == 2 else self.offset[0]))
+        return (out + (self.offset if shaped.ndim == 2 else self.offset[0])).reshape(a.shape)
+
+    def reset(self):
+        """Back to the prior (and the seed's first draw)."""
+        self._g.reset()
+
+    def estimate_axis(self, axis):
+        """The current state of one axis: drift, drift_std, compensated, ess, resamples, samples, gap_steps."""
+        s = self._g.estimate(axis)
+        return _State(s.drift + self.offset[axis], s.drift_std, s.compensated, s.ess, int(s.resamples),
+                      int(s.samples), int(s.gap_steps))
+
+    @property
+    def estimate(self):
+        """The current state of axis 0 (see estimate_axis)."""
+        return self.estimate_axis(0)
+
+
+@dataclass(frozen=True)
+class _State:
+    drift: float
+    drift_std: float
+    compensated: float
+    ess: float
+    resamples: int
+    samples: int
+    gap_steps: int
+
+
+@dataclass
+class AllanResult:
+    """Allan analysis of one series: numpy arrays per tau and the IEEE 952 noise terms.
+
+    tau (s), dev (U/s; TDEV in U), ci_low, ci_high (confidence interval at
+    ci_level), edf, count, alpha (noise type), m (averaging factors); skipped: the
+    requested factors that did not fit. noise: {"Q", "N", "B", "K", "R"} -> (value,
+    sigma) from the generalised least-squares fit, in the rate's base units
+    (Q in U*s, N in U*sqrt(s), B in U, K in U/sqrt(s), R in U/s);
+    noise_slopes: the same read off the slope asymptotes.
+    """
+    stat: str
+    tau: np.ndarray
+    dev: np.ndarray
+    ci_low: np.ndarray
+    ci_high: np.ndarray
+    edf: np.ndarray
+    count: np.ndarray
+    alpha: np.ndarray
+    m: np.ndarray
+    skipped: np.ndarray
+    noise: Dict[str, Tuple[float, float]]
+    noise_slopes: Dict[str, Tuple[float, float]]
+    ci_level: float
+
+
+def allan(x, rate, stat="oadev", taus="octave", input="rate", ci=0.683) -> AllanResult:
+    """Allan-family deviation of x with confidence intervals and noise terms.
+
+    x: 1-D array (rate samples in U/s, or angle in U with input="angle"); rate:
+    sample rate in Hz; stat: "oadev", "adev", "mdev", "hdev", "ohdev", "tdev" or
+    "totdev"; taus: "octave", "decade", "all", an int (points per decade) or a
+    sequence of averaging factors m; ci: confidence level of the intervals.
+    Runs with the GIL released. Raises ValueError (bad settings),
+    gyrf.DataError (NaN/Inf, naming the index; fewer than 3 samples).
+    """
+    a = _samples(x)
+    h = capi.gyrf_allan()
+    h.set_param(capi.GYRF_ALLAN_PARAM_STAT, _choice(_STATS, stat, "statistic"))
+    h.set_param(capi.GYRF_ALLAN_PARAM_INPUT, _choice({"rate": capi.GYRF_ALLAN_INPUT_RATE,
+                                                      "angle": capi.GYRF_ALLAN_INPUT_ANGLE}, input, "input"))
+    h.set_param(capi.GYRF_ALLAN_PARAM_CI_LEVEL, ci)
+    if isinstance(taus, str):
+        h.set_param(capi.GYRF_ALLAN_PARAM_TAUS, _choice(_TAUS, taus, "tau spacing"))
+    elif np.isscalar(taus):
+        h.set_param(capi.GYRF_ALLAN_PARAM_TAUS, capi.GYRF_ALLAN_TAUS_PER_DECADE)
+        h.set_param(capi.GYRF_ALLAN_PARAM_POINTS_PER_DECADE, taus)
+    else:
+        h.set_taus(np.asarray(taus, dtype=np.float64))
+        h.set_param(capi.GYRF_ALLAN_PARAM_TAUS, capi.GYRF_ALLAN_TAUS_EXPLICIT)
+    h.compute(a, float(rate))
+    arr = h.get_array
+
+    def terms(method):
+        out = {}
+        for k, t in _TERMS.items():
+            try:
+                out[k] = tuple(h.noise(method, t))
+            except Error as e:  # this curve does not show the term (slope method): no value
+                if e.status != capi.GYRF_E_NUMERICAL:
+                    raise
+                out[k] = (float("nan"), float("nan"))
+        return out
+
+    return AllanResult(stat=stat, tau=arr(capi.GYRF_ALLAN_TAU), dev=arr(capi.GYRF_ALLAN_DEV),
+                       ci_low=arr(capi.GYRF_ALLAN_CI_LOW), ci_high=arr(capi.GYRF_ALLAN_CI_HIGH),
+                       edf=arr(capi.GYRF_ALLAN_EDF), count=arr(capi.GYRF_ALLAN_COUNT),
+                       alpha=arr(capi.GYRF_ALLAN_ALPHA), m=arr(capi.GYRF_ALLAN_AF),
+                       skipped=arr(capi.GYRF_ALLAN_SKIPPED_AF), noise=terms(capi.GYRF_NOISE_FIT),
+                       noise_slopes=terms(capi.GYRF_NOISE_SLOPES), ci_level=ci)

@@ -1,0 +1,236 @@
+/* Python part of gyrf.i: numpy arrays in and out, exceptions by status.
+ * Arrays passed in may be of any dtype and layout numpy can convert to a
+ * contiguous float64 array (a copy is made only when needed); arrays handed
+ * out are new numpy arrays owned by Python. */
+
+
+#define GYRF_RAISE(st, msg) do { gyrf_py_raise((st), (msg)); SWIG_fail; } while (0)
+#define GYRF_VOID_RESULT $result = SWIG_Py_Void()
+
+%{
+#define SWIG_FILE_WITH_INIT
+%}
+%include "numpy.i"
+%{
+static PyObject *gyrf_py_error = NULL;      /* gyrf.Error(RuntimeError) */
+static PyObject *gyrf_py_data_error = NULL; /* gyrf.DataError(gyrf.Error, ValueError) */
+
+/* Raise the exception class of a status (see the issue's mapping):
+ * invalid argument -> ValueError, no memory -> MemoryError, I/O -> OSError,
+ * bad or too little data -> gyrf.DataError (also a ValueError), the rest ->
+ * gyrf.Error. The instance carries .status (the gyrf_status value). */
+static void gyrf_py_raise(gyrf_status st, const char *message)
+{
+    PyObject *cls = gyrf_py_error;
+    switch (st) {
+    case GYRF_E_INVALID_ARG: cls = PyExc_ValueError; break;
+    case GYRF_E_NO_MEMORY: cls = PyExc_MemoryError; break;
+    case GYRF_E_IO: cls = PyExc_OSError; break;
+    case GYRF_E_BAD_DATA:
+    case GYRF_E_NOT_ENOUGH_DATA: cls = gyrf_py_data_error; break;
+    default: break;
+    }
+    PyObject *exc = PyObject_CallFunction(cls, "s", message);
+    if (exc == NULL)
+        return; /* the call's own error stands */
+    PyObject *code = PyLong_FromLong((long)st);
+    if (code) {
+        PyObject_SetAttrString(exc, "status", code);
+        Py_DECREF(code);
+    }
+    PyErr_SetObject(cls, exc);
+    Py_DECREF(exc);
+}
+
+/* A new float64 (or uintp) numpy array of n elements, or NULL with an error set. */
+static PyArrayObject *gyrf_py_new_vector(size_t n, int typenum)
+{
+    npy_intp dims[1] = {(npy_intp)n};
+    return (PyArrayObject *)PyArray_SimpleNew(1, dims, typenum);
+}
+%}
+%init %{
+    import_array();
+    gyrf_py_error = PyErr_NewExceptionWithDoc("gyrf.Error",
+        "A libgyrf error that is neither a bad argument, bad data, lack of memory nor I/O "
+        "(numerical failure, wrong state, unsupported, internal). .status is the gyrf_status.",
+        PyExc_RuntimeError, NULL);
+    {
+        PyObject *bases = PyTuple_Pack(2, gyrf_py_error, PyExc_ValueError);
+        gyrf_py_data_error = PyErr_NewExceptionWithDoc("gyrf.DataError",
+            "The data were rejected: a non-finite sample (the message names its index) or too few "
+            "samples. Both a gyrf.Error and a ValueError.", bases, NULL);
+        Py_XDECREF(bases);
+    }
+    PyDict_SetItemString(d, "Error", gyrf_py_error);
+    PyDict_SetItemString(d, "DataError", gyrf_py_data_error);
+%}
+
+/* numpy.i's typemaps with size_t counts (its default dimension type is int). */
+%numpy_typemaps(double, NPY_DOUBLE, size_t)
+
+%apply (double *IN_ARRAY1, size_t DIM1) {
+    (const double *x, size_t n), (const double *y, size_t n), (const double *coef, size_t p),
+    (const double *var_w, size_t n_var_w), (const double *var_v, size_t n_var_v)
+};
+%apply (double *IN_ARRAY2, size_t DIM1, size_t DIM2) { (const double *coef, size_t axes, size_t p) };
+
+/* One result array by the two-call idiom: the first call (NULL, 0) sizes it.
+ * The wrapper's symbol name is the C function's (gyrf_allan_get_array, ...). */
+%typemap(in, numinputs=0) (double *out, size_t capacity, size_t *count) (PyArrayObject *array = NULL, size_t count = 0) {
+    $1 = NULL;
+    $2 = 0;
+    $3 = &count;
+}
+%typemap(check) (double *out, size_t capacity, size_t *count) {
+    if ($symname(arg1, arg2, NULL, 0, &count$argnum) == GYRF_OK) {
+        array$argnum = gyrf_py_new_vector(count$argnum, NPY_DOUBLE);
+        if (!array$argnum) SWIG_fail;
+        $1 = (double *)PyArray_DATA(array$argnum);
+        $2 = count$argnum;
+    }
+}
+%typemap(argout) (double *out, size_t capacity, size_t *count) {
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)array$argnum);
+    array$argnum = NULL;
+}
+%typemap(freearg) (double *out, size_t capacity, size_t *count) { Py_XDECREF(array$argnum); }
+
+%typemap(in, numinputs=0) (size_t *out, size_t capacity, size_t *count) (PyArrayObject *array = NULL, size_t count = 0) {
+    $1 = NULL;
+    $2 = 0;
+    $3 = &count;
+}
+%typemap(check) (size_t *out, size_t capacity, size_t *count) {
+    if ($symname(arg1, NULL, 0, &count$argnum) == GYRF_OK) {
+        array$argnum = gyrf_py_new_vector(count$argnum, NPY_UINTP);
+        if (!array$argnum) SWIG_fail;
+        $1 = (size_t *)PyArray_DATA(array$argnum);
+        $2 = count$argnum;
+    }
+}
+%typemap(argout) (size_t *out, size_t capacity, size_t *count) {
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)array$argnum);
+    array$argnum = NULL;
+}
+%typemap(freearg) (size_t *out, size_t capacity, size_t *count) { Py_XDECREF(array$argnum); }
+
+/* Streaming Allan result: tau, dev and term counts, three arrays of one size. */
+%typemap(in, numinputs=0) (double *tau, double *dev, double *terms, size_t capacity, size_t *count)
+    (PyArrayObject *a_tau = NULL, PyArrayObject *a_dev = NULL, PyArrayObject *a_terms = NULL, size_t count = 0) {
+    $1 = $2 = $3 = NULL;
+    $4 = 0;
+    $5 = &count;
+}
+%typemap(check) (double *tau, double *dev, double *terms, size_t capacity, size_t *count) {
+    if (gyrf_allan_stream_result(arg1, NULL, NULL, NULL, 0, &count$argnum) == GYRF_OK) {
+        a_tau$argnum = gyrf_py_new_vector(count$argnum, NPY_DOUBLE);
+        a_dev$argnum = gyrf_py_new_vector(count$argnum, NPY_DOUBLE);
+        a_terms$argnum = gyrf_py_new_vector(count$argnum, NPY_DOUBLE);
+        if (!a_tau$argnum || !a_dev$argnum || !a_terms$argnum) SWIG_fail;
+        $1 = (double *)PyArray_DATA(a_tau$argnum);
+        $2 = (double *)PyArray_DATA(a_dev$argnum);
+        $3 = (double *)PyArray_DATA(a_terms$argnum);
+        $4 = count$argnum;
+    }
+}
+%typemap(argout) (double *tau, double *dev, double *terms, size_t capacity, size_t *count) {
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)a_tau$argnum);
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)a_dev$argnum);
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)a_terms$argnum);
+    a_tau$argnum = a_dev$argnum = a_terms$argnum = NULL;
+}
+%typemap(freearg) (double *tau, double *dev, double *terms, size_t capacity, size_t *count) {
+    Py_XDECREF(a_tau$argnum); Py_XDECREF(a_dev$argnum); Py_XDECREF(a_terms$argnum);
+}
+
+/* One sample of every axis: a sequence of exactly axes numbers. */
+%typemap(in) const double *one_value_per_axis (PyArrayObject *array = NULL, int is_new = 0) {
+    array = obj_to_array_contiguous_allow_conversion($input, NPY_DOUBLE, &is_new);
+    if (!array || !require_dimensions(array, 1)) SWIG_fail;
+    if ((size_t)PyArray_DIM(array, 0) != gyrf_swig_axes(arg1)) {
+        PyErr_Format(PyExc_ValueError, "push_sample needs one value per axis (%zu), got %zd",
+                     gyrf_swig_axes(arg1), (Py_ssize_t)PyArray_DIM(array, 0));
+        SWIG_fail;
+    }
+    $1 = ($1_ltype)PyArray_DATA(array);
+}
+%typemap(freearg) const double *one_value_per_axis { if (is_new$argnum && array$argnum) { Py_DECREF(array$argnum); } }
+
+/* A block: n x axes (or n when there is one axis); the drift comes back in the
+ * same shape. */
+%typemap(in) (const double *rows_by_axes, size_t n) (PyArrayObject *block_array = NULL, int block_is_new = 0) {
+    block_array = obj_to_array_contiguous_allow_conversion($input, NPY_DOUBLE, &block_is_new);
+    if (!block_array) SWIG_fail;
+    const size_t axes = gyrf_swig_axes(arg1);
+    const int nd = PyArray_NDIM(block_array);
+    if (!((nd == 2 && (size_t)PyArray_DIM(block_array, 1) == axes) || (nd == 1 && axes == 1))) {
+        PyErr_Format(PyExc_ValueError, "push_block needs an array of shape (n, %zu)%s", axes,
+                     axes == 1 ? " or (n,)" : "");
+        SWIG_fail;
+    }
+    $1 = ($1_ltype)PyArray_DATA(block_array);
+    $2 = (size_t)PyArray_DIM(block_array, 0);
+}
+%typemap(freearg) (const double *rows_by_axes, size_t n) { if (block_is_new$argnum && block_array$argnum) { Py_DECREF(block_array$argnum); } }
+%typemap(in, numinputs=0) double *drift_out (PyArrayObject *out = NULL) { $1 = NULL; }
+%typemap(check) double *drift_out {
+    out$argnum = (PyArrayObject *)PyArray_NewLikeArray(block_array2, NPY_CORDER, NULL, 0);
+    if (!out$argnum) SWIG_fail;
+    $1 = (double *)PyArray_DATA(out$argnum);
+}
+%typemap(argout) double *drift_out {
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)out$argnum);
+    out$argnum = NULL;
+}
+%typemap(freearg) double *drift_out { Py_XDECREF(out$argnum); }
+
+/* gyrf_estimate: a gyrf_state object (a copy, owned by Python). */
+%typemap(in, numinputs=0) gyrf_state *out (gyrf_state state) {
+    memset(&state, 0, sizeof state);
+    state.struct_size = sizeof state;
+    $1 = &state;
+}
+%typemap(argout) gyrf_state *out {
+    gyrf_state *copy = (gyrf_state *)malloc(sizeof *copy);
+    if (!copy) { PyErr_NoMemory(); SWIG_fail; }
+    *copy = *$1;
+    $result = SWIG_Python_AppendOutput($result, SWIG_NewPointerObj(copy, $1_descriptor, SWIG_POINTER_OWN));
+}
+
+/* Kalman filter outputs: n values each, n being the y length (argument 6). */
+%typemap(in, numinputs=0) double *z (PyArrayObject *array = NULL), double *z_sd (PyArrayObject *array = NULL) { $1 = NULL; }
+%typemap(check) double *z, double *z_sd {
+    array$argnum = gyrf_py_new_vector(arg6, NPY_DOUBLE);
+    if (!array$argnum) SWIG_fail;
+    $1 = (double *)PyArray_DATA(array$argnum);
+}
+%typemap(argout) double *z, double *z_sd {
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)array$argnum);
+    array$argnum = NULL;
+}
+%typemap(freearg) double *z, double *z_sd { Py_XDECREF(array$argnum); }
+
+/* State-space matrices: A and Q p x p, C p (p is argument 2). */
+%typemap(in, numinputs=0) double *A (PyArrayObject *array = NULL), double *Q (PyArrayObject *array = NULL),
+                          double *C (PyArrayObject *array = NULL) { $1 = NULL; }
+%typemap(check) double *A, double *Q {
+    npy_intp dims[2] = {(npy_intp)arg2, (npy_intp)arg2};
+    array$argnum = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    if (!array$argnum) SWIG_fail;
+    $1 = (double *)PyArray_DATA(array$argnum);
+}
+%typemap(check) double *C {
+    array$argnum = gyrf_py_new_vector(arg2, NPY_DOUBLE);
+    if (!array$argnum) SWIG_fail;
+    $1 = (double *)PyArray_DATA(array$argnum);
+}
+%typemap(argout) double *A, double *Q, double *C {
+    $result = SWIG_Python_AppendOutput($result, (PyObject *)array$argnum);
+    array$argnum = NULL;
+}
+%typemap(freearg) double *A, double *Q, double *C { Py_XDECREF(array$argnum); }
+
+/* gyrf_shape's method, as an int (compare with the GYRF_METHOD_* constants). */
+%typemap(in, numinputs=0) gyrf_method *method (gyrf_method temp) { temp = GYRF_METHOD_KF; $1 = &temp; }
+%typemap(argout) gyrf_method *method { $result = SWIG_Python_AppendOutput($result, PyLong_FromLong((long)*$1)); }

@@ -1,0 +1,6 @@
+c_reference = executable('c_reference', 'c_reference.c', dependencies: gyrf_dep)
+test('python-bindings', python_binding_py,
+  args: [files('test_bindings.py'), c_reference],
+  env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+  depends: [c_reference] + python_binding_targets,
+  protocol: 'tap', suite: 'bindings', timeout: 600)

@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""The Python bindings against the C API: same numbers, right exceptions, no leaks.
+
+Usage: test_bindings.py C_REFERENCE (the helper that runs the C API on a file).
+Run by meson test with the build tree's bindings on PYTHONPATH. TAP output.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+
+import numpy as np
+
+import gyrf
+from gyrf import capi
+
+C_REFERENCE = sys.argv[1]
+results = []
+
+
+def check(desc, cond, detail=""):
+    results.append(bool(cond))
+    print(f"{'ok' if cond else 'not ok'} {len(results)} - {desc}")
+    if not cond and detail:
+        print(f"# {detail}")
+
+
+def raises(desc, exc, fn, text=None):
+    try:
+        fn()
+    except exc as e:
+        check(desc, text is None or text in str(e), f"message: {e}")
+        return
+    except Exception as e:  # wrong class
+        check(desc, False, f"raised {type(e).__name__}: {e}")
+        return
+    check(desc, False, "nothing raised")
+
+
+def c_api(*args, n_out):
+    with tempfile.TemporaryDirectory() as tmp:
+        src, dst = os.path.join(tmp, "in"), os.path.join(tmp, "out")
+        args[0].astype(np.float64).tofile(src)
+        subprocess.run([C_REFERENCE, args[1], src, dst] + [str(a) for a in args[2:]], check=True)
+        return np.fromfile(dst, dtype=np.float64)
+
+
+rng = np.random.default_rng(20261213)
+# AR(2) drift of the paper plus white noise, 10 Hz.
+n = 20000
+z = np.zeros(n)
+w = rng.standard_normal(n)
+for k in range(2, n):
+    z[k] = 0.5235 * z[k - 1] - 0.2411 * z[k - 2] + w[k]
+y = z + np.sqrt(0.5) * rng.standard_normal(n)
+
+# 1. Allan: the same doubles as the C API (tau, dev, CI bounds).
+r = gyrf.allan(y, rate=10.0)
+ref = c_api(y, "allan", 10.0, n_out=None).reshape(4, -1)
+ours = np.vstack([r.tau, r.dev, r.ci_low, r.ci_high])
+rel = np.max(np.abs(ours - ref) / np.abs(ref))
+check(f"allan equals the C API ({ref.shape[1]} taus, max rel diff {rel:.1e} <= 1e-15)", rel <= 1e-15)
+
+# 2. Filters: bit-identical drift for the same seed, every method.
+for method in ("kf", "ukf", "pf", "rpf", "opf"):
+    f = gyrf.Filter(coef=[0.5235, -0.2411], noise_var=1.0, measurement_var=0.5, rate=10.0,
+                    method=method, particles=100, seed=7)
+    ours = f.run(y)
+    ref = c_api(y, "filter", method, 100, 7, 0.5235, -0.2411, 1.0, 0.5, 10.0, n_out=None)
+    check(f"{method}: drift bit-identical to the C API ({n} samples)", np.array_equal(ours, ref))
+
+# push() sample by sample gives what run() gives.
+f1 = gyrf.Filter(coef=[0.5235, -0.2411], noise_var=1.0, measurement_var=0.5, rate=10.0, method="rpf", seed=3)
+f2 = gyrf.Filter(coef=[0.5235, -0.2411], noise_var=1.0, measurement_var=0.5, rate=10.0, method="rpf", seed=3)
+block = f1.run(y[:500])
+last = None
+for k in range(500):
+    f2.push(k / 10.0, y[k])
+check("push() one by one equals run() on the block", f2.estimate.drift == block[-1] and f2.estimate.samples == 500)
+
+# 3. identify: a model with the library's numbers, attributes as documented.
+m = gyrf.identify(y, rate=10.0, method="yw", order=2)
+ar = capi.gyrf_ar()
+ar.set_param(capi.GYRF_AR_PARAM_ORDER, 2)
+ar.identify(y, 10.0)
+check("identify(order=2) coef equals the low-level call", np.array_equal(m.coef, ar.get_array(capi.GYRF_AR_COEF))
+      and m.order == 2)
+mf = gyrf.Filter(m, method="kf")
+check("Filter(model) adds the removed mean back", abs(np.mean(mf.run(y + 5.0)) - 5.0) < 0.5)
+
+# 4. Arrays: other dtypes converted, non-contiguous views work, results owned by Python.
+yi = np.round(y * 100).astype(np.int32)
+check("int32 input is converted", np.array_equal(gyrf.allan(yi, 10.0).dev, gyrf.allan(yi.astype(float), 10.0).dev))
+strided = y[::2]
+check("non-contiguous input works", np.array_equal(gyrf.allan(strided, 10.0).dev,
+                                                   gyrf.allan(np.ascontiguousarray(strided), 10.0).dev))
+dev = gyrf.allan(y, 10.0).dev
+check("returned arrays own their data", dev.flags.owndata and dev.flags.writeable)
+h = capi.gyrf_allan()
+h.compute(y, 10.0)
+arr = h.get_array(capi.GYRF_ALLAN_DEV)
+del h
+check("an array outlives its handle", np.array_equal(arr, dev))
+
+# 5. Exceptions by status.
+raises("empty array -> ValueError", ValueError, lambda: gyrf.allan(np.array([]), 10.0))
+raises("empty array at the low level -> ValueError", ValueError, lambda: capi.gyrf_allan().compute(np.array([]), 10.0))
+raises("NaN -> gyrf.DataError naming the index", gyrf.DataError, lambda: gyrf.allan(np.r_[y[:10], np.nan], 10.0),
+       "sample 10")
+raises("gyrf.DataError is a ValueError", ValueError, lambda: gyrf.identify([1.0, np.inf, 2.0] * 10, 10.0))
+raises("rate <= 0 -> ValueError with the argument named", ValueError, lambda: gyrf.allan(y, 0.0), "rate_hz")
+raises("unknown statistic -> ValueError", ValueError, lambda: gyrf.allan(y, 10.0, stat="xdev"))
+raises("strings -> ValueError (not convertible)", ValueError, lambda: gyrf.allan(["a", "b", "c"], 10.0))
+raises("2-D input to allan -> ValueError", ValueError, lambda: gyrf.allan(np.ones((10, 2)), 10.0))
+raises("non-stationary model -> ValueError", ValueError,
+       lambda: gyrf.Filter(coef=[1.2], noise_var=1.0, measurement_var=0.1, rate=10.0, method="kf"))
+raises("wrong number of values per axis -> ValueError", ValueError,
+       lambda: gyrf.Filter(coef=[0.5], noise_var=1.0, measurement_var=0.1, rate=10.0, method="kf").push(0.0, [1, 2]))
+raises("1e15 particles -> MemoryError", MemoryError,
+       lambda: gyrf.Filter(coef=[0.5], noise_var=1.0, measurement_var=0.1, rate=10.0, method="pf", particles=1e15))
+raises("estimate before any sample -> gyrf.Error (wrong state)", gyrf.Error,
+       lambda: gyrf.Filter(coef=[0.5], noise_var=1.0, measurement_var=0.1, rate=10.0, method="kf").estimate)
+raises("gyrf.Error is a RuntimeError", RuntimeError,
+       lambda: gyrf.Filter(coef=[0.5], noise_var=1.0, measurement_var=0.1, rate=10.0, method="kf").estimate)
+raises("time going backwards -> gyrf.DataError", gyrf.DataError,
+       lambda: [f2.push(0.0, 1.0)])
+try:
+    gyrf.allan(y, 0.0)
+except ValueError as e:
+    check("exception carries .status", getattr(e, "status", None) == capi.GYRF_E_INVALID_ARG)
+
+# 6. No leaks: 10 000 create/filter/destroy cycles keep the resident size flat.
+
+
+def rss_kib():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
+
+
+small = y[:200]
+
+
+def cycles(k):
+    for _ in range(k):
+        f = gyrf.Filter(coef=[0.5235, -0.2411], noise_var=1.0, measurement_var=0.5, rate=10.0,
+                        method="rpf", particles=50, seed=1)
+        f.run(small)
+        f.estimate
+        a = capi.gyrf_allan()
+        a.compute(small, 10.0)
+        a.get_array(capi.GYRF_ALLAN_DEV)
+        try:
+            gyrf.allan(small[:2], 10.0)
+        except ValueError:
+            pass
+
+
+cycles(1000)
+before = rss_kib()
+cycles(10000)
+grown = rss_kib() - before
+check(f"10 000 create/filter/destroy cycles: resident size grew {grown} KiB (<= 1024)", grown <= 1024)
+
+# 7. Threads: the GIL is released, so two threads get the same answers as one.
+big = rng.standard_normal(400000)
+out = [None, None]
+
+
+def work(i):
+    out[i] = gyrf.allan(big, 100.0).dev
+
+
+ts = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+for t in ts:
+    t.start()
+for t in ts:
+    t.join()
+check("two threads: identical results", np.array_equal(out[0], out[1]) and np.array_equal(out[0], gyrf.allan(big, 100.0).dev))
+
+check("__version__ is the library's", gyrf.__version__ == capi.gyrf_version_string() and gyrf.__version__.count(".") == 2)
+check("help(gyrf.allan) documents the arguments", "taus" in gyrf.allan.__doc__ and "DataError" in gyrf.allan.__doc__)
+
+print(f"1..{len(results)}")
+sys.exit(0 if all(results) else 1)
