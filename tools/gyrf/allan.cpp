@@ -2,6 +2,7 @@
 
 #include "common.hpp"
 #include "input.hpp"
+#include "plot.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -27,7 +28,7 @@ struct AllanOptions {
     std::string stat = "oadev";
     std::string taus = "octave";
     double ci = 0.683;
-    std::string column;
+    std::string column, time_column, plot;
     std::string scale = "1";
     std::string units;
     bool json = false;
@@ -136,13 +137,11 @@ void configure_taus(AllanHandle &a, const std::string &spec, double rate)
         throw CommandError{2, gyrf_allan_last_error(a.h)};
 }
 
-int run_allan(const AllanOptions &o)
+// Analyses one axis: prints its table (text/CSV) and returns its JSON object;
+// fills *curve for a plot. multi: several axes (CSV rows get the axis name).
+nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double rate, bool multi, bool first,
+                          AllanCurve *curve)
 {
-    if (!(o.ci > 0.0 && o.ci < 1.0))
-        throw CommandError{2, "--ci must be in (0, 1)"};
-    const double scale = parse_scale(o.scale);
-    const Series series = read_series(o.file, o.column, scale);
-    const double rate = resolve_rate(o.rate_hz, series);
     AllanHandle a;
     a.set(GYRF_ALLAN_PARAM_STAT, kStats.at(o.stat));
     a.set(GYRF_ALLAN_PARAM_INPUT, o.input == "rate" ? GYRF_ALLAN_INPUT_RATE : GYRF_ALLAN_INPUT_ANGLE);
@@ -177,15 +176,38 @@ int run_allan(const AllanOptions &o)
         return t;
     };
     const std::string unit_label = o.units.empty() ? "input unit" : o.units;
+    if (curve) {
+        curve->label = series.column;
+        curve->tau = tau;
+        curve->dev = dev;
+        curve->lo = lo;
+        curve->hi = hi;
+        if (rate_gyro)
+            for (int k = 0; k < 5; ++k) {
+                Term t{0.0, NAN, false};
+                t.ok = gyrf_allan_noise(a.h, GYRF_NOISE_FIT, static_cast<gyrf_noise_term>(k), &t.value, &t.sigma) == GYRF_OK;
+                if (!t.ok || !(t.value > 2.0 * t.sigma))
+                    continue; // plotted only where it is significant (value > 2 sigma)
+                curve->terms[static_cast<std::size_t>(k)] = t.value; // base units: the plot's axes are tau in s
+                const Term shown = term(GYRF_NOISE_FIT, k);
+                char label[128];
+                std::snprintf(label, sizeof label, "%s%s %s = %.3g +- %.2g %s", multi ? series.column.c_str() : "",
+                              multi ? ":" : "", units[static_cast<std::size_t>(k)].name, shown.value,
+                              shown.sigma, units[static_cast<std::size_t>(k)].unit.c_str());
+                curve->term_labels[static_cast<std::size_t>(k)] = label;
+            }
+    }
 
     if (o.csv) {
-        std::printf("tau,dev,ci_low,ci_high,edf,count\n");
+        if (first)
+            std::printf("%stau,dev,ci_low,ci_high,edf,count\n", multi ? "axis," : "");
         for (std::size_t i = 0; i < tau.size(); ++i)
-            std::printf("%.17g,%.17g,%.17g,%.17g,%.17g,%.0f\n", tau[i], dev[i], lo[i], hi[i], edf[i], count[i]);
-        return 0;
+            std::printf("%s%s%.17g,%.17g,%.17g,%.17g,%.17g,%.0f\n", multi ? series.column.c_str() : "", multi ? "," : "",
+                        tau[i], dev[i], lo[i], hi[i], edf[i], count[i]);
+        return nullptr;
     }
+    using nlohmann::json;
     if (o.json) {
-        using nlohmann::json;
         auto arr = [](const std::vector<double> &v) {
             json j = json::array();
             for (double x : v)
@@ -232,9 +254,10 @@ int run_allan(const AllanOptions &o)
         } else {
             j["noise"] = nullptr; // IEEE 952 terms are defined for a rate input
         }
-        std::cout << j.dump(2) << "\n";
-        return 0;
+        return j;
     }
+    if (multi)
+        std::printf("%s== axis %s ==\n", first ? "" : "\n", series.column.c_str());
     std::printf("gyrf allan: %s, %s, %zu samples at %g Hz (%.1f s), %s of the %s, %.1f %% intervals\n",
                 o.file.c_str(), series.column.c_str(), series.values.size(), rate,
                 static_cast<double>(series.values.size()) / rate, o.stat.c_str(), o.input.c_str(), 100.0 * o.ci);
@@ -255,6 +278,31 @@ int run_allan(const AllanOptions &o)
             std::printf("  %-22s %-28s %-28s %s\n", labels[k], fb, sb, units[static_cast<std::size_t>(k)].unit.c_str());
         }
     }
+    return nullptr;
+}
+
+int run_allan(const AllanOptions &o)
+{
+    if (!(o.ci > 0.0 && o.ci < 1.0))
+        throw CommandError{2, "--ci must be in (0, 1)"};
+    const double scale = parse_scale(o.scale);
+    const Recording rec = read_recording(o.file, o.column, o.time_column, scale);
+    const double rate = resolve_rate(o.rate_hz, rec);
+    report_gaps(rec, true);
+    const bool multi = rec.axes.size() > 1;
+    AllanPlot plot;
+    plot.stat = o.stat;
+    plot.unit = o.units.empty() ? "input unit" : o.units;
+    plot.title = o.stat + " of " + rec.file.substr(rec.file.find_last_of('/') + 1) + " (" + std::to_string(rec.axes[0].values.size()) +
+                 " samples at " + std::to_string(static_cast<int>(std::lround(rate))) + " Hz)";
+    plot.curves.resize(rec.axes.size());
+    nlohmann::json all = nlohmann::json::array();
+    for (std::size_t i = 0; i < rec.axes.size(); ++i)
+        all.push_back(allan_axis(o, rec.axes[i], rate, multi, i == 0, o.plot.empty() ? nullptr : &plot.curves[i]));
+    if (o.json)
+        std::cout << (multi ? nlohmann::json{{"file", o.file}, {"axes", all}} : all[0]).dump(2) << "\n";
+    if (!o.plot.empty())
+        write_allan_plot(o.plot, plot);
     return 0;
 }
 
@@ -273,7 +321,10 @@ void add_allan_command(CLI::App &app, int *exit_status)
         ->check(CLI::IsMember({"oadev", "adev", "mdev", "hdev", "ohdev", "tdev", "totdev"}));
     cmd->add_option("--taus", o->taus, "octave (default), decade, all, N points per decade, or t1,t2,... in s (one tau: t1,)");
     cmd->add_option("--ci", o->ci, "Confidence level of the intervals (default 0.683)");
-    cmd->add_option("--column", o->column, "Column by 0-based index or header name (default: first numeric)");
+    cmd->add_option("--column", o->column,
+                    "Column(s) by 0-based index or header name, comma-separated for several axes (default: first numeric)");
+    cmd->add_option("--time-column", o->time_column, "Time stamps in s (index or name): rate derived, gaps reported");
+    cmd->add_option("--plot", o->plot, "Write the deviation, its band and the fitted terms to FILE.png|.svg|.pdf");
     cmd->add_option("--scale", o->scale, "Multiply raw values, e.g. 0.05 or 1/131 (counts to units)");
     cmd->add_option("--units", o->units, "Unit of the (scaled) rate: deg/s or rad/s, for the noise-term units")
         ->check(CLI::IsMember({"deg/s", "rad/s"}));

@@ -6,6 +6,7 @@
 
 #include <gyrf/gyrf.h>
 
+#include <cmath>
 #include <iostream>
 #include <string>
 
@@ -71,6 +72,33 @@ inline double resolve_rate(double option_rate, const Series &series)
         std::cerr << "gyrf: warning: --rate " << option_rate << " overrides the file's rate " << *series.rate_hz
                   << " Hz\n";
     return option_rate;
+}
+
+// Sample rate of a recording: --rate (0 = not given), else its time stamps,
+// else its Fs preamble. Disagreements are warned about, --rate winning.
+inline double resolve_rate(double option_rate, const Recording &rec)
+{
+    if (rec.time_rate_hz) {
+        if (option_rate == 0.0)
+            return *rec.time_rate_hz;
+        if (std::abs(*rec.time_rate_hz - option_rate) > 1e-3 * option_rate)
+            std::cerr << "gyrf: warning: --rate " << option_rate << " overrides the rate of the time stamps, "
+                      << *rec.time_rate_hz << " Hz\n";
+        return option_rate;
+    }
+    return resolve_rate(option_rate, rec.axes.front());
+}
+
+// Gaps found in the time stamps, on stderr; `uniform` says the command treats
+// the samples as evenly spaced (so the user knows what that means).
+inline void report_gaps(const Recording &rec, bool uniform)
+{
+    if (rec.gaps == 0)
+        return;
+    std::cerr << "gyrf: " << rec.file << ": " << rec.gaps << " gap" << (rec.gaps == 1 ? "" : "s") << " in "
+              << rec.time_column << ", " << rec.missing_samples << " sample" << (rec.missing_samples == 1 ? "" : "s")
+              << " missing (largest " << rec.largest_gap << " before line " << rec.largest_gap_line << ")"
+              << (uniform ? "; analysed as evenly spaced" : "; filtered with prediction-only steps") << "\n";
 }
 
 } // namespace gyrf_tool

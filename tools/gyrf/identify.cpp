@@ -2,6 +2,7 @@
 
 #include "common.hpp"
 #include "input.hpp"
+#include "plot.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -22,7 +23,7 @@ namespace {
 struct IdentifyOptions {
     std::string file;
     double rate_hz = 0.0;
-    std::string column;
+    std::string column, time_column, plot;
     std::string scale = "1";
     std::string method = "yw";
     int order = 0;
@@ -103,11 +104,10 @@ std::string join(const std::vector<double> &v, const char *f)
     return s;
 }
 
-int run_identify(const IdentifyOptions &o)
+// Identifies one axis: prints the summary (text mode) and returns the JSON object.
+nlohmann::json identify_axis(const IdentifyOptions &o, const Series &series, double rate, double scale,
+                             IdentifyPlot *plot)
 {
-    const double scale = parse_scale(o.scale);
-    Series series = read_series(o.file, o.column, scale);
-    const double rate = resolve_rate(o.rate_hz, series);
     if (o.order > 0 && series.values.size() < static_cast<std::size_t>(std::max(10, 3 * (o.order + 1))))
         throw CommandError{2, o.file + ": " + std::to_string(series.values.size()) + " samples are too few for AR(" +
                                   std::to_string(o.order) + ") (at least " +
@@ -140,10 +140,19 @@ int run_identify(const IdentifyOptions &o)
     std::vector<double> A(static_cast<std::size_t>(p * p)), Q(A.size()), C(static_cast<std::size_t>(p));
     gyrf_ar_state_space(coef.data(), static_cast<size_t>(p), var_w, A.data(), Q.data(), C.data());
 
-    if (o.json) {
-        using nlohmann::json;
+    if (plot) {
+        plot->column = series.column;
+        plot->residuals = ar.array(GYRF_AR_RESIDUALS);
+        plot->roots_real = ar.array(GYRF_AR_ROOTS_REAL);
+        plot->roots_imag = ar.array(GYRF_AR_ROOTS_IMAG);
+        plot->lb_lags = static_cast<int>(ar.get(GYRF_AR_LJUNG_BOX_LAGS));
+        plot->lb_p = ar.get(GYRF_AR_LJUNG_BOX_P);
+        plot->order = p;
+    }
+    using nlohmann::json;
+    json j;
+    {
         auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-        json j;
         j["file"] = o.file;
         j["column"] = series.column;
         j["scale"] = scale;
@@ -185,9 +194,9 @@ int run_identify(const IdentifyOptions &o)
         j["roots_modulus"] = roots_mod;
         j["stationary"] = stationary;
         j["state_space"] = {{"A", A}, {"Q", Q}, {"C", C}, {"R", var_v}, {"layout", "row-major"}};
-        std::cout << j.dump(2) << "\n";
-        return 0;
     }
+    if (o.json)
+        return j;
 
     const double adf_p = ar.get(GYRF_AR_ADF_P);
     std::cout << "gyrf identify: " << o.file << ", " << series.column << " (scale " << fmt("%.8g", scale) << "), "
@@ -248,6 +257,26 @@ int run_identify(const IdentifyOptions &o)
         std::cout << "]" << (i + 1 < p ? "\n" : "]\n");
     }
     std::cout << "  Q[0][0] = var(w), C = [1 0 ...], R = var(v)\n";
+    return j;
+}
+
+int run_identify(const IdentifyOptions &o)
+{
+    const double scale = parse_scale(o.scale);
+    const Recording rec = read_recording(o.file, o.column, o.time_column, scale);
+    const double rate = resolve_rate(o.rate_hz, rec);
+    report_gaps(rec, true);
+    std::vector<IdentifyPlot> plots(rec.axes.size());
+    nlohmann::json all = nlohmann::json::array();
+    for (std::size_t i = 0; i < rec.axes.size(); ++i) {
+        if (!o.json && rec.axes.size() > 1)
+            std::cout << (i ? "\n" : "") << "== axis " << rec.axes[i].column << " ==\n";
+        all.push_back(identify_axis(o, rec.axes[i], rate, scale, o.plot.empty() ? nullptr : &plots[i]));
+    }
+    if (o.json)
+        std::cout << (rec.axes.size() == 1 ? all[0] : nlohmann::json{{"file", o.file}, {"axes", all}}).dump(2) << "\n";
+    if (!o.plot.empty())
+        write_identify_plot(o.plot, o.file, plots);
     return 0;
 }
 
@@ -261,7 +290,10 @@ void add_identify_command(CLI::App &app, int *exit_status)
         ->required();
     cmd->add_option("--rate", o->rate_hz, "Sample rate in Hz (default: the file's Fs preamble)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--column", o->column, "Column by 0-based index or header name (default: first numeric)");
+    cmd->add_option("--column", o->column,
+                    "Column(s) by 0-based index or header name, comma-separated for several axes (default: first numeric)");
+    cmd->add_option("--time-column", o->time_column, "Time stamps in s (index or name): rate derived, gaps reported");
+    cmd->add_option("--plot", o->plot, "Write residual ACF + characteristic roots to FILE.png|.svg|.pdf");
     cmd->add_option("--scale", o->scale, "Multiply raw values, e.g. 0.05 or 1/131 (counts to units)");
     cmd->add_option("--method", o->method, "Estimator: yw (Yule-Walker), burg, ls (least squares), ml (AR + noise)")
         ->check(CLI::IsMember({"yw", "burg", "ls", "ml"}));

@@ -180,64 +180,141 @@ double parse_scale(const std::string &text)
     return num / den;
 }
 
-Series read_series(const std::string &path, const std::string &column, double scale)
+namespace {
+
+std::vector<std::string> split_list(const std::string &spec)
 {
-    Series s;
-    s.file = path;
+    std::vector<std::string> out;
+    if (spec.empty())
+        return out;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t pos = spec.find(',', start);
+        out.push_back(trim(spec.substr(start, pos == std::string::npos ? std::string::npos : pos - start)));
+        if (pos == std::string::npos)
+            break;
+        start = pos + 1;
+    }
+    return out;
+}
+
+// Sample period from time stamps: the median step (robust to a few gaps);
+// gaps are steps longer than 1.5 periods.
+void analyse_time(Recording &r)
+{
+    const std::vector<double> &t = r.time_s;
+    if (t.size() < 2)
+        return;
+    std::vector<double> steps(t.size() - 1);
+    for (std::size_t k = 1; k < t.size(); ++k) {
+        steps[k - 1] = t[k] - t[k - 1];
+        if (!(steps[k - 1] > 0.0))
+            throw InputError(r.file + ":" + std::to_string(r.axes[0].lines[k]) + ": time stamps must increase (" +
+                             r.time_column + " goes from " + std::to_string(t[k - 1]) + " to " +
+                             std::to_string(t[k]) + ")");
+    }
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double period = sorted[sorted.size() / 2];
+    r.time_rate_hz = 1.0 / period;
+    for (std::size_t k = 0; k < steps.size(); ++k)
+        if (steps[k] > 1.5 * period) {
+            const auto missing = static_cast<std::size_t>(std::llround(steps[k] / period)) - 1;
+            ++r.gaps;
+            r.missing_samples += missing;
+            if (missing > r.largest_gap) {
+                r.largest_gap = missing;
+                r.largest_gap_line = r.axes[0].lines[k + 1];
+            }
+        }
+}
+
+} // namespace
+
+Recording read_recording(const std::string &path, const std::string &columns, const std::string &time_column,
+                         double scale)
+{
+    Recording rec;
+    rec.file = path;
+    rec.time_column = time_column;
     LineReader reader(path);
     std::string line;
     Delim delim = Delim::comma;
-    bool layout_known = false; // delimiter chosen, header (if any) read, column chosen
+    bool layout_known = false;
     bool preamble_allowed = true;
     std::vector<std::string> header;
-    bool column_chosen = false;
     const std::string where = path + ":";
+    const std::vector<std::string> wanted = split_list(columns);
+    for (const auto &w : wanted)
+        if (w.empty())
+            throw InputError("--column: empty name in \"" + columns + "\"");
+    std::vector<std::size_t> index;     // data columns
+    std::size_t time_index = SIZE_MAX;  // time column, if any
 
-    auto choose_column = [&](const std::vector<std::string> &first_row, std::size_t line_no) {
-        if (column.empty()) {
-            for (std::size_t i = 0; i < first_row.size(); ++i) {
-                double v = 0.0;
-                if (parse_number(first_row[i], v)) {
-                    s.column_index = i;
-                    return;
-                }
-            }
-            throw InputError(where + std::to_string(line_no) + ": no numeric column in the first data row");
-        }
-        if (is_all_digits(column)) {
-            s.column_index = static_cast<std::size_t>(std::stoul(column));
-            return;
-        }
+    auto find_column = [&](const std::string &name, const char *what) -> std::size_t {
+        if (is_all_digits(name))
+            return static_cast<std::size_t>(std::stoul(name));
         for (std::size_t i = 0; i < header.size(); ++i)
-            if (header[i] == column) {
-                s.column_index = i;
-                return;
-            }
+            if (header[i] == name)
+                return i;
         std::string names;
         for (const auto &h : header)
             names += (names.empty() ? "" : ", ") + h;
-        throw InputError(where + " no column named \"" + column + "\"" +
+        throw InputError(where + " no " + what + " named \"" + name + "\"" +
                          (header.empty() ? std::string(" (the file has no header row)") : " (columns: " + names + ")"));
     };
-
-    auto take_row = [&](const std::vector<std::string> &cells, std::size_t line_no) {
-        if (s.column_index >= cells.size())
-            throw InputError(where + std::to_string(line_no) + ": missing column " + std::to_string(s.column_index) +
-                             " (the row has " + std::to_string(cells.size()) + " field" +
-                             (cells.size() == 1 ? "" : "s") + ")");
-        const std::string &cell = cells[s.column_index];
+    auto choose_columns = [&](const std::vector<std::string> &first_row, std::size_t line_no) {
+        if (!time_column.empty())
+            time_index = find_column(time_column, "time column");
+        if (wanted.empty()) {
+            for (std::size_t i = 0; i < first_row.size(); ++i) {
+                double v = 0.0;
+                if (i != time_index && parse_number(first_row[i], v)) {
+                    index.push_back(i);
+                    break;
+                }
+            }
+            if (index.empty())
+                throw InputError(where + std::to_string(line_no) + ": no numeric column in the first data row");
+        } else {
+            for (const auto &w : wanted)
+                index.push_back(find_column(w, "column"));
+        }
+        for (std::size_t i : index) {
+            Series s;
+            s.file = path;
+            s.column_index = i;
+            s.column = i < header.size() ? header[i] : "column " + std::to_string(i);
+            if (i == time_index)
+                throw InputError("--column " + s.column + " is also the --time-column");
+            rec.axes.push_back(std::move(s));
+        }
+    };
+    auto cell_value = [&](const std::vector<std::string> &cells, std::size_t i, const std::string &name,
+                          std::size_t line_no, double factor) {
+        if (i >= cells.size())
+            throw InputError(where + std::to_string(line_no) + ": missing column " + std::to_string(i) + " (the row has " +
+                             std::to_string(cells.size()) + " field" + (cells.size() == 1 ? "" : "s") + ")");
+        const std::string &cell = cells[i];
         double v = 0.0;
         if (cell.empty())
-            throw InputError(where + std::to_string(line_no) + ": empty cell in column " + s.column);
+            throw InputError(where + std::to_string(line_no) + ": empty cell in column " + name);
         if (!parse_number(cell, v))
             throw InputError(where + std::to_string(line_no) + ": not a number: \"" + cell + "\"");
         if (!std::isfinite(v))
             throw InputError(where + std::to_string(line_no) + ": not a finite number: \"" + cell + "\"");
-        const double scaled = v * scale;
+        const double scaled = v * factor;
         if (!std::isfinite(scaled))
             throw InputError(where + std::to_string(line_no) + ": value overflows after --scale: \"" + cell + "\"");
-        s.values.push_back(scaled);
-        s.lines.push_back(line_no);
+        return scaled;
+    };
+    auto take_row = [&](const std::vector<std::string> &cells, std::size_t line_no) {
+        for (auto &s : rec.axes) {
+            s.values.push_back(cell_value(cells, s.column_index, s.column, line_no, scale));
+            s.lines.push_back(line_no);
+        }
+        if (time_index != SIZE_MAX)
+            rec.time_s.push_back(cell_value(cells, time_index, time_column, line_no, 1.0));
     };
 
     while (reader.next(line)) {
@@ -252,10 +329,10 @@ Series read_series(const std::string &path, const std::string &column, double sc
             // `key,value` preamble lines come before the header/data (e.g. "Fs,100").
             if (preamble_allowed && cells.size() == 2 && !parse_number(cells[0], v0) && parse_number(cells[1], v1) &&
                 delim != Delim::whitespace) {
-                s.preamble[cells[0]] = cells[1];
+                rec.preamble[cells[0]] = cells[1];
                 const std::string key = lower(cells[0]);
                 if (key == "fs" || key == "rate" || key == "rate_hz" || key == "sample_rate" || key == "sampling_frequency")
-                    s.rate_hz = v1;
+                    rec.rate_hz = v1;
                 continue;
             }
             preamble_allowed = false;
@@ -265,26 +342,39 @@ Series read_series(const std::string &path, const std::string &column, double sc
             });
             if (is_header && header.empty()) {
                 header = cells;
-                // A named column is found now; a default or an index waits for the first data row.
-                if (!column.empty() && !is_all_digits(column)) {
-                    choose_column({}, line_no);
-                    column_chosen = true;
-                }
                 continue;
             }
-            if (!column_chosen)
-                choose_column(cells, line_no);
-            column_chosen = layout_known = true;
-            s.column = s.column_index < header.size() ? header[s.column_index]
-                                                      : "column " + std::to_string(s.column_index);
+            choose_columns(cells, line_no);
+            layout_known = true;
             take_row(cells, line_no);
             continue;
         }
         take_row(split(t, delim), line_no);
     }
-    if (s.values.empty())
+    if (rec.axes.empty() || rec.axes[0].values.empty()) {
+        // Still report a bad column name against the header we saw.
+        if (!header.empty()) {
+            for (const auto &w : wanted)
+                find_column(w, "column");
+            if (!time_column.empty())
+                find_column(time_column, "time column");
+        }
         throw InputError(path + ": no data rows" + (header.empty() ? std::string() : " after the header"));
-    return s;
+    }
+    for (auto &s : rec.axes) {
+        s.preamble = rec.preamble;
+        s.rate_hz = rec.rate_hz;
+    }
+    analyse_time(rec);
+    return rec;
+}
+
+Series read_series(const std::string &path, const std::string &column, double scale)
+{
+    if (column.find(',') != std::string::npos)
+        throw InputError("--column: this command takes one column, got \"" + column + "\"");
+    Recording r = read_recording(path, column, "", scale);
+    return std::move(r.axes.front());
 }
 
 } // namespace gyrf_tool

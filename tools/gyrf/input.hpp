@@ -29,7 +29,27 @@ struct Series {
     std::optional<double> rate_hz;             // from an `Fs`/`rate`/`sample_rate` preamble entry
 };
 
-// column: "" for the first numeric column, digits for a 0-based index, else a
+// A recording of one or more axes read together: every axis has the same
+// rows. With a time column the rate is derived from the stamps (median step)
+// and gaps (steps over 1.5 periods) are counted.
+struct Recording {
+    std::string file;
+    std::vector<Series> axes;                    // in the order asked for
+    std::map<std::string, std::string> preamble;
+    std::optional<double> rate_hz;               // from the preamble
+    std::string time_column;                     // "" without one
+    std::vector<double> time_s;                  // one stamp per row (with a time column)
+    std::optional<double> time_rate_hz;          // 1 / median step
+    std::size_t gaps = 0, missing_samples = 0, largest_gap = 0, largest_gap_line = 0;
+};
+
+// columns: "" for the first numeric column, or a comma-separated list of
+// 0-based indices and header names ("gx,gy,gz"). time_column: "" or one index
+// or name. Throws InputError naming the file and line.
+Recording read_recording(const std::string &path, const std::string &columns, const std::string &time_column,
+                         double scale);
+
+// One axis only (column: "" for the first numeric column, digits for a 0-based index, else a
 // header name. scale multiplies every value.
 Series read_series(const std::string &path, const std::string &column, double scale);
 

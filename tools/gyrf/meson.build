@@ -1,11 +1,15 @@
 cli11_dep = dependency('CLI11', required: get_option('tool'))
 json_dep = dependency('nlohmann_json', version: '>= 3.9', required: get_option('tool'))
 zlib_dep = dependency('zlib', required: get_option('tool'))
+# Plots are the tool's alone (the library never links PLplot).
+plplot_dep = dependency('plplot', required: get_option('plots'))
+tool_args = plplot_dep.found() ? ['-DGYRF_HAVE_PLPLOT'] : []
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found()
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp',
-    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, dependency('threads')],
+    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'plot.cpp',
+    cpp_args: tool_args,
+    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, plplot_dep, dependency('threads')],
     install: true)
 endif
 

@@ -1,0 +1,318 @@
+#include "plot.hpp"
+
+#include "common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#ifdef GYRF_HAVE_PLPLOT
+#include <plplot.h>
+#endif
+
+namespace gyrf_tool {
+
+#ifndef GYRF_HAVE_PLPLOT
+
+bool plots_available() { return false; }
+static void no_plplot() { throw CommandError{1, "--plot: this gyrf was built without PLplot (libplplot-dev)"}; }
+void write_allan_plot(const std::string &, const AllanPlot &) { no_plplot(); }
+void write_filter_plot(const std::string &, const FilterPlot &) { no_plplot(); }
+void write_identify_plot(const std::string &, const std::string &, const std::vector<IdentifyPlot> &) { no_plplot(); }
+
+#else
+
+bool plots_available() { return true; }
+
+namespace {
+
+// Colour map 0 of every plot: background, ink, then one strong and one pale
+// colour per curve (bands use the pale one).
+enum Colour { kBackground = 0, kInk = 1, kGrey = 2, kFirstCurve = 3 };
+constexpr int kCurveColours = 4;
+const int kStrong[kCurveColours][3] = {{31, 90, 180}, {200, 60, 40}, {40, 140, 60}, {130, 60, 160}};
+const int kPale[kCurveColours][3] = {{190, 210, 240}, {245, 200, 190}, {195, 230, 200}, {220, 200, 235}};
+int strong(std::size_t i) { return kFirstCurve + 2 * static_cast<int>(i % kCurveColours); }
+int pale(std::size_t i) { return strong(i) + 1; }
+
+// Device and output file from the extension; pixel size (PNG) or points.
+struct Page {
+    Page(const std::string &file, int nx, int ny, int width, int height)
+    {
+        const std::size_t dot = file.rfind('.');
+        std::string ext = dot == std::string::npos ? "" : file.substr(dot + 1);
+        for (char &c : ext)
+            c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        const char *dev = ext == "png" ? "pngcairo" : ext == "svg" ? "svgcairo" : ext == "pdf" ? "pdfcairo" : nullptr;
+        if (!dev)
+            throw CommandError{2, "--plot " + file + ": the file name must end in .png, .svg or .pdf"};
+        if (FILE *f = std::fopen(file.c_str(), "wb"))
+            std::fclose(f);
+        else
+            throw CommandError{2, "--plot " + file + ": cannot write the file"};
+        plsdev(dev);
+        plsfnam(file.c_str());
+        plspage(ext == "png" ? 0.0 : 90.0, ext == "png" ? 0.0 : 90.0, width, height, 0, 0);
+        plscmap0n(kFirstCurve + 2 * kCurveColours);
+        plscol0(kBackground, 255, 255, 255);
+        plscol0(kInk, 0, 0, 0);
+        plscol0(kGrey, 150, 150, 150);
+        for (int i = 0; i < kCurveColours; ++i) {
+            plscol0(kFirstCurve + 2 * i, kStrong[i][0], kStrong[i][1], kStrong[i][2]);
+            plscol0(kFirstCurve + 2 * i + 1, kPale[i][0], kPale[i][1], kPale[i][2]);
+        }
+        plssub(nx, ny);
+        plinit();
+        plfontld(1);
+        plschr(0.0, ny > 1 ? 0.85 : 1.0);
+    }
+    ~Page() { plend(); }
+    Page(const Page &) = delete;
+    Page &operator=(const Page &) = delete;
+};
+
+void line(const std::vector<double> &x, const std::vector<double> &y, int colour, int style = 1, double width = 1.5)
+{
+    plcol0(colour);
+    pllsty(style);
+    plwidth(width);
+    plline(static_cast<PLINT>(x.size()), x.data(), y.data());
+    pllsty(1);
+    plwidth(1.0);
+}
+
+// A filled band between lower and upper over x (a closed polygon).
+void band(const std::vector<double> &x, const std::vector<double> &lo, const std::vector<double> &hi, int colour)
+{
+    std::vector<double> px, py;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::isfinite(lo[i]) && std::isfinite(hi[i])) {
+            px.push_back(x[i]);
+            py.push_back(hi[i]);
+        }
+    for (std::size_t i = x.size(); i-- > 0;)
+        if (std::isfinite(lo[i]) && std::isfinite(hi[i])) {
+            px.push_back(x[i]);
+            py.push_back(lo[i]);
+        }
+    if (px.size() < 3)
+        return;
+    plcol0(colour);
+    plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
+}
+
+struct LegendEntry {
+    std::string text;
+    int colour;
+    int style;      // line style (1 solid, 2 dashed) or 0 for a colour box
+};
+
+void legend(const std::vector<LegendEntry> &entries, PLINT position)
+{
+    const auto n = static_cast<PLINT>(entries.size());
+    std::vector<PLINT> opts, text_colours, box_colours, box_patterns, line_colours, line_styles;
+    std::vector<PLFLT> box_scales, box_widths, line_widths;
+    std::vector<const char *> texts;
+    for (const auto &e : entries) {
+        opts.push_back(e.style == 0 ? PL_LEGEND_COLOR_BOX : PL_LEGEND_LINE);
+        text_colours.push_back(kInk);
+        texts.push_back(e.text.c_str());
+        box_colours.push_back(e.colour);
+        box_patterns.push_back(0);
+        box_scales.push_back(0.8);
+        box_widths.push_back(1.0);
+        line_colours.push_back(e.colour);
+        line_styles.push_back(e.style == 0 ? 1 : e.style);
+        line_widths.push_back(1.5);
+    }
+    PLFLT width = 0.0, height = 0.0;
+    plcol0(kInk);
+    pllegend(&width, &height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.02, 0.01, 0.08,
+             kBackground, kGrey, 1, 0, 0, n, opts.data(), 0.8, 0.65, 2.0, 0.0, text_colours.data(), texts.data(),
+             box_colours.data(), box_patterns.data(), box_scales.data(), box_widths.data(), line_colours.data(),
+             line_styles.data(), line_widths.data(), nullptr, nullptr, nullptr, nullptr);
+}
+
+std::vector<double> log10_of(const std::vector<double> &v)
+{
+    std::vector<double> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+        out[i] = v[i] > 0.0 ? std::log10(v[i]) : std::nan("");
+    return out;
+}
+
+// The IEEE 952 asymptote of term k: sigma(tau) of that term alone.
+double asymptote(int k, double value, double tau)
+{
+    switch (k) {
+    case 0: return std::sqrt(3.0) * value / tau;
+    case 1: return value / std::sqrt(tau);
+    case 2: return std::sqrt(2.0 * std::log(2.0) / M_PI) * value;
+    case 3: return value * std::sqrt(tau / 3.0);
+    default: return value * tau / std::sqrt(2.0);
+    }
+}
+
+} // namespace
+
+void write_allan_plot(const std::string &file, const AllanPlot &p)
+{
+    double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
+    for (const auto &c : p.curves)
+        for (std::size_t i = 0; i < c.tau.size(); ++i) {
+            tmin = std::min(tmin, c.tau[i]);
+            tmax = std::max(tmax, c.tau[i]);
+            for (double d : {c.dev[i], c.lo[i], c.hi[i]})
+                if (d > 0.0 && std::isfinite(d)) {
+                    dmin = std::min(dmin, d);
+                    dmax = std::max(dmax, d);
+                }
+        }
+    if (!(tmax > tmin) || !(dmax > dmin))
+        throw CommandError{1, "--plot: nothing to plot (fewer than two taus)"};
+    Page page(file, 1, 1, 1400, 800);
+    const double x0 = std::floor(std::log10(tmin) * 4.0) / 4.0, x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0;
+    const double y0 = std::floor(std::log10(dmin) * 4.0) / 4.0 - 0.25, y1 = std::ceil(std::log10(dmax) * 4.0) / 4.0 + 0.25;
+    // The plot on the left 60 %, the legend (curves, terms with their values) beside it.
+    pladv(0);
+    plschr(0.0, 0.85);
+    plvpor(0.1, 0.6, 0.12, 0.9);
+    plwind(x0, x1, y0, y1);
+    plcol0(kGrey);
+    plbox("ghl", 0.0, 0, "ghl", 0.0, 0); // log grid
+    plcol0(kInk);
+    plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+    pllab("averaging time #gt (s)", (p.stat + " #gs(#gt) (" + p.unit + ")").c_str(), p.title.c_str());
+    std::vector<LegendEntry> entries;
+    const char *term_names[5] = {"Q", "N", "B", "K", "R"};
+    for (std::size_t ci = 0; ci < p.curves.size(); ++ci) {
+        const AllanCurve &c = p.curves[ci];
+        const std::vector<double> lt = log10_of(c.tau);
+        band(lt, log10_of(c.lo), log10_of(c.hi), pale(ci));
+        entries.push_back({c.label + " confidence interval", pale(ci), 0});
+    }
+    for (std::size_t ci = 0; ci < p.curves.size(); ++ci) {
+        const AllanCurve &c = p.curves[ci];
+        line(log10_of(c.tau), log10_of(c.dev), strong(ci), 1, 2.0);
+        entries.push_back({c.label + " " + p.stat, strong(ci), 1});
+        for (int k = 0; k < 5; ++k) {
+            if (!(c.terms[static_cast<std::size_t>(k)] > 0.0))
+                continue; // absent, or not significant (value <= 2 sigma: left out by the caller)
+            std::vector<double> x, y;
+            for (int s = 0; s <= 60; ++s) {
+                const double lx = x0 + (x1 - x0) * s / 60.0;
+                x.push_back(lx);
+                y.push_back(std::log10(asymptote(k, c.terms[static_cast<std::size_t>(k)], std::pow(10.0, lx))));
+            }
+            line(x, y, strong(ci), 2 + k % 4, 1.0);
+            entries.push_back({c.term_labels[static_cast<std::size_t>(k)].empty()
+                                   ? std::string(term_names[k])
+                                   : c.term_labels[static_cast<std::size_t>(k)],
+                               strong(ci), 2 + k % 4});
+        }
+    }
+    legend(entries, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE);
+}
+
+void write_filter_plot(const std::string &file, const FilterPlot &p)
+{
+    if (p.axes.empty() || p.axes.front().t.size() < 2)
+        throw CommandError{1, "--plot: nothing to plot (fewer than two samples)"};
+    Page page(file, 1, static_cast<int>(p.axes.size()), 1200, 420 + 330 * static_cast<int>(p.axes.size() - 1));
+    for (std::size_t ai = 0; ai < p.axes.size(); ++ai) {
+        const FilterSeries &a = p.axes[ai];
+        std::vector<double> lo(a.t.size()), hi(a.t.size());
+        double ymin = INFINITY, ymax = -INFINITY;
+        for (std::size_t i = 0; i < a.t.size(); ++i) {
+            lo[i] = a.estimate[i] - 2.0 * a.sd[i];
+            hi[i] = a.estimate[i] + 2.0 * a.sd[i];
+            for (double v : {a.y[i], lo[i], hi[i]})
+                if (std::isfinite(v)) {
+                    ymin = std::min(ymin, v);
+                    ymax = std::max(ymax, v);
+                }
+        }
+        const double pad = 0.08 * (ymax - ymin > 0 ? ymax - ymin : 1.0);
+        plcol0(kInk);
+        plenv(a.t.front(), a.t.back(), ymin - pad, ymax + 2.5 * pad, 0, 2);
+        plcol0(kInk);
+        pllab("time (s)", (a.label + " (" + p.unit + ")").c_str(),
+              ai == 0 ? p.title.c_str() : "");
+        line(a.t, a.y, kGrey, 1, 0.6);
+        band(a.t, lo, hi, pale(0));
+        line(a.t, a.estimate, strong(0), 1, 1.6);
+        legend({{"measurement", kGrey, 1}, {p.method + " estimate", strong(0), 1}, {"+-2#gs band", pale(0), 0}},
+               PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE);
+    }
+}
+
+void write_identify_plot(const std::string &file, const std::string &source, const std::vector<IdentifyPlot> &axes)
+{
+    if (axes.empty())
+        return;
+    Page page(file, 2, static_cast<int>(axes.size()), 1200, 480 + 380 * static_cast<int>(axes.size() - 1));
+    for (const auto &a : axes) {
+        // Sample autocorrelation of the residuals at lags 1..L.
+        const std::size_t n = a.residuals.size();
+        const int L = std::max(20, std::min(a.lb_lags, 200));
+        double mean = 0.0, c0 = 0.0;
+        for (double r : a.residuals)
+            mean += r;
+        mean /= static_cast<double>(std::max<std::size_t>(n, 1));
+        for (double r : a.residuals)
+            c0 += (r - mean) * (r - mean);
+        std::vector<double> lag, acf;
+        double amax = 0.0;
+        for (int h = 1; h <= L && static_cast<std::size_t>(h) < n; ++h) {
+            double ch = 0.0;
+            for (std::size_t t = static_cast<std::size_t>(h); t < n; ++t)
+                ch += (a.residuals[t] - mean) * (a.residuals[t - static_cast<std::size_t>(h)] - mean);
+            lag.push_back(h);
+            acf.push_back(c0 > 0 ? ch / c0 : 0.0);
+            amax = std::max(amax, std::abs(acf.back()));
+        }
+        const double bound = 1.96 / std::sqrt(static_cast<double>(std::max<std::size_t>(n, 1)));
+        const double ylim = std::max(1.3 * std::max(amax, bound), 0.05);
+        plcol0(kInk);
+        plenv(0.0, L + 1.0, -ylim, 1.35 * ylim, 0, 0);
+        char title[160];
+        std::snprintf(title, sizeof title, "%s: residual ACF, Ljung-Box Q(%d) p = %.3g", a.column.c_str(), a.lb_lags,
+                      a.lb_p);
+        pllab("lag (samples)", "autocorrelation", title);
+        for (std::size_t i = 0; i < lag.size(); ++i) {
+            const double x[2] = {lag[i], lag[i]}, y[2] = {0.0, acf[i]};
+            plcol0(std::abs(acf[i]) > bound ? strong(1) : strong(0));
+            plwidth(3.0);
+            plline(2, x, y);
+        }
+        plwidth(1.0);
+        line({0.0, L + 1.0}, {bound, bound}, strong(1), 2, 1.0);
+        line({0.0, L + 1.0}, {-bound, -bound}, strong(1), 2, 1.0);
+        legend({{"ACF of the residuals", strong(0), 1}, {"+-1.96/sqrt(n) (white noise, 95 %)", strong(1), 2}},
+               PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE);
+
+        // Characteristic roots (eigenvalues of the companion matrix) and the unit circle.
+        plcol0(kInk);
+        plenv(-1.5, 1.5, -1.3, 1.75, 1, 2);
+        std::snprintf(title, sizeof title, "%s: AR(%d) characteristic roots", a.column.c_str(), a.order);
+        pllab("real part", "imaginary part", title);
+        std::vector<double> cx, cy;
+        for (int s = 0; s <= 180; ++s) {
+            cx.push_back(std::cos(2.0 * M_PI * s / 180.0));
+            cy.push_back(std::sin(2.0 * M_PI * s / 180.0));
+        }
+        line(cx, cy, kGrey, 1, 1.2);
+        plcol0(strong(0));
+        plssym(0.0, 1.6);
+        plpoin(static_cast<PLINT>(a.roots_real.size()), a.roots_real.data(), a.roots_imag.data(), 4);
+        legend({{"roots (inside the circle: stationary)", strong(0), 1}, {"unit circle", kGrey, 1}},
+               PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE);
+    }
+    (void)source;
+}
+
+#endif
+
+} // namespace gyrf_tool

@@ -1,0 +1,52 @@
+// Plots of the gyrf tool, drawn with PLplot's cairo devices; the format comes
+// from the file name (.png, .svg, .pdf). Built only when PLplot is found
+// (Meson feature `plots`); otherwise every write_* throws a CommandError
+// saying so. The library never depends on PLplot.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace gyrf_tool {
+
+// One Allan curve with its confidence band and fitted IEEE 952 terms.
+struct AllanCurve {
+    std::string label;                        // axis name
+    std::vector<double> tau, dev, lo, hi;     // s, unit/s
+    std::array<double, 5> terms{};            // Q, N, B, K, R in base units (0 = absent)
+    std::array<std::string, 5> term_labels{}; // e.g. "N = 0.0812 deg/sqrt(h)"
+};
+
+struct AllanPlot {
+    std::string title, stat, unit; // unit of the deviation, e.g. "deg/s"
+    std::vector<AllanCurve> curves;
+};
+
+// Measurement, estimate and its +-2 sigma band over time, one panel per axis.
+struct FilterSeries {
+    std::string label;
+    std::vector<double> t, y, estimate, sd;
+};
+
+struct FilterPlot {
+    std::string title, method, unit;
+    std::vector<FilterSeries> axes;
+};
+
+// Residual autocorrelation with the white-noise bounds, and the roots.
+struct IdentifyPlot {
+    std::string column;
+    std::vector<double> residuals, roots_real, roots_imag;
+    int lb_lags = 0, order = 0;
+    double lb_p = 0.0;
+};
+
+// True when the tool was built with PLplot.
+bool plots_available();
+
+void write_allan_plot(const std::string &file, const AllanPlot &plot);
+void write_filter_plot(const std::string &file, const FilterPlot &plot);
+void write_identify_plot(const std::string &file, const std::string &source, const std::vector<IdentifyPlot> &axes);
+
+} // namespace gyrf_tool
