@@ -2,6 +2,9 @@
 
 #include "common.hpp"
 #include "input.hpp"
+#include "plot.hpp"
+#include "progress.hpp"
+#include "sim.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -26,110 +29,6 @@ namespace gyrf_tool {
 
 namespace {
 
-// The tool's own Gaussian source for simulated data (splitmix64 + Box-Muller):
-// the same seed gives the same series on every platform.
-class Noise {
-public:
-    explicit Noise(std::uint64_t seed) : s_(seed) {}
-    double uniform()
-    {
-        std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
-    }
-    double gauss() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
-
-private:
-    std::uint64_t s_;
-};
-
-std::vector<double> parse_list(const std::string &text, const char *option)
-{
-    std::vector<double> v;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        char *end = nullptr;
-        const double x = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !std::isfinite(x))
-            throw CommandError{2, std::string(option) + ": not a number: \"" + item + "\""};
-        v.push_back(x);
-    }
-    if (v.empty())
-        throw CommandError{2, std::string(option) + ": empty list"};
-    return v;
-}
-
-struct Model {
-    std::vector<double> a;
-    double q = 1.0, r = 1.0;
-};
-
-// Truth z and measurement y of the AR model plus white noise; a burn-in of
-// 2000 steps brings a stationary model to its stationary distribution.
-void simulate(const Model &m, std::size_t n, std::uint64_t seed, std::vector<double> &z, std::vector<double> &y)
-{
-    Noise noise(seed);
-    const std::size_t p = m.a.size();
-    std::vector<double> hist(p, 0.0);
-    const double sw = std::sqrt(m.q), sv = std::sqrt(m.r);
-    z.resize(n);
-    y.resize(n);
-    for (std::size_t k = 0; k < n + 2000; ++k) {
-        double zn = sw * noise.gauss();
-        for (std::size_t i = 0; i < p; ++i)
-            zn += m.a[i] * hist[i];
-        for (std::size_t i = p - 1; i >= 1; --i)
-            hist[i] = hist[i - 1];
-        hist[0] = zn;
-        if (k >= 2000) {
-            z[k - 2000] = zn;
-            y[k - 2000] = zn + sv * noise.gauss();
-        }
-    }
-}
-
-gyrf_method method_of(const std::string &name)
-{
-    gyrf_method m;
-    if (gyrf_method_from_name(name.c_str(), &m) != GYRF_OK)
-        throw CommandError{2, "unknown method \"" + name + "\" (kf, ukf, pf, rpf, opf)"};
-    return m;
-}
-
-struct Estimator {
-    gyrf_estimator *g = nullptr;
-    Estimator(gyrf_method method, const Model &m, double rate, std::size_t particles, std::uint64_t seed,
-              int resampler, double ess)
-    {
-        const gyrf_status st = gyrf_create(&g, method, 1, m.a.data(), m.a.size(), &m.q, &m.r, rate, 0);
-        if (st != GYRF_OK)
-            throw CommandError{exit_status_of(st), std::string("cannot create the estimator: ") + gyrf_strerror(st) +
-                                                       " (check --ar: a stationary model, --q > 0, --r > 0)"};
-        if (method >= GYRF_METHOD_PF) {
-            set(GYRF_PARAM_PARTICLES, static_cast<double>(particles));
-            set(GYRF_PARAM_SEED, static_cast<double>(seed % 9007199254740993ull));
-            set(GYRF_PARAM_RESAMPLER, resampler);
-            set(GYRF_PARAM_ESS_THRESHOLD, ess);
-        }
-    }
-    ~Estimator() { gyrf_destroy(g); }
-    Estimator(const Estimator &) = delete;
-    Estimator &operator=(const Estimator &) = delete;
-    void set(gyrf_param k, double v)
-    {
-        const gyrf_status st = gyrf_set_param(g, k, v);
-        if (st != GYRF_OK)
-            throw CommandError{exit_status_of(st), gyrf_last_error(g)};
-    }
-};
-
-const std::map<std::string, int> kResamplers = {
-    {"systematic", GYRF_RESAMPLE_SYSTEMATIC}, {"stratified", GYRF_RESAMPLE_STRATIFIED},
-    {"multinomial", GYRF_RESAMPLE_MULTINOMIAL}, {"residual", GYRF_RESAMPLE_RESIDUAL}};
-
 // ---------------------------------------------------------------- simulate
 struct SimulateOptions {
     std::string ar = "0.5235,-0.2411";
@@ -153,68 +52,150 @@ int run_simulate(const SimulateOptions &o)
 
 // ---------------------------------------------------------------- filter
 struct FilterOptions {
-    std::string file, method = "rpf", ar, column, scale = "1", resampler = "systematic", detrend = "mean";
+    std::string file, method = "rpf", ar, column, time_column, scale = "1", resampler = "systematic",
+                                    detrend = "mean", plot;
     double rate = 0.0, q = 0.0, r = -1.0, ess = 0.5;
     std::size_t particles = 200;
     std::uint64_t seed = 1;
+    bool json = false, quiet = false;
+};
+
+} // namespace
+
+Model identify_filter_model(const std::string &file, const std::vector<double> &y, double rate, bool particles,
+                            bool quiet)
+{
+    // The model from the data: exact ML of AR(p) + white noise, order by BIC up to 4.
+    gyrf_ar *ar = nullptr;
+    if (gyrf_ar_create(&ar) != GYRF_OK)
+        throw CommandError{1, "out of memory"};
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_METHOD, GYRF_AR_MAX_LIKELIHOOD);
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_MAX_ORDER, 4);
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_DETREND, GYRF_DETREND_NONE);
+    const gyrf_status st = gyrf_ar_identify(ar, y.data(), y.size(), rate);
+    if (st != GYRF_OK) {
+        const std::string msg = gyrf_ar_last_error(ar);
+        gyrf_ar_destroy(ar);
+        throw CommandError{exit_status_of(st), file + ": identification failed: " + msg};
+    }
+    Model m;
+    size_t p = 0;
+    gyrf_ar_get_array(ar, GYRF_AR_COEF, nullptr, 0, &p);
+    m.a.resize(p);
+    gyrf_ar_get_array(ar, GYRF_AR_COEF, m.a.data(), p, &p);
+    gyrf_ar_get(ar, GYRF_AR_NOISE_VAR, &m.q);
+    gyrf_ar_get(ar, GYRF_AR_MEASUREMENT_VAR, &m.r);
+    gyrf_ar_destroy(ar);
+    if (!(m.r > 0.0) && particles) {
+        m.r = 1e-6 * m.q; // ML put no variance in v: a tiny floor keeps the likelihood defined
+        if (!quiet)
+            std::cerr << "gyrf: ML put no variance in v; particle filters use var(v) = 1e-6 var(w)\n";
+    }
+    return m;
+}
+
+namespace {
+
+struct FilteredAxis {
+    std::string column;
+    Model model;
+    double mean = 0.0;
+    std::vector<double> t, y, estimate, sd;
 };
 
 int run_filter(const FilterOptions &o)
 {
-    const Series series = read_series(o.file, o.column, parse_scale(o.scale));
-    const double rate = resolve_rate(o.rate, series);
+    const Recording rec = read_recording(o.file, o.column, o.time_column, parse_scale(o.scale));
+    const double rate = resolve_rate(o.rate, rec);
+    report_gaps(rec, false);
     const gyrf_method method = method_of(o.method);
-    std::vector<double> y = series.values;
-    double mean = 0.0;
-    if (o.detrend == "mean") {
-        for (double v : y)
-            mean += v;
-        mean /= static_cast<double>(y.size());
-        for (double &v : y)
-            v -= mean;
-    }
-    Model m;
-    if (!o.ar.empty()) {
-        if (!(o.q > 0.0) || !(o.r >= 0.0))
-            throw CommandError{2, "--ar needs --q > 0 and --r >= 0"};
-        m = Model{parse_list(o.ar, "--ar"), o.q, o.r};
-    } else {
-        // The model from the data: exact ML of AR(p) + white noise, order by BIC.
-        gyrf_ar *ar = nullptr;
-        if (gyrf_ar_create(&ar) != GYRF_OK)
-            throw CommandError{1, "out of memory"};
-        gyrf_ar_set_param(ar, GYRF_AR_PARAM_METHOD, GYRF_AR_MAX_LIKELIHOOD);
-        gyrf_ar_set_param(ar, GYRF_AR_PARAM_MAX_ORDER, 4);
-        gyrf_ar_set_param(ar, GYRF_AR_PARAM_DETREND, GYRF_DETREND_NONE);
-        const gyrf_status st = gyrf_ar_identify(ar, y.data(), y.size(), rate);
-        if (st != GYRF_OK) {
-            const std::string msg = gyrf_ar_last_error(ar);
-            gyrf_ar_destroy(ar);
-            throw CommandError{exit_status_of(st), o.file + ": identification failed: " + msg};
+    if (!o.ar.empty() && (!(o.q > 0.0) || !(o.r >= 0.0)))
+        throw CommandError{2, "--ar needs --q > 0 and --r >= 0"};
+    const std::size_t n = rec.axes.front().values.size();
+    std::vector<FilteredAxis> out(rec.axes.size());
+    Progress progress("filter", n * rec.axes.size(), o.quiet);
+    for (std::size_t ai = 0; ai < rec.axes.size(); ++ai) {
+        const Series &series = rec.axes[ai];
+        FilteredAxis &fa = out[ai];
+        fa.column = series.column;
+        std::vector<double> y = series.values;
+        if (o.detrend == "mean") {
+            for (double v : y)
+                fa.mean += v;
+            fa.mean /= static_cast<double>(y.size());
+            for (double &v : y)
+                v -= fa.mean;
         }
-        size_t p = 0;
-        gyrf_ar_get_array(ar, GYRF_AR_COEF, nullptr, 0, &p);
-        m.a.resize(p);
-        gyrf_ar_get_array(ar, GYRF_AR_COEF, m.a.data(), p, &p);
-        gyrf_ar_get(ar, GYRF_AR_NOISE_VAR, &m.q);
-        gyrf_ar_get(ar, GYRF_AR_MEASUREMENT_VAR, &m.r);
-        gyrf_ar_destroy(ar);
-        if (!(m.r > 0.0) && method >= GYRF_METHOD_PF)
-            m.r = 1e-6 * m.q; // ML put no variance in v: a tiny floor keeps the likelihood defined
-        std::cerr << "gyrf: model by ML: AR(" << p << ") var(w) = " << m.q << ", var(v) = " << m.r << "\n";
+        if (!o.ar.empty()) {
+            fa.model = Model{parse_list(o.ar, "--ar"), o.q, o.r};
+        } else {
+            fa.model = identify_filter_model(o.file, y, rate, method >= GYRF_METHOD_PF, o.quiet);
+            if (!o.quiet)
+                std::cerr << "gyrf: " << series.column << ": model by ML: AR(" << fa.model.a.size()
+                          << ") var(w) = " << fa.model.q << ", var(v) = " << fa.model.r << "\n";
+        }
+        Estimator est(method, fa.model, rate, o.particles, o.seed, kResamplers.at(o.resampler), o.ess);
+        gyrf_state s;
+        s.struct_size = sizeof s;
+        fa.t.resize(n);
+        fa.y = series.values;
+        fa.estimate.resize(n);
+        fa.sd.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            // With time stamps a gap runs prediction-only steps (the C API counts them).
+            const double t = rec.time_s.empty() ? static_cast<double>(k) / rate : rec.time_s[k];
+            const gyrf_status st = gyrf_push_sample(est.g, t, &y[k]);
+            if (st != GYRF_OK)
+                throw CommandError{exit_status_of(st), o.file + ":" + std::to_string(series.lines[k]) + ": " +
+                                                           gyrf_last_error(est.g)};
+            gyrf_estimate(est.g, 0, &s);
+            fa.t[k] = t;
+            fa.estimate[k] = s.drift + fa.mean;
+            fa.sd[k] = s.drift_std;
+            if ((k & 1023) == 1023)
+                progress.advance(1024);
+        }
     }
-    Estimator est(method, m, rate, o.particles, o.seed, kResamplers.at(o.resampler), o.ess);
-    std::printf("t,measurement,estimate,std\n");
-    gyrf_state s;
-    s.struct_size = sizeof s;
-    for (std::size_t k = 0; k < y.size(); ++k) {
-        const double t = static_cast<double>(k) / rate;
-        const gyrf_status st = gyrf_push_sample(est.g, t, &y[k]);
-        if (st != GYRF_OK)
-            throw CommandError{exit_status_of(st), o.file + ":" + std::to_string(series.lines[k]) + ": " +
-                                                       gyrf_last_error(est.g)};
-        gyrf_estimate(est.g, 0, &s);
-        std::printf("%.10g,%.17g,%.17g,%.17g\n", t, series.values[k], s.drift + mean, s.drift_std);
+    progress.finish();
+    const bool multi = out.size() > 1;
+    if (o.json) {
+        nlohmann::json axes = nlohmann::json::array();
+        for (const auto &fa : out)
+            axes.push_back({{"column", fa.column},
+                            {"model", {{"ar", fa.model.a}, {"q", fa.model.q}, {"r", fa.model.r}}},
+                            {"mean_removed", fa.mean},
+                            {"t", fa.t},
+                            {"measurement", fa.y},
+                            {"estimate", fa.estimate},
+                            {"std", fa.sd}});
+        nlohmann::json j = {{"file", o.file}, {"method", o.method}, {"rate_hz", rate}, {"n", n},
+                            {"particles", method >= GYRF_METHOD_PF ? nlohmann::json(o.particles) : nlohmann::json(nullptr)},
+                            {"seed", o.seed}, {"gaps", rec.gaps}, {"missing_samples", rec.missing_samples}, {"axes", axes}};
+        std::cout << j.dump(2) << "\n";
+    } else {
+        std::printf("t");
+        for (const auto &fa : out) {
+            if (multi)
+                std::printf(",%s_measurement,%s_estimate,%s_std", fa.column.c_str(), fa.column.c_str(), fa.column.c_str());
+            else
+                std::printf(",measurement,estimate,std");
+        }
+        std::printf("\n");
+        for (std::size_t k = 0; k < n; ++k) {
+            std::printf("%.10g", out[0].t[k]);
+            for (const auto &fa : out)
+                std::printf(",%.17g,%.17g,%.17g", fa.y[k], fa.estimate[k], fa.sd[k]);
+            std::printf("\n");
+        }
+    }
+    if (!o.plot.empty()) {
+        FilterPlot plot;
+        plot.method = o.method;
+        plot.unit = "input unit";
+        plot.title = o.method + " estimate of " + o.file.substr(o.file.find_last_of('/') + 1);
+        for (const auto &fa : out)
+            plot.axes.push_back({fa.column, fa.t, fa.y, fa.estimate, fa.sd});
+        write_filter_plot(o.plot, plot);
     }
     return 0;
 }
@@ -381,8 +362,12 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
             ->check(CLI::Range(0.0, 1.0));
         cmd->add_option("--detrend", o->detrend, "mean (default: removed, added back to the estimate) or none")
             ->check(CLI::IsMember({"mean", "none"}));
-        cmd->add_option("--column", o->column, "Column by 0-based index or header name");
+        cmd->add_option("--column", o->column, "Column(s) by 0-based index or header name, comma-separated for several axes");
+        cmd->add_option("--time-column", o->time_column, "Time stamps in s: rate derived, gaps filled by prediction steps");
         cmd->add_option("--scale", o->scale, "Multiply raw values, e.g. 1/131");
+        cmd->add_option("--plot", o->plot, "Write measurement, estimate and +-2 sigma band to FILE.png|.svg|.pdf");
+        cmd->add_flag("--json", o->json, "Print one JSON object (per axis: t, measurement, estimate, std) instead of CSV");
+        cmd->add_flag("--quiet", o->quiet, "No progress bar or model message on stderr");
         cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_filter(*o); }); });
     }
     {

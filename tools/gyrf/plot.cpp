@@ -235,16 +235,20 @@ void write_filter_plot(const std::string &file, const FilterPlot &p)
                 }
         }
         const double pad = 0.08 * (ymax - ymin > 0 ? ymax - ymin : 1.0);
+        pladv(0);
+        plvpor(0.08, 0.76, 0.18, 0.86);
+        plwind(a.t.front(), a.t.back(), ymin - pad, ymax + pad);
+        plcol0(kGrey);
+        plbox("g", 0.0, 0, "g", 0.0, 0);
         plcol0(kInk);
-        plenv(a.t.front(), a.t.back(), ymin - pad, ymax + 2.5 * pad, 0, 2);
-        plcol0(kInk);
+        plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
         pllab("time (s)", (a.label + " (" + p.unit + ")").c_str(),
               ai == 0 ? p.title.c_str() : "");
         line(a.t, a.y, kGrey, 1, 0.6);
         band(a.t, lo, hi, pale(0));
         line(a.t, a.estimate, strong(0), 1, 1.6);
         legend({{"measurement", kGrey, 1}, {p.method + " estimate", strong(0), 1}, {"+-2#gs band", pale(0), 0}},
-               PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE);
+               PL_POSITION_RIGHT | PL_POSITION_OUTSIDE);
     }
 }
 

@@ -1,0 +1,123 @@
+// Pieces shared by the simulating and filtering subcommands (simulate,
+// filter, mc, paper, demo): a reproducible Gaussian source, AR simulation, and
+// an RAII estimator over the C API.
+#pragma once
+
+#include "common.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace gyrf_tool {
+
+// The tool's own Gaussian source for simulated data (splitmix64 + Box-Muller):
+// the same seed gives the same series on every platform.
+class Noise {
+public:
+    explicit Noise(std::uint64_t seed) : s_(seed) {}
+    double uniform()
+    {
+        std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+    }
+    double gauss() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
+
+private:
+    std::uint64_t s_;
+};
+
+inline std::vector<double> parse_list(const std::string &text, const char *option)
+{
+    std::vector<double> v;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        char *end = nullptr;
+        const double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(x))
+            throw CommandError{2, std::string(option) + ": not a number: \"" + item + "\""};
+        v.push_back(x);
+    }
+    if (v.empty())
+        throw CommandError{2, std::string(option) + ": empty list"};
+    return v;
+}
+
+struct Model {
+    std::vector<double> a;
+    double q = 1.0, r = 1.0;
+};
+
+// Truth z and measurement y of the AR model plus white noise; a burn-in of
+// 2000 steps brings a stationary model to its stationary distribution.
+inline void simulate(const Model &m, std::size_t n, std::uint64_t seed, std::vector<double> &z, std::vector<double> &y)
+{
+    Noise noise(seed);
+    const std::size_t p = m.a.size();
+    std::vector<double> hist(p, 0.0);
+    const double sw = std::sqrt(m.q), sv = std::sqrt(m.r);
+    z.resize(n);
+    y.resize(n);
+    for (std::size_t k = 0; k < n + 2000; ++k) {
+        double zn = sw * noise.gauss();
+        for (std::size_t i = 0; i < p; ++i)
+            zn += m.a[i] * hist[i];
+        for (std::size_t i = p - 1; i >= 1; --i)
+            hist[i] = hist[i - 1];
+        hist[0] = zn;
+        if (k >= 2000) {
+            z[k - 2000] = zn;
+            y[k - 2000] = zn + sv * noise.gauss();
+        }
+    }
+}
+
+inline gyrf_method method_of(const std::string &name)
+{
+    gyrf_method m;
+    if (gyrf_method_from_name(name.c_str(), &m) != GYRF_OK)
+        throw CommandError{2, "unknown method \"" + name + "\" (kf, ukf, pf, rpf, opf)"};
+    return m;
+}
+
+struct Estimator {
+    gyrf_estimator *g = nullptr;
+    Estimator(gyrf_method method, const Model &m, double rate, std::size_t particles, std::uint64_t seed,
+              int resampler, double ess)
+    {
+        const gyrf_status st = gyrf_create(&g, method, 1, m.a.data(), m.a.size(), &m.q, &m.r, rate, 0);
+        if (st != GYRF_OK)
+            throw CommandError{exit_status_of(st), std::string("cannot create the estimator: ") + gyrf_strerror(st) +
+                                                       " (check --ar: a stationary model, --q > 0, --r > 0)"};
+        if (method >= GYRF_METHOD_PF) {
+            set(GYRF_PARAM_PARTICLES, static_cast<double>(particles));
+            set(GYRF_PARAM_SEED, static_cast<double>(seed % 9007199254740993ull));
+            set(GYRF_PARAM_RESAMPLER, resampler);
+            set(GYRF_PARAM_ESS_THRESHOLD, ess);
+        }
+    }
+    ~Estimator() { gyrf_destroy(g); }
+    Estimator(const Estimator &) = delete;
+    Estimator &operator=(const Estimator &) = delete;
+    void set(gyrf_param k, double v)
+    {
+        const gyrf_status st = gyrf_set_param(g, k, v);
+        if (st != GYRF_OK)
+            throw CommandError{exit_status_of(st), gyrf_last_error(g)};
+    }
+};
+
+inline const std::map<std::string, int> kResamplers = {
+    {"systematic", GYRF_RESAMPLE_SYSTEMATIC}, {"stratified", GYRF_RESAMPLE_STRATIFIED},
+    {"multinomial", GYRF_RESAMPLE_MULTINOMIAL}, {"residual", GYRF_RESAMPLE_RESIDUAL}};
+
+} // namespace gyrf_tool
