@@ -1,11 +1,19 @@
 #!/bin/bash
 # One command from a fresh Debian 12 machine to a result: install the build
-# dependencies (apt), build libgyrf and the gyrf tool, and identify the drift
-# model of the bundled MPU6050 recording (x gyro, counts / 131 = deg/s, 100 Hz).
+# dependencies (apt), build libgyrf and the gyrf tool, and run `gyrf demo` on
+# the bundled MPU6050 recording (x gyro, counts / 131 = deg/s, 100 Hz): the
+# identified drift model, the five filters compared, the Allan terms, plots in
+# gyrf-demo/. Usage: bash tools/bootstrap.sh [--bindings] [demo options...]
+#   --bindings  also install SWIG, python3-dev and Octave for the bindings
 set -euo pipefail
 cd "$(dirname "$0")/.."
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
-mapfile -t pkgs < <(grep -v '^#' tools/deps.txt | sed '/^$/d')
+lists=(tools/deps.txt)
+if [ "${1:-}" = "--bindings" ]; then
+    lists+=(tools/deps-bindings.txt)
+    shift
+fi
+mapfile -t pkgs < <(cat "${lists[@]}" | grep -v '^#' | sed '/^$/d' | sort -u)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -15,4 +23,4 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 [ -f build/build.ninja ] || meson setup build >/dev/null
 ninja -C build >/dev/null
-exec ./build/tools/gyrf/gyrf identify data/mpu6050-imucal-7min.csv.gz --column gx --scale 1/131 "$@"
+exec ./build/tools/gyrf/gyrf demo "$@"

@@ -1,7 +1,9 @@
 // gyrf: command-line front end of libgyrf. It uses only the installed C API.
 #include "allan.hpp"
+#include "demo.hpp"
 #include "estimate_cmds.hpp"
 #include "identify.hpp"
+#include "paper.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -20,6 +22,8 @@ int main(int argc, char **argv)
     gyrf_tool::add_identify_command(app, &exit_status);
     gyrf_tool::add_allan_command(app, &exit_status);
     gyrf_tool::add_estimator_commands(app, &exit_status);
+    gyrf_tool::add_paper_command(app, &exit_status);
+    gyrf_tool::add_demo_command(app, &exit_status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp &e) {

@@ -4,10 +4,13 @@ zlib_dep = dependency('zlib', required: get_option('tool'))
 # Plots are the tool's alone (the library never links PLplot).
 plplot_dep = dependency('plplot', required: get_option('plots'))
 tool_args = plplot_dep.found() ? ['-DGYRF_HAVE_PLPLOT'] : []
+# Where `gyrf demo` finds the bundled recording (installed, or the source tree).
+tool_args += ['-DGYRF_DATA_INSTALL_DIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'gyrf'),
+              '-DGYRF_DATA_SOURCE_DIR="@0@"'.format(meson.project_source_root() / 'data')]
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found()
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'plot.cpp',
+    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp',
     cpp_args: tool_args,
     dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, plplot_dep, dependency('threads')],
     install: true)

@@ -1,0 +1,327 @@
+// `gyrf demo`: the whole method on a real recording (by default the bundled
+// MPU6050 one): identify the drift model (pre-treatment, order by BIC, ML
+// noise split), filter with every estimator, Allan-analyse the raw and the
+// filtered output, print a compact report and write the plots.
+#include "demo.hpp"
+
+#include "common.hpp"
+#include "input.hpp"
+#include "plot.hpp"
+#include "progress.hpp"
+#include "sim.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <vector>
+
+namespace gyrf_tool {
+
+namespace {
+
+constexpr const char *kBundled = "mpu6050-imucal-7min.csv.gz";
+
+struct DemoOptions {
+    std::string file, column = "gx", scale = "1/131", out = "gyrf-demo";
+    std::size_t particles = 200;
+    std::uint64_t seed = 1;
+    bool json = false, quiet = false, no_plots = false;
+};
+
+bool exists(const std::string &path)
+{
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0;
+}
+
+// The bundled recording: installed beside the tool (<exe>/../share/gyrf), at
+// the configured install prefix, or in the source tree (running from a build).
+std::string bundled_recording()
+{
+    std::vector<std::string> candidates;
+    char exe[4096];
+    const ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0) {
+        std::string dir(exe, static_cast<std::size_t>(len));
+        dir = dir.substr(0, dir.find_last_of('/'));
+        candidates.push_back(dir + "/../share/gyrf/" + kBundled);
+    }
+    candidates.push_back(std::string(GYRF_DATA_INSTALL_DIR) + "/" + kBundled);
+    candidates.push_back(std::string(GYRF_DATA_SOURCE_DIR) + "/" + kBundled);
+    for (const auto &c : candidates)
+        if (exists(c))
+            return c;
+    throw CommandError{1, std::string("the bundled recording ") + kBundled + " is not installed (looked in " +
+                              candidates.front() + " and " + candidates.back() + "); give a FILE"};
+}
+
+struct AllanOut {
+    std::vector<double> tau, dev, lo, hi;
+    double q = 0, q_s = NAN, n = 0, n_s = NAN, b = 0, b_s = NAN, k = 0, k_s = NAN;
+};
+
+std::vector<double> allan_array(gyrf_allan *a, gyrf_allan_array key)
+{
+    size_t count = 0;
+    gyrf_allan_get_array(a, key, nullptr, 0, &count);
+    std::vector<double> v(count);
+    gyrf_allan_get_array(a, key, v.data(), count, &count);
+    return v;
+}
+
+AllanOut allan_of(const std::vector<double> &x, double rate)
+{
+    gyrf_allan *a = nullptr;
+    if (gyrf_allan_create(&a) != GYRF_OK)
+        throw CommandError{1, "out of memory"};
+    const gyrf_status st = gyrf_allan_compute(a, x.data(), x.size(), rate);
+    if (st != GYRF_OK) {
+        const std::string msg = gyrf_allan_last_error(a);
+        gyrf_allan_destroy(a);
+        throw CommandError{exit_status_of(st), "Allan analysis failed: " + msg};
+    }
+    AllanOut o;
+    o.tau = allan_array(a, GYRF_ALLAN_TAU);
+    o.dev = allan_array(a, GYRF_ALLAN_DEV);
+    o.lo = allan_array(a, GYRF_ALLAN_CI_LOW);
+    o.hi = allan_array(a, GYRF_ALLAN_CI_HIGH);
+    gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_Q, &o.q, &o.q_s);
+    gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_N, &o.n, &o.n_s);
+    gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_B, &o.b, &o.b_s);
+    gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_K, &o.k, &o.k_s);
+    gyrf_allan_destroy(a);
+    return o;
+}
+
+std::vector<double> ar_array(gyrf_ar *ar, gyrf_ar_array key)
+{
+    size_t count = 0;
+    gyrf_ar_get_array(ar, key, nullptr, 0, &count);
+    std::vector<double> v(count);
+    gyrf_ar_get_array(ar, key, v.data(), count, &count);
+    return v;
+}
+
+double ar_value(gyrf_ar *ar, gyrf_ar_value key)
+{
+    double v = NAN;
+    gyrf_ar_get(ar, key, &v);
+    return v;
+}
+
+int run_demo(const DemoOptions &o)
+{
+    const auto t_start = std::chrono::steady_clock::now();
+    const std::string file = o.file.empty() ? bundled_recording() : o.file;
+    const double scale = parse_scale(o.scale);
+    const Series series = read_series(file, o.column, scale);
+    const double rate = resolve_rate(0.0, series);
+    const std::size_t n = series.values.size();
+    // Units: the bundled file is counts; /131 gives deg/s (MPU6050 +-250 deg/s range).
+    const bool deg = o.file.empty() || o.scale == "1/131";
+    const std::string unit = deg ? "deg/s" : "input unit";
+    const double to_n = deg ? 60.0 : 1.0, to_b = deg ? 3600.0 : 1.0; // deg/sqrt(h), deg/h
+    const char *n_unit = deg ? "deg/sqrt(h)" : "u*sqrt(s)", *b_unit = deg ? "deg/h" : "u";
+
+    // 1. Identification: pre-treatment, order by BIC (1..4), exact ML of AR(p) + white noise.
+    gyrf_ar *ar = nullptr;
+    if (gyrf_ar_create(&ar) != GYRF_OK)
+        throw CommandError{1, "out of memory"};
+    std::unique_ptr<gyrf_ar, void (*)(gyrf_ar *)> ar_owner(ar, gyrf_ar_destroy);
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_METHOD, GYRF_AR_MAX_LIKELIHOOD);
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_MAX_ORDER, 4);
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_DETREND, GYRF_DETREND_MEAN);
+    gyrf_ar_set_param(ar, GYRF_AR_PARAM_OUTLIERS, GYRF_OUTLIERS_FLAG);
+    const auto t_id = std::chrono::steady_clock::now();
+    const gyrf_status st = gyrf_ar_identify(ar, series.values.data(), n, rate);
+    if (st != GYRF_OK)
+        throw CommandError{exit_status_of(st), file + ": identification failed: " + gyrf_ar_last_error(ar)};
+    const double id_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_id).count();
+    Model model;
+    model.a = ar_array(ar, GYRF_AR_COEF);
+    model.q = ar_value(ar, GYRF_AR_NOISE_VAR);
+    model.r = ar_value(ar, GYRF_AR_MEASUREMENT_VAR);
+    const double mean = ar_value(ar, GYRF_AR_MEAN);
+    const double r_used = model.r > 0.0 ? model.r : 1e-6 * model.q; // particle filters need var(v) > 0
+    IdentifyPlot id_plot;
+    id_plot.column = series.column;
+    id_plot.residuals = ar_array(ar, GYRF_AR_RESIDUALS);
+    id_plot.roots_real = ar_array(ar, GYRF_AR_ROOTS_REAL);
+    id_plot.roots_imag = ar_array(ar, GYRF_AR_ROOTS_IMAG);
+    id_plot.lb_lags = static_cast<int>(ar_value(ar, GYRF_AR_LJUNG_BOX_LAGS));
+    id_plot.lb_p = ar_value(ar, GYRF_AR_LJUNG_BOX_P);
+    id_plot.order = static_cast<int>(model.a.size());
+
+    // 2. Every estimator on the mean-removed series (mean added back).
+    std::vector<double> y(series.values);
+    for (double &v : y)
+        v -= mean;
+    struct Run {
+        gyrf_method method;
+        std::vector<double> est, sd;
+        double seconds = 0.0;
+        AllanOut allan;
+    };
+    std::vector<Run> runs;
+    for (gyrf_method m : {GYRF_METHOD_KF, GYRF_METHOD_UKF, GYRF_METHOD_PF, GYRF_METHOD_RPF, GYRF_METHOD_OPF})
+        runs.push_back({m, {}, {}, 0.0, {}});
+    Progress progress("demo", runs.size() + 1, o.quiet);
+    const Model used{model.a, model.q, r_used};
+    for (auto &r : runs) {
+        Estimator e(r.method, r.method >= GYRF_METHOD_PF ? used : model, rate, o.particles, o.seed,
+                    GYRF_RESAMPLE_SYSTEMATIC, 0.5);
+        r.est.resize(n);
+        r.sd.resize(n);
+        gyrf_state s;
+        s.struct_size = sizeof s;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (std::size_t k = 0; k < n; ++k) {
+            gyrf_push_sample(e.g, static_cast<double>(k) / rate, &y[k]);
+            gyrf_estimate(e.g, 0, &s);
+            r.est[k] = s.drift + mean;
+            r.sd[k] = s.drift_std;
+        }
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.allan = allan_of(r.est, rate);
+        progress.advance();
+    }
+    // 3. Allan analysis of the raw output.
+    const AllanOut raw = allan_of(series.values, rate);
+    progress.advance();
+    progress.finish();
+
+    // 4. Plots.
+    std::vector<std::string> written;
+    if (!o.no_plots && plots_available()) {
+        ::mkdir(o.out.c_str(), 0777);
+        if (!exists(o.out))
+            throw CommandError{1, "cannot create the plot folder " + o.out};
+        write_identify_plot(o.out + "/identify.png", file, {id_plot});
+        FilterPlot fp;
+        fp.method = "rpf";
+        fp.unit = unit;
+        fp.title = "RPF (" + std::to_string(o.particles) + " particles) drift estimate, " + series.column;
+        const Run &rpf = runs[3];
+        // The first 30 s: the whole record is too dense to read.
+        const std::size_t shown = std::min<std::size_t>(n, static_cast<std::size_t>(30.0 * rate));
+        FilterSeries fs{series.column, {}, {}, {}, {}};
+        for (std::size_t k = 0; k < shown; ++k) {
+            fs.t.push_back(static_cast<double>(k) / rate);
+            fs.y.push_back(series.values[k]);
+            fs.estimate.push_back(rpf.est[k]);
+            fs.sd.push_back(rpf.sd[k]);
+        }
+        fp.axes.push_back(fs);
+        write_filter_plot(o.out + "/filter.png", fp);
+        AllanPlot ap;
+        ap.stat = "oadev";
+        ap.unit = unit;
+        ap.title = "OADEV of " + series.column + ": raw and filtered output";
+        auto curve = [&](const std::string &label, const AllanOut &a) {
+            AllanCurve c;
+            c.label = label;
+            c.tau = a.tau;
+            c.dev = a.dev;
+            c.lo = a.lo;
+            c.hi = a.hi;
+            if (a.n > 2 * a.n_s) {
+                c.terms[1] = a.n;
+                char buf[96];
+                std::snprintf(buf, sizeof buf, "%s: N = %.3g %s", label.c_str(), a.n * to_n, n_unit);
+                c.term_labels[1] = buf;
+            }
+            if (a.b > 2 * a.b_s) {
+                c.terms[2] = a.b;
+                char buf[96];
+                std::snprintf(buf, sizeof buf, "%s: B = %.3g %s", label.c_str(), a.b * to_b, b_unit);
+                c.term_labels[2] = buf;
+            }
+            return c;
+        };
+        ap.curves.push_back(curve("raw", raw));
+        ap.curves.push_back(curve("kf", runs[0].allan));
+        ap.curves.push_back(curve("rpf", runs[3].allan));
+        write_allan_plot(o.out + "/allan.png", ap);
+        written = {o.out + "/identify.png", o.out + "/filter.png", o.out + "/allan.png"};
+    }
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+    if (o.json) {
+        using nlohmann::json;
+        auto terms = [&](const AllanOut &a) {
+            return json{{"N", a.n * to_n}, {"N_sigma", a.n_s * to_n}, {"B", a.b * to_b},
+                        {"B_sigma", std::isfinite(a.b_s) ? json(a.b_s * to_b) : json(nullptr)},
+                        {"units", {{"N", n_unit}, {"B", b_unit}}}};
+        };
+        json filters = json::object();
+        for (const auto &r : runs)
+            filters[gyrf_method_name(r.method)] = {{"ns_per_sample", 1e9 * r.seconds / static_cast<double>(n)},
+                                                   {"allan", terms(r.allan)}};
+        json j = {{"file", file}, {"column", series.column}, {"n", n}, {"rate_hz", rate},
+                  {"model", {{"order", model.a.size()}, {"coef", model.a}, {"noise_var", model.q},
+                             {"measurement_var", model.r}, {"mean", mean},
+                             {"ljung_box_p", std::isfinite(id_plot.lb_p) ? json(id_plot.lb_p) : json(nullptr)},
+                             {"outliers", ar_value(ar, GYRF_AR_OUTLIER_COUNT)}, {"adf_p", ar_value(ar, GYRF_AR_ADF_P)}}},
+                  {"raw_allan", terms(raw)}, {"filters", filters}, {"plots", written}, {"seconds", total}};
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("gyrf demo: %s, %s x %.8g -> %s, %zu samples at %g Hz (%.1f min)\n", file.c_str(),
+                series.column.c_str(), scale, unit.c_str(), n, rate, static_cast<double>(n) / rate / 60.0);
+    std::printf("\n1. Drift model (mean removed %.5g %s; %g Hampel outliers flagged; ADF p = %.2g: stationary)\n", mean,
+                unit.c_str(), ar_value(ar, GYRF_AR_OUTLIER_COUNT), ar_value(ar, GYRF_AR_ADF_P));
+    std::printf("   AR(%zu) by exact ML with white measurement noise, order by BIC over 1..4, in %.1f s\n",
+                model.a.size(), id_seconds);
+    std::printf("   coef:");
+    for (double c : model.a)
+        std::printf(" %.5f", c);
+    std::printf("   var(w) = %.4g, var(v) = %.4g (%s)^2, Ljung-Box p = %.3g\n", model.q, model.r, unit.c_str(),
+                id_plot.lb_p);
+    std::printf("\n2. Filters (%zu particles for PF, RPF, OPF), run over the whole record\n", o.particles);
+    std::printf("   %-4s %12s %16s %16s\n", "", "ns/sample", "N of output", "B of output");
+    for (const auto &r : runs)
+        std::printf("   %-4s %12.0f %16.4g %16.4g\n", gyrf_method_name(r.method),
+                    1e9 * r.seconds / static_cast<double>(n), r.allan.n * to_n, r.allan.b * to_b);
+    std::printf("\n3. Allan analysis (octave OADEV, IEEE 952 fit) of the raw output\n");
+    std::printf("   angle random walk N = %.4g +- %.2g %s\n", raw.n * to_n, raw.n_s * to_n, n_unit);
+    std::printf("   bias instability  B = %.4g +- %.2g %s\n", raw.b * to_b, raw.b_s * to_b, b_unit);
+    std::printf("   (the filters' outputs above: a drift estimate smooths the white part, so its N falls)\n");
+    if (!written.empty()) {
+        std::printf("\nplots written to %s/: identify.png (residual ACF, roots), filter.png (RPF, first 30 s), "
+                    "allan.png (raw, KF, RPF)\n",
+                    o.out.c_str());
+    } else if (!o.no_plots) {
+        std::printf("\n(no plots: this gyrf was built without PLplot)\n");
+    }
+    std::printf("done in %.1f s\n", total);
+    return 0;
+}
+
+} // namespace
+
+void add_demo_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<DemoOptions>();
+    CLI::App *cmd = app.add_subcommand("demo", "The whole method on the bundled MPU6050 recording (or FILE)");
+    cmd->add_option("FILE", o->file, "A recording instead of the bundled one");
+    cmd->add_option("--column", o->column, "Axis column (default gx)");
+    cmd->add_option("--scale", o->scale, "Scale to deg/s (default 1/131: MPU6050 counts)");
+    cmd->add_option("--out", o->out, "Folder for the plots (default gyrf-demo)");
+    cmd->add_option("--particles", o->particles, "Particles of PF, RPF and OPF (default 200)")->check(CLI::Range(1, 100000));
+    cmd->add_option("--seed", o->seed, "random seed (default 1)");
+    cmd->add_flag("--no-plots", o->no_plots, "Do not write plots");
+    cmd->add_flag("--json", o->json, "Print one JSON object");
+    cmd->add_flag("--quiet", o->quiet, "No progress bar");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_demo(*o); }); });
+}
+
+} // namespace gyrf_tool
