@@ -7,6 +7,7 @@
 #include "allan/statistics.hpp"
 #include "allan/stream.hpp"
 #include "api/guard.hpp"
+#include "util/huge_pages.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -118,6 +119,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
         const double tau0 = 1.0 / rate_hz;
         const auto stat = static_cast<core::AllanStat>(a->stat);
         std::vector<double> &angle = a->angle;
+        core::reserve_huge(angle, n + 1);
         if (a->input == GYRF_ALLAN_INPUT_RATE)
             core::rate_to_angle(x, n, tau0, angle);
         else
