@@ -1,0 +1,176 @@
+gyrf(1)
+
+# NAME
+
+gyrf - model, filter and characterise the random drift of MEMS gyroscopes
+
+# SYNOPSIS
+
+*gyrf* [*--help*] [*--version*] _COMMAND_ [_OPTIONS_]
+
+*gyrf demo* [_FILE_] [*--out* _DIR_] [*--json*]
+
+*gyrf paper* [*--runs* _N_] [*--json*]
+
+*gyrf identify* _FILE_ [_OPTIONS_]
+
+*gyrf allan* _FILE_ [_OPTIONS_]
+
+*gyrf filter* _FILE_ [_OPTIONS_]
+
+*gyrf simulate* [_OPTIONS_]
+
+*gyrf mc* [_OPTIONS_]
+
+# DESCRIPTION
+
+*gyrf* is the command-line front end of libgyrf. It identifies an
+autoregressive (AR) model of a static gyro recording, estimates the drift with
+the exact Kalman filter (KF), an unscented Kalman filter (UKF), a particle
+filter (PF), a regularized particle filter (RPF) or a particle filter with the
+locally optimal proposal (OPF), and characterises the noise by Allan analysis
+(IEEE Std 952 terms Q, N, B, K, R).
+
+*gyrf --help* and *gyrf* _COMMAND_ *--help* list the options; *gyrf --version*
+prints the version.
+
+# INPUT FILES
+
+A recording is CSV, TSV, semicolon- or whitespace-separated text; lines
+starting with *#* are comments; a header row names the columns; a *key,value*
+preamble before it is read (*Fs,100* gives the rate in Hz). Files ending in
+*.gz* (any gzip data) are read directly; *-* reads standard input. Every
+error names the file and the line.
+
+Options shared by *identify*, *allan* and *filter*:
+
+*--rate* _HZ_
+	Sample rate. Default: the time stamps (*--time-column*), else the
+	file's *Fs* preamble.
+
+*--column* _NAME_|_INDEX_[,...]
+	The data column(s), by 0-based index or header name. Several columns
+	(*gx,gy,gz*) are processed one after the other and the output is
+	labelled per axis. Default: the first numeric column.
+
+*--time-column* _NAME_|_INDEX_
+	Time stamps in seconds. The rate is the median step; steps longer than
+	1.5 periods are gaps, counted and reported on stderr (*filter* bridges
+	them with prediction-only steps, *identify* and *allan* treat the
+	samples as evenly spaced).
+
+*--scale* _S_
+	Multiply every value, e.g. *0.05* or *1/131* (MPU6050 counts to deg/s).
+
+*--plot* _FILE_
+	Write a plot; the format comes from the extension: *.png*, *.svg* or
+	*.pdf* (PLplot, cairo). Only when built with PLplot.
+
+*--json*
+	Print one JSON object (see docs/cli.md for every schema).
+
+# COMMANDS
+
+## demo
+
+The whole method on the bundled MPU6050 recording (or _FILE_): identification
+(mean removal, Hampel outliers, ADF, AR order by BIC over 1..4, exact ML split
+of process and measurement noise), the five filters over the whole record, the
+Allan noise terms of the raw and of each filtered output; plots *identify.png*,
+*filter.png* and *allan.png* in *--out* _DIR_ (default *gyrf-demo*).
+
+*--column* _C_ (default *gx*), *--scale* _S_ (default *1/131*),
+*--particles* _N_ (default 200), *--seed* _S_, *--no-plots*, *--json*,
+*--quiet*.
+
+Example: *gyrf demo --out /tmp/plots*
+
+## paper
+
+The method paper's experiment: AR(2) drift *z_k = 0.5235 z_{k-1} - 0.2411
+z_{k-2} + w_k* observed as *y_k = z_k + v_k*, 10 Hz, 5000 samples per run,
+a fresh realisation per run. Table 1: RMSE of PF and RPF at N = 50, 100, 200
+(plus KF, UKF and OPF rows); Table 2: Allan Q, N, B of the raw series and of
+each filter's output, averaged over the runs; the paper's printed values
+beside ours, labelled.
+
+*--runs* _N_ (default 100), *--n* _N_ (default 5000), *--q* _VAR_W_ (default
+45), *--r* _VAR_V_ (default 0.3), *--seed* _S_, *--json*, *--quiet*.
+
+Example: *gyrf paper --runs 100 --json > paper.json*
+
+## identify
+
+Pre-treatment (*--detrend none|mean|linear*, *--outliers
+off|flag|replace|reject* with *--outlier-threshold* _T_ robust sd and
+*--outlier-window* _H_ samples), ADF and Jarque-Bera tests, AR estimation
+(*--method yw|burg|ls|ml*), order fixed (*--order* _P_) or selected
+(*--max-order* _P_, *--criterion aic|bic*), Ljung-Box test of the residuals
+(*--lb-lags* _H_), characteristic roots, companion state-space form. *--plot*
+draws the residual autocorrelation with its white-noise bounds and the roots.
+
+Example: *gyrf identify data.csv.gz --column gx,gy,gz --scale 1/131 --method ml*
+
+## allan
+
+Allan-family deviation (*--stat oadev|adev|mdev|hdev|ohdev|tdev|totdev*) of a
+rate (*--input rate*, default) or angle (*--input angle*) series at *--taus
+octave|decade|all*, _N_ points per decade, or explicit taus *t1,t2,...* in
+seconds; chi-squared confidence intervals at *--ci* _LEVEL_ (default 0.683) with
+Greenhall's EDF and per-tau noise identification; IEEE 952 noise terms by a
+generalised least-squares fit and by slope lines, in the units of *--units
+deg/s|rad/s* (Q deg, N deg/sqrt(h), B deg/h, K deg/h/sqrt(h), R deg/h^2).
+*--csv* prints tau,dev,ci_low,ci_high,edf,count. *--plot* draws the deviation,
+its band and the significant fitted asymptotes with their values.
+
+Example: *gyrf allan data.csv.gz --column gx --scale 1/131 --units deg/s --plot allan.png*
+
+## filter
+
+Drift estimate of a recording, one CSV row per sample: *t,measurement,estimate,std*
+(several axes: *t,gx_measurement,gx_estimate,gx_std,...*). *--method
+kf|ukf|pf|rpf|opf* (default rpf); the model is identified from the file by
+exact ML (order by BIC up to 4) unless *--ar a1,a2,...* *--q* _VAR_W_ *--r*
+_VAR_V_ give it; *--particles* _N_, *--seed* _S_, *--resampler
+systematic|stratified|multinomial|residual*, *--ess-threshold* _F_;
+*--detrend mean|none*; *--quiet*. *--plot* draws measurement, estimate and the
++-2 sigma band.
+
+Example: *gyrf filter data.csv --column gx --method rpf --particles 500 --plot f.svg*
+
+## simulate
+
+CSV *t,truth,measurement* of an AR drift in white noise: *--ar a1,a2,...*,
+*--q* _VAR_W_, *--r* _VAR_V_, *--n* _N_, *--rate* _HZ_, *--seed* _S_.
+
+Example: *gyrf simulate --q 45 --r 0.3 --n 5000 > sim.csv*
+
+## mc
+
+Monte Carlo RMSE (the paper's eq. 14) of the estimators: *--ar*, *--q*,
+*--r*, *--n*, *--runs*, *--particles 50,100,200*, *--methods
+kf,ukf,pf,rpf,opf*, *--rate*, *--seed*, *--same-data* (one sequence, filters
+reseeded), *--json*, *--quiet*. Runs use every core.
+
+Example: *gyrf mc --runs 100 --json*
+
+# PROGRESS
+
+Runs longer than a second draw a progress bar on stderr when stderr is a
+terminal; never in pipes or with *--quiet*.
+
+# EXIT STATUS
+
+*0* success; *2* bad input or usage (missing file, bad column, a non-numeric
+cell, empty input, conflicting options: the message names the file and line);
+*1* any other failure.
+
+# FILES
+
+_<prefix>_/share/gyrf/mpu6050-imucal-7min.csv.gz
+	The bundled recording (MIT licence, see README.md beside it).
+
+# SEE ALSO
+
+libgyrf's guides in _<prefix>_/share/doc/libgyrf: method.md, identify.md,
+allan.md, estimators.md, cli.md, paper.md, bindings.md.
