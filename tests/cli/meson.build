@@ -13,3 +13,8 @@ test('cli-estimators', find_program('bash'),
 test('cli-noise-terms', find_program('/usr/bin/python3', 'python3'),
   args: [files('test-noise-terms.py'), gyrf_exe],
   protocol: 'tap', suite: 'cli', timeout: 600)
+test('cli-product', find_program('bash'),
+  args: [files('test-product.sh'), gyrf_exe, meson.project_source_root(),
+         find_program('/usr/bin/python3', 'python3').full_path(),
+         meson.project_source_root() / 'docs' / 'gyrf.1.scd'],
+  protocol: 'tap', suite: 'cli', timeout: 600)

@@ -283,6 +283,7 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
 
 int run_allan(const AllanOptions &o)
 {
+    check_plot_target(o.plot);
     if (!(o.ci > 0.0 && o.ci < 1.0))
         throw CommandError{2, "--ci must be in (0, 1)"};
     const double scale = parse_scale(o.scale);

@@ -105,6 +105,7 @@ struct FilteredAxis {
 
 int run_filter(const FilterOptions &o)
 {
+    check_plot_target(o.plot);
     const Recording rec = read_recording(o.file, o.column, o.time_column, parse_scale(o.scale));
     const double rate = resolve_rate(o.rate, rec);
     report_gaps(rec, false);

@@ -262,6 +262,7 @@ nlohmann::json identify_axis(const IdentifyOptions &o, const Series &series, dou
 
 int run_identify(const IdentifyOptions &o)
 {
+    check_plot_target(o.plot);
     const double scale = parse_scale(o.scale);
     const Recording rec = read_recording(o.file, o.column, o.time_column, scale);
     const double rate = resolve_rate(o.rate_hz, rec);

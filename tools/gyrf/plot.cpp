@@ -3,6 +3,7 @@
 #include "common.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -13,6 +14,28 @@
 #endif
 
 namespace gyrf_tool {
+
+namespace {
+// The PLplot cairo device for a file name, or nullptr.
+const char *device_for(const std::string &file)
+{
+    const std::size_t dot = file.rfind('.');
+    std::string ext = dot == std::string::npos ? "" : file.substr(dot + 1);
+    for (char &c : ext)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext == "png" ? "pngcairo" : ext == "svg" ? "svgcairo" : ext == "pdf" ? "pdfcairo" : nullptr;
+}
+} // namespace
+
+void check_plot_target(const std::string &file)
+{
+    if (file.empty())
+        return;
+    if (!device_for(file))
+        throw CommandError{2, "--plot " + file + ": the file name must end in .png, .svg or .pdf"};
+    if (!plots_available())
+        throw CommandError{1, "--plot: this gyrf was built without PLplot (libplplot-dev)"};
+}
 
 #ifndef GYRF_HAVE_PLPLOT
 
@@ -41,20 +64,16 @@ int pale(std::size_t i) { return strong(i) + 1; }
 struct Page {
     Page(const std::string &file, int nx, int ny, int width, int height)
     {
-        const std::size_t dot = file.rfind('.');
-        std::string ext = dot == std::string::npos ? "" : file.substr(dot + 1);
-        for (char &c : ext)
-            c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-        const char *dev = ext == "png" ? "pngcairo" : ext == "svg" ? "svgcairo" : ext == "pdf" ? "pdfcairo" : nullptr;
-        if (!dev)
-            throw CommandError{2, "--plot " + file + ": the file name must end in .png, .svg or .pdf"};
+        check_plot_target(file);
+        const char *dev = device_for(file);
+        const bool png = std::string(dev) == "pngcairo";
         if (FILE *f = std::fopen(file.c_str(), "wb"))
             std::fclose(f);
         else
             throw CommandError{2, "--plot " + file + ": cannot write the file"};
         plsdev(dev);
         plsfnam(file.c_str());
-        plspage(ext == "png" ? 0.0 : 90.0, ext == "png" ? 0.0 : 90.0, width, height, 0, 0);
+        plspage(png ? 0.0 : 90.0, png ? 0.0 : 90.0, width, height, 0, 0);
         plscmap0n(kFirstCurve + 2 * kCurveColours);
         plscol0(kBackground, 255, 255, 255);
         plscol0(kInk, 0, 0, 0);

@@ -45,6 +45,10 @@ struct IdentifyPlot {
 // True when the tool was built with PLplot.
 bool plots_available();
 
+// Checks a --plot target before any work is done: a known extension and a
+// build with PLplot (CommandError otherwise). "" (no plot) passes.
+void check_plot_target(const std::string &file);
+
 void write_allan_plot(const std::string &file, const AllanPlot &plot);
 void write_filter_plot(const std::string &file, const FilterPlot &plot);
 void write_identify_plot(const std::string &file, const std::string &source, const std::vector<IdentifyPlot> &axes);
