@@ -22,5 +22,5 @@ if [ ${#missing[@]} -gt 0 ]; then
     as_root apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 [ -f build/build.ninja ] || meson setup build >/dev/null
-ninja -C build >/dev/null
+ninja -C build tools/gyrf/gyrf >/dev/null   # the demo needs only the tool (and the library)
 exec ./build/tools/gyrf/gyrf demo "$@"

@@ -3,6 +3,7 @@
 #include "common.hpp"
 #include "input.hpp"
 #include "plot.hpp"
+#include "progress.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -33,6 +34,7 @@ struct AllanOptions {
     std::string units;
     bool json = false;
     bool csv = false;
+    bool quiet = false;
 };
 
 const std::map<std::string, gyrf_allan_stat> kStats = {
@@ -287,7 +289,9 @@ int run_allan(const AllanOptions &o)
     if (!(o.ci > 0.0 && o.ci < 1.0))
         throw CommandError{2, "--ci must be in (0, 1)"};
     const double scale = parse_scale(o.scale);
+    std::unique_ptr<BusyIndicator> busy(new BusyIndicator("allan: reading " + o.file, o.quiet));
     const Recording rec = read_recording(o.file, o.column, o.time_column, scale);
+    busy.reset();
     const double rate = resolve_rate(o.rate_hz, rec);
     report_gaps(rec, true);
     const bool multi = rec.axes.size() > 1;
@@ -298,8 +302,10 @@ int run_allan(const AllanOptions &o)
                  " samples at " + std::to_string(static_cast<int>(std::lround(rate))) + " Hz)";
     plot.curves.resize(rec.axes.size());
     nlohmann::json all = nlohmann::json::array();
-    for (std::size_t i = 0; i < rec.axes.size(); ++i)
+    for (std::size_t i = 0; i < rec.axes.size(); ++i) {
+        BusyIndicator axis_busy("allan: " + rec.axes[i].column, o.quiet);
         all.push_back(allan_axis(o, rec.axes[i], rate, multi, i == 0, o.plot.empty() ? nullptr : &plot.curves[i]));
+    }
     if (o.json)
         std::cout << (multi ? nlohmann::json{{"file", o.file}, {"axes", all}} : all[0]).dump(2) << "\n";
     if (!o.plot.empty())
@@ -330,6 +336,7 @@ void add_allan_command(CLI::App &app, int *exit_status)
     cmd->add_option("--units", o->units, "Unit of the (scaled) rate: deg/s or rad/s, for the noise-term units")
         ->check(CLI::IsMember({"deg/s", "rad/s"}));
     auto *json = cmd->add_flag("--json", o->json, "Print one JSON object");
+    cmd->add_flag("--quiet", o->quiet, "No progress indicator on stderr");
     cmd->add_flag("--csv", o->csv, "Print CSV: tau,dev,ci_low,ci_high,edf,count")->excludes(json);
     cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_allan(*o); }); });
 }

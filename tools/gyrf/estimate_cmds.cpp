@@ -106,7 +106,9 @@ struct FilteredAxis {
 int run_filter(const FilterOptions &o)
 {
     check_plot_target(o.plot);
+    std::unique_ptr<BusyIndicator> busy(new BusyIndicator("filter: reading " + o.file, o.quiet));
     const Recording rec = read_recording(o.file, o.column, o.time_column, parse_scale(o.scale));
+    busy.reset();
     const double rate = resolve_rate(o.rate, rec);
     report_gaps(rec, false);
     const gyrf_method method = method_of(o.method);
@@ -245,10 +247,10 @@ int run_mc(const McOptions &o)
         Estimator probe(GYRF_METHOD_KF, m, o.rate, 1, 1, 0, 0.5);
     }
     std::vector<double> sse(o.runs * cases.size(), 0.0), secs(o.runs * cases.size(), 0.0);
-    std::atomic<std::size_t> next{0}, done{0};
+    std::atomic<std::size_t> next{0};
     std::mutex err_mutex;
     std::string error;
-    const bool progress = !o.quiet && isatty(STDERR_FILENO);
+    Progress progress("mc", o.runs, o.quiet);
     auto worker = [&] {
         std::vector<double> z, y, est(o.n);
         for (;;) {
@@ -274,13 +276,7 @@ int run_mc(const McOptions &o)
                 error = e.message;
                 return;
             }
-            const std::size_t d = ++done;
-            if (progress) {
-                std::lock_guard<std::mutex> lock(err_mutex);
-                std::fprintf(stderr, "\r[%-40s] %zu/%zu runs", std::string(40 * d / o.runs, '#').c_str(), d, o.runs);
-                if (d == o.runs)
-                    std::fprintf(stderr, "\n");
-            }
+            progress.advance();
         }
     };
     const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), static_cast<unsigned>(o.runs)));
@@ -289,6 +285,7 @@ int run_mc(const McOptions &o)
         pool.emplace_back(worker);
     for (auto &t : pool)
         t.join();
+    progress.finish();
     if (!error.empty())
         throw CommandError{1, error};
     // RMSE over runs and time (the method paper's eq. 14), summed in run order: deterministic.

@@ -3,6 +3,7 @@
 #include "common.hpp"
 #include "input.hpp"
 #include "plot.hpp"
+#include "progress.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -34,7 +35,7 @@ struct IdentifyOptions {
     double outlier_threshold = 5.0;
     int outlier_window = 50;
     int ljung_box_lags = 0;
-    bool json = false;
+    bool json = false, quiet = false;
 };
 
 const std::map<std::string, gyrf_ar_method> kMethods = {
@@ -264,7 +265,9 @@ int run_identify(const IdentifyOptions &o)
 {
     check_plot_target(o.plot);
     const double scale = parse_scale(o.scale);
+    std::unique_ptr<BusyIndicator> busy(new BusyIndicator("identify: reading " + o.file, o.quiet));
     const Recording rec = read_recording(o.file, o.column, o.time_column, scale);
+    busy.reset();
     const double rate = resolve_rate(o.rate_hz, rec);
     report_gaps(rec, true);
     std::vector<IdentifyPlot> plots(rec.axes.size());
@@ -272,6 +275,7 @@ int run_identify(const IdentifyOptions &o)
     for (std::size_t i = 0; i < rec.axes.size(); ++i) {
         if (!o.json && rec.axes.size() > 1)
             std::cout << (i ? "\n" : "") << "== axis " << rec.axes[i].column << " ==\n";
+        BusyIndicator axis_busy("identify: " + rec.axes[i].column, o.quiet);
         all.push_back(identify_axis(o, rec.axes[i], rate, scale, o.plot.empty() ? nullptr : &plots[i]));
     }
     if (o.json)
@@ -316,6 +320,7 @@ void add_identify_command(CLI::App &app, int *exit_status)
     cmd->add_option("--lb-lags", o->ljung_box_lags, "Ljung-Box lags (default: max(min(10, n/5), p+1))")
         ->check(CLI::Range(0, 1000000));
     cmd->add_flag("--json", o->json, "Print one JSON object instead of the summary");
+    cmd->add_flag("--quiet", o->quiet, "No progress indicator on stderr");
     cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_identify(*o); }); });
 }
 

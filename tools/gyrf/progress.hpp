@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <unistd.h>
 
 namespace gyrf_tool {
@@ -63,6 +64,46 @@ private:
     std::chrono::steady_clock::time_point start_, last_;
     std::mutex mutex_;
     bool shown_ = false;
+};
+
+// For one long call with no progress of its own (reading a large file, one
+// identification or Allan analysis): after 1 s a ticking "label ... 3.2 s"
+// line on stderr, under the same rules as Progress.
+class BusyIndicator {
+public:
+    BusyIndicator(std::string label, bool quiet) : label_(std::move(label))
+    {
+        if (quiet || !isatty(STDERR_FILENO))
+            return;
+        thread_ = std::thread([this] {
+            const auto start = std::chrono::steady_clock::now();
+            while (!stop_) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                if (secs >= 1.0 && !stop_) {
+                    std::fprintf(stderr, "\r%s ... %.1f s", label_.c_str(), secs);
+                    std::fflush(stderr);
+                    shown_ = true;
+                }
+            }
+            if (shown_)
+                std::fprintf(stderr, "\n");
+        });
+    }
+    ~BusyIndicator()
+    {
+        stop_ = true;
+        if (thread_.joinable())
+            thread_.join();
+    }
+    BusyIndicator(const BusyIndicator &) = delete;
+    BusyIndicator &operator=(const BusyIndicator &) = delete;
+
+private:
+    std::string label_;
+    std::atomic<bool> stop_{false};
+    bool shown_ = false;
+    std::thread thread_;
 };
 
 } // namespace gyrf_tool
