@@ -20,7 +20,9 @@ core_sources = files(
 )
 # -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
 # Allan loops) without linking any OpenMP runtime.
-core_args = cxx.get_supported_arguments('-fopenmp-simd')
+# -fno-trapping-math: FP traps are never enabled here; without it GCC will not
+# if-convert the compares in those loops (the particle weight pass stayed scalar).
+core_args = cxx.get_supported_arguments('-fopenmp-simd', '-fno-trapping-math')
 gyrf_core = static_library('gyrf-core', core_sources,
   include_directories: [inc, core_inc],
   cpp_args: core_args,

@@ -20,7 +20,9 @@ if not sanitized
     suite: 'abi',
     # `meson test` builds only what tests depend on; installing needs every
     # installed target built.
-    depends: [libgyrf.get_shared_lib(), libgyrf.get_static_lib()] + (is_variable('gyrf_exe') ? [gyrf_exe] : []),
+    depends: [libgyrf.get_shared_lib(), libgyrf.get_static_lib()] + (is_variable('gyrf_exe') ? [gyrf_exe] : []) +
+             (is_variable('gyrf_man') ? [gyrf_man] : []) + python_binding_targets +
+             (is_variable('octave_module') ? [octave_module] : []),
     is_parallel: false,
     timeout: 120)
 endif

@@ -1,4 +1,5 @@
 // Unit tests of core pieces against closed forms and brute-force references.
+#include "util/fast_exp.hpp"
 #include "ar/diagnostics.hpp"
 #include "ar/estimators.hpp"
 #include "ar/pretreat.hpp"
@@ -55,6 +56,25 @@ std::vector<std::size_t> brute_hampel(const std::vector<double> &x, std::size_t 
 }
 
 } // namespace
+
+// exp_nonpositive against libm's exp: within 2 ulp on [-708, 0], exp(-708) below.
+static void test_fast_exp_matches_libm(void **)
+{
+    double worst = 0.0;
+    for (int i = 0; i <= 2000000; ++i) {
+        const double x = -708.0 * i / 2000000.0 - (i % 7) * 1e-9;
+        if (x < -708.0)
+            continue;
+        const double ref = std::exp(x), got = gyrf::core::exp_nonpositive(x);
+        const double ulp = std::nextafter(ref, INFINITY) - ref;
+        worst = std::max(worst, std::abs(got - ref) / ulp);
+    }
+    std::printf("# exp_nonpositive: worst %.2f ulp over 2e6 points of [-708, 0]\n", worst);
+    assert_true(worst <= 2.0);
+    assert_true(gyrf::core::exp_nonpositive(0.0) == 1.0);
+    assert_true(gyrf::core::exp_nonpositive(-709.0) == std::exp(-708.0) || gyrf::core::exp_nonpositive(-709.0) < 4e-308);
+    assert_true(gyrf::core::exp_nonpositive(-1e300) < 4e-308);
+}
 
 static void test_hampel_matches_brute_force(void **)
 {
@@ -163,6 +183,7 @@ static void test_ljung_box_white_noise_closed_form(void **)
 int main()
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fast_exp_matches_libm),
         cmocka_unit_test(test_hampel_matches_brute_force),
         cmocka_unit_test(test_autocovariance_closed_forms),
         cmocka_unit_test(test_reflection_round_trip),

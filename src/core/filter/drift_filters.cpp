@@ -1,3 +1,5 @@
+#include "util/fast_exp.hpp"
+#include "util/hot_loops.hpp"
 #include "filter/drift_filters.hpp"
 
 #include "filter/kalman_ar.hpp"
@@ -33,18 +35,7 @@ void epanechnikov_draw(Rng &rng, int n, double *out, double *g)
         return;
     }
     if (n == 2) {
-        // Polar form: a uniform direction (a point of the unit disk by
-        // rejection, normalised: cheaper than sin/cos) and r^2 ~ Beta(1, 2),
-        // i.e. r^2 = 1 - sqrt(U) (density of r: 4 r (1 - r^2) on [0, 1]).
-        double u, v, s2;
-        do {
-            u = 2.0 * rng.uniform() - 1.0;
-            v = 2.0 * rng.uniform() - 1.0;
-            s2 = u * u + v * v;
-        } while (s2 >= 1.0 || s2 == 0.0);
-        const double r = std::sqrt(1.0 - std::sqrt(rng.uniform())) / std::sqrt(s2);
-        out[0] = r * u;
-        out[1] = r * v;
+        epanechnikov_draw_2d(rng, out);
         return;
     }
     const int m = n + 2;
@@ -241,6 +232,33 @@ private:
 
 // ---- particle filters: SIR with the prior proposal (PF), regularized (RPF),
 // locally optimal proposal (OPF) ----
+
+struct WeightSums {
+    double sum, sq, m1, m2;
+};
+
+// The weight pass of every particle step, the filters' hottest loop: shifts
+// the log weights by their max, exponentiates (exp_nonpositive: vectorisable),
+// and sums w, w^2, w z, w z^2 (z = the first state component, stride p).
+GYRF_HOT_CLONES
+WeightSums weight_pass(double *logw, double *w, const double *X, std::size_t p, std::size_t n, double mx)
+{
+    double sum = 0.0, sq = 0.0, m1 = 0.0, m2 = 0.0;
+#pragma omp simd reduction(+ : sum, sq, m1, m2)
+    for (std::size_t j = 0; j < n; ++j) {
+        const double l = logw[j] - mx;
+        logw[j] = l;
+        const double wj = exp_nonpositive(l);
+        w[j] = wj;
+        const double z = X[j * p];
+        sum += wj;
+        sq += wj * wj;
+        m1 += wj * z;
+        m2 += wj * z * z;
+    }
+    return {sum, sq, m1, m2};
+}
+
 class Particles final : public DriftFilter {
 public:
     Particles(FilterMethod method, const DriftModel &m, const ParticleSettings &s, Rng &rng)
@@ -346,20 +364,8 @@ private:
             for (double l : logw_)
                 mx = std::max(mx, l);
         }
-        const auto p = static_cast<std::size_t>(p_);
-        const double *X = X_.data();
-        double sum = 0.0, sq = 0.0, m1 = 0.0, m2 = 0.0;
-        for (std::size_t j = 0; j < N_; ++j) {
-            const double l = logw_[j] - mx;
-            logw_[j] = l;
-            const double w = std::exp(l);
-            w_[j] = w;
-            const double z = X[j * p];
-            sum += w;
-            sq += w * w;
-            m1 += w * z;
-            m2 += w * z * z;
-        }
+        const WeightSums ws = weight_pass(logw_.data(), w_.data(), X_.data(), static_cast<std::size_t>(p_), N_, mx);
+        const double sum = ws.sum, sq = ws.sq, m1 = ws.m1, m2 = ws.m2;
         wsum_ = sum;
         ess_ = sum * sum / sq;
         mean_ = m1 / sum;
@@ -376,15 +382,35 @@ private:
             // Plain loops: Eigen's dynamic-size expressions cost more than the
             // arithmetic for p = 2 and N particles per step.
             const double *X = X_.data();
+            if (p_ == 2) {
+                // The paper's AR(2): two passes with the sums in registers (the
+                // generic loop below accumulates in memory: store-bound).
+                double m0 = 0.0, m1 = 0.0;
+                for (std::size_t j = 0; j < N_; ++j) {
+                    m0 += w_[j] * X[2 * j];
+                    m1 += w_[j] * X[2 * j + 1];
+                }
+                double s00 = 0.0, s10 = 0.0, s11 = 0.0;
+                for (std::size_t j = 0; j < N_; ++j) {
+                    const double d0 = X[2 * j] - m0, d1 = X[2 * j + 1] - m1, wd0 = w_[j] * d0;
+                    s00 += wd0 * d0;
+                    s10 += wd0 * d1;
+                    s11 += w_[j] * d1 * d1;
+                }
+                S_(0, 0) = s00;
+                S_(1, 0) = S_(0, 1) = s10;
+                S_(1, 1) = s11;
+            }
             double *mu = mean_x_.data();
-            for (Eigen::Index i = 0; i < p_; ++i)
+            for (Eigen::Index i = 0; i < p_ && p_ != 2; ++i)
                 mu[i] = 0.0;
-            for (std::size_t j = 0; j < N_; ++j)
+            for (std::size_t j = 0; j < N_ && p_ != 2; ++j)
                 for (Eigen::Index i = 0; i < p_; ++i)
                     mu[i] += w_[j] * X[j * static_cast<std::size_t>(p_) + static_cast<std::size_t>(i)];
-            S_.setZero();
+            if (p_ != 2)
+                S_.setZero();
             double *S = S_.data();
-            for (std::size_t j = 0; j < N_; ++j) {
+            for (std::size_t j = 0; j < N_ && p_ != 2; ++j) {
                 const double *x = X + j * static_cast<std::size_t>(p_);
                 for (Eigen::Index a = 0; a < p_; ++a) {
                     const double da = w_[j] * (x[a] - mu[a]);
@@ -392,7 +418,7 @@ private:
                         S[a + b * p_] += da * (x[b] - mu[b]);
                 }
             }
-            for (Eigen::Index a = 0; a < p_; ++a)
+            for (Eigen::Index a = 0; a < p_ && p_ != 2; ++a)
                 for (Eigen::Index b = 0; b < a; ++b)
                     S[b + a * p_] = S[a + b * p_];
         }
@@ -431,6 +457,17 @@ private:
             D_.diagonal() = S_.diagonal().cwiseMax(0.0).cwiseSqrt();
         }
         // x_j += h D eps_j, eps_j from the Epanechnikov kernel (lower-triangular D).
+        if (p_ == 2) { // the paper's AR(2): unrolled, the draw inlined
+            const double d00 = h_ * D_(0, 0), d10 = h_ * D_(1, 0), d11 = h_ * D_(1, 1);
+            double *X = X_.data();
+            for (std::size_t j = 0; j < N_; ++j) {
+                double e[2];
+                epanechnikov_draw_2d(rng_, e);
+                X[2 * j] += d00 * e[0];
+                X[2 * j + 1] += d10 * e[0] + d11 * e[1];
+            }
+            return;
+        }
         for (std::size_t j = 0; j < N_; ++j) {
             epanechnikov_draw(rng_, static_cast<int>(p_), eps_.data(), gauss_.data());
             double *x = X_.col(static_cast<Eigen::Index>(j)).data();

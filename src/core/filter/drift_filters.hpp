@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include <cstdint>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -59,10 +60,28 @@ double epanechnikov_bandwidth(int n, std::size_t N);
 
 // One draw from the Epanechnikov kernel on the unit ball of dimension n,
 // K(x) ~ (1 - |x|^2), covariance I/(n+4): for n = 1 Devroye's three-uniform
-// rule, for n = 2 the polar form, otherwise the first n coordinates of a
+// rule, for n = 2 the polar form below, otherwise the first n coordinates of a
 // uniform point of the unit (n+2)-ball (that projection has exactly this
 // density). scratch: n + 2 doubles.
 void epanechnikov_draw(Rng &rng, int n, double *out, double *scratch);
+
+// The n = 2 draw, inline for the RPF's jitter loop. A uniform point (u, v) of
+// the unit disk by rejection gives the direction and, independently, s = u^2 +
+// v^2 ~ U(0, 1); the radius needs r^2 = 1 - sqrt(1 - s) (r^2 ~ Beta(1, 2), the
+// density 4 r (1 - r^2)), and r / sqrt(s) = 1 / sqrt(1 + sqrt(1 - s)): no
+// third uniform, no division by a small s.
+inline void epanechnikov_draw_2d(Rng &rng, double *out)
+{
+    double u, v, s;
+    do {
+        u = 2.0 * rng.uniform() - 1.0;
+        v = 2.0 * rng.uniform() - 1.0;
+        s = u * u + v * v;
+    } while (s >= 1.0);
+    const double scale = 1.0 / std::sqrt(1.0 + std::sqrt(1.0 - s));
+    out[0] = u * scale;
+    out[1] = v * scale;
+}
 
 std::unique_ptr<DriftFilter> make_drift_filter(FilterMethod method, const DriftModel &model,
                                                const ParticleSettings &ps, const UkfSettings &us, Rng &rng);

@@ -48,26 +48,14 @@ public:
     // 64-bit draw. About 99 % of draws cost one multiply and one compare.
     double normal()
     {
+        // Fast path inline (about 99 % of draws); the rest out of line.
+        const std::uint64_t bits = next();
+        const unsigned i = static_cast<unsigned>(bits & 127u);
+        const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0; // (-1, 1)
         const Ziggurat &z = ziggurat();
-        for (;;) {
-            const std::uint64_t bits = next();
-            const unsigned i = static_cast<unsigned>(bits & 127u);
-            const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0; // (-1, 1)
-            const double x = u * z.x[i];
-            if (std::abs(u) < z.ratio[i])
-                return x; // inside the layer's rectangle below the curve
-            if (i == 0) { // base layer beyond r: the tail, Marsaglia (1964)
-                double a, b;
-                do {
-                    a = -std::log(uniform_open0()) / kR;
-                    b = -std::log(uniform_open0());
-                } while (2.0 * b < a * a);
-                return u < 0.0 ? -(kR + a) : kR + a;
-            }
-            const double f_lo = z.f[i], f_hi = z.f[i + 1];
-            if (f_lo + uniform() * (f_hi - f_lo) < std::exp(-0.5 * x * x))
-                return x;
-        }
+        if (std::abs(u) < z.ratio[i])
+            return u * z.x[i]; // inside the layer's rectangle below the curve
+        return normal_slow(i, u);
     }
     // Standard normal, Marsaglia's polar method (two variates per accepted pair).
     double normal_polar()
@@ -91,6 +79,31 @@ public:
     double exponential() { return -std::log(uniform_open0()); }
 
 private:
+    // The ziggurat's rare branches for a draw (layer i, u) that missed the
+    // rectangle: the tail or the wedge, then fresh draws as needed.
+    __attribute__((noinline)) double normal_slow(unsigned i, double u)
+    {
+        const Ziggurat &z = ziggurat();
+        for (;;) {
+            const double x = u * z.x[i];
+            if (std::abs(u) < z.ratio[i])
+                return x;
+            if (i == 0) { // base layer beyond r: the tail, Marsaglia (1964)
+                double a, b;
+                do {
+                    a = -std::log(uniform_open0()) / kR;
+                    b = -std::log(uniform_open0());
+                } while (2.0 * b < a * a);
+                return u < 0.0 ? -(kR + a) : kR + a;
+            }
+            const double f_lo = z.f[i], f_hi = z.f[i + 1];
+            if (f_lo + uniform() * (f_hi - f_lo) < std::exp(-0.5 * x * x))
+                return x;
+            const std::uint64_t bits = next();
+            i = static_cast<unsigned>(bits & 127u);
+            u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
+        }
+    }
     static constexpr double kR = 3.442619855899;            // Marsaglia & Tsang (2000), 128 layers
     static constexpr double kV = 9.91256303526217e-3;       // area of each layer
     struct Ziggurat {
