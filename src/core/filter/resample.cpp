@@ -43,13 +43,16 @@ void resample(Resampler scheme, const double *w, std::size_t n, Rng &rng, std::s
     const double dn = static_cast<double>(n);
     switch (scheme) {
     case Resampler::systematic: {
-        const double u0 = rng.uniform() / dn;
-        walk(w, n, n, [&](std::size_t j) { return u0 + static_cast<double>(j) / dn; }, ancestors);
+        // (a multiply, not a divide, per point: the walk is the resampler's whole cost)
+        const double step = 1.0 / dn, u0 = rng.uniform() * step;
+        walk(w, n, n, [&](std::size_t j) { return u0 + static_cast<double>(j) * step; }, ancestors);
         return;
     }
-    case Resampler::stratified:
-        walk(w, n, n, [&](std::size_t j) { return (static_cast<double>(j) + rng.uniform()) / dn; }, ancestors);
+    case Resampler::stratified: {
+        const double step = 1.0 / dn;
+        walk(w, n, n, [&](std::size_t j) { return (static_cast<double>(j) + rng.uniform()) * step; }, ancestors);
         return;
+    }
     case Resampler::multinomial:
         sorted_uniforms(n, rng, scratch);
         walk(w, n, n, [&](std::size_t j) { return scratch[j]; }, ancestors);
