@@ -79,7 +79,8 @@ of process and measurement noise), the five filters over the whole record, the
 Allan noise terms of the raw and of each filtered output; plots *identify.png*,
 *filter.png* and *allan.png* in *--out* _DIR_ (default *gyrf-demo*).
 
-*--column* _C_ (default *gx*), *--scale* _S_ (default *1/131*),
+*--column* _C_ (default *gx*), *--scale* _S_ (default *1/131*), *--rate* _HZ_,
+*--units deg/s|rad/s|none* (default deg/s: N in deg/sqrt(h), B in deg/h),
 *--particles* _N_ (default 200), *--seed* _S_, *--no-plots*, *--json*,
 *--quiet*.
 

@@ -31,7 +31,8 @@ namespace {
 constexpr const char *kBundled = "mpu6050-imucal-7min.csv.gz";
 
 struct DemoOptions {
-    std::string file, column = "gx", scale = "1/131", out = "gyrf-demo";
+    std::string file, column = "gx", scale = "1/131", out = "gyrf-demo", units = "deg/s";
+    double rate = 0.0;
     std::size_t particles = 200;
     std::uint64_t seed = 1;
     bool json = false, quiet = false, no_plots = false;
@@ -124,13 +125,15 @@ int run_demo(const DemoOptions &o)
     const std::string file = o.file.empty() ? bundled_recording() : o.file;
     const double scale = parse_scale(o.scale);
     const Series series = read_series(file, o.column, scale);
-    const double rate = resolve_rate(0.0, series);
+    const double rate = resolve_rate(o.rate, series);
     const std::size_t n = series.values.size();
     // Units: the bundled file is counts; /131 gives deg/s (MPU6050 +-250 deg/s range).
-    const bool deg = o.file.empty() || o.scale == "1/131";
-    const std::string unit = deg ? "deg/s" : "input unit";
-    const double to_n = deg ? 60.0 : 1.0, to_b = deg ? 3600.0 : 1.0; // deg/sqrt(h), deg/h
-    const char *n_unit = deg ? "deg/sqrt(h)" : "u*sqrt(s)", *b_unit = deg ? "deg/h" : "u";
+    const bool per_s = o.units != "none";
+    const std::string unit = per_s ? o.units : "input unit";
+    const double to_n = per_s ? 60.0 : 1.0, to_b = per_s ? 3600.0 : 1.0; // U/sqrt(h), U/h
+    const std::string base = per_s ? o.units.substr(0, o.units.find('/')) : "u";
+    const std::string n_unit_s = per_s ? base + "/sqrt(h)" : "u*sqrt(s)", b_unit_s = per_s ? base + "/h" : "u";
+    const char *n_unit = n_unit_s.c_str(), *b_unit = b_unit_s.c_str();
 
     // 1. Identification: pre-treatment, order by BIC (1..4), exact ML of AR(p) + white noise.
     gyrf_ar *ar = nullptr;
@@ -315,6 +318,10 @@ void add_demo_command(CLI::App &app, int *exit_status)
     cmd->add_option("FILE", o->file, "A recording instead of the bundled one");
     cmd->add_option("--column", o->column, "Axis column (default gx)");
     cmd->add_option("--scale", o->scale, "Scale to deg/s (default 1/131: MPU6050 counts)");
+    cmd->add_option("--rate", o->rate, "Sample rate in Hz (default: the file's Fs preamble or time stamps)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--units", o->units, "Unit of the scaled rate: deg/s (default), rad/s, or none")
+        ->check(CLI::IsMember({"deg/s", "rad/s", "none"}));
     cmd->add_option("--out", o->out, "Folder for the plots (default gyrf-demo)");
     cmd->add_option("--particles", o->particles, "Particles of PF, RPF and OPF (default 200)")->check(CLI::Range(1, 100000));
     cmd->add_option("--seed", o->seed, "random seed (default 1)");
