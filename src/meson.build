@@ -17,6 +17,8 @@ core_sources = files(
   'core/allan/stream.cpp',
   'core/filter/resample.cpp',
   'core/filter/drift_filters.cpp',
+  'core/source/iio_scan.cpp',
+  'core/source/protocols.cpp',
 )
 # -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
 # Allan loops) without linking any OpenMP runtime.

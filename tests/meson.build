@@ -21,6 +21,10 @@ test('core', core_test, env: test_env, protocol: 'tap', suite: 'unit')
 particles_test = executable('test-particles', 'unit/test_particles.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('particles', particles_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 300)
+sources_test = executable('test-sources', 'unit/test_sources.cpp',
+  dependencies: [gyrf_core_dep, cmocka_dep])
+test('sources', sources_test, env: test_env, protocol: 'tap', suite: 'unit')
+subdir('fuzz')
 
 # Tests against the team's shared reference collection (beside the project root).
 shared_dir = meson.project_source_root() / '..' / 'shared'

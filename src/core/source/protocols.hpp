@@ -1,0 +1,56 @@
+// Byte-stream decoders for IMUs on a serial port. Each is a pure state
+// machine over bytes (feed any chunking; the result is the same), bounded in
+// memory, resynchronising after garbage and counting what it rejected, so it
+// can be fuzzed (tests/fuzz). Output: angular rate x, y, z per sample.
+//  - ASCII lines: configurable separator and columns (the unit is the sender's).
+//  - VectorNav $VNYMR / $VNIMU sentences, NMEA-like, XOR checksum "*hh"
+//    (VectorNav VN-100 user manual, ASCII output; gyro fields in rad/s).
+//  - WitMotion binary frames: 0x55 0x52, 8 data bytes (int16 little-endian
+//    wx, wy, wz, temperature), one byte-sum checksum; rate = v / 32768 x 2000
+//    deg/s (WitMotion WT901 protocol manual).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gyrf::core {
+
+struct RateSample {
+    std::array<double, 3> rate{}; // x, y, z in the decoder's unit()
+};
+
+struct DecoderStats {
+    std::uint64_t samples = 0;          // rate samples produced
+    std::uint64_t other_frames = 0;     // well-formed frames of other kinds (ignored)
+    std::uint64_t checksum_errors = 0;  // frames with a wrong checksum (dropped)
+    std::uint64_t malformed = 0;        // lines/sentences that did not parse (dropped)
+    std::uint64_t skipped_bytes = 0;    // bytes discarded while resynchronising
+};
+
+class ProtocolDecoder {
+public:
+    virtual ~ProtocolDecoder() = default;
+    // Consumes n bytes; appends every complete sample to out.
+    virtual void feed(const std::uint8_t *data, std::size_t n, std::vector<RateSample> &out) = 0;
+    virtual const char *unit() const = 0; // "rad/s", "deg/s" or "input unit"
+    const DecoderStats &stats() const { return stats_; }
+
+protected:
+    DecoderStats stats_;
+};
+
+// separator: ',' ';' '\t', or ' ' for any whitespace; columns: three 0-based
+// field indices (x, y, z). Lines longer than 4096 bytes are dropped.
+std::unique_ptr<ProtocolDecoder> make_ascii_decoder(char separator, std::array<unsigned, 3> columns);
+std::unique_ptr<ProtocolDecoder> make_vectornav_decoder();
+std::unique_ptr<ProtocolDecoder> make_witmotion_decoder();
+
+// By name: "ascii" (comma, columns 0,1,2), "vectornav", "witmotion"; nullptr
+// for an unknown name.
+std::unique_ptr<ProtocolDecoder> make_protocol_decoder(const std::string &name);
+
+} // namespace gyrf::core
