@@ -19,6 +19,7 @@ core_sources = files(
   'core/filter/drift_filters.cpp',
   'core/source/iio_scan.cpp',
   'core/source/protocols.cpp',
+  'core/source/iio_device.cpp',
 )
 # -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
 # Allan loops) without linking any OpenMP runtime.

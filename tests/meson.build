@@ -24,6 +24,9 @@ test('particles', particles_test, env: test_env, protocol: 'tap', suite: 'unit',
 sources_test = executable('test-sources', 'unit/test_sources.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('sources', sources_test, env: test_env, protocol: 'tap', suite: 'unit')
+iio_test = executable('test-iio-device', 'unit/test_iio_device.cpp',
+  dependencies: [gyrf_core_dep, cmocka_dep, dependency('threads')])
+test('iio-device', iio_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
 subdir('fuzz')
 
 # Tests against the team's shared reference collection (beside the project root).
