@@ -20,6 +20,7 @@ core_sources = files(
   'core/source/iio_scan.cpp',
   'core/source/protocols.cpp',
   'core/source/iio_device.cpp',
+  'core/source/serial_port.cpp',
 )
 # -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
 # Allan loops) without linking any OpenMP runtime.
@@ -38,7 +39,7 @@ gyrf_core_dep = declare_dependency(
   include_directories: [inc, core_inc],
   dependencies: [eigen_dep, boost_dep])
 
-api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp')
+api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,

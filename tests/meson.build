@@ -14,6 +14,11 @@ foreach name, src : api_tests
     dependencies: [gyrf_dep, cmocka_dep, cc.find_library('m', required: false)])
   test(name, exe, env: test_env, protocol: 'tap', suite: 'api', timeout: 300)
 endforeach
+source_test = executable('test-source', 'api/test_source.c',
+  c_args: ['-D_GNU_SOURCE'],
+  dependencies: [gyrf_dep, cmocka_dep, cc.find_library('util'), dependency('threads'),
+                 cc.find_library('m', required: false)])
+test('source', source_test, env: test_env, protocol: 'tap', suite: 'api', timeout: 120)
 
 core_test = executable('test-core', 'unit/test_core.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])

@@ -8,5 +8,6 @@
 #include <gyrf/gyrf-ar.h>
 #include <gyrf/gyrf-allan.h>
 #include <gyrf/gyrf-estimator.h>
+#include <gyrf/gyrf-source.h>
 
 #endif /* GYRF_H */

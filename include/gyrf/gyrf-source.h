@@ -1,0 +1,77 @@
+/* gyrf-source.h: live gyro sources behind one handle, whatever the transport:
+ * a Linux IIO device or an IMU on a serial port. A navigation stack reads
+ * blocks of time-stamped angular-rate samples without knowing where they come
+ * from.
+ *
+ * Source URIs:
+ *   iio:NAME or iio:N          an IIO device by driver name or index; query
+ *                              options: rate=HZ (writes sampling_frequency),
+ *                              buffer=N (buffer length), sysfs=DIR and dev=DIR
+ *                              (the roots; defaults /sys/bus/iio/devices, /dev)
+ *   serial:PATH                a serial port; options: baud=115200 (default),
+ *                              proto=witmotion|vectornav|ascii (required),
+ *                              for ascii sep=comma|tab|space|semicolon and
+ *                              cols=X,Y,Z (0-based fields, default 0,1,2)
+ * e.g. "iio:mpu6050?rate=200", "serial:/dev/ttyUSB0?baud=115200&proto=witmotion".
+ *
+ * Units: IIO gives rad/s (the kernel's unit: (raw + offset) x scale);
+ * VectorNav rad/s; WitMotion deg/s; ASCII the sender's (gyrf_source_info
+ * says which). Time stamps: IIO's timestamp channel (s), else sample count /
+ * rate; serial: seconds since open on the host's monotonic clock at receipt.
+ *
+ * Thread-safety: one reader thread per handle; different handles are
+ * independent. Errors: gyrf_status, with gyrf_source_last_error() detail. */
+#ifndef GYRF_SOURCE_H
+#define GYRF_SOURCE_H
+
+#include <gyrf/gyrf-common.h>
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct gyrf_source gyrf_source;
+
+/* Open a source (URI above) into *out; the caller frees it with
+ * gyrf_source_close(). Errors: GYRF_E_INVALID_ARG (a malformed URI, unknown
+ * protocol, unsupported baud), GYRF_E_IO (no such device or port, permission
+ * denied, device busy: the message of gyrf_source_open_error() says which),
+ * GYRF_E_BAD_DATA (a device with no gyro channels), GYRF_E_UNSUPPORTED (an IIO
+ * device without a buffer). On failure *out is NULL. Since 0.2. */
+GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri);
+
+/* The last gyrf_source_open() failure's message on this thread. Never NULL. Since 0.2. */
+GYRF_API const char *gyrf_source_open_error(void);
+
+/* Axes per sample (3 for the serial protocols; the gyro's channels for IIO),
+ * its rate in Hz (0 if unknown), and the unit ("rad/s", "deg/s" or "input
+ * unit"; a static string). Any output may be NULL. Since 0.2. */
+GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double *rate_hz, const char **unit);
+
+/* Read up to capacity samples, waiting up to timeout_ms (-1: forever) for the
+ * first: t_s[0..count-1] and values[0..count*axes-1] (row-major). *count may
+ * be 0 at timeout. Samples beyond capacity wait for the next call (nothing is
+ * dropped). Errors: GYRF_E_INVALID_ARG, GYRF_E_IO (short read, device or port
+ * gone). Since 0.2. */
+GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, double *values, size_t capacity, size_t *count,
+                                      int timeout_ms);
+
+/* Counters so far: gaps and lost samples (IIO timestamps), frames with a bad
+ * checksum and malformed lines (serial). Any output may be NULL. Since 0.2. */
+GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t *gaps, uint64_t *lost,
+                                       uint64_t *checksum_errors, uint64_t *malformed);
+
+/* Detail of the handle's last error, or "". Never NULL. Since 0.2. */
+GYRF_API const char *gyrf_source_last_error(const gyrf_source *s);
+
+/* Close: an IIO device's buffer settings are restored. NULL is a no-op. Since 0.2. */
+GYRF_API void gyrf_source_close(gyrf_source *s);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GYRF_SOURCE_H */

@@ -1,0 +1,260 @@
+// extern "C" shim of gyrf-source.h: URI parsing and the two transports.
+#include "gyrf/gyrf-source.h"
+
+#include "api/guard.hpp"
+#include "source/iio_device.hpp"
+#include "source/protocols.hpp"
+#include "source/serial_port.hpp"
+#include "util/error.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace core = gyrf::core;
+using gyrf::api::guard;
+using gyrf::api::guard_stateless;
+
+namespace {
+constexpr std::uint32_t kTagSource = 0x67797372u; // "gysr"
+
+thread_local char g_open_error[gyrf::api::kMessageSize] = "";
+
+struct Uri {
+    std::string scheme, target;
+    std::map<std::string, std::string> query;
+};
+
+Uri parse_uri(const std::string &text)
+{
+    Uri u;
+    const std::size_t colon = text.find(':');
+    if (colon == std::string::npos || colon == 0)
+        core::fail(core::ErrorKind::invalid_argument,
+                   "source \"" + text + "\": expected iio:NAME|N or serial:PATH?baud=...&proto=...");
+    u.scheme = text.substr(0, colon);
+    const std::size_t q = text.find('?', colon + 1);
+    u.target = text.substr(colon + 1, q == std::string::npos ? std::string::npos : q - colon - 1);
+    if (u.target.empty())
+        core::fail(core::ErrorKind::invalid_argument, "source \"" + text + "\": nothing after \"" + u.scheme + ":\"");
+    if (q != std::string::npos) {
+        std::size_t start = q + 1;
+        while (start <= text.size()) {
+            const std::size_t amp = text.find('&', start);
+            const std::string kv = text.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+            const std::size_t eq = kv.find('=');
+            if (eq == std::string::npos || eq == 0)
+                core::fail(core::ErrorKind::invalid_argument, "source \"" + text + "\": option \"" + kv + "\" is not key=value");
+            u.query[kv.substr(0, eq)] = kv.substr(eq + 1);
+            if (amp == std::string::npos)
+                break;
+            start = amp + 1;
+        }
+    }
+    return u;
+}
+
+unsigned unsigned_option(const Uri &u, const std::string &key, unsigned fallback)
+{
+    const auto it = u.query.find(key);
+    if (it == u.query.end())
+        return fallback;
+    char *end = nullptr;
+    const unsigned long v = std::strtoul(it->second.c_str(), &end, 10);
+    if (it->second.empty() || *end != '\0' || v > 100000000ul)
+        core::fail(core::ErrorKind::invalid_argument, key + "=" + it->second + ": not a positive integer");
+    return static_cast<unsigned>(v);
+}
+
+double double_option(const Uri &u, const std::string &key, double fallback)
+{
+    const auto it = u.query.find(key);
+    if (it == u.query.end())
+        return fallback;
+    char *end = nullptr;
+    const double v = std::strtod(it->second.c_str(), &end);
+    if (it->second.empty() || *end != '\0' || !(v > 0.0))
+        core::fail(core::ErrorKind::invalid_argument, key + "=" + it->second + ": not a positive number");
+    return v;
+}
+
+void check_keys(const Uri &u, std::initializer_list<const char *> allowed)
+{
+    for (const auto &kv : u.query) {
+        bool ok = false;
+        for (const char *a : allowed)
+            ok |= kv.first == a;
+        if (!ok)
+            core::fail(core::ErrorKind::invalid_argument, "unknown option \"" + kv.first + "\" for a " + u.scheme + " source");
+    }
+}
+} // namespace
+
+struct gyrf_source : gyrf::api::HandleBase {
+    gyrf_source() : HandleBase(kTagSource) {}
+    std::unique_ptr<core::IioGyro> iio;
+    std::unique_ptr<core::SerialPort> port;
+    std::unique_ptr<core::ProtocolDecoder> decoder;
+    std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
+    std::size_t axes = 3;
+    double rate = 0.0;
+    const char *unit = "rad/s";
+    // Samples read but not yet handed out (the caller's capacity was smaller).
+    std::deque<double> pending_t, pending_v;
+    std::vector<double> t_buf, v_buf;
+    std::vector<core::RateSample> samples;
+};
+
+extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri)
+{
+    g_open_error[0] = '\0';
+    if (out == nullptr || uri == nullptr) {
+        gyrf::api::set_message(g_open_error, "out and uri must not be NULL");
+        return GYRF_E_INVALID_ARG;
+    }
+    *out = nullptr;
+    std::unique_ptr<gyrf_source> s;
+    const gyrf_status st = [&]() noexcept {
+        try {
+            s = std::make_unique<gyrf_source>();
+            const Uri u = parse_uri(uri);
+            if (u.scheme == "iio") {
+                check_keys(u, {"rate", "buffer", "sysfs", "dev"});
+                core::IioRoots roots;
+                if (u.query.count("sysfs"))
+                    roots.sysfs = u.query.at("sysfs");
+                if (u.query.count("dev"))
+                    roots.dev = u.query.at("dev");
+                s->iio = std::make_unique<core::IioGyro>(roots, u.target, u.query.count("rate") ? double_option(u, "rate", 0) : 0.0,
+                                                         unsigned_option(u, "buffer", 256));
+                s->axes = s->iio->axes();
+                s->rate = s->iio->rate_hz();
+                s->unit = "rad/s";
+            } else if (u.scheme == "serial") {
+                check_keys(u, {"baud", "proto", "sep", "cols"});
+                const auto proto = u.query.find("proto");
+                if (proto == u.query.end())
+                    core::fail(core::ErrorKind::invalid_argument, "serial source: proto= is required (witmotion, vectornav or ascii)");
+                if (proto->second == "ascii") {
+                    char sep = ',';
+                    if (u.query.count("sep")) {
+                        const std::string &v = u.query.at("sep");
+                        sep = v == "comma" ? ',' : v == "tab" ? '\t' : v == "space" ? ' ' : v == "semicolon" ? ';' : '\0';
+                        if (sep == '\0')
+                            core::fail(core::ErrorKind::invalid_argument, "sep=" + v + ": comma, tab, space or semicolon");
+                    }
+                    std::array<unsigned, 3> cols{0, 1, 2};
+                    if (u.query.count("cols")) {
+                        const std::string &v = u.query.at("cols");
+                        unsigned a, b, c;
+                        char tail;
+                        if (std::sscanf(v.c_str(), "%u,%u,%u%c", &a, &b, &c, &tail) != 3)
+                            core::fail(core::ErrorKind::invalid_argument, "cols=" + v + ": three 0-based field numbers X,Y,Z");
+                        cols = {a, b, c};
+                    }
+                    s->decoder = core::make_ascii_decoder(sep, cols);
+                } else {
+                    s->decoder = core::make_protocol_decoder(proto->second);
+                }
+                if (!s->decoder)
+                    core::fail(core::ErrorKind::invalid_argument, "unknown protocol \"" + proto->second +
+                                                                      "\" (witmotion, vectornav or ascii)");
+                s->port = std::make_unique<core::SerialPort>(u.target, unsigned_option(u, "baud", 115200));
+                s->unit = s->decoder->unit();
+            } else {
+                core::fail(core::ErrorKind::invalid_argument, "unknown source kind \"" + u.scheme + "\" (iio or serial)");
+            }
+            return GYRF_OK;
+        } catch (...) {
+            return gyrf::api::map_current_exception(g_open_error);
+        }
+    }();
+    if (st == GYRF_OK)
+        *out = s.release();
+    return st;
+}
+
+extern "C" GYRF_API const char *gyrf_source_open_error(void) { return g_open_error; }
+
+extern "C" GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double *rate_hz, const char **unit)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s); // only the message is written
+    return guard<kTagSource>(h, [&] {
+        if (axes)
+            *axes = h->axes;
+        if (rate_hz)
+            *rate_hz = h->rate;
+        if (unit)
+            *unit = h->unit;
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, double *values, size_t capacity,
+                                                 size_t *count, int timeout_ms)
+{
+    return guard<kTagSource>(s, [&] {
+        if (!t_s || !values || !count)
+            core::fail(core::ErrorKind::invalid_argument, "t_s, values and count must not be NULL");
+        *count = 0;
+        if (s->pending_t.empty()) {
+            if (s->iio) {
+                s->t_buf.clear();
+                s->v_buf.clear();
+                s->iio->read(s->t_buf, s->v_buf, timeout_ms);
+                s->pending_t.insert(s->pending_t.end(), s->t_buf.begin(), s->t_buf.end());
+                s->pending_v.insert(s->pending_v.end(), s->v_buf.begin(), s->v_buf.end());
+            } else {
+                std::uint8_t buf[4096];
+                const std::size_t n = s->port->read(buf, sizeof buf, timeout_ms);
+                const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - s->opened).count();
+                s->samples.clear();
+                s->decoder->feed(buf, n, s->samples);
+                for (const auto &smp : s->samples) {
+                    s->pending_t.push_back(t);
+                    s->pending_v.insert(s->pending_v.end(), smp.rate.begin(), smp.rate.end());
+                }
+            }
+        }
+        while (*count < capacity && !s->pending_t.empty()) {
+            t_s[*count] = s->pending_t.front();
+            s->pending_t.pop_front();
+            for (std::size_t a = 0; a < s->axes; ++a) {
+                values[*count * s->axes + a] = s->pending_v.front();
+                s->pending_v.pop_front();
+            }
+            ++*count;
+        }
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t *gaps, uint64_t *lost,
+                                                  uint64_t *checksum_errors, uint64_t *malformed)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        const core::DecoderStats none{};
+        const core::DecoderStats &d = h->decoder ? h->decoder->stats() : none;
+        if (gaps)
+            *gaps = h->iio ? h->iio->gaps() : 0;
+        if (lost)
+            *lost = h->iio ? h->iio->lost_samples() : 0;
+        if (checksum_errors)
+            *checksum_errors = d.checksum_errors;
+        if (malformed)
+            *malformed = d.malformed;
+    });
+}
+
+extern "C" GYRF_API const char *gyrf_source_last_error(const gyrf_source *s)
+{
+    if (s == nullptr || s->tag != kTagSource)
+        return "invalid handle";
+    return s->message;
+}
+
+extern "C" GYRF_API void gyrf_source_close(gyrf_source *s) { gyrf::api::destroy_handle<kTagSource>(s); }

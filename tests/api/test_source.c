@@ -1,0 +1,225 @@
+/* gyrf_source_* through the C API: serial protocols over a pseudo-terminal
+ * pair fed by a writer thread (with corrupted frames and line noise), and the
+ * clear errors of bad sources. The IIO transport is tested in
+ * tests/unit/test_iio_device.cpp (fake sysfs + FIFO) and here for its errors. */
+#include <gyrf/gyrf.h>
+
+#include <fcntl.h>
+#include <math.h>
+#include <pthread.h>
+#include <pty.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+struct feed {
+    int fd;
+    const unsigned char *bytes;
+    size_t n;
+};
+
+static void *writer(void *arg)
+{
+    const struct feed *f = arg;
+    for (size_t off = 0; off < f->n; off += 13) { /* odd-sized chunks */
+        const size_t len = f->n - off < 13 ? f->n - off : 13;
+        if (write(f->fd, f->bytes + off, len) < 0)
+            break;
+        usleep(200);
+    }
+    return NULL;
+}
+
+static size_t wit_frame(unsigned char *out, unsigned char type, const short v[4])
+{
+    out[0] = 0x55;
+    out[1] = type;
+    for (int k = 0; k < 4; ++k) {
+        out[2 + 2 * k] = (unsigned char)((unsigned short)v[k] & 0xff);
+        out[3 + 2 * k] = (unsigned char)((unsigned short)v[k] >> 8);
+    }
+    unsigned sum = 0;
+    for (int k = 0; k < 10; ++k)
+        sum += out[k];
+    out[10] = (unsigned char)(sum & 0xff);
+    return 11;
+}
+
+/* Opens uri on the slave of a fresh pty, feeds bytes from a thread, reads
+ * until want samples or 2 s; returns the count; rates into rate[]. */
+static size_t read_over_pty(const char *query, const unsigned char *bytes, size_t n, size_t want, double *rate,
+                            gyrf_source **keep)
+{
+    int master, slave;
+    char name[128];
+    assert_int_equal(openpty(&master, &slave, name, NULL, NULL), 0);
+    char uri[256];
+    snprintf(uri, sizeof uri, "serial:%s?%s", name, query);
+    gyrf_source *s = NULL;
+    assert_int_equal(gyrf_source_open(&s, uri), GYRF_OK);
+    struct feed f = {master, bytes, n};
+    pthread_t th;
+    pthread_create(&th, NULL, writer, &f);
+    size_t got = 0;
+    double t[64];
+    for (int tries = 0; tries < 200 && got < want; ++tries) {
+        size_t c = 0;
+        assert_int_equal(gyrf_source_read(s, t, rate + 3 * got, 5, &c, 10), GYRF_OK); /* small capacity: nothing lost */
+        got += c;
+    }
+    pthread_join(th, NULL);
+    close(slave);
+    close(master);
+    *keep = s;
+    return got;
+}
+
+static void test_witmotion_over_pty(void **state)
+{
+    (void)state;
+    unsigned char bytes[256];
+    size_t n = 0;
+    const unsigned char noise[5] = {0x00, 0xff, 0x55, 0x13, 0x77};
+    memcpy(bytes, noise, sizeof noise);
+    n += sizeof noise;
+    for (int k = 0; k < 12; ++k) {
+        const short v[4] = {(short)(1000 * k), (short)(-500 * k), (short)(k - 6), 2500};
+        n += wit_frame(bytes + n, 0x52, v);
+        if (k == 4)
+            bytes[n - 4] ^= 0x10; /* corrupt frame 4: checksum error */
+    }
+    double rate[64 * 3];
+    gyrf_source *s = NULL;
+    const size_t got = read_over_pty("baud=115200&proto=witmotion", bytes, n, 11, rate, &s);
+    assert_int_equal(got, 11);
+    size_t axes = 0;
+    double hz = -1;
+    const char *unit = NULL;
+    assert_int_equal(gyrf_source_info(s, &axes, &hz, &unit), GYRF_OK);
+    assert_int_equal(axes, 3);
+    assert_string_equal(unit, "deg/s");
+    /* Frames 0..3 and 5..11 arrive, in order, decoded exactly. */
+    for (size_t i = 0; i < got; ++i) {
+        const int k = (int)(i < 4 ? i : i + 1);
+        assert_true(rate[3 * i] == 1000.0 * k / 32768.0 * 2000.0);
+        assert_true(rate[3 * i + 1] == -500.0 * k / 32768.0 * 2000.0);
+        assert_true(rate[3 * i + 2] == (k - 6) / 32768.0 * 2000.0);
+    }
+    uint64_t cs = 0;
+    assert_int_equal(gyrf_source_stats(s, NULL, NULL, &cs, NULL), GYRF_OK);
+    assert_true(cs == 1);
+    gyrf_source_close(s);
+}
+
+static void test_vectornav_over_pty(void **state)
+{
+    (void)state;
+    char text[2048] = "\xff\xfe line noise\r\n";
+    for (int k = 0; k < 6; ++k) {
+        char body[256], line[300];
+        snprintf(body, sizeof body, "VNIMU,+0.1,+0.2,+0.3,+0.01,-0.02,-9.81,%+.4f,%+.4f,%+.4f,+25.1,+101.3", 0.01 * k,
+                 -0.02 * k, 0.5);
+        unsigned char sum = 0;
+        for (const char *c = body; *c; ++c)
+            sum ^= (unsigned char)*c;
+        snprintf(line, sizeof line, "$%s*%02X\r\n", body, k == 2 ? (unsigned)(sum ^ 1u) : (unsigned)sum);
+        strcat(text, line);
+    }
+    double rate[64 * 3];
+    gyrf_source *s = NULL;
+    const size_t got = read_over_pty("proto=vectornav&baud=921600", (const unsigned char *)text, strlen(text), 5, rate, &s);
+    assert_int_equal(got, 5);
+    assert_true(fabs(rate[3 * 2] - 0.03) < 1e-12 && fabs(rate[3 * 2 + 1] + 0.06) < 1e-12 && rate[3 * 2 + 2] == 0.5);
+    uint64_t cs = 0;
+    gyrf_source_stats(s, NULL, NULL, &cs, NULL);
+    assert_true(cs == 1);
+    gyrf_source_close(s);
+}
+
+static void test_ascii_over_pty(void **state)
+{
+    (void)state;
+    const char *text = "t,x,y,z\n0.00,1.5,2.5,3.5\n0.01,oops,1,2\n0.02,-1,-2,-3\n";
+    double rate[64 * 3];
+    gyrf_source *s = NULL;
+    const size_t got = read_over_pty("proto=ascii&sep=comma&cols=1,2,3", (const unsigned char *)text, strlen(text), 2, rate, &s);
+    assert_int_equal(got, 2);
+    assert_true(rate[0] == 1.5 && rate[5] == -3.0);
+    uint64_t bad = 0;
+    gyrf_source_stats(s, NULL, NULL, NULL, &bad);
+    assert_true(bad == 2); /* the header line and "oops" */
+    gyrf_source_close(s);
+}
+
+static void expect_open_error(const char *uri, gyrf_status want, const char *text)
+{
+    gyrf_source *s = (gyrf_source *)0x1;
+    const gyrf_status st = gyrf_source_open(&s, uri);
+    printf("# %s -> %s: %s\n", uri, gyrf_strerror(st), gyrf_source_open_error());
+    assert_int_equal(st, want);
+    assert_null(s);
+    assert_non_null(strstr(gyrf_source_open_error(), text));
+}
+
+static void test_bad_sources(void **state)
+{
+    (void)state;
+    int master, slave;
+    char name[128];
+    assert_int_equal(openpty(&master, &slave, name, NULL, NULL), 0);
+    char uri[256];
+    expect_open_error("serial:/dev/does-not-exist?proto=witmotion", GYRF_E_IO, "No such file");
+    snprintf(uri, sizeof uri, "serial:%s?baud=12345&proto=witmotion", name);
+    expect_open_error(uri, GYRF_E_INVALID_ARG, "baud 12345");
+    snprintf(uri, sizeof uri, "serial:%s?baud=fast&proto=witmotion", name);
+    expect_open_error(uri, GYRF_E_INVALID_ARG, "baud=fast");
+    snprintf(uri, sizeof uri, "serial:%s?proto=nmea2000", name);
+    expect_open_error(uri, GYRF_E_INVALID_ARG, "unknown protocol \"nmea2000\"");
+    snprintf(uri, sizeof uri, "serial:%s", name);
+    expect_open_error(uri, GYRF_E_INVALID_ARG, "proto= is required");
+    expect_open_error("serial:/dev/null?proto=witmotion", GYRF_E_IO, "not a serial port");
+    expect_open_error("usb:1234", GYRF_E_INVALID_ARG, "unknown source kind");
+    expect_open_error("iio", GYRF_E_INVALID_ARG, "expected iio:NAME");
+    /* IIO: no such device; a device with no gyro channel (a fake tree). */
+    char root[] = "/tmp/gyrf-src-XXXXXX";
+    assert_non_null(mkdtemp(root));
+    char path[512];
+    snprintf(path, sizeof path, "%s/iio:device0", root);
+    mkdir(path, 0755);
+    snprintf(path, sizeof path, "%s/iio:device0/name", root);
+    FILE *f = fopen(path, "w");
+    fputs("adxl345\n", f);
+    fclose(f);
+    snprintf(uri, sizeof uri, "iio:mpu6050?sysfs=%s&dev=%s", root, root);
+    expect_open_error(uri, GYRF_E_IO, "no such device");
+    snprintf(uri, sizeof uri, "iio:adxl345?sysfs=%s&dev=%s", root, root);
+    expect_open_error(uri, GYRF_E_BAD_DATA, "no gyro channels");
+    snprintf(uri, sizeof uri, "iio:0?sysfs=%s&colour=blue", root);
+    expect_open_error(uri, GYRF_E_INVALID_ARG, "unknown option \"colour\"");
+    snprintf(path, sizeof path, "rm -rf %s", root);
+    assert_int_equal(system(path), 0);
+    assert_int_equal(gyrf_source_open(NULL, "iio:0"), GYRF_E_INVALID_ARG);
+    gyrf_source_close(NULL);
+    close(slave);
+    close(master);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_witmotion_over_pty),
+        cmocka_unit_test(test_vectornav_over_pty),
+        cmocka_unit_test(test_ascii_over_pty),
+        cmocka_unit_test(test_bad_sources),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
