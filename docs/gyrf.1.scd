@@ -22,6 +22,12 @@ gyrf - model, filter and characterise the random drift of MEMS gyroscopes
 
 *gyrf mc* [_OPTIONS_]
 
+*gyrf devices* [*--sysfs* _DIR_] [*--json*]
+
+*gyrf record* _SOURCE_ *--out* _FILE_ [*--duration* _T_]
+
+*gyrf live* _SOURCE_ [*--method* _M_] [_OPTIONS_]
+
 # DESCRIPTION
 
 *gyrf* is the command-line front end of libgyrf. It identifies an
@@ -154,6 +160,39 @@ kf,ukf,pf,rpf,opf*, *--rate*, *--seed*, *--same-data* (one sequence, filters
 reseeded), *--json*, *--quiet*. Runs use every core.
 
 Example: *gyrf mc --runs 100 --json*
+
+## devices
+
+Lists the IIO gyros the kernel exposes (devices with *in_anglvel_\** channels):
+id, driver name, axes, sampling frequency and the available rates. *--sysfs*
+_DIR_ (default /sys/bus/iio/devices), *--json*.
+
+Example: *gyrf devices*
+
+## record
+
+Records _SOURCE_ to *--out* _FILE_ (CSV with an *Fs* preamble and a header;
+*.gz* compresses) for *--duration* _T_ (*2h*, *30m*, *90s*, seconds; default
+1h). SIGINT (Ctrl-C) or SIGTERM ends it cleanly: the file is complete and
+valid. *--quiet*.
+
+_SOURCE_ is *iio:*_NAME_|_N_[*?rate=*_HZ_*&buffer=*_N_*&sysfs=*_DIR_*&dev=*_DIR_],
+*serial:*_PATH_*?baud=*_B_*&proto=witmotion|vectornav|ascii* (ascii:
+*&sep=comma|tab|space|semicolon&cols=*_X,Y,Z_), or a recording with an *Fs*
+preamble, replayed at its own rate.
+
+Example: *gyrf record iio:mpu6050?rate=200 --duration 2h --out still.csv.gz*
+
+## live
+
+Filters _SOURCE_'s drift as it arrives; CSV *t,measurement0,estimate0,std0,...*
+on stdout. The model is *--ar* _a1,a2,..._ *--q* _VAR_W_ *--r* _VAR_V_, or
+identified (exact ML, order by BIC up to 4) on the first *--calibrate* _T_
+(default 30s, keep the gyro still). *--method kf|ukf|pf|rpf|opf*,
+*--particles* _N_, *--seed* _S_, *--every* _N_ (print every N-th sample),
+*--fast* (replay a file without waiting), *--quiet*.
+
+Example: *gyrf live "serial:/dev/ttyUSB0?baud=115200&proto=witmotion" --method rpf --every 10*
 
 # PROGRESS
 

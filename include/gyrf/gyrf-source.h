@@ -67,6 +67,22 @@ GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t *gaps, uin
 /* Detail of the handle's last error, or "". Never NULL. Since 0.2. */
 GYRF_API const char *gyrf_source_last_error(const gyrf_source *s);
 
+/* One IIO gyro found by gyrf_iio_list(). Size-versioned: set struct_size. */
+typedef struct gyrf_iio_info {
+    size_t struct_size;
+    char id[32];          /* "iio:device0" */
+    char name[64];        /* the driver's name, e.g. "mpu6050" */
+    unsigned axes;        /* bit 0: x, bit 1: y, bit 2: z (in_anglvel_* present) */
+    double rate_hz;       /* sampling_frequency, 0 if not exposed */
+    char available[128];  /* sampling_frequency_available as listed, may be "" */
+} gyrf_iio_info;
+
+/* The IIO devices with gyro channels under sysfs_root (NULL: /sys/bus/iio/
+ * devices), in id order: up to capacity into out (each out[i].struct_size
+ * set by the caller), *count the number found (two-call idiom: out may be
+ * NULL). Errors: GYRF_E_INVALID_ARG. Thread-safe. Since 0.2. */
+GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count);
+
 /* Close: an IIO device's buffer settings are restored. NULL is a no-op. Since 0.2. */
 GYRF_API void gyrf_source_close(gyrf_source *s);
 

@@ -8,6 +8,7 @@
 #include "util/error.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -258,3 +259,28 @@ extern "C" GYRF_API const char *gyrf_source_last_error(const gyrf_source *s)
 }
 
 extern "C" GYRF_API void gyrf_source_close(gyrf_source *s) { gyrf::api::destroy_handle<kTagSource>(s); }
+
+extern "C" GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count)
+{
+    return guard_stateless([&] {
+        if (count == nullptr)
+            core::fail(core::ErrorKind::invalid_argument, "count must not be NULL");
+        core::IioRoots roots;
+        if (sysfs_root)
+            roots.sysfs = sysfs_root;
+        const std::vector<core::IioGyroInfo> found = core::iio_list_gyros(roots);
+        *count = found.size();
+        for (std::size_t i = 0; out && i < found.size() && i < capacity; ++i) {
+            if (out[i].struct_size < sizeof(gyrf_iio_info))
+                core::fail(core::ErrorKind::invalid_argument, "out[i].struct_size must be sizeof(gyrf_iio_info)");
+            gyrf_iio_info &o = out[i];
+            std::snprintf(o.id, sizeof o.id, "%s", found[i].id.c_str());
+            std::snprintf(o.name, sizeof o.name, "%s", found[i].name.c_str());
+            o.axes = 0;
+            for (const auto &a : found[i].axes)
+                o.axes |= a == "x" ? 1u : a == "y" ? 2u : 4u;
+            o.rate_hz = found[i].sampling_frequency_hz;
+            std::snprintf(o.available, sizeof o.available, "%s", found[i].available_frequencies.c_str());
+        }
+    });
+}

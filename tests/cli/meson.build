@@ -18,3 +18,6 @@ test('cli-product', find_program('bash'),
          find_program('/usr/bin/python3', 'python3').full_path(),
          meson.project_source_root() / 'docs' / 'gyrf.1.scd'],
   protocol: 'tap', suite: 'cli', timeout: 600)
+test('cli-live', find_program('bash'),
+  args: [files('test-live.sh'), gyrf_exe, find_program('/usr/bin/python3', 'python3').full_path()],
+  protocol: 'tap', suite: 'cli', timeout: 300)

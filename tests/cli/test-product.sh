@@ -108,7 +108,7 @@ expect_fail "time stamps that do not increase" 2 "back.csv:4: time stamps must i
 # help, version, man page.
 "$gyrf" --help > "$tmp/h.txt" && grep -q "demo" "$tmp/h.txt" && grep -q "paper" "$tmp/h.txt" && ok "--help lists the subcommands" || not_ok "--help"
 "$gyrf" --version | grep -qE "^gyrf [0-9]+\.[0-9]+\.[0-9]+$" && ok "--version" || not_ok "--version"
-for c in demo paper identify allan filter simulate mc; do
+for c in demo paper identify allan filter simulate mc devices record live; do
     "$gyrf" "$c" --help > "$tmp/h.txt" 2>&1 && grep -q -- "--" "$tmp/h.txt" || { not_ok "$c --help"; continue; }
     # Every option of the subcommand appears in the man page.
     missing=""

@@ -3,6 +3,7 @@
 #include "demo.hpp"
 #include "estimate_cmds.hpp"
 #include "identify.hpp"
+#include "live_cmds.hpp"
 #include "paper.hpp"
 
 #include <gyrf/gyrf.h>
@@ -24,6 +25,7 @@ int main(int argc, char **argv)
     gyrf_tool::add_estimator_commands(app, &exit_status);
     gyrf_tool::add_paper_command(app, &exit_status);
     gyrf_tool::add_demo_command(app, &exit_status);
+    gyrf_tool::add_live_commands(app, &exit_status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp &e) {

@@ -120,4 +120,10 @@ inline const std::map<std::string, int> kResamplers = {
     {"systematic", GYRF_RESAMPLE_SYSTEMATIC}, {"stratified", GYRF_RESAMPLE_STRATIFIED},
     {"multinomial", GYRF_RESAMPLE_MULTINOMIAL}, {"residual", GYRF_RESAMPLE_RESIDUAL}};
 
+// The drift model of a recording, as `gyrf filter` identifies it: exact ML of
+// AR(p) + white noise, order by BIC up to 4; var(v) floored at 1e-6 var(w)
+// for particle filters (estimate_cmds.cpp).
+Model identify_filter_model(const std::string &file, const std::vector<double> &y, double rate, bool particles,
+                            bool quiet);
+
 } // namespace gyrf_tool

@@ -1,0 +1,355 @@
+// `gyrf devices`, `gyrf record`, `gyrf live`: live gyros through the C API's
+// gyrf_source_* (IIO, serial), or a recording replayed at its own rate.
+#include "live_cmds.hpp"
+
+#include "common.hpp"
+#include "input.hpp"
+#include "sim.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <nlohmann/json.hpp>
+#include <zlib.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace gyrf_tool {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+// Seconds from "2h", "30m", "90s", "1.5" (s).
+double parse_duration(const std::string &text)
+{
+    char *end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    const std::string unit = end ? end : "";
+    const double f = unit.empty() || unit == "s" ? 1.0 : unit == "m" || unit == "min" ? 60.0 : unit == "h" ? 3600.0 : -1.0;
+    if (end == text.c_str() || !(v > 0.0) || f < 0.0)
+        throw CommandError{2, "--duration " + text + ": a positive time such as 2h, 30m, 90s or 1.5"};
+    return v * f;
+}
+
+// A sample source: a live one through the C API, or a file replayed.
+class Source {
+public:
+    explicit Source(const std::string &spec, bool realtime) : spec_(spec), realtime_(realtime)
+    {
+        if (spec.rfind("iio:", 0) == 0 || spec.rfind("serial:", 0) == 0) {
+            const gyrf_status st = gyrf_source_open(&live_, spec.c_str());
+            if (st != GYRF_OK)
+                throw CommandError{exit_status_of(st) == 2 || st == GYRF_E_IO ? 2 : 1,
+                                   spec + ": " + gyrf_source_open_error()};
+            size_t axes = 0;
+            const char *unit = nullptr;
+            gyrf_source_info(live_, &axes, &rate_, &unit);
+            axes_ = axes;
+            unit_ = unit;
+            return;
+        }
+        // A recording (every numeric column after an optional time column "t").
+        rec_ = std::make_unique<Recording>(read_recording(spec, "", "", 1.0));
+        const Series &s = rec_->axes.front();
+        if (!s.rate_hz)
+            throw CommandError{2, spec + ": a replayed file needs an Fs preamble (e.g. one written by gyrf record)"};
+        rate_ = *s.rate_hz;
+        axes_ = 1;
+        unit_ = "input unit";
+    }
+    ~Source() { gyrf_source_close(live_); }
+    Source(const Source &) = delete;
+    Source &operator=(const Source &) = delete;
+    std::size_t axes() const { return axes_; }
+    double rate() const { return rate_; }
+    const std::string &unit() const { return unit_; }
+    bool replay() const { return rec_ != nullptr; }
+
+    // Next block; false at the end of a replayed file.
+    bool read(std::vector<double> &t, std::vector<double> &v)
+    {
+        t.clear();
+        v.clear();
+        if (live_) {
+            t.resize(256);
+            v.resize(256 * axes_);
+            size_t n = 0;
+            const gyrf_status st = gyrf_source_read(live_, t.data(), v.data(), 256, &n, 200);
+            if (st != GYRF_OK)
+                throw CommandError{1, spec_ + ": " + gyrf_source_last_error(live_)};
+            t.resize(n);
+            v.resize(n * axes_);
+            return true;
+        }
+        const std::vector<double> &x = rec_->axes.front().values;
+        if (pos_ >= x.size())
+            return false;
+        const std::size_t block = std::max<std::size_t>(1, static_cast<std::size_t>(rate_ / 20.0)); // 50 ms
+        const std::size_t end = std::min(x.size(), pos_ + block);
+        for (; pos_ < end; ++pos_) {
+            t.push_back(static_cast<double>(pos_) / rate_);
+            v.push_back(x[pos_]);
+        }
+        if (realtime_)
+            std::this_thread::sleep_until(start_ + std::chrono::duration<double>(static_cast<double>(pos_) / rate_));
+        return true;
+    }
+
+private:
+    std::string spec_;
+    bool realtime_;
+    gyrf_source *live_ = nullptr;
+    std::unique_ptr<Recording> rec_;
+    std::size_t axes_ = 0, pos_ = 0;
+    double rate_ = 0.0;
+    std::string unit_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// ---------------------------------------------------------------- devices
+struct DevicesOptions {
+    std::string sysfs = "/sys/bus/iio/devices";
+    bool json = false;
+};
+
+int run_devices(const DevicesOptions &o)
+{
+    size_t n = 0;
+    if (gyrf_iio_list(o.sysfs.c_str(), nullptr, 0, &n) != GYRF_OK)
+        throw CommandError{1, "cannot list " + o.sysfs};
+    std::vector<gyrf_iio_info> info(n);
+    for (auto &i : info)
+        i.struct_size = sizeof i;
+    gyrf_iio_list(o.sysfs.c_str(), info.data(), n, &n);
+    if (o.json) {
+        nlohmann::json j = nlohmann::json::array();
+        for (const auto &i : info) {
+            std::vector<std::string> axes;
+            for (int a = 0; a < 3; ++a)
+                if (i.axes & (1u << a))
+                    axes.push_back(std::string(1, "xyz"[a]));
+            j.push_back({{"id", i.id}, {"name", i.name}, {"axes", axes}, {"rate_hz", i.rate_hz},
+                         {"available", i.available}, {"source", std::string("iio:") + i.name}});
+        }
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    if (info.empty()) {
+        std::printf("no IIO gyro under %s\n", o.sysfs.c_str());
+        return 0;
+    }
+    std::printf("%-14s %-16s %-6s %10s  %s\n", "id", "name", "axes", "rate [Hz]", "available rates");
+    for (const auto &i : info) {
+        std::string axes;
+        for (int a = 0; a < 3; ++a)
+            if (i.axes & (1u << a))
+                axes += "xyz"[a];
+        std::printf("%-14s %-16s %-6s %10g  %s\n", i.id, i.name, axes.c_str(), i.rate_hz, i.available);
+    }
+    return 0;
+}
+
+// ---------------------------------------------------------------- record
+struct RecordOptions {
+    std::string source, duration = "1h", out;
+    bool quiet = false;
+};
+
+int run_record(const RecordOptions &o)
+{
+    const double seconds = parse_duration(o.duration);
+    Source src(o.source, true);
+    // zlib writes gzip for .gz and plain text ("T": transparent) otherwise.
+    const bool gz = o.out.size() > 3 && o.out.compare(o.out.size() - 3, 3, ".gz") == 0;
+    gzFile f = gzopen(o.out.c_str(), gz ? "wb6" : "wT");
+    if (!f)
+        throw CommandError{2, o.out + ": cannot create"};
+    // Preamble (the rate), then the header: files gyrf itself reads back.
+    if (src.rate() > 0)
+        gzprintf(f, "Fs,%.17g\n", src.rate());
+    gzprintf(f, "# gyrf record of %s, unit %s\n", o.source.c_str(), src.unit().c_str());
+    const char *names[3] = {"x", "y", "z"};
+    gzprintf(f, "t");
+    for (std::size_t a = 0; a < src.axes(); ++a)
+        gzprintf(f, ",%s", src.axes() == 1 ? "rate" : names[a % 3]);
+    gzprintf(f, "\n");
+    g_stop = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    std::vector<double> t, v;
+    std::size_t total = 0;
+    double t0 = -1.0;
+    try {
+        while (!g_stop && src.read(t, v)) {
+            for (std::size_t k = 0; k < t.size(); ++k) {
+                if (t0 < 0)
+                    t0 = t[k];
+                if (t[k] - t0 >= seconds) {
+                    g_stop = true;
+                    break;
+                }
+                gzprintf(f, "%.10g", t[k]);
+                for (std::size_t a = 0; a < src.axes(); ++a)
+                    gzprintf(f, ",%.17g", v[k * src.axes() + a]);
+                gzprintf(f, "\n");
+                ++total;
+            }
+        }
+    } catch (...) {
+        gzclose(f); // what was recorded stays a valid file
+        throw;
+    }
+    // gzclose flushes and writes the gzip trailer: the file is complete.
+    if (gzclose(f) != Z_OK)
+        throw CommandError{1, o.out + ": write failed"};
+    if (!o.quiet)
+        std::cerr << "gyrf: recorded " << total << " samples to " << o.out << "\n";
+    return 0;
+}
+
+// ---------------------------------------------------------------- live
+struct LiveOptions {
+    std::string source, method = "rpf", ar, calibrate = "30s";
+    double q = 0.0, r = -1.0;
+    std::size_t particles = 200, every = 1;
+    std::uint64_t seed = 1;
+    bool quiet = false, fast = false;
+};
+
+int run_live(const LiveOptions &o)
+{
+    const gyrf_method method = method_of(o.method);
+    Source src(o.source, !o.fast);
+    const std::size_t axes = src.axes();
+    std::vector<double> t, v;
+    // The model: given, or identified per axis (ML) on a calibration stretch.
+    std::vector<Model> models(axes);
+    std::vector<double> mean(axes, 0.0);
+    std::vector<std::vector<double>> calib(axes);
+    std::vector<double> calib_t;
+    if (!o.ar.empty()) {
+        if (!(o.q > 0.0) || !(o.r >= 0.0))
+            throw CommandError{2, "--ar needs --q > 0 and --r >= 0"};
+        for (auto &m : models)
+            m = Model{parse_list(o.ar, "--ar"), o.q, o.r};
+    } else {
+        const double need = parse_duration(o.calibrate);
+        if (!o.quiet)
+            std::cerr << "gyrf: calibrating on " << need << " s of data (keep the gyro still)\n";
+        while (!g_stop && src.read(t, v)) {
+            for (std::size_t k = 0; k < t.size(); ++k) {
+                calib_t.push_back(t[k]);
+                for (std::size_t a = 0; a < axes; ++a)
+                    calib[a].push_back(v[k * axes + a]);
+            }
+            if (!calib_t.empty() && calib_t.back() - calib_t.front() >= need)
+                break;
+        }
+        if (calib_t.size() < 64)
+            throw CommandError{1, o.source + ": too few samples to calibrate (" + std::to_string(calib_t.size()) + ")"};
+        const double rate = src.rate() > 0 ? src.rate() : (calib_t.size() - 1) / (calib_t.back() - calib_t.front());
+        for (std::size_t a = 0; a < axes; ++a) {
+            for (double x : calib[a])
+                mean[a] += x / static_cast<double>(calib[a].size());
+            std::vector<double> y = calib[a];
+            for (double &x : y)
+                x -= mean[a];
+            models[a] = identify_filter_model(o.source, y, rate, method >= GYRF_METHOD_PF, o.quiet);
+        }
+    }
+    const double rate = src.rate() > 0 ? src.rate() : 100.0;
+    std::vector<std::unique_ptr<Estimator>> est;
+    for (const auto &m : models)
+        est.push_back(std::make_unique<Estimator>(method, m, rate, o.particles, o.seed, GYRF_RESAMPLE_SYSTEMATIC, 0.5));
+    g_stop = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    std::printf("t");
+    for (std::size_t a = 0; a < axes; ++a)
+        std::printf(",measurement%zu,estimate%zu,std%zu", a, a, a);
+    std::printf("\n");
+    gyrf_state s;
+    s.struct_size = sizeof s;
+    std::size_t k_out = 0;
+    auto filter_block = [&](const std::vector<double> &tb, const std::vector<double> &vb) {
+        for (std::size_t k = 0; k < tb.size(); ++k) {
+            const bool print = (k_out++ % o.every) == 0;
+            if (print)
+                std::printf("%.10g", tb[k]);
+            for (std::size_t a = 0; a < axes; ++a) {
+                const double y = vb[k * axes + a] - mean[a];
+                if (gyrf_push_sample(est[a]->g, tb[k], &y) != GYRF_OK)
+                    continue; // a repeated time stamp: the sample is skipped (the C API says why)
+                gyrf_estimate(est[a]->g, 0, &s);
+                if (print)
+                    std::printf(",%.9g,%.9g,%.4g", vb[k * axes + a], s.drift + mean[a], s.drift_std);
+            }
+            if (print)
+                std::printf("\n");
+        }
+        std::fflush(stdout);
+    };
+    if (!calib_t.empty()) { // the calibration stretch is filtered too
+        std::vector<double> cv;
+        for (std::size_t k = 0; k < calib_t.size(); ++k)
+            for (std::size_t a = 0; a < axes; ++a)
+                cv.push_back(calib[a][k]);
+        filter_block(calib_t, cv);
+    }
+    while (!g_stop && src.read(t, v))
+        filter_block(t, v);
+    return 0;
+}
+
+} // namespace
+
+void add_live_commands(CLI::App &app, int *exit_status)
+{
+    {
+        auto o = std::make_shared<DevicesOptions>();
+        CLI::App *cmd = app.add_subcommand("devices", "List the IIO gyros the kernel exposes");
+        cmd->add_option("--sysfs", o->sysfs, "IIO devices folder (default /sys/bus/iio/devices)");
+        cmd->add_flag("--json", o->json, "Print a JSON array");
+        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_devices(*o); }); });
+    }
+    {
+        auto o = std::make_shared<RecordOptions>();
+        CLI::App *cmd = app.add_subcommand("record", "Record a gyro (iio:, serial:, or a file replayed) to CSV(.gz)");
+        cmd->add_option("SOURCE", o->source, "iio:NAME|N, serial:PATH?baud=B&proto=P, or a recording")->required();
+        cmd->add_option("--duration", o->duration, "How long: 2h, 30m, 90s (default 1h; Ctrl-C ends it cleanly)");
+        cmd->add_option("--out", o->out, "Output file; .gz compresses (gzip)")->required();
+        cmd->add_flag("--quiet", o->quiet, "No summary on stderr");
+        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_record(*o); }); });
+    }
+    {
+        auto o = std::make_shared<LiveOptions>();
+        CLI::App *cmd = app.add_subcommand("live", "Filter a gyro's drift live (CSV on stdout)");
+        cmd->add_option("SOURCE", o->source, "iio:NAME|N, serial:PATH?baud=B&proto=P, or a recording")->required();
+        cmd->add_option("--method", o->method, "kf, ukf, pf, rpf (default) or opf")
+            ->check(CLI::IsMember({"kf", "ukf", "pf", "rpf", "opf"}));
+        cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified on --calibrate)");
+        cmd->add_option("--q", o->q, "var(w) with --ar");
+        cmd->add_option("--r", o->r, "var(v) with --ar");
+        cmd->add_option("--calibrate", o->calibrate, "Still stretch the model is identified on (default 30s)");
+        cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
+        cmd->add_option("--seed", o->seed, "random seed (default 1)");
+        cmd->add_option("--every", o->every, "print every N-th sample (default 1)")->check(CLI::Range(1, 1000000));
+        cmd->add_flag("--fast", o->fast, "Replay a file as fast as possible (not at its own rate)");
+        cmd->add_flag("--quiet", o->quiet, "No messages on stderr");
+        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_live(*o); }); });
+    }
+}
+
+} // namespace gyrf_tool
