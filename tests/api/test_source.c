@@ -160,6 +160,30 @@ static void test_ascii_over_pty(void **state)
     gyrf_source_close(s);
 }
 
+/* The port disappears (the other end of the pty closes): a clean GYRF_E_IO. */
+static void test_port_disappears(void **state)
+{
+    (void)state;
+    int master, slave;
+    char name[128];
+    assert_int_equal(openpty(&master, &slave, name, NULL, NULL), 0);
+    char uri[256];
+    snprintf(uri, sizeof uri, "serial:%s?proto=witmotion", name);
+    gyrf_source *s = NULL;
+    assert_int_equal(gyrf_source_open(&s, uri), GYRF_OK);
+    close(slave);
+    close(master); /* hang-up */
+    double t[4], v[12];
+    size_t c = 0;
+    gyrf_status st = GYRF_OK;
+    for (int i = 0; i < 20 && st == GYRF_OK; ++i)
+        st = gyrf_source_read(s, t, v, 4, &c, 20);
+    printf("# after hang-up: %s: %s\n", gyrf_strerror(st), gyrf_source_last_error(s));
+    assert_int_equal(st, GYRF_E_IO);
+    assert_non_null(strstr(gyrf_source_last_error(s), "disappeared"));
+    gyrf_source_close(s);
+}
+
 static void expect_open_error(const char *uri, gyrf_status want, const char *text)
 {
     gyrf_source *s = (gyrf_source *)0x1;
@@ -219,6 +243,7 @@ int main(void)
         cmocka_unit_test(test_witmotion_over_pty),
         cmocka_unit_test(test_vectornav_over_pty),
         cmocka_unit_test(test_ascii_over_pty),
+        cmocka_unit_test(test_port_disappears),
         cmocka_unit_test(test_bad_sources),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

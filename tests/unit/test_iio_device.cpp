@@ -7,6 +7,7 @@
 #include "source/iio_device.hpp"
 #include "util/error.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -189,6 +190,31 @@ static void test_short_read(void **)
     assert_true(threw);
 }
 
+// Another reader holds the buffer: the kernel's open() fails with EBUSY.
+static int open_busy(const char *)
+{
+    errno = EBUSY;
+    return -1;
+}
+
+static void test_busy_device(void **)
+{
+    make_device(7, {"busy", "le:s16/16>>0", false, false, 1.0, 2, false});
+    IioRoots roots{g_root + "/sys", g_root + "/dev"};
+    roots.open_node = open_busy;
+    bool busy = false;
+    try {
+        IioGyro g(roots, "busy");
+    } catch (const Error &e) {
+        std::printf("# %s\n", e.what());
+        busy = e.kind() == ErrorKind::io && std::string(e.what()).find("device busy") != std::string::npos;
+    }
+    assert_true(busy);
+    // Nothing left enabled behind.
+    assert_true(read_file(g_root + "/sys/iio:device7/buffer0/enable") == "0");
+    assert_true(read_file(g_root + "/sys/iio:device7/buffer0/in_anglvel_z_en") == "0");
+}
+
 static void test_bad_devices(void **)
 {
     auto kind_of = [](const std::string &which) {
@@ -234,6 +260,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_three_layouts),
         cmocka_unit_test(test_short_read),
+        cmocka_unit_test(test_busy_device),
         cmocka_unit_test(test_bad_devices),
     };
     const int rc = cmocka_run_group_tests(tests, NULL, NULL);

@@ -218,7 +218,7 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
         rate_ = rate_hz > 0.0 ? rate_hz : info_.sampling_frequency_hz;
         write_attr(buffer_dir_ + "/enable", "1");
         const std::string node = roots.dev + "/" + id;
-        fd_ = ::open(node.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+        fd_ = roots.open_node ? roots.open_node(node.c_str()) : ::open(node.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
         if (fd_ < 0)
             fail(ErrorKind::io, node + ": " + errno_text(errno));
     } catch (...) {

@@ -17,6 +17,10 @@ namespace gyrf::core {
 struct IioRoots {
     std::string sysfs = "/sys/bus/iio/devices";
     std::string dev = "/dev";
+    // Opens the device node (default: open(2) read-only, non-blocking). A
+    // seam for tests: the kernel's EBUSY (another reader holds the buffer)
+    // cannot be produced by a FIFO.
+    int (*open_node)(const char *path) = nullptr;
 };
 
 struct IioGyroInfo {
