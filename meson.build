@@ -40,6 +40,24 @@ conf.set('GYRF_VERSION_MINOR', version_parts[1])
 conf.set('GYRF_VERSION_PATCH', version_parts[2])
 conf.set_quoted('GYRF_VERSION_STRING', meson.project_version())
 
+# One Python with numpy for the tests, the fixture scripts, the benchmarks'
+# baseline and the bindings. By default the interpreter Meson itself runs
+# under (Debian's /usr/bin one when Meson is Debian's), not the first python3
+# on PATH, which may be a separate build without numpy.
+pymod = import('python')
+if get_option('python_interpreter') == ''
+  python3 = pymod.find_installation(modules: ['numpy'], required: false)
+else
+  python3 = pymod.find_installation(get_option('python_interpreter'), modules: ['numpy'], required: false)
+endif
+if not python3.found()
+  warning('no Python with numpy found: the Python-driven tests and bindings are left out')
+endif
+# Where scripts outside Meson (bench/run.sh) find the same interpreter.
+configure_file(output: 'python-with-numpy.txt',
+  configuration: {'PY': python3.found() ? python3.full_path() : ''},
+  input: 'tools/python-with-numpy.txt.in')
+
 subdir('include/gyrf')
 subdir('src')
 

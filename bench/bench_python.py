@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Python-binding benchmark, one run: gyrf.allan on 1e7 samples against the C
 figure (bench-allan's BM_oadev_octave_with_ci/10000000, measured just before in
 the same run) and against the allantools-style numpy baseline; then the GIL:
@@ -39,7 +39,7 @@ with tempfile.NamedTemporaryFile(suffix=".json") as out:
     runs = [b for b in json.load(open(out.name))["benchmarks"] if b.get("run_type") == "iteration"]
     c_s = min(b["real_time"] for b in runs) / 1e3
 py_s = best_of(3, lambda: gyrf.allan(x, 100.0))
-numpy_s = float(subprocess.check_output(["/usr/bin/python3", os.path.join(here, "numpy_oadev.py"), str(len(x)), "1"]))
+numpy_s = float(subprocess.check_output([sys.executable, os.path.join(here, "numpy_oadev.py"), str(len(x)), "1"]))
 print(f"1e7 samples, octave OADEV + CI: C {c_s * 1e3:.1f} ms, Python {py_s * 1e3:.1f} ms "
       f"({(py_s / c_s - 1) * 100:+.1f} %), numpy baseline {numpy_s * 1e3:.0f} ms ({numpy_s / py_s:.1f}x slower)")
 

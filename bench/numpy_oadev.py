@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Baseline for bench/run.sh: octave-tau overlapping ADEV with confidence
 intervals written the way allantools does it (vectorised numpy per tau, noise
 identification by the lag-1 autocorrelation on the decimated phase with a

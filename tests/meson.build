@@ -34,13 +34,19 @@ iio_test = executable('test-iio-device', 'unit/test_iio_device.cpp',
 test('iio-device', iio_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
 subdir('fuzz')
 
-# Tests against the team's shared reference collection (beside the project root).
-shared_dir = meson.project_source_root() / '..' / 'shared'
+# Tests against the Allan reference collection in tests/reference (sources and
+# licences in its README). The non-free ADIS16405 recordings are read only
+# from the folder GYRF_EXTRA_DATA names; without it that case is skipped.
+reference_dir = meson.current_source_dir() / 'reference'
 zlib_test_dep = dependency('zlib')
 allan_ref = executable('test-allan-reference', 'api/test_allan_reference.c',
-  c_args: ['-DGYRF_SHARED_DIR="' + shared_dir + '"'],
+  c_args: ['-DGYRF_REFERENCE_DIR="' + reference_dir + '"'],
   dependencies: [gyrf_dep, cmocka_dep, zlib_test_dep, cc.find_library('m', required: false)])
 test('allan-reference', allan_ref, env: test_env, protocol: 'tap', suite: 'api', timeout: 600)
+test('allan-adis16405', allan_ref, args: ['adis'], suite: 'api', timeout: 300)
+if run_command('sh', '-c', 'test -n "$GYRF_EXTRA_DATA"', check: false).returncode() != 0
+  message('allan-adis16405 will be skipped: GYRF_EXTRA_DATA (the folder holding adis16405-calgary/, non-free data) is not set')
+endif
 
 threads_dep = dependency('threads')
 threads_test = executable('test-estimator-threads', 'api/test_estimator_threads.c',
@@ -55,7 +61,11 @@ endif
 
 subdir('abi')
 if get_option('tool').allowed() and is_variable('gyrf_exe')
-  subdir('cli')
+  if python3.found()
+    subdir('cli')
+  else
+    warning('the CLI tests need a Python with numpy: left out')
+  endif
 endif
 if python_binding_dir != ''
   subdir('python')

@@ -15,7 +15,7 @@
 static PyObject *gyrf_py_error = NULL;      /* gyrf.Error(RuntimeError) */
 static PyObject *gyrf_py_data_error = NULL; /* gyrf.DataError(gyrf.Error, ValueError) */
 
-/* Raise the exception class of a status (see the issue's mapping):
+/* Raise the exception class of a status (docs/bindings.md lists the mapping):
  * invalid argument -> ValueError, no memory -> MemoryError, I/O -> OSError,
  * bad or too little data -> gyrf.DataError (also a ValueError), the rest ->
  * gyrf.Error. The instance carries .status (the gyrf_status value). */

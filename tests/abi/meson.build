@@ -26,3 +26,18 @@ if not sanitized
     is_parallel: false,
     timeout: 120)
 endif
+
+# The ABI against the committed baseline (abi/; docs/abi.md says how to update
+# it). abidw needs the library's DWARF, so only builds with debug info check.
+abidw_prog = find_program('abidw', required: false)
+abidiff_prog = find_program('abidiff', required: false)
+abi_args = [libgyrf.get_shared_lib(), meson.project_source_root() / 'abi',
+            abi_current.to_string(), abi_revision.to_string(), abi_age.to_string(),
+            meson.project_source_root() / 'include' / 'gyrf', meson.project_build_root() / 'include' / 'gyrf']
+if abidw_prog.found() and abidiff_prog.found() and get_option('debug') and not sanitized
+  test('abi-baseline', sh, args: [files('check-abi.sh'), 'check'] + abi_args, suite: 'abi', timeout: 120)
+  run_target('abi-baseline-update', command: [sh, files('check-abi.sh'), 'update'] + abi_args,
+             depends: libgyrf.get_shared_lib())
+elif not sanitized
+  warning('ABI baseline check left out: needs abidw and abidiff (abigail-tools) and a build with debug info')
+endif

@@ -1,6 +1,7 @@
 /* Allan-family deviations and confidence intervals against the reference
- * collection ../shared/reference/allan (NIST SP 1065 / NBS14 values and the
- * Stable32 outputs of the allantools test suite), and the ADIS16405 run-1 ADEV
+ * collection in tests/reference/allan (NIST SP 1065 / NBS14 values and the
+ * Stable32 outputs of the allantools test suite), and, when the non-free
+ * ADIS16405 recordings are given through GYRF_EXTRA_DATA, the run-1 ADEV
  * published by the SMAC-Group. Every table of the seven statistics libgyrf
  * implements is reproduced within the table's own tolerance_rel. */
 #include <setjmp.h>
@@ -17,10 +18,10 @@
 
 #include <gyrf/gyrf.h>
 
-#ifndef GYRF_SHARED_DIR
-#error "GYRF_SHARED_DIR must be defined by the build"
+#ifndef GYRF_REFERENCE_DIR
+#error "GYRF_REFERENCE_DIR must be defined by the build"
 #endif
-#define REF GYRF_SHARED_DIR "/reference/allan"
+#define REF GYRF_REFERENCE_DIR "/allan"
 
 /* Splits one RFC 4180 line into at most max fields (quotes, doubled quotes). */
 static int csv_fields(char *line, char **fields, int max)
@@ -230,8 +231,14 @@ static void test_reference_tables(void **state)
 static void test_adis_published_adev(void **state)
 {
     (void)state;
-    gzFile f = gzopen(GYRF_SHARED_DIR "/data/adis16405-calgary/adis16405_rep1_gyro_counts.csv.gz", "rb");
-    assert_non_null(f);
+    /* The recordings are CC BY-NC-SA: never in the tree, only read from the
+     * folder GYRF_EXTRA_DATA names (the one holding adis16405-calgary/). */
+    const char *extra = getenv("GYRF_EXTRA_DATA");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/adis16405-calgary/adis16405_rep1_gyro_counts.csv.gz", extra);
+    gzFile f = gzopen(path, "rb");
+    if (!f)
+        fail_msg("GYRF_EXTRA_DATA is set but %s cannot be opened", path);
     char line[256];
     double *x = malloc(1000000 * sizeof *x);
     size_t n = 0;
@@ -240,8 +247,10 @@ static void test_adis_published_adev(void **state)
         x[n++] = 0.05 * strtod(line, NULL);
     gzclose(f);
     assert_int_equal(n, 1000000);
-    FILE *p = fopen(GYRF_SHARED_DIR "/data/adis16405-calgary/published_adev_rep1_avar.csv", "r");
-    assert_non_null(p);
+    snprintf(path, sizeof path, "%s/adis16405-calgary/published_adev_rep1_avar.csv", extra);
+    FILE *p = fopen(path, "r");
+    if (!p)
+        fail_msg("cannot open %s", path);
     assert_non_null(fgets(line, sizeof line, p));
     double taus[32], want[32];
     int k = 0;
@@ -277,11 +286,21 @@ static void test_adis_published_adev(void **state)
     free(x);
 }
 
-int main(void)
+/* `test-allan-reference` runs the bundled tables; `test-allan-reference adis`
+ * the ADIS16405 check, which exits 77 (Meson's SKIP) with the reason when the
+ * non-free recordings are not given. */
+int main(int argc, char **argv)
 {
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_reference_tables),
-        cmocka_unit_test(test_adis_published_adev),
-    };
+    if (argc > 1 && strcmp(argv[1], "adis") == 0) {
+        const char *extra = getenv("GYRF_EXTRA_DATA");
+        if (!extra || !*extra) {
+            printf("SKIP: the ADIS16405 published-ADEV check needs GYRF_EXTRA_DATA set to the folder "
+                   "holding adis16405-calgary/ (CC BY-NC-SA data, not bundled)\n");
+            return 77;
+        }
+        const struct CMUnitTest adis[] = { cmocka_unit_test(test_adis_published_adev) };
+        return cmocka_run_group_tests(adis, NULL, NULL);
+    }
+    const struct CMUnitTest tests[] = { cmocka_unit_test(test_reference_tables) };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

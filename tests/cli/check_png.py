@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """check_png.py FILE MIN_WIDTH MIN_HEIGHT: exit 0 if FILE is a valid PNG of at
 least that size that is not blank. Decodes it with zlib (no imaging library):
 CRC of every chunk, IHDR, IDAT inflated and unfiltered (PNG filter types 0-4),

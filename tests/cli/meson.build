@@ -1,23 +1,23 @@
 test('cli-identify', find_program('bash'),
   args: [files('test-identify.sh'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures',
-         find_program('/usr/bin/python3', 'python3').full_path()],
+         python3.full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
 test('cli-allan', find_program('bash'),
-  args: [files('test-allan.sh'), gyrf_exe, meson.project_source_root() / '..' / 'shared',
-         find_program('/usr/bin/python3', 'python3').full_path()],
+  args: [files('test-allan.sh'), gyrf_exe, meson.project_source_root() / 'tests' / 'reference',
+         python3.full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
 test('cli-estimators', find_program('bash'),
   args: [files('test-estimators.sh'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures',
-         find_program('/usr/bin/python3', 'python3').full_path()],
+         python3.full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
-test('cli-noise-terms', find_program('/usr/bin/python3', 'python3'),
+test('cli-noise-terms', python3,
   args: [files('test-noise-terms.py'), gyrf_exe],
   protocol: 'tap', suite: 'cli', timeout: 600)
 test('cli-product', find_program('bash'),
   args: [files('test-product.sh'), gyrf_exe, meson.project_source_root(),
-         find_program('/usr/bin/python3', 'python3').full_path(),
+         python3.full_path(),
          meson.project_source_root() / 'docs' / 'gyrf.1.scd'],
   protocol: 'tap', suite: 'cli', timeout: 600)
 test('cli-live', find_program('bash'),
-  args: [files('test-live.sh'), gyrf_exe, find_program('/usr/bin/python3', 'python3').full_path()],
+  args: [files('test-live.sh'), gyrf_exe, python3.full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)

@@ -1,9 +1,9 @@
 #!/bin/bash
 # `gyrf allan` through its command line: the NBS14 published values, JSON and
 # CSV shapes, tau options, and bad input. TAP output.
-# usage: test-allan.sh GYRF SHARED_DIR PYTHON
+# usage: test-allan.sh GYRF REFERENCE_DIR PYTHON
 set -u
-gyrf=$1; shared=$2; python=$3
+gyrf=$1; reference=$2; python=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/tap.sh"
 check() { # check DESC PYTHON_EXPR ARGS... (runs gyrf allan ARGS --json)
@@ -16,7 +16,7 @@ check() { # check DESC PYTHON_EXPR ARGS... (runs gyrf allan ARGS --json)
     fi
 }
 
-nbs=$shared/reference/allan/nbs14
+nbs=$reference/allan/nbs14
 # NBS14 9-point frequency set: published ADEV 91.22945 (tau 1), 115.8082 (tau 2); OADEV 85.95287 at 2.
 check "NBS14 9-point ADEV equals the published values" \
     "abs(j['dev'][0]-91.22945)<=1e-4*91.22945 and abs(j['dev'][1]-115.8082)<=1e-4*115.8082 and j['count'][:2]==[8,3] and j['taus'][:2]==[1.0,2.0]" \

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """IEEE 952 noise terms recovered from a synthetic gyro with all five terms known.
 
 Usage: test-noise-terms.py GYRF. TAP on stdout. Needs numpy (Debian's python3-numpy).

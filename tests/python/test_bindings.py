@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """The Python bindings against the C API: same numbers, right exceptions, no leaks.
 
 Usage: test_bindings.py C_REFERENCE (the helper that runs the C API on a file).

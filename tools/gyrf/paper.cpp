@@ -1,8 +1,8 @@
 // `gyrf paper`: the method paper's experiment end to end on a simulated AR(2)
 // drift, its Tables 1 and 2 next to our numbers (with KF, UKF and OPF rows the
 // paper does not have). The paper's printed values are quoted from its
-// summary in ../shared/PAPER.md (Gao & Xie, "Application of RPF in MEMS gyro
-// random drift filtering").
+// Tables 1 and 2 (Gao & Xie, "Application of RPF in MEMS gyro random drift
+// filtering"; summarised with those tables in docs/method.md).
 #include "paper.hpp"
 
 #include "common.hpp"

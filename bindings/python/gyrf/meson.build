@@ -1,10 +1,11 @@
 # The gyrf Python package: capi (SWIG-generated over the C API, numpy arrays)
 # and __init__.py (the idiomatic layer). Built into this folder so that
 # PYTHONPATH=<build>/bindings/python imports it from the build tree.
-pymod = import('python')
-py = pymod.find_installation(get_option('python_interpreter'), modules: ['numpy'],
-                             required: get_option('python'))
-if py.found()
+py = python3
+if get_option('python').enabled() and not py.found()
+  error('-Dpython=enabled needs a Python with numpy (see -Dpython_interpreter)')
+endif
+if py.found() and not get_option('python').disabled()
   py_dep = py.dependency(required: get_option('python'))
   numpy_inc = run_command(py, '-c', 'import numpy; print(numpy.get_include())', check: true).stdout().strip()
   if py_dep.found()
