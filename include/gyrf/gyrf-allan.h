@@ -90,7 +90,8 @@ typedef enum gyrf_allan_array {
     GYRF_ALLAN_COUNT = 6,       /* number of terms in the estimate */
     GYRF_ALLAN_ALPHA = 7,       /* identified noise exponent alpha (integer -2..2) */
     GYRF_ALLAN_SIMPLE_ERROR = 8,/* dev / sqrt(count): the simple error bar, not a CI */
-    GYRF_ALLAN_SKIPPED_AF = 9   /* requested m outside 1..(largest valid): not computed */
+    GYRF_ALLAN_SKIPPED_AF = 9,  /* requested m outside 1..(largest valid): not computed */
+    GYRF_ALLAN_MODEL_DEV = 10   /* the fitted noise model's deviation at each tau (GYRF_NOISE_FIT), U/s. Since 0.3 */
 } gyrf_allan_array;
 
 /* IEEE Std 952-1997 Annex C noise terms of a rate gyro. Pinned values.
@@ -109,8 +110,15 @@ typedef enum gyrf_noise_term {
  * FIT: weighted least squares of
  *   sigma^2(tau) = 3Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2 + K^2 tau/3 + R^2 tau^2/2
  *   with all coefficients >= 0 (exact non-negative solution by enumerating
- *   active sets), weights edf / (2 sigma^4) from the chi-squared variance of
- *   each point; the uncertainty from the weighted normal matrix.
+ *   active sets) and diagonal weights: each variance estimate has sd
+ *   m (2/edf + e^2)^(1/2) around the model m (chi-squared with the point's EDF,
+ *   plus a relative model discrepancy e set so that chi^2/dof = 1, 0 when the
+ *   model fits within the sampling error); the model is iterated. The
+ *   correlation of estimates at nearby taus enters the 1-sigma uncertainty
+ *   (sandwich covariance), not the point estimate, so the fitted curve follows
+ *   the data. Leading taus where the curve bends under the white-noise line (a
+ *   sensor's internal low-pass filter) are left out; GYRF_FIT_TAU_MIN tells
+ *   where the fit starts. See gyrf_allan_fit_get() and gyrf_allan_noise_bound().
  * SLOPES: the asymptote of slope -1, -1/2, 0, +1/2, +1 drawn through the point
  *   whose local log-log slope is closest to it (within 0.25), read at tau = sqrt(3),
  *   1, the minimum, 3, sqrt(2) s; uncertainty from that point's interval. A
@@ -162,6 +170,38 @@ GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise_method met
 /* Last error message of the handle, never NULL. Since 0.1. */
 GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a);
 
+/* Figures of the last result's noise-term fit (GYRF_NOISE_FIT) and the
+ * datasheet reading of bias instability. Pinned values. Since 0.3. */
+typedef enum gyrf_allan_fit_key {
+    GYRF_FIT_CHI2_PER_DOF = 0,     /* chi^2/dof with the EDF-based variances alone (1: fits within the error bars) */
+    GYRF_FIT_DOF = 1,              /* fitted taus minus free terms */
+    GYRF_FIT_MODEL_ERROR = 2,      /* relative model discrepancy e added to each variance's sd (0: none needed) */
+    GYRF_FIT_MEDIAN_REL_ERROR = 3, /* median |model_dev/dev - 1| over the taus with EDF >= 10 */
+    GYRF_FIT_WORST_RATIO = 4,      /* largest max(model_dev/dev, dev/model_dev) over those taus (>= 1) */
+    GYRF_FIT_TAU_MIN = 5,          /* shortest tau the fit used, s */
+    GYRF_FIT_TAU_MAX = 6,          /* longest tau the fit used, s */
+    GYRF_FIT_BIAS_INSTABILITY = 7, /* datasheet bias instability: floor of the curve / 0.664, U/s */
+    GYRF_FIT_BIAS_INSTABILITY_TAU = 8,     /* tau of that floor, s */
+    GYRF_FIT_BIAS_INSTABILITY_LOW = 9,     /* its interval (the point's CI / 0.664), U/s */
+    GYRF_FIT_BIAS_INSTABILITY_HIGH = 10,
+    GYRF_FIT_BIAS_INSTABILITY_RESOLVED = 11 /* 1: an interior floor; 0: none, the value is an upper bound */
+} gyrf_allan_fit_key;
+
+/* One figure of the last result's fit. The floor is the first interior
+ * minimum of the deviation among the taus with EDF >= 10 that is the lowest
+ * point from half its tau to four times it (every tau when fewer than 3 are
+ * that reliable). Errors: GYRF_E_INVALID_ARG (NULL, unknown key), GYRF_E_STATE
+ * (no result yet). Since 0.3. */
+GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key key, double *value);
+
+/* Whether the record resolves a fitted noise term: *resolved = 1 when the
+ * 1-sigma interval of the squared term excludes 0 and the term is the largest
+ * of the five at some fitted tau. Otherwise *resolved = 0 and *upper is an
+ * upper bound on the term (sqrt(c + 2 sd(c)) of its square c, units of
+ * gyrf_noise_term); *upper is NaN for a resolved term. Errors:
+ * GYRF_E_INVALID_ARG, GYRF_E_STATE. Since 0.3. */
+GYRF_API gyrf_status gyrf_allan_noise_bound(const gyrf_allan *a, gyrf_noise_term term, int *resolved, double *upper);
+
 /* Equivalent degrees of freedom of statistic stat at averaging factor m for N
  * angle samples and noise exponent alpha (integer -2..2; Greenhall & Riley 2004,
  * or SP 1065 Table 7 for TOTDEV). Errors: GYRF_E_INVALID_ARG (NULL, m or N out of
@@ -195,6 +235,17 @@ GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *
  * Since 0.1. */
 GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream *s, double *tau, double *dev,
                                               double *terms, size_t capacity, size_t *count);
+
+/* Turn the accumulator's current OADEV into a full result of the analysis
+ * handle a, as if gyrf_allan_compute() had run on the samples pushed so far
+ * with octave taus: every getter of a (arrays, intervals, noise terms, fit
+ * figures) then reads it. The noise type at each tau, which the stream cannot
+ * take from the data, is read from the local slope mu of the variance
+ * (alpha = -mu - 1, rounded to -2..1; 2 where mu <= -1.75). a's settings are
+ * not changed (its statistic is reported as OADEV of a rate input). Errors:
+ * GYRF_E_INVALID_ARG, GYRF_E_NOT_ENOUGH_DATA (no tau has a term yet); a is
+ * unchanged on error. Since 0.3. */
+GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_stream *s, gyrf_allan *a);
 
 #ifdef __cplusplus
 }

@@ -31,7 +31,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct AllanResult {
     std::vector<double> af, tau, dev, lo, hi, edf, count, alpha, simple, skipped;
-    core::NoiseTerms fit, slopes;
+    core::NoiseFit fit;
+    core::NoiseTerms slopes;
 };
 } // namespace
 
@@ -211,7 +212,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
             fit_edf.push_back(edf);
             fit_alpha.push_back(alpha);
         }
-        r->fit = core::fit_noise_terms(r->tau, r->dev, fit_edf, fit_alpha, static_cast<double>(N - 1) * tau0);
+        r->fit = core::fit_noise_model(r->tau, r->dev, fit_edf, fit_alpha, r->lo, r->hi, static_cast<double>(N - 1) * tau0);
         r->slopes = core::slope_noise_terms(r->tau, r->dev, r->lo, r->hi);
         a->result = std::move(r);
     });
@@ -238,6 +239,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_a
         case GYRF_ALLAN_ALPHA: v = &r.alpha; break;
         case GYRF_ALLAN_SIMPLE_ERROR: v = &r.simple; break;
         case GYRF_ALLAN_SKIPPED_AF: v = &r.skipped; break;
+        case GYRF_ALLAN_MODEL_DEV: v = &r.fit.model_dev; break;
         default: invalid("unknown array key " + std::to_string(raw_enum(key)));
         }
         *count = v->size();
@@ -260,7 +262,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise
             invalid("unknown noise method " + std::to_string(mth));
         if (t < 0 || t > 4)
             invalid("unknown noise term " + std::to_string(t));
-        const core::NoiseTerms &nt = mth == GYRF_NOISE_FIT ? a->result->fit : a->result->slopes;
+        const core::NoiseTerms &nt = mth == GYRF_NOISE_FIT ? a->result->fit.terms : a->result->slopes;
         if (!nt.found[static_cast<std::size_t>(t)]) {
             *value = 0.0;
             *sigma = kNaN;
@@ -268,6 +270,53 @@ extern "C" GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise
         }
         *value = nt.value[static_cast<std::size_t>(t)];
         *sigma = nt.sigma[static_cast<std::size_t>(t)];
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key key, double *value)
+{
+    gyrf_allan *h = const_cast<gyrf_allan *>(a);
+    return guard<kTagAllan>(h, [&] {
+        require_nonnull(value, "value");
+        const int k = raw_enum(key);
+        if (k < GYRF_FIT_CHI2_PER_DOF || k > GYRF_FIT_BIAS_INSTABILITY_RESOLVED)
+            invalid("unknown fit key " + std::to_string(k));
+        if (!a->result)
+            core::fail(core::ErrorKind::state, "no result yet: call gyrf_allan_compute first");
+        const core::NoiseFit &f = a->result->fit;
+        const core::BiasInstability &bi = f.bias_instability;
+        switch (k) {
+        case GYRF_FIT_CHI2_PER_DOF: *value = f.chi2_per_dof; break;
+        case GYRF_FIT_DOF: *value = f.dof; break;
+        case GYRF_FIT_MODEL_ERROR: *value = f.model_error; break;
+        case GYRF_FIT_MEDIAN_REL_ERROR: *value = f.median_rel_error; break;
+        case GYRF_FIT_WORST_RATIO: *value = f.worst_ratio; break;
+        case GYRF_FIT_TAU_MIN: *value = f.tau_min; break;
+        case GYRF_FIT_TAU_MAX: *value = f.tau_max; break;
+        case GYRF_FIT_BIAS_INSTABILITY: *value = bi.value; break;
+        case GYRF_FIT_BIAS_INSTABILITY_TAU: *value = bi.tau; break;
+        case GYRF_FIT_BIAS_INSTABILITY_LOW: *value = bi.ci_low; break;
+        case GYRF_FIT_BIAS_INSTABILITY_HIGH: *value = bi.ci_high; break;
+        default: *value = bi.resolved ? 1.0 : 0.0; break;
+        }
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_noise_bound(const gyrf_allan *a, gyrf_noise_term term, int *resolved,
+                                                       double *upper)
+{
+    gyrf_allan *h = const_cast<gyrf_allan *>(a);
+    return guard<kTagAllan>(h, [&] {
+        require_nonnull(resolved, "resolved");
+        require_nonnull(upper, "upper");
+        const int t = raw_enum(term);
+        if (t < 0 || t > 4)
+            invalid("unknown noise term " + std::to_string(t));
+        if (!a->result)
+            core::fail(core::ErrorKind::state, "no result yet: call gyrf_allan_compute first");
+        const auto k = static_cast<std::size_t>(t);
+        *resolved = a->result->fit.resolved[k] ? 1 : 0;
+        *upper = a->result->fit.resolved[k] ? kNaN : a->result->fit.upper[k];
     });
 }
 
@@ -349,5 +398,58 @@ extern "C" GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream
             if (terms)
                 terms[i] = pts[i].count;
         }
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_stream *s, gyrf_allan *a)
+{
+    if (s == nullptr || s->tag != kTagStream)
+        return GYRF_E_INVALID_ARG;
+    return guard<kTagAllan>(a, [&] {
+        const auto pts = s->acc.result();
+        auto r = std::make_unique<AllanResult>();
+        const double tau0 = s->acc.tau0();
+        const std::size_t N = s->acc.samples() + 1; // angle samples
+        std::vector<double> fit_alpha;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            if (!(pts[i].count > 0) || !(pts[i].dev > 0))
+                continue;
+            r->tau.push_back(pts[i].tau);
+            r->dev.push_back(pts[i].dev);
+            r->count.push_back(pts[i].count);
+        }
+        const std::size_t n = r->tau.size();
+        if (n == 0)
+            core::fail(core::ErrorKind::not_enough_data, "the stream has no tau with a term yet");
+        for (std::size_t i = 0; i < n; ++i) {
+            // Local slope of the variance, centred where both neighbours exist.
+            const std::size_t lo = i > 0 ? i - 1 : i, hi = i + 1 < n ? i + 1 : i;
+            double alpha = 0.0;
+            if (hi > lo) {
+                const double mu = 2.0 * std::log(r->dev[hi] / r->dev[lo]) / std::log(r->tau[hi] / r->tau[lo]);
+                alpha = mu <= -1.75 ? 2.0 : std::max(-2.0, std::min(1.0, std::round(-mu - 1.0)));
+            }
+            const auto m = static_cast<std::size_t>(std::llround(r->tau[i] / tau0));
+            double edf = kNaN, cl = kNaN, ch = kNaN;
+            try {
+                if (m <= core::max_averaging_factor(core::AllanStat::oadev, N))
+                    edf = core::equivalent_dof(core::AllanStat::oadev, static_cast<int>(alpha), m, N);
+                if (edf > 0.0 && std::isfinite(edf))
+                    core::chi2_interval(r->dev[i], edf, a->level, cl, ch);
+            } catch (const core::Error &) {
+                edf = kNaN;
+            }
+            r->af.push_back(static_cast<double>(m));
+            r->alpha.push_back(alpha);
+            fit_alpha.push_back(alpha);
+            r->edf.push_back(edf);
+            r->lo.push_back(cl);
+            r->hi.push_back(ch);
+            r->simple.push_back(r->dev[i] / std::sqrt(r->count[i]));
+        }
+        r->fit = core::fit_noise_model(r->tau, r->dev, r->edf, fit_alpha, r->lo, r->hi,
+                                       static_cast<double>(N - 1) * tau0);
+        r->slopes = core::slope_noise_terms(r->tau, r->dev, r->lo, r->hi);
+        a->result = std::move(r);
     });
 }

@@ -17,6 +17,7 @@ seeds of this recipe the z-scores had sd 0.7-1.3 per term and max |z| 2.7; see
 docs/allan.md.)
 """
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -28,30 +29,8 @@ except ImportError:
     sys.exit(0)
 
 GYRF = sys.argv[1]
-RATE = 100.0
-N_SAMPLES = 1 << 21  # 5.8 h at 100 Hz
-TRUTH = {"Q": 2e-3, "N": 1e-2, "B": 5e-3, "K": 3.3e-4, "R": 6e-6}  # deg/s based units
-
-
-def flicker(n, sd, rng):
-    h = np.empty(n)
-    h[0] = 1.0
-    k = np.arange(1, n)
-    h[1:] = np.cumprod((k - 1 + 0.5) / k)
-    m = 1 << int(np.ceil(np.log2(2 * n)))  # zero-padded: linear, not circular, convolution
-    return np.fft.irfft(np.fft.rfft(h, m) * np.fft.rfft(sd * rng.standard_normal(n), m), m)[:n]
-
-
-def gyro(seed):
-    rng = np.random.default_rng(seed)
-    tau0 = 1.0 / RATE
-    n = N_SAMPLES
-    y = np.diff(TRUTH["Q"] * rng.standard_normal(n + 1)) / tau0
-    y += TRUTH["N"] / np.sqrt(tau0) * rng.standard_normal(n)
-    y += flicker(n, TRUTH["B"], rng)
-    y += np.cumsum(TRUTH["K"] * np.sqrt(tau0) * rng.standard_normal(n))
-    y += TRUTH["R"] * tau0 * np.arange(n)
-    return y
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from noise_generator import N_SAMPLES, RATE, TRUTH, gyro  # noqa: E402
 
 
 count = 0

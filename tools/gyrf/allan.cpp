@@ -169,14 +169,31 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
     struct Term {
         double value, sigma;
         bool ok;
+        bool resolved; // the record resolves it (else `upper` bounds it)
+        double upper;
     };
     auto term = [&](gyrf_noise_method m, int k) {
-        Term t{0.0, NAN, false};
+        Term t{0.0, NAN, false, false, NAN};
         t.ok = gyrf_allan_noise(a.h, m, static_cast<gyrf_noise_term>(k), &t.value, &t.sigma) == GYRF_OK;
-        t.value *= units[static_cast<std::size_t>(k)].factor;
-        t.sigma *= units[static_cast<std::size_t>(k)].factor;
+        t.resolved = t.ok;
+        if (m == GYRF_NOISE_FIT && t.ok) {
+            int res = 0;
+            if (gyrf_allan_noise_bound(a.h, static_cast<gyrf_noise_term>(k), &res, &t.upper) == GYRF_OK)
+                t.resolved = res != 0;
+        }
+        const double f = units[static_cast<std::size_t>(k)].factor;
+        t.value *= f;
+        t.sigma *= f;
+        t.upper *= f;
         return t;
     };
+    auto fit_figure = [&](gyrf_allan_fit_key key) {
+        double v = NAN;
+        gyrf_allan_fit_get(a.h, key, &v);
+        return v;
+    };
+    const double bi_factor = units[GYRF_NOISE_B].factor;
+    const std::vector<double> model_dev = rate_gyro ? get_array(a.h, GYRF_ALLAN_MODEL_DEV) : std::vector<double>{};
     const std::string unit_label = o.units.empty() ? "input unit" : o.units;
     if (curve) {
         curve->label = series.column;
@@ -184,12 +201,15 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
         curve->dev = dev;
         curve->lo = lo;
         curve->hi = hi;
+        curve->model = model_dev;
         if (rate_gyro)
             for (int k = 0; k < 5; ++k) {
-                Term t{0.0, NAN, false};
+                Term t{0.0, NAN, false, false, NAN};
                 t.ok = gyrf_allan_noise(a.h, GYRF_NOISE_FIT, static_cast<gyrf_noise_term>(k), &t.value, &t.sigma) == GYRF_OK;
-                if (!t.ok || !(t.value > 2.0 * t.sigma))
-                    continue; // plotted only where it is significant (value > 2 sigma)
+                int res = 0;
+                double up = NAN;
+                if (!t.ok || gyrf_allan_noise_bound(a.h, static_cast<gyrf_noise_term>(k), &res, &up) != GYRF_OK || !res)
+                    continue; // asymptotes only of the terms the record resolves
                 curve->terms[static_cast<std::size_t>(k)] = t.value; // base units: the plot's axes are tau in s
                 const Term shown = term(GYRF_NOISE_FIT, k);
                 char label[128];
@@ -249,10 +269,29 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
                     block[units[static_cast<std::size_t>(k)].name] = {
                         {"value", t.ok ? json(t.value) : json(nullptr)},
                         {"unit", units[static_cast<std::size_t>(k)].unit},
-                        {"sigma", t.ok && std::isfinite(t.sigma) ? json(t.sigma) : json(nullptr)}};
+                        {"sigma", t.ok && std::isfinite(t.sigma) ? json(t.sigma) : json(nullptr)},
+                        {"resolved", t.resolved},
+                        {"upper", !t.resolved && std::isfinite(t.upper) ? json(t.upper) : json(nullptr)}};
                 }
                 j["noise"][method == 0 ? "fit" : "slopes"] = block;
             }
+            auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+            j["noise"]["bias_instability"] = {
+                {"value", num(fit_figure(GYRF_FIT_BIAS_INSTABILITY) * bi_factor)},
+                {"unit", units[GYRF_NOISE_B].unit},
+                {"tau", num(fit_figure(GYRF_FIT_BIAS_INSTABILITY_TAU))},
+                {"ci_low", num(fit_figure(GYRF_FIT_BIAS_INSTABILITY_LOW) * bi_factor)},
+                {"ci_high", num(fit_figure(GYRF_FIT_BIAS_INSTABILITY_HIGH) * bi_factor)},
+                {"resolved", fit_figure(GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0}};
+            j["noise"]["model_dev"] = arr(model_dev);
+            j["noise"]["goodness_of_fit"] = {
+                {"chi2_per_dof", num(fit_figure(GYRF_FIT_CHI2_PER_DOF))},
+                {"dof", num(fit_figure(GYRF_FIT_DOF))},
+                {"model_error", num(fit_figure(GYRF_FIT_MODEL_ERROR))},
+                {"median_rel_error", num(fit_figure(GYRF_FIT_MEDIAN_REL_ERROR))},
+                {"worst_ratio", num(fit_figure(GYRF_FIT_WORST_RATIO))},
+                {"tau_min", num(fit_figure(GYRF_FIT_TAU_MIN))},
+                {"tau_max", num(fit_figure(GYRF_FIT_TAU_MAX))}};
         } else {
             j["noise"] = nullptr; // IEEE 952 terms are defined for a rate input
         }
@@ -275,10 +314,30 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
         for (int k = 0; k < 5; ++k) {
             const Term f = term(GYRF_NOISE_FIT, k), s = term(GYRF_NOISE_SLOPES, k);
             char fb[64], sb[64];
-            std::snprintf(fb, sizeof fb, f.ok ? "%.4g +- %.2g" : "-", f.value, f.sigma);
+            if (f.ok && !f.resolved && std::isfinite(f.upper))
+                std::snprintf(fb, sizeof fb, "< %.2g (not resolved)", f.upper);
+            else
+                std::snprintf(fb, sizeof fb, f.ok ? "%.4g +- %.2g" : "-", f.value, f.sigma);
             std::snprintf(sb, sizeof sb, s.ok ? "%.4g +- %.2g" : "-", s.value, s.sigma);
             std::printf("  %-22s %-28s %-28s %s\n", labels[k], fb, sb, units[static_cast<std::size_t>(k)].unit.c_str());
         }
+        const double bi = fit_figure(GYRF_FIT_BIAS_INSTABILITY) * bi_factor;
+        if (fit_figure(GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0)
+            std::printf("  bias instability, datasheet (floor / 0.664): %.4g %s at tau = %.4g s, interval [%.4g, %.4g]\n", bi,
+                        units[GYRF_NOISE_B].unit.c_str(), fit_figure(GYRF_FIT_BIAS_INSTABILITY_TAU),
+                        fit_figure(GYRF_FIT_BIAS_INSTABILITY_LOW) * bi_factor,
+                        fit_figure(GYRF_FIT_BIAS_INSTABILITY_HIGH) * bi_factor);
+        else
+            std::printf("  bias instability, datasheet (floor / 0.664): < %.4g %s (the curve has no floor in this record)\n", bi,
+                        units[GYRF_NOISE_B].unit.c_str());
+        char discrepancy[64] = "";
+        if (fit_figure(GYRF_FIT_MODEL_ERROR) > 0)
+            std::snprintf(discrepancy, sizeof discrepancy, ", model discrepancy %.2g %% per point",
+                          100.0 * fit_figure(GYRF_FIT_MODEL_ERROR));
+        std::printf("  fit: curve within %.1f %% of the data (median; worst %.2fx) over taus %.4g-%.4g s; chi2/dof %.3g%s\n",
+                    100.0 * fit_figure(GYRF_FIT_MEDIAN_REL_ERROR), fit_figure(GYRF_FIT_WORST_RATIO),
+                    fit_figure(GYRF_FIT_TAU_MIN), fit_figure(GYRF_FIT_TAU_MAX), fit_figure(GYRF_FIT_CHI2_PER_DOF),
+                    discrepancy);
     }
     return nullptr;
 }

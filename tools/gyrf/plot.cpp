@@ -216,9 +216,13 @@ void write_allan_plot(const std::string &file, const AllanPlot &p)
         const AllanCurve &c = p.curves[ci];
         line(log10_of(c.tau), log10_of(c.dev), strong(ci), 1, 2.0);
         entries.push_back({c.label + " " + p.stat, strong(ci), 1});
+        if (!c.model.empty()) { // the whole fitted model: where it leaves the band, the fit is poor
+            line(log10_of(c.tau), log10_of(c.model), strong(ci), 6, 2.5);
+            entries.push_back({c.label + " fitted IEEE 952 model", strong(ci), 6});
+        }
         for (int k = 0; k < 5; ++k) {
             if (!(c.terms[static_cast<std::size_t>(k)] > 0.0))
-                continue; // absent, or not significant (value <= 2 sigma: left out by the caller)
+                continue; // absent, or not resolved by the record (left out by the caller)
             std::vector<double> x, y;
             for (int s = 0; s <= 60; ++s) {
                 const double lx = x0 + (x1 - x0) * s / 60.0;

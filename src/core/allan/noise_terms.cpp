@@ -49,10 +49,12 @@ struct SubsetFit {
 
 // Exact NNLS over five unknowns: the optimum is the unconstrained LS solution
 // of some active set, so solve all 31 and keep the best feasible one.
-SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b)
+SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, int allowed = (1 << kTerms) - 1)
 {
     SubsetFit best;
     for (int set = 1; set < (1 << kTerms); ++set) {
+        if (set & ~allowed)
+            continue;
         const std::vector<int> cols = columns_of(set);
         if (static_cast<Eigen::Index>(cols.size()) > A.rows())
             continue;
@@ -105,53 +107,86 @@ Eigen::MatrixXd estimate_correlation(const std::vector<double> &log2_tau, const 
 }
 } // namespace
 
-NoiseTerms fit_noise_terms(const std::vector<double> &tau, const std::vector<double> &dev,
-                           const std::vector<double> &edf, const std::vector<double> &alpha,
-                           double record_s)
+namespace {
+// Points whose variance estimate is at least this reliable count for the
+// goodness of fit and the bias-instability floor.
+constexpr double kReliableEdf = 10.0;
+
+// Leading points to leave out: while the log-log slope over the next octave
+// is flatter than the slope over the octave after it by more than its noise
+// (the curve is concave there), the point lies in the sensor's own filter
+// band. A sum of the five power laws is convex in log-log, so no fit can
+// follow that stretch; fitting it drags N low. At most a third of the points
+// go, and only while the curve still falls towards its floor.
+std::size_t band_limited_prefix(const std::vector<double> &tau, const std::vector<double> &dev,
+                                const std::vector<double> &edf)
 {
-    NoiseTerms out;
-    out.sigma.fill(kNaN);
-    // Usable points: positive variance, in increasing tau.
-    std::vector<std::size_t> use;
-    for (std::size_t i = 0; i < tau.size(); ++i)
-        if (dev[i] * dev[i] > 0.0 && tau[i] > 0.0)
-            use.push_back(i);
-    std::sort(use.begin(), use.end(), [&](std::size_t i, std::size_t j) { return tau[i] < tau[j]; });
-    const auto rows = static_cast<Eigen::Index>(use.size());
-    if (rows == 0)
-        return out;
-    Eigen::MatrixXd X(rows, kTerms);
-    Eigen::VectorXd v(rows), e(rows);
-    std::vector<double> log2_tau, decorrelation;
-    for (Eigen::Index r = 0; r < rows; ++r) {
-        const std::size_t i = use[static_cast<std::size_t>(r)];
-        for (int k = 0; k < kTerms; ++k)
-            X(r, k) = basis(k, tau[i]);
-        v[r] = dev[i] * dev[i];
-        e[r] = std::isfinite(edf[i]) && edf[i] > 0 ? edf[i] : 1.0;
-        log2_tau.push_back(std::log2(tau[i]));
-        decorrelation.push_back(-std::log(octave_correlation(i < alpha.size() ? alpha[i] : kNaN)));
+    const std::size_t n = tau.size();
+    auto next_octave = [&](std::size_t i) {
+        std::size_t j = i + 1;
+        while (j < n && tau[j] < 2.0 * tau[i] * (1.0 - 1e-9))
+            ++j;
+        return j;
+    };
+    auto slope = [&](std::size_t i, std::size_t j) {
+        return std::log(dev[j] / dev[i]) / std::log(tau[j] / tau[i]);
+    };
+    auto slope_sd = [&](std::size_t i, std::size_t j) { // sd of log dev is about 1/sqrt(2 edf)
+        return std::sqrt(0.5 / edf[i] + 0.5 / edf[j]) / std::log(tau[j] / tau[i]);
+    };
+    std::size_t skip = 0;
+    while (skip < n / 3) {
+        const std::size_t j = next_octave(skip);
+        const std::size_t k = j < n ? next_octave(j) : n;
+        if (k >= n)
+            break;
+        const double s1 = slope(skip, j), s2 = slope(j, k);
+        const double margin = 0.02 + 2.0 * std::hypot(slope_sd(skip, j), slope_sd(j, k));
+        if (!(s1 > s2 + margin) || s2 > -0.25)
+            break;
+        ++skip;
     }
-    // Generalised least squares: Var(v_i) = 2 m_i^2 / edf_i around the model
-    // m_i, correlations from estimate_correlation. Whitening by the Cholesky
-    // factor L of the correlation turns it into ordinary LS on L^-1 D^-1 X.
-    const Eigen::LLT<Eigen::MatrixXd> chol(estimate_correlation(log2_tau, decorrelation));
-    if (chol.info() != Eigen::Success)
-        return out;
-    // The scale D is first formed from the observed variances, then from the
-    // fitted model until the active set and coefficients settle (iteratively
-    // reweighted): observed-variance weights favour points that came out low
-    // and bias every term down (measured: K 10-20 % low on rate random walk).
-    Eigen::VectorXd model = v;
+    // Past a concave start, a stretch steeper than white noise is the
+    // filter's roll-off, not quantization noise (which shows at the very
+    // shortest taus of a sensor that does not filter): it goes too.
+    while (skip > 0 && skip < n / 3) {
+        const std::size_t j = next_octave(skip);
+        if (j >= n)
+            break;
+        const double margin = 0.02 + 2.0 * slope_sd(skip, j);
+        if (!(slope(skip, j) < -0.5 - margin))
+            break;
+        ++skip;
+    }
+    return skip;
+}
+
+struct WeightedFit {
     SubsetFit fit;
-    Eigen::MatrixXd A;
-    for (int pass = 0; pass < 20; ++pass) {
-        Eigen::VectorXd inv_sd(rows);
-        for (Eigen::Index r = 0; r < rows; ++r)
-            inv_sd[r] = std::sqrt(e[r] / 2.0) / std::max(model[r], 1e-300);
-        A = chol.matrixL().solve(inv_sd.asDiagonal() * X);
-        const Eigen::VectorXd b = chol.matrixL().solve(inv_sd.cwiseProduct(v));
-        const SubsetFit next = nnls_by_subsets(A, b);
+    Eigen::VectorXd coef = Eigen::VectorXd::Zero(kTerms); // squared terms, zeros outside the set
+    Eigen::VectorXd model;                                // fitted variance at each row
+    Eigen::VectorXd var;                                  // variance of each variance estimate
+    double chi2 = 0.0;                                    // sum (v - m)^2 / var
+};
+
+// Diagonal WLS with the model-based variances m^2 (2/edf + e^2), iterated
+// until the active set and the model settle.
+WeightedFit fit_diagonal(const Eigen::MatrixXd &X, const Eigen::VectorXd &v, const Eigen::VectorXd &e, double eps,
+                         int allowed)
+{
+    const Eigen::Index rows = X.rows();
+    WeightedFit out;
+    Eigen::VectorXd model = v;
+    for (int pass = 0; pass < 30; ++pass) {
+        Eigen::VectorXd w(rows), var(rows);
+        for (Eigen::Index r = 0; r < rows; ++r) {
+            const double m = std::max(model[r], 1e-300);
+            var[r] = m * m * (2.0 / e[r] + eps * eps);
+            w[r] = 1.0 / std::sqrt(var[r]);
+        }
+        const Eigen::MatrixXd A = w.asDiagonal() * X;
+        const Eigen::VectorXd b = w.cwiseProduct(v);
+        const SubsetFit next = nnls_by_subsets(A, b, allowed);
         if (next.set == 0)
             break;
         Eigen::VectorXd full = Eigen::VectorXd::Zero(kTerms);
@@ -159,64 +194,318 @@ NoiseTerms fit_noise_terms(const std::vector<double> &tau, const std::vector<dou
         for (std::size_t j = 0; j < cols.size(); ++j)
             full[cols[j]] = next.c[static_cast<Eigen::Index>(j)];
         const Eigen::VectorXd next_model = X * full;
-        const bool settled = pass > 0 && next.set == fit.set &&
-                             ((next_model - model).cwiseAbs().array() <= 1e-9 * model.array()).all();
-        fit = next;
+        const bool settled = pass > 0 && next.set == out.fit.set &&
+                             ((next_model - model).cwiseAbs().array() <= 1e-10 * model.array()).all();
+        out.fit = next;
+        out.coef = full;
         model = next_model;
         if (settled)
             break;
     }
-    if (fit.set == 0)
+    out.model = model;
+    out.var.resize(rows);
+    out.chi2 = 0.0;
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        const double m = std::max(model[r], 1e-300);
+        out.var[r] = m * m * (2.0 / e[r] + eps * eps);
+        out.chi2 += (v[r] - model[r]) * (v[r] - model[r]) / out.var[r];
+    }
+    return out;
+}
+} // namespace
+
+BiasInstability bias_instability_from_floor(const std::vector<double> &tau, const std::vector<double> &dev,
+                                            const std::vector<double> &edf, const std::vector<double> &ci_low,
+                                            const std::vector<double> &ci_high)
+{
+    BiasInstability out;
+    const double scale = 1.0 / std::sqrt(kBiasFactor);
+    std::vector<std::size_t> pts;
+    for (std::size_t i = 0; i < tau.size(); ++i)
+        if (dev[i] > 0.0 && std::isfinite(edf[i]) && edf[i] >= kReliableEdf)
+            pts.push_back(i);
+    if (pts.size() < 3) { // a short record: take every point
+        pts.clear();
+        for (std::size_t i = 0; i < tau.size(); ++i)
+            if (dev[i] > 0.0)
+                pts.push_back(i);
+    }
+    std::sort(pts.begin(), pts.end(), [&](std::size_t i, std::size_t j) { return tau[i] < tau[j]; });
+    if (pts.empty())
         return out;
-    // Covariance of the squared coefficients: (A^T A)^{-1} of the whitened
-    // system, scaled by the reduced chi-square when the model does not fit
-    // within the error bars.
-    const double dof = static_cast<double>(rows) - static_cast<double>(columns_of(fit.set).size());
-    const double scale = dof > 0 ? std::max(1.0, fit.rss / dof) : 1.0;
-    // sd of each squared coefficient, from the normal matrix of the chosen set;
-    // a term held at zero gets the sd it would have if freed alongside the
-    // others (NaN when that set is rank-deficient).
-    auto sd_of_squared = [&](int set, int k) {
+    // The first interior point below its predecessor that is the lowest from
+    // half its tau to four times it: the bottom of the bucket, not a wiggle
+    // of a dense tau grid, and not a dip the long, noisy taus happen to take
+    // after the curve has turned up.
+    for (std::size_t q = 1; q + 1 < pts.size(); ++q) {
+        const std::size_t i = pts[q];
+        if (!(dev[i] < dev[pts[q - 1]]))
+            continue;
+        bool lowest = true, has_later = false;
+        for (std::size_t r = 0; r < pts.size(); ++r) {
+            const std::size_t j = pts[r];
+            if (j == i || tau[j] < 0.5 * tau[i] || tau[j] > 4.0 * tau[i])
+                continue;
+            if (tau[j] > tau[i])
+                has_later = true;
+            if (dev[j] < dev[i])
+                lowest = false;
+        }
+        if (lowest && has_later) {
+            out.value = dev[i] * scale;
+            out.tau = tau[i];
+            out.ci_low = ci_low[i] * scale;
+            out.ci_high = ci_high[i] * scale;
+            out.resolved = true;
+            return out;
+        }
+    }
+    std::size_t imin = pts[0];
+    for (std::size_t i : pts)
+        if (dev[i] < dev[imin])
+            imin = i;
+    out.value = dev[imin] * scale;
+    out.tau = tau[imin];
+    out.ci_low = ci_low[imin] * scale;
+    out.ci_high = ci_high[imin] * scale;
+    out.resolved = false;
+    return out;
+}
+
+NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<double> &dev,
+                         const std::vector<double> &edf, const std::vector<double> &alpha,
+                         const std::vector<double> &ci_low, const std::vector<double> &ci_high,
+                         double record_s)
+{
+    NoiseFit out;
+    out.terms.sigma.fill(kNaN);
+    out.upper.fill(kNaN);
+    out.model_dev.assign(tau.size(), kNaN);
+    out.chi2_per_dof = kNaN;
+    out.median_rel_error = kNaN;
+    out.worst_ratio = kNaN;
+    out.bias_instability = bias_instability_from_floor(tau, dev, edf, ci_low, ci_high);
+    // Usable points in increasing tau.
+    std::vector<std::size_t> use;
+    for (std::size_t i = 0; i < tau.size(); ++i)
+        if (dev[i] * dev[i] > 0.0 && tau[i] > 0.0)
+            use.push_back(i);
+    std::sort(use.begin(), use.end(), [&](std::size_t i, std::size_t j) { return tau[i] < tau[j]; });
+    if (use.empty())
+        return out;
+    std::vector<double> t_all, d_all, e_all;
+    for (std::size_t i : use) {
+        t_all.push_back(tau[i]);
+        d_all.push_back(dev[i]);
+        e_all.push_back(std::isfinite(edf[i]) && edf[i] > 0 ? edf[i] : 1.0);
+    }
+    const std::size_t skip = band_limited_prefix(t_all, d_all, e_all);
+    // At most 20 points per decade enter the fit: a dense tau grid adds points
+    // that carry almost no information of their own (neighbours share nearly
+    // all their data) but would cost time in the subset search.
+    std::vector<std::size_t> rows_of; // indices into use
+    double last_log = -std::numeric_limits<double>::infinity();
+    for (std::size_t q = skip; q < use.size(); ++q) {
+        const double lt = std::log10(t_all[q]);
+        if (lt >= last_log + 0.05 - 1e-12 || q + 1 == use.size()) {
+            rows_of.push_back(q);
+            last_log = lt;
+        }
+    }
+    const auto rows = static_cast<Eigen::Index>(rows_of.size());
+    Eigen::MatrixXd X(rows, kTerms);
+    Eigen::VectorXd v(rows), e(rows);
+    std::vector<double> log2_tau, decorrelation;
+    for (Eigen::Index r = 0; r < rows; ++r) {
+        const std::size_t q = rows_of[static_cast<std::size_t>(r)];
+        const std::size_t i = use[q];
+        for (int k = 0; k < kTerms; ++k)
+            X(r, k) = basis(k, tau[i]);
+        v[r] = dev[i] * dev[i];
+        e[r] = e_all[q];
+        log2_tau.push_back(std::log2(tau[i]));
+        decorrelation.push_back(-std::log(octave_correlation(i < alpha.size() ? alpha[i] : kNaN)));
+    }
+    out.tau_min = t_all[rows_of.front()];
+    out.tau_max = t_all[rows_of.back()];
+
+    // One fit over the terms in `allowed`: the point estimate, first with the
+    // sampling error alone; if the model does not fit within it (real
+    // sensors: a filter corner, a temperature hump), a relative model
+    // discrepancy eps is added to every point's sd, found by bisection so
+    // that chi^2/dof = 1.
+    auto dof_of = [&](const WeightedFit &f) {
+        return static_cast<double>(rows) - static_cast<double>(columns_of(f.fit.set).size());
+    };
+    auto fit_terms = [&](int allowed, double &eps) {
+        WeightedFit f = fit_diagonal(X, v, e, 0.0, allowed);
+        eps = 0.0;
+        if (f.fit.set == 0 || !(dof_of(f) > 0) || f.chi2 <= dof_of(f))
+            return f;
+        double lo = 0.0, hi = 1.0;
+        WeightedFit at_hi = fit_diagonal(X, v, e, hi, allowed);
+        while (at_hi.chi2 > dof_of(at_hi) && hi < 1e3) {
+            hi *= 4.0;
+            at_hi = fit_diagonal(X, v, e, hi, allowed);
+        }
+        for (int it = 0; it < 50 && hi - lo > 1e-4 * hi; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            const WeightedFit m = fit_diagonal(X, v, e, mid, allowed);
+            (m.chi2 > dof_of(m) ? lo : hi) = mid;
+        }
+        eps = hi;
+        return fit_diagonal(X, v, e, eps, allowed);
+    };
+    // Uncertainty: sandwich covariance of the diagonal WLS estimate under the
+    // correlated errors, Cov = (A'A)^-1 A' C A (A'A)^-1 with A the weighted
+    // design and C the correlation of the estimates.
+    const Eigen::MatrixXd C = estimate_correlation(log2_tau, decorrelation);
+    auto sd_of_squared = [&](const WeightedFit &f, int set, int k) {
         const std::vector<int> cols = columns_of(set);
-        const Eigen::MatrixXd As = select_columns(A, cols);
         if (static_cast<Eigen::Index>(cols.size()) > rows)
             return kNaN;
+        Eigen::VectorXd w(rows);
+        for (Eigen::Index r = 0; r < rows; ++r)
+            w[r] = 1.0 / std::sqrt(f.var[r]);
+        const Eigen::MatrixXd As = select_columns(w.asDiagonal() * X, cols);
         Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As);
         if (qr.rank() < static_cast<Eigen::Index>(cols.size()))
             return kNaN;
-        const Eigen::MatrixXd cov = (As.transpose() * As).inverse();
+        const Eigen::MatrixXd bread = (As.transpose() * As).inverse();
+        const Eigen::MatrixXd cov = bread * (As.transpose() * C * As) * bread;
         for (std::size_t j = 0; j < cols.size(); ++j)
             if (cols[j] == k)
-                return std::sqrt(cov(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)) * scale);
+                return std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j))));
         return kNaN;
     };
-    const std::vector<int> cols = columns_of(fit.set);
-    for (int k = 0; k < kTerms; ++k) {
-        out.found[k] = true; // a term outside the set is fitted as exactly zero
-        if (fit.set & (1 << k)) {
-            std::size_t j = 0;
-            while (cols[j] != k)
-                ++j;
-            const double c2 = fit.c[static_cast<Eigen::Index>(j)];
-            const double s2 = sd_of_squared(fit.set, k);
-            out.value[k] = std::sqrt(c2);
-            // Delta method, sd(sqrt(c)) = sd(c) / (2 sqrt(c)); at c = 0 sqrt(sd(c)).
-            out.sigma[k] = c2 > 0 ? s2 / (2.0 * std::sqrt(c2)) : std::sqrt(s2);
-        } else {
-            // Zero, with a one-sided 1-sigma bound: the square root of the sd the
-            // squared term would have if it were freed.
-            out.value[k] = 0.0;
-            out.sigma[k] = std::sqrt(sd_of_squared(fit.set | (1 << k), k));
+    // sd of each squared term: from the chosen set, or, for a term held at
+    // zero, the sd it would have if freed alongside the others.
+    auto squared_sds = [&](const WeightedFit &f) {
+        std::array<double, kTerms> sd2{};
+        for (int k = 0; k < kTerms; ++k)
+            sd2[k] = sd_of_squared(f, f.fit.set | (1 << k), k);
+        return sd2;
+    };
+    // Resolved: the 1-sigma interval of the squared term excludes 0 and the
+    // term is the largest of the five at some fitted tau.
+    auto dominates_some_tau = [&](const WeightedFit &f, int k) {
+        for (Eigen::Index r = 0; r < rows; ++r) {
+            int best = 0;
+            for (int j = 1; j < kTerms; ++j)
+                if (f.coef[j] * X(r, j) > f.coef[best] * X(r, best))
+                    best = j;
+            if (best == k && f.coef[k] > 0)
+                return true;
         }
+        return false;
+    };
+    auto is_resolved = [&](const WeightedFit &f, const std::array<double, kTerms> &sd2, int k) {
+        return dominates_some_tau(f, k) && std::isfinite(sd2[k]) && f.coef[k] > sd2[k];
+    };
+
+    // Fit all five; a term that dominates no fitted tau only bounds (its
+    // bound from the fit that still had it free) and is refitted as zero, so
+    // that it neither bends the curve where it was not fitted (a small
+    // quantization term extrapolated below the fitted taus) nor borrows from
+    // the others; repeated until every remaining term dominates somewhere. A
+    // term that shapes the curve but whose interval includes 0 stays in the
+    // curve and is still reported as unresolved, with its bound.
+    int allowed = (1 << kTerms) - 1;
+    double eps = 0.0;
+    WeightedFit wf = fit_terms(allowed, eps);
+    if (wf.fit.set == 0)
+        return out;
+    std::array<double, kTerms> sd2 = squared_sds(wf);
+    for (int k = 0; k < kTerms; ++k)
+        out.upper[k] = std::isfinite(sd2[k]) ? std::sqrt(wf.coef[k] + 2.0 * sd2[k]) : kNaN;
+    for (int round = 0; round < kTerms; ++round) {
+        int drop = 0;
+        for (int k = 0; k < kTerms; ++k)
+            if ((allowed & (1 << k)) && !dominates_some_tau(wf, k))
+                drop |= 1 << k;
+        if (drop == 0 || drop == allowed)
+            break;
+        for (int k = 0; k < kTerms; ++k)
+            if ((drop & (1 << k)) && std::isfinite(sd2[k]))
+                out.upper[k] = std::sqrt(wf.coef[k] + 2.0 * sd2[k]);
+        double eps_next = 0.0;
+        const WeightedFit next = fit_terms(allowed & ~drop, eps_next);
+        if (next.fit.set == 0)
+            break;
+        allowed &= ~drop;
+        wf = next;
+        eps = eps_next;
+        sd2 = squared_sds(wf);
+    }
+    out.model_error = eps;
+    out.dof = dof_of(wf);
+    // Goodness of fit with the EDF-based variances alone (what the data's
+    // own error bars say of the model).
+    {
+        double chi2 = 0.0;
+        for (Eigen::Index r = 0; r < rows; ++r) {
+            const double m = std::max(wf.model[r], 1e-300);
+            chi2 += (v[r] - m) * (v[r] - m) / (2.0 * m * m / e[r]);
+        }
+        out.chi2_per_dof = out.dof > 0 ? chi2 / out.dof : kNaN;
+    }
+    for (int k = 0; k < kTerms; ++k) {
+        const double c2 = wf.coef[k];
+        out.terms.found[k] = true;
+        out.terms.value[k] = std::sqrt(c2);
+        // Delta method, sd(sqrt(c)) = sd(c) / (2 sqrt(c)); at c = 0 sqrt(sd(c)).
+        out.terms.sigma[k] = c2 > 0 ? sd2[k] / (2.0 * std::sqrt(c2)) : std::sqrt(sd2[k]);
     }
     // One record cannot tell a rate ramp from the trend its own rate random
     // walk happens to take: the least-squares slope of a Wiener process of
     // intensity K^2 over a record of T s has variance 6 K^2 / (5 T) (from
     // Var = (12/T^3)^2 int int (s-T/2)(t-T/2) K^2 min(s,t) ds dt; checked by
     // simulation to 0.3 %). That much is added to R's variance.
-    if (record_s > 0 && std::isfinite(out.sigma[3]) && std::isfinite(out.sigma[4])) {
-        const double k_upper = out.value[3] + out.sigma[3];
-        out.sigma[4] = std::sqrt(out.sigma[4] * out.sigma[4] + 1.2 * k_upper * k_upper / record_s);
+    if (record_s > 0 && std::isfinite(out.terms.sigma[3]) && std::isfinite(out.terms.sigma[4])) {
+        const double k_upper = out.terms.value[3] + out.terms.sigma[3];
+        const double add = 1.2 * k_upper * k_upper / record_s;
+        out.terms.sigma[4] = std::sqrt(out.terms.sigma[4] * out.terms.sigma[4] + add);
+        sd2[4] = std::sqrt(sd2[4] * sd2[4] + 4.0 * wf.coef[4] * add + add * add);
+    }
+    for (int k = 0; k < kTerms; ++k) {
+        out.resolved[k] = (allowed & (1 << k)) && is_resolved(wf, sd2, k);
+        if (out.resolved[k]) {
+            out.upper[k] = kNaN;
+            continue;
+        }
+        if ((allowed & (1 << k)) && std::isfinite(sd2[k]))
+            out.upper[k] = std::sqrt(wf.coef[k] + 2.0 * sd2[k]);
+        if (!std::isfinite(out.upper[k])) {
+            // No sd: the lowest of the term's asymptotes through the upper
+            // interval bounds of the data.
+            for (std::size_t i : use)
+                if (std::isfinite(ci_high[i]) && ci_high[i] > 0) {
+                    const double bound = ci_high[i] / std::sqrt(basis(k, tau[i]));
+                    out.upper[k] = std::isfinite(out.upper[k]) ? std::min(out.upper[k], bound) : bound;
+                }
+        }
+    }
+    // The fitted curve at every input tau, and how far it is from the data.
+    std::vector<double> rel;
+    double worst = 1.0;
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+        if (!(tau[i] > 0.0))
+            continue;
+        double m = 0.0;
+        for (int k = 0; k < kTerms; ++k)
+            m += wf.coef[k] * basis(k, tau[i]);
+        out.model_dev[i] = std::sqrt(m);
+        if (dev[i] > 0.0 && std::isfinite(edf[i]) && edf[i] >= kReliableEdf) {
+            const double ratio = out.model_dev[i] / dev[i];
+            rel.push_back(std::abs(ratio - 1.0));
+            worst = std::max(worst, std::max(ratio, 1.0 / ratio));
+        }
+    }
+    if (!rel.empty()) {
+        std::sort(rel.begin(), rel.end());
+        const std::size_t h = rel.size() / 2;
+        out.median_rel_error = rel.size() % 2 ? rel[h] : 0.5 * (rel[h - 1] + rel[h]);
+        out.worst_ratio = worst;
     }
     return out;
 }

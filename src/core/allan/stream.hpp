@@ -22,6 +22,7 @@ public:
     };
     std::vector<Point> result() const;
     std::size_t samples() const { return count_; }
+    double tau0() const { return tau0_; }
 
 private:
     struct Sum {
