@@ -125,10 +125,14 @@ rate (*--input rate*, default) or angle (*--input angle*) series at *--taus
 octave|decade|all*, _N_ points per decade, or explicit taus *t1,t2,...* in
 seconds; chi-squared confidence intervals at *--ci* _LEVEL_ (default 0.683) with
 Greenhall's EDF and per-tau noise identification; IEEE 952 noise terms by a
-generalised least-squares fit and by slope lines, in the units of *--units
-deg/s|rad/s* (Q deg, N deg/sqrt(h), B deg/h, K deg/h/sqrt(h), R deg/h^2).
-*--csv* prints tau,dev,ci_low,ci_high,edf,count. *--plot* draws the deviation,
-its band and the significant fitted asymptotes with their values.
+weighted least-squares fit that follows the curve (a term the record does not
+resolve is shown as an upper bound, "K < 99") and by slope lines, in the units of
+*--units deg/s|rad/s* (Q deg, N deg/sqrt(h), B deg/h, K deg/h/sqrt(h), R
+deg/h^2); the datasheet bias instability (floor of the curve / 0.664, with its
+tau); and how well the fitted curve follows the data (median and worst ratio,
+chi^2/dof). *--csv* prints tau,dev,ci_low,ci_high,edf,count. *--plot* draws the
+deviation, its band, the whole fitted curve and the asymptotes of the resolved
+terms with their values.
 
 Example: *gyrf allan data.csv.gz --column gx --scale 1/131 --units deg/s --plot allan.png*
 

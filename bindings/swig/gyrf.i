@@ -189,6 +189,9 @@ static size_t gyrf_swig_axes(const gyrf_estimator *g)
 %ignore gyrf_allan_stream_destroy;
 %ignore gyrf_allan_stream_push;
 %ignore gyrf_allan_stream_result;
+%ignore gyrf_allan_fit_get;
+%ignore gyrf_allan_noise_bound;
+%ignore gyrf_allan_stream_analyze;
 %ignore gyrf_create;
 %ignore gyrf_destroy;
 %ignore gyrf_set_param;
@@ -203,7 +206,8 @@ static size_t gyrf_swig_axes(const gyrf_estimator *g)
 
 #define GYRF_API
 GYRF_STATUS_OF("")
-%apply double *OUTPUT { double *lo, double *hi, double *edf, double *low, double *high, double *loglik };
+%apply double *OUTPUT { double *lo, double *hi, double *edf, double *low, double *high, double *loglik, double *upper };
+%apply int *OUTPUT { int *resolved };
 #ifdef SWIGPYTHON
 %thread gyrf_ar_kalman_filter;
 #endif
@@ -249,6 +253,8 @@ struct gyrf_estimator {};
     gyrf_status compute(const double *x, size_t n, double rate_hz);
     gyrf_status get_array(gyrf_allan_array key, double *out, size_t capacity, size_t *count);
     gyrf_status noise(gyrf_noise_method method, gyrf_noise_term term, double *value, double *sigma);
+    gyrf_status fit_get(gyrf_allan_fit_key key, double *value);
+    gyrf_status noise_bound(gyrf_noise_term term, int *resolved, double *upper);
     const char *last_error();
 }
 
@@ -261,6 +267,7 @@ struct gyrf_estimator {};
     ~gyrf_allan_stream();
     gyrf_status push(const double *x, size_t n);
     gyrf_status result(double *tau, double *dev, double *terms, size_t capacity, size_t *count);
+    gyrf_status analyze(gyrf_allan *a);
 }
 
 #ifdef SWIGPYTHON

@@ -207,6 +207,88 @@ static void test_stream_equals_batch(void **state)
     free(y);
 }
 
+/* White rate noise alone, closed forms: the fitted curve is N / sqrt(tau), N is
+ * resolved, B, K and R are not (each reported as an upper bound, none below
+ * its truth of 0), and a white-noise curve has no floor, so the datasheet bias
+ * instability is an upper bound, the lowest deviation / 0.664. The stream's
+ * analysis of the same samples gives the same N. */
+static void test_fit_figures_and_bounds(void **state)
+{
+    (void)state;
+    const size_t n = 400000;
+    const double f = 100.0, s = 0.05, N = s / sqrt(f);
+    rng_state = 11u;
+    double *y = malloc(n * sizeof *y);
+    for (size_t i = 0; i < n; ++i)
+        y[i] = s * gauss();
+    gyrf_allan *a = NULL;
+    double v;
+    int res;
+    assert_int_equal(gyrf_allan_create(&a), GYRF_OK);
+    assert_int_equal(gyrf_allan_fit_get(a, GYRF_FIT_WORST_RATIO, &v), GYRF_E_STATE);
+    assert_int_equal(gyrf_allan_noise_bound(a, GYRF_NOISE_N, &res, &v), GYRF_E_STATE);
+    assert_int_equal(gyrf_allan_compute(a, y, n, f), GYRF_OK);
+    assert_int_equal(gyrf_allan_fit_get(a, (gyrf_allan_fit_key)99, &v), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_allan_fit_get(a, GYRF_FIT_DOF, NULL), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_allan_noise_bound(a, (gyrf_noise_term)7, &res, &v), GYRF_E_INVALID_ARG);
+    double tau[32], dev[32], model[32];
+    size_t k = 0, km = 0;
+    gyrf_allan_get_array(a, GYRF_ALLAN_TAU, tau, 32, &k);
+    gyrf_allan_get_array(a, GYRF_ALLAN_DEV, dev, 32, &k);
+    assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_MODEL_DEV, model, 32, &km), GYRF_OK);
+    assert_int_equal(km, k);
+    double nv, ns;
+    noise(a, GYRF_NOISE_FIT, GYRF_NOISE_N, &nv, &ns);
+    for (size_t i = 0; i < k; ++i) /* the model is the fitted white-noise line (other terms add < 1 %) */
+        assert_true(fabs(model[i] / (nv / sqrt(tau[i])) - 1.0) < 0.01);
+    assert_recovered("white: N", nv, ns, N, 0.01);
+    assert_int_equal(gyrf_allan_noise_bound(a, GYRF_NOISE_N, &res, &v), GYRF_OK);
+    assert_int_equal(res, 1);
+    assert_true(isnan(v));
+    for (int t = GYRF_NOISE_B; t <= GYRF_NOISE_R; ++t) {
+        assert_int_equal(gyrf_allan_noise_bound(a, (gyrf_noise_term)t, &res, &v), GYRF_OK);
+        assert_int_equal(res, 0);
+        assert_true(v > 0.0 && isfinite(v));
+    }
+    /* Fit quality: within the sampling error (no model discrepancy needed). */
+    double chi2, eps, worst, tmin;
+    gyrf_allan_fit_get(a, GYRF_FIT_CHI2_PER_DOF, &chi2);
+    gyrf_allan_fit_get(a, GYRF_FIT_MODEL_ERROR, &eps);
+    gyrf_allan_fit_get(a, GYRF_FIT_WORST_RATIO, &worst);
+    gyrf_allan_fit_get(a, GYRF_FIT_TAU_MIN, &tmin);
+    printf("# white noise: chi2/dof %.2f, model error %.3g, worst ratio %.3f\n", chi2, eps, worst);
+    assert_true(chi2 < 3.0 && worst < 1.2 && tmin == 1.0 / f);
+    /* No floor: the datasheet reading is an upper bound at the lowest point. */
+    double bi, bres, dmin = dev[0];
+    for (size_t i = 1; i < k; ++i)
+        dmin = fmin(dmin, dev[i]);
+    gyrf_allan_fit_get(a, GYRF_FIT_BIAS_INSTABILITY, &bi);
+    gyrf_allan_fit_get(a, GYRF_FIT_BIAS_INSTABILITY_RESOLVED, &bres);
+    assert_true(bres == 0.0);
+    /* floor among the taus with EDF >= 10 */
+    assert_true(bi >= dmin / sqrt(2.0 * log(2.0) / 3.141592653589793) * (1 - 1e-12));
+
+    gyrf_allan_stream *st = NULL;
+    gyrf_allan *b = NULL;
+    assert_int_equal(gyrf_allan_create(&b), GYRF_OK);
+    assert_int_equal(gyrf_allan_stream_create(&st, f, 18), GYRF_OK);
+    assert_int_equal(gyrf_allan_stream_analyze(st, b), GYRF_E_NOT_ENOUGH_DATA); /* nothing pushed */
+    assert_int_equal(gyrf_allan_fit_get(b, GYRF_FIT_DOF, &v), GYRF_E_STATE);   /* b unchanged */
+    assert_int_equal(gyrf_allan_stream_analyze(NULL, b), GYRF_E_INVALID_ARG);
+    assert_int_equal(gyrf_allan_stream_push(st, y, n), GYRF_OK);
+    assert_int_equal(gyrf_allan_stream_analyze(st, b), GYRF_OK);
+    double sv, ss;
+    noise(b, GYRF_NOISE_FIT, GYRF_NOISE_N, &sv, &ss);
+    printf("# stream analysis: N %.6g +- %.2g, batch %.6g +- %.2g\n", sv, ss, nv, ns);
+    assert_true(fabs(sv - nv) <= 0.2 * ns);
+    assert_int_equal(gyrf_allan_noise_bound(b, GYRF_NOISE_N, &res, &v), GYRF_OK);
+    assert_int_equal(res, 1);
+    gyrf_allan_stream_destroy(st);
+    gyrf_allan_destroy(b);
+    gyrf_allan_destroy(a);
+    free(y);
+}
+
 static size_t af_list(gyrf_allan *a, double *af, size_t cap)
 {
     size_t k = 0;
@@ -323,6 +405,7 @@ int main(void)
         cmocka_unit_test(test_random_walk_gives_K),
         cmocka_unit_test(test_ramp_gives_R),
         cmocka_unit_test(test_stream_equals_batch),
+        cmocka_unit_test(test_fit_figures_and_bounds),
         cmocka_unit_test(test_tau_sets),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_edf_and_interval_shape),

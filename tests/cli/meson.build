@@ -21,3 +21,10 @@ test('cli-product', find_program('bash'),
 test('cli-live', find_program('bash'),
   args: [files('test-live.sh'), gyrf_exe, python3.full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
+test('cli-noise-real', python3,
+  args: [files('test-noise-real.py'), gyrf_exe, meson.project_source_root()],
+  protocol: 'tap', suite: 'cli', timeout: 300)
+# The ADIS16405 recordings are non-free: read from $GYRF_EXTRA_DATA, exit 77 (SKIP) without it.
+test('cli-noise-real-adis16405', python3,
+  args: [files('test-noise-real.py'), gyrf_exe, meson.project_source_root(), 'adis'],
+  suite: 'cli', timeout: 600)

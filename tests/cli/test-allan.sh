@@ -25,7 +25,7 @@ check "NBS14 10-point phase, --input angle, OADEV" \
     "abs(j['dev'][0]-91.22945)<=1e-4*91.22945 and abs(j['dev'][1]-85.95287)<=1e-4*85.95287" \
     "$nbs/nbs14_10point_phase.txt" --rate 1 --input angle --taus 1,2
 check "JSON fields and noise blocks" \
-    "all(k in j for k in ['statistic','n','rate_hz','units','taus','dev','ci_low','ci_high','edf','count','noise_type','noise']) and set(j['noise'])=={'fit','slopes'} and all(set(j['noise'][b][t])=={'value','unit','sigma'} for b in ['fit','slopes'] for t in 'QNBKR') and j['noise']['fit']['N']['unit']=='deg/sqrt(h)' and j['noise']['fit']['B']['unit']=='deg/h' and j['units']=='deg/s'" \
+    "all(k in j for k in ['statistic','n','rate_hz','units','taus','dev','ci_low','ci_high','edf','count','noise_type','noise']) and set(j['noise'])=={'fit','slopes','bias_instability','model_dev','goodness_of_fit'} and all(set(j['noise'][b][t])=={'value','unit','sigma','resolved','upper'} for b in ['fit','slopes'] for t in 'QNBKR') and set(j['noise']['bias_instability'])=={'value','unit','tau','ci_low','ci_high','resolved'} and len(j['noise']['model_dev'])==len(j['taus']) and set(j['noise']['goodness_of_fit'])=={'chi2_per_dof','dof','model_error','median_rel_error','worst_ratio','tau_min','tau_max'} and j['noise']['fit']['N']['unit']=='deg/sqrt(h)' and j['noise']['fit']['B']['unit']=='deg/h' and j['units']=='deg/s'" \
     "$nbs/nbs14_1000point_freq.txt" --rate 1 --units deg/s
 check "intervals bracket the deviation" \
     "all(l < d < h for l,d,h in zip(j['ci_low'],j['dev'],j['ci_high']))" "$nbs/nbs14_1000point_freq.txt" --rate 1

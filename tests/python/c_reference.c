@@ -1,5 +1,6 @@
 /* The C API's answer on the same input as the Python test, written bit for bit.
- *   c_reference allan IN OUT RATE           -> OUT: tau, dev, ci_low, ci_high (each n doubles)
+ *   c_reference allan IN OUT RATE           -> OUT: tau, dev, ci_low, ci_high, model_dev (each n doubles),
+ *                                              then N, B, K fit values, their bounds, BI, worst ratio
  *   c_reference filter IN OUT METHOD N SEED A1 A2 VAR_W VAR_V RATE -> OUT: drift (n doubles)
  * IN and OUT are raw native doubles. */
 #include <gyrf/gyrf.h>
@@ -32,13 +33,24 @@ int main(int argc, char **argv)
     if (argv[1][0] == 'a') {
         gyrf_allan *a = NULL;
         if (gyrf_allan_create(&a) != GYRF_OK || gyrf_allan_compute(a, x, n, atof(argv[4])) != GYRF_OK) return 1;
-        const gyrf_allan_array keys[4] = {GYRF_ALLAN_TAU, GYRF_ALLAN_DEV, GYRF_ALLAN_CI_LOW, GYRF_ALLAN_CI_HIGH};
+        const gyrf_allan_array keys[5] = {GYRF_ALLAN_TAU, GYRF_ALLAN_DEV, GYRF_ALLAN_CI_LOW, GYRF_ALLAN_CI_HIGH,
+                                          GYRF_ALLAN_MODEL_DEV};
         double buf[256];
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; k < 5; ++k) {
             size_t count = 0;
             if (gyrf_allan_get_array(a, keys[k], buf, 256, &count) != GYRF_OK) return 1;
             fwrite(buf, sizeof *buf, count, out);
         }
+        double tail[8];
+        for (int t = 0; t < 3; ++t) {
+            double sigma;
+            int resolved;
+            gyrf_allan_noise(a, GYRF_NOISE_FIT, (gyrf_noise_term)(GYRF_NOISE_N + t), &tail[t], &sigma);
+            gyrf_allan_noise_bound(a, (gyrf_noise_term)(GYRF_NOISE_N + t), &resolved, &tail[3 + t]);
+        }
+        gyrf_allan_fit_get(a, GYRF_FIT_BIAS_INSTABILITY, &tail[6]);
+        gyrf_allan_fit_get(a, GYRF_FIT_WORST_RATIO, &tail[7]);
+        fwrite(tail, sizeof *tail, 8, out);
         gyrf_allan_destroy(a);
     } else {
         if (argc < 12) return 2;

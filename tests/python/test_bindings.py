@@ -57,10 +57,18 @@ y = z + np.sqrt(0.5) * rng.standard_normal(n)
 
 # 1. Allan: the same doubles as the C API (tau, dev, CI bounds).
 r = gyrf.allan(y, rate=10.0)
-ref = c_api(y, "allan", 10.0, n_out=None).reshape(4, -1)
-ours = np.vstack([r.tau, r.dev, r.ci_low, r.ci_high])
+raw = c_api(y, "allan", 10.0, n_out=None)
+ref, tail = raw[:-8].reshape(5, -1), raw[-8:]
+ours = np.vstack([r.tau, r.dev, r.ci_low, r.ci_high, r.model_dev])
 rel = np.max(np.abs(ours - ref) / np.abs(ref))
-check(f"allan equals the C API ({ref.shape[1]} taus, max rel diff {rel:.1e} <= 1e-15)", rel <= 1e-15)
+check(f"allan equals the C API ({ref.shape[1]} taus, model curve too, max rel diff {rel:.1e} <= 1e-15)", rel <= 1e-15)
+mine = np.array([r.noise["N"][0], r.noise["B"][0], r.noise["K"][0], r.noise_bounds["N"][1], r.noise_bounds["B"][1],
+                 r.noise_bounds["K"][1], r.bias_instability["value"], r.fit["worst_ratio"]])
+check("allan noise terms, bounds, bias instability and fit figures equal the C API",
+      np.array_equal(np.isnan(mine), np.isnan(tail)) and np.allclose(mine[~np.isnan(mine)], tail[~np.isnan(tail)], rtol=0, atol=0))
+check("allan result fields", set(r.fit) == {"chi2_per_dof", "dof", "model_error", "median_rel_error", "worst_ratio",
+                                            "tau_min", "tau_max"} and set(r.bias_instability) == {"value", "tau", "ci_low",
+                                            "ci_high", "resolved"} and all(isinstance(b[0], bool) for b in r.noise_bounds.values()))
 
 # 2. Filters: bit-identical drift for the same seed, every method.
 for method in ("kf", "ukf", "pf", "rpf", "opf"):

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Coverage of the noise-term intervals of `gyrf allan` over many synthetic seeds.
 
-Usage: noise_coverage.py GYRF SEEDS [TAUS]   (Debian's python3 with numpy)
+Usage: noise_coverage.py GYRF SEEDS [TAUS [FIRST_SEED]]   (Debian's python3 with numpy)
 
 Builds the five-term gyro of tests/cli/test-noise-terms.py (closed-form
 generators, independent of libgyrf) for SEEDS seeds, fits it with `gyrf allan
@@ -24,12 +24,13 @@ nt = _util.module_from_spec(spec)
 spec.loader.exec_module(nt)
 
 gyrf, seeds = sys.argv[1], int(sys.argv[2])
+first = int(sys.argv[4]) if len(sys.argv) > 4 else 1000
 taus = sys.argv[3] if len(sys.argv) > 3 else "octave"
 z = {k: [] for k in nt.TRUTH}
 with tempfile.TemporaryDirectory() as tmp:
     path = f"{tmp}/gyro.txt"
     for s in range(seeds):
-        nt.gyro(1000 + s).tofile(path, sep="\n", format="%.17g")
+        nt.gyro(first + s).tofile(path, sep="\n", format="%.17g")
         out = subprocess.run([gyrf, "allan", path, "--rate", str(nt.RATE), "--taus", taus, "--json"],
                              capture_output=True, text=True, check=True).stdout
         fit = json.loads(out)["noise"]["fit"]

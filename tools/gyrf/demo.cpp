@@ -66,8 +66,13 @@ std::string bundled_recording()
 }
 
 struct AllanOut {
-    std::vector<double> tau, dev, lo, hi;
+    std::vector<double> tau, dev, lo, hi, model;
     double q = 0, q_s = NAN, n = 0, n_s = NAN, b = 0, b_s = NAN, k = 0, k_s = NAN;
+    bool n_resolved = false, b_resolved = false;
+    double n_upper = NAN, b_upper = NAN;
+    // Datasheet bias instability (floor / 0.664) and how well the fit follows the curve.
+    double bi = NAN, bi_tau = NAN, median_rel = NAN, worst = NAN;
+    bool bi_resolved = false;
 };
 
 std::vector<double> allan_array(gyrf_allan *a, gyrf_allan_array key)
@@ -99,6 +104,19 @@ AllanOut allan_of(const std::vector<double> &x, double rate)
     gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_N, &o.n, &o.n_s);
     gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_B, &o.b, &o.b_s);
     gyrf_allan_noise(a, GYRF_NOISE_FIT, GYRF_NOISE_K, &o.k, &o.k_s);
+    int res = 0;
+    gyrf_allan_noise_bound(a, GYRF_NOISE_N, &res, &o.n_upper);
+    o.n_resolved = res != 0;
+    gyrf_allan_noise_bound(a, GYRF_NOISE_B, &res, &o.b_upper);
+    o.b_resolved = res != 0;
+    o.model = allan_array(a, GYRF_ALLAN_MODEL_DEV);
+    double flag = 0;
+    gyrf_allan_fit_get(a, GYRF_FIT_BIAS_INSTABILITY, &o.bi);
+    gyrf_allan_fit_get(a, GYRF_FIT_BIAS_INSTABILITY_TAU, &o.bi_tau);
+    gyrf_allan_fit_get(a, GYRF_FIT_BIAS_INSTABILITY_RESOLVED, &flag);
+    o.bi_resolved = flag == 1.0;
+    gyrf_allan_fit_get(a, GYRF_FIT_MEDIAN_REL_ERROR, &o.median_rel);
+    gyrf_allan_fit_get(a, GYRF_FIT_WORST_RATIO, &o.worst);
     gyrf_allan_destroy(a);
     return o;
 }
@@ -236,13 +254,14 @@ int run_demo(const DemoOptions &o)
             c.dev = a.dev;
             c.lo = a.lo;
             c.hi = a.hi;
-            if (a.n > 2 * a.n_s) {
+            c.model = a.model;
+            if (a.n_resolved) {
                 c.terms[1] = a.n;
                 char buf[96];
                 std::snprintf(buf, sizeof buf, "%s: N = %.3g %s", label.c_str(), a.n * to_n, n_unit);
                 c.term_labels[1] = buf;
             }
-            if (a.b > 2 * a.b_s) {
+            if (a.b_resolved) {
                 c.terms[2] = a.b;
                 char buf[96];
                 std::snprintf(buf, sizeof buf, "%s: B = %.3g %s", label.c_str(), a.b * to_b, b_unit);
@@ -261,8 +280,14 @@ int run_demo(const DemoOptions &o)
     if (o.json) {
         using nlohmann::json;
         auto terms = [&](const AllanOut &a) {
-            return json{{"N", a.n * to_n}, {"N_sigma", a.n_s * to_n}, {"B", a.b * to_b},
-                        {"B_sigma", std::isfinite(a.b_s) ? json(a.b_s * to_b) : json(nullptr)},
+            auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+            return json{{"N", a.n * to_n}, {"N_sigma", num(a.n_s * to_n)}, {"N_resolved", a.n_resolved},
+                        {"N_upper", a.n_resolved ? json(nullptr) : num(a.n_upper * to_n)},
+                        {"B", a.b * to_b}, {"B_sigma", num(a.b_s * to_b)}, {"B_resolved", a.b_resolved},
+                        {"B_upper", a.b_resolved ? json(nullptr) : num(a.b_upper * to_b)},
+                        {"bias_instability", {{"value", num(a.bi * to_b)}, {"tau", num(a.bi_tau)},
+                                              {"resolved", a.bi_resolved}}},
+                        {"fit", {{"median_rel_error", num(a.median_rel)}, {"worst_ratio", num(a.worst)}}},
                         {"units", {{"N", n_unit}, {"B", b_unit}}}};
         };
         json filters = json::object();
@@ -290,14 +315,49 @@ int run_demo(const DemoOptions &o)
     std::printf("   var(w) = %.4g, var(v) = %.4g (%s)^2, Ljung-Box p = %.3g\n", model.q, model.r, unit.c_str(),
                 id_plot.lb_p);
     std::printf("\n2. Filters (%zu particles for PF, RPF, OPF), run over the whole record\n", o.particles);
+    // A term the record does not resolve is shown as its bound, never as "0 +- x".
+    auto shown = [](double v, double sigma, bool resolved, double upper, double f, bool with_sigma) {
+        char buf[64];
+        if (!resolved && std::isfinite(upper))
+            std::snprintf(buf, sizeof buf, "< %.3g", upper * f);
+        else if (with_sigma)
+            std::snprintf(buf, sizeof buf, "%.4g +- %.2g", v * f, sigma * f);
+        else
+            std::snprintf(buf, sizeof buf, "%.4g", v * f);
+        return std::string(buf);
+    };
     std::printf("   %-4s %12s %16s %16s\n", "", "ns/sample", "N of output", "B of output");
     for (const auto &r : runs)
-        std::printf("   %-4s %12.0f %16.4g %16.4g\n", gyrf_method_name(r.method),
-                    1e9 * r.seconds / static_cast<double>(n), r.allan.n * to_n, r.allan.b * to_b);
+        std::printf("   %-4s %12.0f %16s %16s\n", gyrf_method_name(r.method), 1e9 * r.seconds / static_cast<double>(n),
+                    shown(r.allan.n, r.allan.n_s, r.allan.n_resolved, r.allan.n_upper, to_n, false).c_str(),
+                    shown(r.allan.b, r.allan.b_s, r.allan.b_resolved, r.allan.b_upper, to_b, false).c_str());
     std::printf("\n3. Allan analysis (octave OADEV, IEEE 952 fit) of the raw output\n");
-    std::printf("   angle random walk N = %.4g +- %.2g %s\n", raw.n * to_n, raw.n_s * to_n, n_unit);
-    std::printf("   bias instability  B = %.4g +- %.2g %s\n", raw.b * to_b, raw.b_s * to_b, b_unit);
-    std::printf("   (the filters' outputs above: a drift estimate smooths the white part, so its N falls)\n");
+    std::printf("   angle random walk N = %s %s\n", shown(raw.n, raw.n_s, raw.n_resolved, raw.n_upper, to_n, true).c_str(),
+                n_unit);
+    std::printf("   bias instability  B %s %s%s\n",
+                raw.b_resolved ? ("= " + shown(raw.b, raw.b_s, true, NAN, to_b, true)).c_str()
+                               : shown(raw.b, raw.b_s, false, raw.b_upper, to_b, true).c_str(),
+                b_unit, raw.b_resolved ? "" : " (not resolved by this record)");
+    if (raw.bi_resolved)
+        std::printf("   bias instability, datasheet (floor / 0.664) = %.4g %s at tau = %.3g s\n", raw.bi * to_b, b_unit,
+                    raw.bi_tau);
+    else
+        std::printf("   bias instability, datasheet (floor / 0.664) < %.4g %s (no floor in this record)\n",
+                    raw.bi * to_b, b_unit);
+    std::printf("   fitted curve within %.1f %% of the measured one (median), worst %.2fx\n", 100.0 * raw.median_rel,
+                raw.worst);
+    // What the filters did to N, said from the numbers, not assumed.
+    double n_lo = INFINITY, n_hi = 0.0;
+    for (const auto &r : runs) {
+        n_lo = std::min(n_lo, r.allan.n);
+        n_hi = std::max(n_hi, r.allan.n);
+    }
+    if (raw.n > 0 && n_hi < raw.n)
+        std::printf("   (the filters' outputs above have N at %.2g-%.2g x the raw N: a drift estimate smooths the white part)\n",
+                    n_lo / raw.n, n_hi / raw.n);
+    else if (raw.n > 0)
+        std::printf("   (the filters' N ranges %.2g-%.2g x the raw N: not every filter lowered it)\n", n_lo / raw.n,
+                    n_hi / raw.n);
     if (!written.empty()) {
         std::printf("\nplots written to %s/: identify.png (residual ACF, roots), filter.png (RPF, first 30 s), "
                     "allan.png (raw, KF, RPF)\n",

@@ -41,6 +41,10 @@ _STATS = {"oadev": capi.GYRF_ALLAN_OADEV, "adev": capi.GYRF_ALLAN_ADEV, "mdev": 
           "totdev": capi.GYRF_ALLAN_TOTDEV}
 _TAUS = {"octave": capi.GYRF_ALLAN_TAUS_OCTAVE, "decade": capi.GYRF_ALLAN_TAUS_DECADE,
          "all": capi.GYRF_ALLAN_TAUS_ALL}
+_FIT_FIGURES = {"chi2_per_dof": capi.GYRF_FIT_CHI2_PER_DOF, "dof": capi.GYRF_FIT_DOF,
+                "model_error": capi.GYRF_FIT_MODEL_ERROR, "median_rel_error": capi.GYRF_FIT_MEDIAN_REL_ERROR,
+                "worst_ratio": capi.GYRF_FIT_WORST_RATIO, "tau_min": capi.GYRF_FIT_TAU_MIN,
+                "tau_max": capi.GYRF_FIT_TAU_MAX}
 _TERMS = {"Q": capi.GYRF_NOISE_Q, "N": capi.GYRF_NOISE_N, "B": capi.GYRF_NOISE_B,
           "K": capi.GYRF_NOISE_K, "R": capi.GYRF_NOISE_R}
 
@@ -237,9 +241,15 @@ class AllanResult:
     tau (s), dev (U/s; TDEV in U), ci_low, ci_high (confidence interval at
     ci_level), edf, count, alpha (noise type), m (averaging factors); skipped: the
     requested factors that did not fit. noise: {"Q", "N", "B", "K", "R"} -> (value,
-    sigma) from the generalised least-squares fit, in the rate's base units
+    sigma) from the weighted least-squares fit, in the rate's base units
     (Q in U*s, N in U*sqrt(s), B in U, K in U/sqrt(s), R in U/s);
-    noise_slopes: the same read off the slope asymptotes.
+    noise_slopes: the same read off the slope asymptotes. noise_bounds: term ->
+    (resolved, upper): whether the record resolves the fitted term, else an
+    upper bound on it (NaN when resolved). model_dev: the fitted curve at each
+    tau. bias_instability: the datasheet reading (floor of the curve / 0.664, U),
+    {"value", "tau", "ci_low", "ci_high", "resolved"}. fit: {"chi2_per_dof",
+    "dof", "model_error", "median_rel_error", "worst_ratio", "tau_min",
+    "tau_max"}: how well the fitted curve follows the data.
     """
     stat: str
     tau: np.ndarray
@@ -254,6 +264,10 @@ class AllanResult:
     noise: Dict[str, Tuple[float, float]]
     noise_slopes: Dict[str, Tuple[float, float]]
     ci_level: float
+    noise_bounds: Dict[str, Tuple[bool, float]]
+    model_dev: np.ndarray
+    bias_instability: Dict[str, float]
+    fit: Dict[str, float]
 
 
 def allan(x, rate, stat="oadev", taus="octave", input="rate", ci=0.683) -> AllanResult:
@@ -299,4 +313,12 @@ def allan(x, rate, stat="oadev", taus="octave", input="rate", ci=0.683) -> Allan
                        edf=arr(capi.GYRF_ALLAN_EDF), count=arr(capi.GYRF_ALLAN_COUNT),
                        alpha=arr(capi.GYRF_ALLAN_ALPHA), m=arr(capi.GYRF_ALLAN_AF),
                        skipped=arr(capi.GYRF_ALLAN_SKIPPED_AF), noise=terms(capi.GYRF_NOISE_FIT),
-                       noise_slopes=terms(capi.GYRF_NOISE_SLOPES), ci_level=ci)
+                       noise_slopes=terms(capi.GYRF_NOISE_SLOPES), ci_level=ci,
+                       noise_bounds={k: (bool(r), u) for k, t in _TERMS.items() for r, u in [h.noise_bound(t)]},
+                       model_dev=arr(capi.GYRF_ALLAN_MODEL_DEV),
+                       bias_instability={"value": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY),
+                                         "tau": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY_TAU),
+                                         "ci_low": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY_LOW),
+                                         "ci_high": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY_HIGH),
+                                         "resolved": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0},
+                       fit={name: h.fit_get(key) for name, key in _FIT_FIGURES.items()})

@@ -461,8 +461,12 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
     // intensity K^2 over a record of T s has variance 6 K^2 / (5 T) (from
     // Var = (12/T^3)^2 int int (s-T/2)(t-T/2) K^2 min(s,t) ds dt; checked by
     // simulation to 0.3 %). That much is added to R's variance.
-    if (record_s > 0 && std::isfinite(out.terms.sigma[3]) && std::isfinite(out.terms.sigma[4])) {
-        const double k_upper = out.terms.value[3] + out.terms.sigma[3];
+    // K as large as the record allows: value + sigma, or its bound where the
+    // fit held K at zero (the ramp then carries the walk's trend).
+    double k_upper = out.terms.value[3] + out.terms.sigma[3];
+    if (!(allowed & (1 << 3)) && std::isfinite(out.upper[3]))
+        k_upper = std::max(k_upper, out.upper[3]);
+    if (record_s > 0 && std::isfinite(k_upper) && std::isfinite(out.terms.sigma[4])) {
         const double add = 1.2 * k_upper * k_upper / record_s;
         out.terms.sigma[4] = std::sqrt(out.terms.sigma[4] * out.terms.sigma[4] + add);
         sd2[4] = std::sqrt(sd2[4] * sd2[4] + 4.0 * wf.coef[4] * add + add * add);
