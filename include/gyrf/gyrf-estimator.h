@@ -56,7 +56,12 @@ typedef enum gyrf_param {
     GYRF_PARAM_ESS_THRESHOLD = 3, /* resample when ESS < threshold N, 0..1; default 0.5 (1 = every step) */
     GYRF_PARAM_UKF_ALPHA = 4,     /* sigma-point spread, (0, 1]; default 1e-3 */
     GYRF_PARAM_UKF_BETA = 5,      /* prior knowledge, >= 0; default 2 (Gaussian) */
-    GYRF_PARAM_UKF_KAPPA = 6      /* secondary scaling, >= 0; default 0 */
+    GYRF_PARAM_UKF_KAPPA = 6,     /* secondary scaling, >= 0; default 0 */
+    GYRF_PARAM_COLLAPSE_GUARD = 7 /* 1 (default): PF and RPF draw from the locally optimal proposal
+                                     while var_v < var_w (the likelihood sharper than the prior's
+                                     one-step predictive), which keeps the particle cloud from
+                                     collapsing; 0: the textbook SIR filter (the method paper's
+                                     PF). Since 0.3 */
 } gyrf_param;
 
 /* Estimate of one axis after the last sample. Size-versioned: set
@@ -66,12 +71,19 @@ typedef enum gyrf_param {
 typedef struct gyrf_state {
     size_t struct_size;
     double drift;          /* filtered drift z_k (unit of y) */
-    double drift_std;      /* its posterior standard deviation */
+    double drift_std;      /* its posterior standard deviation (particle methods: the weighted cloud's
+                              spread, the RPF's kernel included, never below the floor of collapsed_steps) */
     double compensated;    /* y_k - drift: the drift-compensated gyro output */
     double ess;            /* effective sample size before resampling (particle methods), else 0 */
     uint64_t resamples;    /* resampling steps so far (particle methods) */
     uint64_t samples;      /* samples pushed (prediction-only gap steps not counted) */
     uint64_t gap_steps;    /* prediction-only steps run for gaps in the time stamps */
+    /* Since 0.3 (struct_size tells whether the library filled them): */
+    uint64_t collapsed_steps;        /* particle methods: steps whose weighted cloud was under half the width
+                                        no posterior of the model goes below, sqrt(var_w var_v / (var_w + var_v))
+                                        (drift_std is never reported below that floor, so never 0) */
+    uint64_t guarded_steps;          /* PF/RPF: steps drawn from the locally optimal proposal by the
+                                        collapse guard (GYRF_PARAM_COLLAPSE_GUARD) */
 } gyrf_state;
 
 /* Create an estimator for `axes` axes (1..16) with method `method`, all of AR

@@ -144,6 +144,10 @@ extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key
                 invalid("ukf kappa must be >= 0");
             g->ukf.kappa = value;
             break;
+        case GYRF_PARAM_COLLAPSE_GUARD:
+            integer(0, 1, "collapse_guard");
+            g->particles.collapse_guard = value != 0.0;
+            break;
         default: invalid("unknown parameter key " + std::to_string(k));
         }
         // Every setting is baked into the filters: rebuild (a reset). On failure
@@ -264,6 +268,8 @@ extern "C" GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t ax
         s.resamples = f.resamples();
         s.samples = g->samples;
         s.gap_steps = g->gap_steps;
+        s.collapsed_steps = f.collapsed_steps();
+        s.guarded_steps = f.guarded_steps();
         const std::size_t n = out->struct_size < sizeof s ? out->struct_size : sizeof s;
         std::memcpy(out, &s, n);
         out->struct_size = n;

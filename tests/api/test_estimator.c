@@ -157,6 +157,80 @@ static void test_particle_filters_reach_kf_bound(void **state)
     }
 }
 
+/* RMSE and mean reported std of one filter over one record, sample by sample
+ * (gyrf_estimate after each push), and its degeneracy counters. */
+struct honesty {
+    double rmse, mean_std, min_std;
+    uint64_t collapsed, guarded;
+};
+static struct honesty run_honesty(gyrf_method m, double q, double r, size_t particles, const double *z,
+                                  const double *y, size_t n, int guard)
+{
+    gyrf_estimator *g = make(m, q, r, particles, 7.0);
+    if (m >= GYRF_METHOD_PF)
+        assert_int_equal(gyrf_set_param(g, GYRF_PARAM_COLLAPSE_GUARD, guard), GYRF_OK);
+    gyrf_state s;
+    s.struct_size = sizeof s;
+    struct honesty h = {0, 0, INFINITY, 0, 0};
+    for (size_t k = 0; k < n; ++k) {
+        assert_int_equal(gyrf_push_sample(g, (double)k / 10.0, &y[k]), GYRF_OK);
+        assert_int_equal(gyrf_estimate(g, 0, &s), GYRF_OK);
+        h.rmse += (s.drift - z[k]) * (s.drift - z[k]);
+        h.mean_std += s.drift_std;
+        h.min_std = fmin(h.min_std, s.drift_std);
+    }
+    h.rmse = sqrt(h.rmse / (double)n);
+    h.mean_std /= (double)n;
+    h.collapsed = s.collapsed_steps;
+    h.guarded = s.guarded_steps;
+    gyrf_destroy(g);
+    return h;
+}
+
+/* Particle filters never claim more than they know. On the linear-Gaussian
+ * AR(2) model with var(v)/var(w) from 1e-4 to 1e2, at N = 200 and 1000, PF,
+ * RPF and OPF stay within 1.10x of the exact KF's RMSE and their reported std,
+ * averaged over the run, within 20 % of the KF's posterior std (the KF is the
+ * reference: its formulas match statsmodels above). Their std is never 0. The
+ * collapse guard is what makes the PF and RPF hold at the peaked end: without
+ * it the textbook SIR filter reports a collapsed cloud there (counted). */
+static void test_particle_filters_honest_across_likelihoods(void **state)
+{
+    (void)state;
+    const size_t n = 3000;
+    const double ratios[7] = {1e-4, 1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2};
+    const size_t counts[2] = {200, 1000};
+    double *z = malloc(n * sizeof *z), *y = malloc(n * sizeof *y);
+    for (int i = 0; i < 7; ++i) {
+        const double q = 1.0, r = ratios[i] * q;
+        rng_state = 4242u + (uint64_t)i;
+        simulate(q, r, n, z, y);
+        const struct honesty kf = run_honesty(GYRF_METHOD_KF, q, r, 0, z, y, n, 1);
+        for (int c = 0; c < 2; ++c)
+            for (gyrf_method m = GYRF_METHOD_PF; m <= GYRF_METHOD_OPF; ++m) {
+                const struct honesty h = run_honesty(m, q, r, counts[c], z, y, n, 1);
+                printf("# var(v)/var(w) = %g, N = %zu, %s: RMSE %.3f x KF, mean std %.3f x KF, min std %.3g, "
+                       "collapsed %llu, guarded %llu\n",
+                       ratios[i], counts[c], m == GYRF_METHOD_PF ? "pf" : m == GYRF_METHOD_RPF ? "rpf" : "opf",
+                       h.rmse / kf.rmse, h.mean_std / kf.mean_std, h.min_std, (unsigned long long)h.collapsed,
+                       (unsigned long long)h.guarded);
+                assert_true(h.rmse <= 1.10 * kf.rmse);
+                assert_true(fabs(h.mean_std / kf.mean_std - 1.0) <= 0.20);
+                assert_true(h.min_std > 0.0);
+                assert_true(h.collapsed == 0);
+                assert_true(h.guarded == (m != GYRF_METHOD_OPF && r < q ? n : 0));
+            }
+        if (ratios[i] <= 1e-3) { /* the textbook SIR filter at the peaked end: collapse, counted */
+            const struct honesty sir = run_honesty(GYRF_METHOD_PF, q, r, 200, z, y, n, 0);
+            printf("# var(v)/var(w) = %g, N = 200, SIR without the guard: RMSE %.3f x KF, collapsed %llu of %zu\n",
+                   ratios[i], sir.rmse / kf.rmse, (unsigned long long)sir.collapsed, n);
+            assert_true(sir.collapsed > 0 && sir.min_std > 0.0 && sir.guarded == 0);
+        }
+    }
+    free(z);
+    free(y);
+}
+
 /* Same seed, same output bit for bit; another seed, another output. */
 static void test_determinism(void **state)
 {
@@ -307,6 +381,7 @@ int main(void)
         cmocka_unit_test(test_kf_matches_statsmodels),
         cmocka_unit_test(test_ukf_equals_kf),
         cmocka_unit_test(test_particle_filters_reach_kf_bound),
+        cmocka_unit_test(test_particle_filters_honest_across_likelihoods),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_dropout),
         cmocka_unit_test(test_three_axes),

@@ -37,6 +37,35 @@ if head -n 1 "$tmp/kf.csv" | grep -qx "t,measurement,estimate,std"; then ok "fil
 "$gyrf" filter "$fixtures/ar2_noise.csv" --column y --rate 10 --method rpf --particles 300 --seed 2 > "$tmp/rpf.csv" 2>"$tmp/err"
 if grep -q "model by ML: AR(" "$tmp/err" && [ "$(wc -l < "$tmp/rpf.csv")" -eq 5001 ]; then ok "filter: model identified by ML by default"; else not_ok "filter: model identified by ML by default" "$(cat "$tmp/err")"; fi
 
+# A peaked likelihood (the issue seen on ADIS16405 run 1 x: AR(3), var(w) 0.119, var(v) 3.7e-5):
+# the particle filters' std is never 0, stays near the KF's, and the counters are printed.
+"$gyrf" simulate --ar 0.17,-0.03,0.007 --q 0.119 --r 3.7e-5 --n 20000 --seed 3 > "$tmp/peak.csv"
+for m in kf pf rpf; do
+    "$gyrf" filter "$tmp/peak.csv" --column measurement --rate 100 --method $m --ar 0.17,-0.03,0.007 --q 0.119 --r 3.7e-5 \
+        --detrend none --json > "$tmp/peak_$m.json" 2>"$tmp/peak_$m.err"
+done
+if "$python" - "$tmp/peak_kf.json" "$tmp/peak_pf.json" "$tmp/peak_rpf.json" <<'PY'
+import json, sys
+kf, pf, rpf = (json.load(open(p))["axes"][0] for p in sys.argv[1:])
+mean = lambda v: sum(v) / len(v)
+for f in (pf, rpf):
+    assert min(f["std"]) > 0, "a std of 0"
+    assert abs(mean(f["std"]) / mean(kf["std"]) - 1) <= 0.2, (mean(f["std"]), mean(kf["std"]))
+    assert f["collapsed_steps"] == 0 and f["guarded_steps"] == 20000
+assert kf["collapsed_steps"] is None
+PY
+then ok "filter: peaked likelihood, PF/RPF std never 0 and near the KF's, counters in the JSON"; else not_ok "filter: peaked likelihood, PF/RPF std never 0 and near the KF's, counters in the JSON"; fi
+if grep -q "rpf: no collapse in 20000 steps; 20000 steps drawn from the locally optimal proposal" "$tmp/peak_rpf.err" &&
+   ! grep -q "collapse" "$tmp/peak_kf.err"; then ok "filter: counters printed for particle methods"; else not_ok "filter: counters printed for particle methods" "$(cat "$tmp/peak_rpf.err")"; fi
+"$gyrf" filter "$tmp/peak.csv" --column measurement --rate 100 --method pf --ar 0.17,-0.03,0.007 --q 0.119 --r 3.7e-5 \
+    --detrend none --particles 100 --no-collapse-guard > "$tmp/sir.csv" 2>"$tmp/sir.err"
+if grep -q "warning: measurement: pf: the particle cloud collapsed at [1-9][0-9]* of 20000 steps" "$tmp/sir.err" &&
+   awk -F, 'NR > 1 && $4 == 0 { bad = 1 } END { exit bad }' "$tmp/sir.csv"; then
+    ok "filter --no-collapse-guard: collapse warned, std never 0"
+else
+    not_ok "filter --no-collapse-guard: collapse warned, std never 0" "$(cat "$tmp/sir.err")"
+fi
+
 "$gyrf" mc --runs 4 --n 500 --particles 30,60 --methods kf,ukf,pf,rpf,opf --json --quiet > "$tmp/mc.json"
 if "$python" - "$tmp/mc.json" <<'PY'
 import json, sys

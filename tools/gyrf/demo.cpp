@@ -191,10 +191,12 @@ int run_demo(const DemoOptions &o)
         std::vector<double> est, sd;
         double seconds = 0.0;
         AllanOut allan;
+        std::uint64_t collapsed = 0, guarded = 0;
+        double mean_std = 0.0;
     };
     std::vector<Run> runs;
     for (gyrf_method m : {GYRF_METHOD_KF, GYRF_METHOD_UKF, GYRF_METHOD_PF, GYRF_METHOD_RPF, GYRF_METHOD_OPF})
-        runs.push_back({m, {}, {}, 0.0, {}});
+        runs.push_back({m, {}, {}, 0.0, {}, 0, 0, 0.0});
     Progress progress("demo", runs.size() + 1, o.quiet);
     const Model used{model.a, model.q, r_used};
     for (auto &r : runs) {
@@ -210,13 +212,17 @@ int run_demo(const DemoOptions &o)
             gyrf_estimate(e.g, 0, &s);
             r.est[k] = s.drift + mean;
             r.sd[k] = s.drift_std;
+            r.mean_std += s.drift_std / static_cast<double>(n);
         }
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.collapsed = s.collapsed_steps;
+        r.guarded = s.guarded_steps;
         r.allan = allan_of(r.est, rate);
         progress.advance();
     }
     // 3. Allan analysis of the raw output.
     const AllanOut raw = allan_of(series.values, rate);
+    const double kf_gain = used.r > 0 ? runs[0].sd.back() * runs[0].sd.back() / model.r : 1.0;
     progress.advance();
     progress.finish();
 
@@ -293,13 +299,16 @@ int run_demo(const DemoOptions &o)
         json filters = json::object();
         for (const auto &r : runs)
             filters[gyrf_method_name(r.method)] = {{"ns_per_sample", 1e9 * r.seconds / static_cast<double>(n)},
-                                                   {"allan", terms(r.allan)}};
+                                                   {"allan", terms(r.allan)},
+                                                   {"mean_std", r.mean_std},
+                                                   {"collapsed_steps", r.collapsed},
+                                                   {"guarded_steps", r.guarded}};
         json j = {{"file", file}, {"column", series.column}, {"n", n}, {"rate_hz", rate},
                   {"model", {{"order", model.a.size()}, {"coef", model.a}, {"noise_var", model.q},
                              {"measurement_var", model.r}, {"mean", mean},
                              {"ljung_box_p", std::isfinite(id_plot.lb_p) ? json(id_plot.lb_p) : json(nullptr)},
                              {"outliers", ar_value(ar, GYRF_AR_OUTLIER_COUNT)}, {"adf_p", ar_value(ar, GYRF_AR_ADF_P)}}},
-                  {"raw_allan", terms(raw)}, {"filters", filters}, {"plots", written}, {"seconds", total}};
+                  {"raw_allan", terms(raw)}, {"filters", filters}, {"kf_gain", kf_gain}, {"plots", written}, {"seconds", total}};
         std::cout << j.dump(2) << "\n";
         return 0;
     }
@@ -326,11 +335,25 @@ int run_demo(const DemoOptions &o)
             std::snprintf(buf, sizeof buf, "%.4g", v * f);
         return std::string(buf);
     };
-    std::printf("   %-4s %12s %16s %16s\n", "", "ns/sample", "N of output", "B of output");
-    for (const auto &r : runs)
-        std::printf("   %-4s %12.0f %16s %16s\n", gyrf_method_name(r.method), 1e9 * r.seconds / static_cast<double>(n),
+    std::printf("   %-4s %12s %16s %16s %12s %10s %10s\n", "", "ns/sample", "N of output", "B of output", "mean std",
+                "collapsed", "guarded");
+    for (const auto &r : runs) {
+        const bool particles = r.method >= GYRF_METHOD_PF;
+        std::printf("   %-4s %12.0f %16s %16s %12.4g %10s %10s\n", gyrf_method_name(r.method),
+                    1e9 * r.seconds / static_cast<double>(n),
                     shown(r.allan.n, r.allan.n_s, r.allan.n_resolved, r.allan.n_upper, to_n, false).c_str(),
-                    shown(r.allan.b, r.allan.b_s, r.allan.b_resolved, r.allan.b_upper, to_b, false).c_str());
+                    shown(r.allan.b, r.allan.b_s, r.allan.b_resolved, r.allan.b_upper, to_b, false).c_str(), r.mean_std,
+                    particles ? std::to_string(r.collapsed).c_str() : "-",
+                    particles ? std::to_string(r.guarded).c_str() : "-");
+    }
+    for (const auto &r : runs)
+        if (r.collapsed > 0)
+            std::printf("   warning: %s: the particle cloud collapsed at %llu of %zu steps (std reported at the floor)\n",
+                        gyrf_method_name(r.method), static_cast<unsigned long long>(r.collapsed), n);
+    // The KF in steady state: posterior variance P = K var(v), so the gain is P / var(v).
+    std::printf("   KF steady-state gain %.3g: each estimate moves %.0f %% of the way to the new sample, so the\n"
+                "   filtered output keeps the drift the model puts in z and drops the white part it puts in v\n",
+                kf_gain, 100.0 * kf_gain);
     std::printf("\n3. Allan analysis (octave OADEV, IEEE 952 fit) of the raw output\n");
     std::printf("   angle random walk N = %s %s\n", shown(raw.n, raw.n_s, raw.n_resolved, raw.n_upper, to_n, true).c_str(),
                 n_unit);

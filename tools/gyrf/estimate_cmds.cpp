@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cstddef>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -57,10 +58,27 @@ struct FilterOptions {
     double rate = 0.0, q = 0.0, r = -1.0, ess = 0.5;
     std::size_t particles = 200;
     std::uint64_t seed = 1;
-    bool json = false, quiet = false;
+    bool json = false, quiet = false, no_guard = false;
 };
 
 } // namespace
+
+void report_collapse(const std::string &label, gyrf_method method, const gyrf_state &s)
+{
+    if (method < GYRF_METHOD_PF || s.struct_size < offsetof(gyrf_state, guarded_steps) + sizeof s.guarded_steps)
+        return;
+    const std::uint64_t steps = s.samples + s.gap_steps;
+    if (s.collapsed_steps > 0)
+        std::cerr << "gyrf: warning: " << label << ": " << gyrf_method_name(method) << ": the particle cloud collapsed at "
+                  << s.collapsed_steps << " of " << steps
+                  << " steps (narrower than any posterior of the model: std reported at that floor)";
+    else
+        std::cerr << "gyrf: " << label << ": " << gyrf_method_name(method) << ": no collapse in " << steps << " steps";
+    if (s.guarded_steps > 0)
+        std::cerr << "; " << s.guarded_steps << " steps drawn from the locally optimal proposal (var_v < var_w: the "
+                  << "likelihood is sharper than the prior)";
+    std::cerr << "\n";
+}
 
 Model identify_filter_model(const std::string &file, const std::vector<double> &y, double rate, bool particles,
                             bool quiet)
@@ -101,6 +119,7 @@ struct FilteredAxis {
     Model model;
     double mean = 0.0;
     std::vector<double> t, y, estimate, sd;
+    std::uint64_t collapsed = 0, guarded = 0;
 };
 
 int run_filter(const FilterOptions &o)
@@ -116,6 +135,7 @@ int run_filter(const FilterOptions &o)
         throw CommandError{2, "--ar needs --q > 0 and --r >= 0"};
     const std::size_t n = rec.axes.front().values.size();
     std::vector<FilteredAxis> out(rec.axes.size());
+    std::vector<std::pair<std::string, gyrf_state>> pending_reports; // printed after the progress bar
     Progress progress("filter", n * rec.axes.size(), o.quiet);
     for (std::size_t ai = 0; ai < rec.axes.size(); ++ai) {
         const Series &series = rec.axes[ai];
@@ -137,7 +157,7 @@ int run_filter(const FilterOptions &o)
                 std::cerr << "gyrf: " << series.column << ": model by ML: AR(" << fa.model.a.size()
                           << ") var(w) = " << fa.model.q << ", var(v) = " << fa.model.r << "\n";
         }
-        Estimator est(method, fa.model, rate, o.particles, o.seed, kResamplers.at(o.resampler), o.ess);
+        Estimator est(method, fa.model, rate, o.particles, o.seed, kResamplers.at(o.resampler), o.ess, !o.no_guard);
         gyrf_state s;
         s.struct_size = sizeof s;
         fa.t.resize(n);
@@ -158,8 +178,13 @@ int run_filter(const FilterOptions &o)
             if ((k & 1023) == 1023)
                 progress.advance(1024);
         }
+        fa.collapsed = s.collapsed_steps;
+        fa.guarded = s.guarded_steps;
+        pending_reports.push_back({series.column, s});
     }
     progress.finish();
+    for (const auto &r : pending_reports)
+        report_collapse(r.first, method, r.second);
     const bool multi = out.size() > 1;
     if (o.json) {
         nlohmann::json axes = nlohmann::json::array();
@@ -170,10 +195,12 @@ int run_filter(const FilterOptions &o)
                             {"t", fa.t},
                             {"measurement", fa.y},
                             {"estimate", fa.estimate},
-                            {"std", fa.sd}});
+                            {"std", fa.sd},
+                            {"collapsed_steps", method >= GYRF_METHOD_PF ? nlohmann::json(fa.collapsed) : nlohmann::json(nullptr)},
+                            {"guarded_steps", method >= GYRF_METHOD_PF ? nlohmann::json(fa.guarded) : nlohmann::json(nullptr)}});
         nlohmann::json j = {{"file", o.file}, {"method", o.method}, {"rate_hz", rate}, {"n", n},
                             {"particles", method >= GYRF_METHOD_PF ? nlohmann::json(o.particles) : nlohmann::json(nullptr)},
-                            {"seed", o.seed}, {"gaps", rec.gaps}, {"missing_samples", rec.missing_samples}, {"axes", axes}};
+                            {"seed", o.seed}, {"collapse_guard", !o.no_guard}, {"gaps", rec.gaps}, {"missing_samples", rec.missing_samples}, {"axes", axes}};
         std::cout << j.dump(2) << "\n";
     } else {
         std::printf("t");
@@ -209,7 +236,7 @@ struct McOptions {
     double q = 45.0, r = 0.3, rate = 10.0;
     std::size_t n = 5000, runs = 100;
     std::uint64_t seed = 1;
-    bool same_data = false, json = false, quiet = false;
+    bool same_data = false, json = false, quiet = false, no_guard = false;
 };
 
 int run_mc(const McOptions &o)
@@ -261,7 +288,7 @@ int run_mc(const McOptions &o)
                 simulate(m, o.n, o.same_data ? o.seed : o.seed * 1000003ull + run, z, y);
                 for (std::size_t c = 0; c < cases.size(); ++c) {
                     Estimator e(cases[c].method, m, o.rate, cases[c].particles,
-                                o.seed * 7919ull + run * 131ull + c + 1, GYRF_RESAMPLE_SYSTEMATIC, 0.5);
+                                o.seed * 7919ull + run * 131ull + c + 1, GYRF_RESAMPLE_SYSTEMATIC, 0.5, !o.no_guard);
                     const auto t0 = std::chrono::steady_clock::now();
                     gyrf_push_block(e.g, y.data(), o.n, est.data());
                     secs[run * cases.size() + c] =
@@ -317,7 +344,7 @@ int run_mc(const McOptions &o)
         j["seconds"] = seconds;
         j["settings"] = {{"ar", m.a}, {"q", o.q}, {"r", o.r}, {"n", o.n}, {"runs", o.runs}, {"rate_hz", o.rate},
                          {"seed", o.seed}, {"same_data", o.same_data}, {"particles", counts},
-                         {"resampler", "systematic"}, {"ess_threshold", 0.5}};
+                         {"resampler", "systematic"}, {"ess_threshold", 0.5}, {"collapse_guard", !o.no_guard}};
         std::cout << j.dump(2) << "\n";
     } else {
         std::printf("RMSE over %zu runs x %zu samples (eq. 14), var(w) = %g, var(v) = %g\n", o.runs, o.n, o.q, o.r);
@@ -366,6 +393,8 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
         cmd->add_option("--plot", o->plot, "Write measurement, estimate and +-2 sigma band to FILE.png|.svg|.pdf");
         cmd->add_flag("--json", o->json, "Print one JSON object (per axis: t, measurement, estimate, std) instead of CSV");
         cmd->add_flag("--quiet", o->quiet, "No progress bar or model message on stderr");
+        cmd->add_flag("--no-collapse-guard", o->no_guard,
+                      "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior");
         cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_filter(*o); }); });
     }
     {
@@ -381,6 +410,8 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
         cmd->add_option("--rate", o->rate, "sample rate in Hz (default 10)")->check(CLI::PositiveNumber);
         cmd->add_option("--seed", o->seed, "random seed (default 1)");
         cmd->add_flag("--same-data", o->same_data, "one truth/measurement sequence for every run (filters reseeded)");
+        cmd->add_flag("--no-collapse-guard", o->no_guard,
+                      "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior (the paper's PF)");
         cmd->add_flag("--json", o->json, "Print one JSON object");
         cmd->add_flag("--quiet", o->quiet, "No progress bar");
         cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_mc(*o); }); });

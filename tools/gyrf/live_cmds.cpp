@@ -283,6 +283,7 @@ int run_live(const LiveOptions &o)
     gyrf_state s;
     s.struct_size = sizeof s;
     std::size_t k_out = 0;
+    std::vector<bool> warned(axes, false);
     auto filter_block = [&](const std::vector<double> &tb, const std::vector<double> &vb) {
         for (std::size_t k = 0; k < tb.size(); ++k) {
             const bool print = (k_out++ % o.every) == 0;
@@ -293,6 +294,12 @@ int run_live(const LiveOptions &o)
                 if (gyrf_push_sample(est[a]->g, tb[k], &y) != GYRF_OK)
                     continue; // a repeated time stamp: the sample is skipped (the C API says why)
                 gyrf_estimate(est[a]->g, 0, &s);
+                if (s.collapsed_steps > 0 && !warned[a]) { // once per axis as it happens; the totals at the end
+                    warned[a] = true;
+                    std::fflush(stdout);
+                    std::cerr << "gyrf: warning: axis " << a << ": the particle cloud collapsed at t = " << tb[k]
+                              << " s (std reported at the model's posterior floor)\n";
+                }
                 if (print)
                     std::printf(",%.9g,%.9g,%.4g", vb[k * axes + a], s.drift + mean[a], s.drift_std);
             }
@@ -310,6 +317,10 @@ int run_live(const LiveOptions &o)
     }
     while (!g_stop && src.read(t, v))
         filter_block(t, v);
+    std::fflush(stdout);
+    for (std::size_t a = 0; a < axes; ++a)
+        if (gyrf_estimate(est[a]->g, 0, &s) == GYRF_OK)
+            report_collapse("axis " + std::to_string(a), method, s);
     return 0;
 }
 

@@ -108,8 +108,9 @@ int run_paper(const PaperOptions &o)
                 simulate(model, o.n, o.seed * 1000003ull + run, z, y);
                 raw_terms[run] = allan_terms(y, o.rate);
                 for (std::size_t c = 0; c < nc; ++c) {
+                    // The paper's PF and RPF are the textbook ones: no collapse guard.
                     Estimator e(cases[c].method, model, o.rate, cases[c].particles,
-                                o.seed * 7919ull + run * 131ull + c + 1, GYRF_RESAMPLE_SYSTEMATIC, 0.5);
+                                o.seed * 7919ull + run * 131ull + c + 1, GYRF_RESAMPLE_SYSTEMATIC, 0.5, false);
                     if (gyrf_push_block(e.g, y.data(), o.n, est.data()) != GYRF_OK)
                         throw CommandError{1, gyrf_last_error(e.g)};
                     double s = 0.0;

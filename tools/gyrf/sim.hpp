@@ -89,10 +89,14 @@ inline gyrf_method method_of(const std::string &name)
     return m;
 }
 
+// One line on stderr for a particle filter's degeneracy counters, a warning
+// when the cloud collapsed (its std was floored). Nothing for KF/UKF.
+void report_collapse(const std::string &label, gyrf_method method, const gyrf_state &s);
+
 struct Estimator {
     gyrf_estimator *g = nullptr;
     Estimator(gyrf_method method, const Model &m, double rate, std::size_t particles, std::uint64_t seed,
-              int resampler, double ess)
+              int resampler, double ess, bool collapse_guard = true)
     {
         const gyrf_status st = gyrf_create(&g, method, 1, m.a.data(), m.a.size(), &m.q, &m.r, rate, 0);
         if (st != GYRF_OK)
@@ -103,6 +107,7 @@ struct Estimator {
             set(GYRF_PARAM_SEED, static_cast<double>(seed % 9007199254740993ull));
             set(GYRF_PARAM_RESAMPLER, resampler);
             set(GYRF_PARAM_ESS_THRESHOLD, ess);
+            set(GYRF_PARAM_COLLAPSE_GUARD, collapse_guard ? 1.0 : 0.0);
         }
     }
     ~Estimator() { gyrf_destroy(g); }

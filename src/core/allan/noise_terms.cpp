@@ -73,36 +73,54 @@ SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, in
 }
 
 // Correlation of overlapping Allan-variance estimates one octave apart, by
-// dominant power-law noise alpha (PSD of the rate ~ f^alpha): measured here on
-// 400 realisations of 2^14 samples per type (Kasdin-Walter generated; octave
-// m = 1..4096): white PM 0.42, flicker PM 0.42, white FM 0.55, flicker FM 0.67,
-// random-walk FM 0.88. Estimates share data, so they are far from independent;
-// the long-tau points of a random walk most of all.
+// dominant power-law noise alpha (PSD of the rate ~ f^alpha), measured on 400
+// realisations of 2^14 samples per type (octave m = 1..1024): white PM 0.40,
+// flicker PM 0.42, white FM 0.53, flicker FM 0.64, random-walk FM 0.86.
 double octave_correlation(double alpha)
 {
     if (!std::isfinite(alpha))
-        return 0.55;
-    const double table[5] = {0.88, 0.67, 0.55, 0.42, 0.42}; // alpha -2 .. 2
+        return 0.53;
+    const double table[5] = {0.86, 0.64, 0.53, 0.42, 0.40}; // alpha -2 .. 2
     const double a = std::min(2.0, std::max(-2.0, alpha)) + 2.0;
     const int i = std::min(3, static_cast<int>(a));
     return table[i] + (a - i) * (table[i + 1] - table[i]);
 }
 
-// Correlation matrix of the estimates: exp(-|u_i - u_j|) on a warped axis u
-// whose step between neighbouring taus is -ln(rho) per octave spanned (rho of
-// the two points averaged). An exponential kernel on any monotone axis is
-// positive definite, so the matrix always factors; with constant rho it gives
-// rho^(octaves apart), which matches the measured lag-2 correlations to ~0.1.
-Eigen::MatrixXd estimate_correlation(const std::vector<double> &log2_tau, const std::vector<double> &rate)
+// The Matern-3/2 distance d with (1 + d) exp(-d) = rho: the step per octave
+// of the warped axis below (bisection; rho in (0, 1)).
+double matern_step(double rho)
+{
+    double lo = 0.0, hi = 50.0;
+    for (int it = 0; it < 100; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        ((1.0 + mid) * std::exp(-mid) > rho ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+// Correlation matrix of the estimates: the Matern-3/2 kernel (1 + d) exp(-d)
+// of the distance d = |u_i - u_j| on a warped axis u whose step between
+// neighbouring taus is matern_step(rho) per octave spanned. The same
+// simulation gave, 1 / 2 / 3 octaves apart, white FM 0.53 / 0.19 / 0.07,
+// flicker FM 0.64 / 0.25 / 0.07, random-walk FM 0.86 / 0.65 / 0.48; the
+// kernel gives 0.53 / 0.17 / 0.05, 0.64 / 0.29 / 0.11, 0.86 / 0.63 / 0.42,
+// where an exponential rho^octaves (used before) overstates the white-FM
+// correlations two and three octaves apart by 1.5-2x and with them the
+// uncertainty of N (its intervals covered the truth 82 % of the time instead
+// of 68 %). Any PD kernel of the distance on a monotone axis is PD, so the
+// matrix always factors.
+Eigen::MatrixXd estimate_correlation(const std::vector<double> &log2_tau, const std::vector<double> &step)
 {
     const auto n = static_cast<Eigen::Index>(log2_tau.size());
     std::vector<double> u(log2_tau.size(), 0.0);
     for (std::size_t i = 1; i < u.size(); ++i)
-        u[i] = u[i - 1] + 0.5 * (rate[i] + rate[i - 1]) * std::abs(log2_tau[i] - log2_tau[i - 1]);
+        u[i] = u[i - 1] + 0.5 * (step[i] + step[i - 1]) * std::abs(log2_tau[i] - log2_tau[i - 1]);
     Eigen::MatrixXd C(n, n);
     for (Eigen::Index i = 0; i < n; ++i)
-        for (Eigen::Index j = 0; j < n; ++j)
-            C(i, j) = std::exp(-std::abs(u[static_cast<std::size_t>(i)] - u[static_cast<std::size_t>(j)]));
+        for (Eigen::Index j = 0; j < n; ++j) {
+            const double d = std::abs(u[static_cast<std::size_t>(i)] - u[static_cast<std::size_t>(j)]);
+            C(i, j) = (1.0 + d) * std::exp(-d);
+        }
     return C;
 }
 } // namespace
@@ -324,7 +342,7 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
         v[r] = dev[i] * dev[i];
         e[r] = e_all[q];
         log2_tau.push_back(std::log2(tau[i]));
-        decorrelation.push_back(-std::log(octave_correlation(i < alpha.size() ? alpha[i] : kNaN)));
+        decorrelation.push_back(matern_step(octave_correlation(i < alpha.size() ? alpha[i] : kNaN)));
     }
     out.tau_min = t_all[rows_of.front()];
     out.tau_max = t_all[rows_of.back()];

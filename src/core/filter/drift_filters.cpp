@@ -280,6 +280,14 @@ public:
         L0_ = P0.llt().matrixL();
         h_ = epanechnikov_bandwidth(static_cast<int>(p_), N_);
         sq_w_ = std::sqrt(m.var_w);
+        // No posterior of z_k can be narrower than z_k's given x_{k-1} exactly
+        // and y_k: var = q r / (q + r) (law of total variance). A cloud below it
+        // has collapsed.
+        floor_sd_ = std::sqrt(m.var_w * m.var_v / (m.var_w + m.var_v));
+        // The RPF's posterior is the kernel-smoothed cloud: its variance adds
+        // the kernel's, h^2 S / (n + 4) (Epanechnikov on the unit ball).
+        kernel_factor_ = method == FilterMethod::rpf ? std::sqrt(1.0 + h_ * h_ / (static_cast<double>(p_) + 4.0)) : 1.0;
+        optimal_ = method == FilterMethod::opf || (s.collapse_guard && m.var_v < m.var_w);
         reset();
     }
     void reset() override
@@ -293,7 +301,7 @@ public:
         }
         std::fill(logw_.begin(), logw_.end(), 0.0);
         normalise();
-        resamples_ = 0;
+        resamples_ = collapsed_ = guarded_ = 0;
     }
     void predict() override
     {
@@ -303,12 +311,15 @@ public:
             shift_in(x, z);
         }
         normalise();
+        count_collapse();
     }
     void step(double y) override
     {
         const double r = m_.var_v, q = m_.var_w;
         double mx = -std::numeric_limits<double>::infinity();
-        if (method_ == FilterMethod::opf) {
+        if (optimal_) {
+            if (method_ != FilterMethod::opf)
+                ++guarded_;
             // Locally optimal proposal p(x_k | x_{k-1}, y_k): z ~ N((mu r + y q)/(q + r), q r/(q + r)),
             // weight update p(y_k | x_{k-1}) = N(y; mu, q + r) (Doucet, Godsill & Andrieu 2000, sec. II.D).
             const double s = q + r, sd = std::sqrt(q * r / s), inv2s = 0.5 / s;
@@ -332,13 +343,24 @@ public:
             }
         }
         normalise(mx);
+        count_collapse();
         if (ess_ < s_.ess_threshold * static_cast<double>(N_) || s_.ess_threshold >= 1.0)
             resample_step();
     }
     double mean() const override { return mean_; }
-    double stddev() const override { return sd_; }
+    // The weighted cloud's spread (with the RPF's kernel), never below the
+    // floor no posterior of the model goes under.
+    double stddev() const override { return std::max(sd_ * kernel_factor_, floor_sd_); }
 
 private:
+    // Collapse: the cloud at under half the floor's width. (A healthy cloud
+    // of a model whose posterior sits at the floor, e.g. AR coefficients near
+    // 0, scatters around it by its Monte Carlo error.)
+    void count_collapse()
+    {
+        if (sd_ * kernel_factor_ < 0.5 * floor_sd_)
+            ++collapsed_;
+    }
     double dot(const double *x) const
     {
         double s = 0.0;
@@ -492,6 +514,8 @@ private:
     std::vector<std::size_t> anc_;
     Eigen::LLT<Eigen::MatrixXd> llt_;
     double h_ = 0, sq_w_ = 0, mean_ = 0, sd_ = 0, wsum_ = 1.0;
+    double floor_sd_ = 0, kernel_factor_ = 1.0;
+    bool optimal_ = false; // draw from the locally optimal proposal
 };
 
 } // namespace

@@ -27,6 +27,12 @@ struct ParticleSettings {
     std::size_t particles = 200;
     Resampler resampler = Resampler::systematic;
     double ess_threshold = 0.5;
+    // PF and RPF draw from the locally optimal proposal (exact for this model)
+    // while the likelihood is sharper than the prior's one-step predictive,
+    // var_v < var_w: the prior proposal then puts almost every particle where
+    // the likelihood is ~0 and the cloud collapses. Off: the textbook SIR
+    // filter (the method paper's "PF"), collapse and all.
+    bool collapse_guard = true;
 };
 
 struct UkfSettings {
@@ -43,10 +49,16 @@ public:
     virtual double stddev() const = 0;
     double ess() const { return ess_; }
     std::uint64_t resamples() const { return resamples_; }
+    // Steps whose weighted cloud was under half the width no posterior of this
+    // model goes below (collapse; the reported stddev never goes under that
+    // floor), and steps run with the locally optimal proposal by the guard.
+    std::uint64_t collapsed_steps() const { return collapsed_; }
+    std::uint64_t guarded_steps() const { return guarded_; }
 
 protected:
     double ess_ = 0.0;
     std::uint64_t resamples_ = 0;
+    std::uint64_t collapsed_ = 0, guarded_ = 0;
 };
 
 // Stationary prior covariance (Toeplitz of the autocovariances), or 1e6 var_w I
