@@ -145,7 +145,11 @@ exact ML (order by BIC up to 4) unless *--ar a1,a2,...* *--q* _VAR_W_ *--r*
 _VAR_V_ give it; *--particles* _N_, *--seed* _S_, *--resampler
 systematic|stratified|multinomial|residual*, *--ess-threshold* _F_;
 *--detrend mean|none*; *--quiet*. *--plot* draws measurement, estimate and the
-+-2 sigma band.
++-2 sigma band. Particle methods print on stderr how many steps the cloud
+collapsed (its std is then reported at the model's posterior floor, never 0) and
+how many the collapse guard drew from the locally optimal proposal (while var(v) <
+var(w)); *--no-collapse-guard* runs the textbook SIR proposal instead. The JSON
+carries both counters per axis.
 
 Example: *gyrf filter data.csv --column gx --method rpf --particles 500 --plot f.svg*
 
@@ -161,7 +165,8 @@ Example: *gyrf simulate --q 45 --r 0.3 --n 5000 > sim.csv*
 Monte Carlo RMSE (the paper's eq. 14) of the estimators: *--ar*, *--q*,
 *--r*, *--n*, *--runs*, *--particles 50,100,200*, *--methods
 kf,ukf,pf,rpf,opf*, *--rate*, *--seed*, *--same-data* (one sequence, filters
-reseeded), *--json*, *--quiet*. Runs use every core.
+reseeded), *--no-collapse-guard* (the textbook SIR and RPF, as the paper ran
+them), *--json*, *--quiet*. Runs use every core.
 
 Example: *gyrf mc --runs 100 --json*
 

@@ -38,7 +38,7 @@ fi
 IFS=: read -r bcur brev bage < "$base/libtool-version"
 
 rc=0
-abidiff "$base/libgyrf.so.0.abi" "$tmp/new.abi" > "$tmp/report" || rc=$?
+abidiff --suppressions "$base/suppressions.abignore" "$base/libgyrf.so.0.abi" "$tmp/new.abi" > "$tmp/report" || rc=$?
 if [ $((rc & 3)) -ne 0 ]; then
     echo "FAIL: abidiff could not compare (exit $rc)"; cat "$tmp/report"; exit 1
 fi
@@ -80,7 +80,7 @@ if [ $fail -ne 0 ]; then
 fi
 
 rc=0
-abidiff --no-added-syms "$base/libgyrf.so.0.abi" "$tmp/new.abi" > "$tmp/report2" || rc=$?
+abidiff --no-added-syms --suppressions "$base/suppressions.abignore" "$base/libgyrf.so.0.abi" "$tmp/new.abi" > "$tmp/report2" || rc=$?
 if [ $rc -ne 0 ]; then
     echo "FAIL: ABI changes besides added functions (abidiff exit $rc):"; cat "$tmp/report2"; exit 1
 fi

@@ -376,10 +376,12 @@ int run_demo(const DemoOptions &o)
         n_hi = std::max(n_hi, r.allan.n);
     }
     if (raw.n > 0 && n_hi < raw.n)
-        std::printf("   (the filters' outputs above have N at %.2g-%.2g x the raw N: a drift estimate smooths the white part)\n",
-                    n_lo / raw.n, n_hi / raw.n);
+        std::printf("   the filters' outputs have N at %.3g-%.3g x the raw N: a drift estimate passes on only part of\n"
+                    "   the white noise (KF gain %.3g); that is smoothing, not a better gyro: characterise the\n"
+                    "   gyro by the raw curve\n",
+                    n_lo / raw.n, n_hi / raw.n, kf_gain);
     else if (raw.n > 0)
-        std::printf("   (the filters' N ranges %.2g-%.2g x the raw N: not every filter lowered it)\n", n_lo / raw.n,
+        std::printf("   the filters' outputs have N at %.3g-%.3g x the raw N: not every filter lowered it\n", n_lo / raw.n,
                     n_hi / raw.n);
     if (!written.empty()) {
         std::printf("\nplots written to %s/: identify.png (residual ACF, roots), filter.png (RPF, first 30 s), "
