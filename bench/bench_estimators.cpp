@@ -35,15 +35,24 @@ std::vector<double> measurements()
     return y;
 }
 
-void BM_filter(benchmark::State &state, gyrf_method method)
+// The filter on the peaked setting (var(w) 45, var(v) 0.3: the collapse guard
+// draws PF/RPF from the locally optimal proposal), the same with the guard
+// off (the textbook SIR/RPF), or a benign one (var(v) = var(w) = 1: no guard).
+enum class Setting { peaked, peaked_sir, benign };
+
+void BM_filter(benchmark::State &state, gyrf_method method, Setting setting = Setting::peaked)
 {
     const auto N = static_cast<std::size_t>(state.range(0));
     const std::vector<double> y = measurements();
     std::vector<double> out(kSteps);
     gyrf_estimator *g = nullptr;
-    gyrf_create(&g, method, 1, kA, 2, &kQ, &kR, 10.0, 0);
+    const double one = 1.0;
+    const bool benign = setting == Setting::benign;
+    gyrf_create(&g, method, 1, kA, 2, benign ? &one : &kQ, benign ? &one : &kR, 10.0, 0);
     if (method >= GYRF_METHOD_PF)
         gyrf_set_param(g, GYRF_PARAM_PARTICLES, static_cast<double>(N));
+    if (method >= GYRF_METHOD_PF && setting == Setting::peaked_sir)
+        gyrf_set_param(g, GYRF_PARAM_COLLAPSE_GUARD, 0.0);
     for (auto _ : state) {
         gyrf_reset(g);
         gyrf_push_block(g, y.data(), kSteps, out.data());
@@ -136,6 +145,10 @@ BENCHMARK_CAPTURE(BM_filter, ukf, GYRF_METHOD_UKF)->Arg(1);
 BENCHMARK_CAPTURE(BM_filter, pf, GYRF_METHOD_PF)->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(BM_filter, rpf, GYRF_METHOD_RPF)->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK_CAPTURE(BM_filter, opf, GYRF_METHOD_OPF)->Arg(100)->Arg(1000)->Arg(10000);
+BENCHMARK_CAPTURE(BM_filter, pf_sir, GYRF_METHOD_PF, Setting::peaked_sir)->Arg(100)->Arg(1000)->Arg(10000);
+BENCHMARK_CAPTURE(BM_filter, rpf_sir, GYRF_METHOD_RPF, Setting::peaked_sir)->Arg(100)->Arg(1000)->Arg(10000);
+BENCHMARK_CAPTURE(BM_filter, pf_benign, GYRF_METHOD_PF, Setting::benign)->Arg(100)->Arg(1000)->Arg(10000);
+BENCHMARK_CAPTURE(BM_filter, rpf_benign, GYRF_METHOD_RPF, Setting::benign)->Arg(100)->Arg(1000)->Arg(10000);
 BENCHMARK(BM_minimal_sir)->Arg(100)->Arg(1000)->Arg(10000);
 
 BENCHMARK_MAIN();

@@ -212,7 +212,9 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
             fit_edf.push_back(edf);
             fit_alpha.push_back(alpha);
         }
-        r->fit = core::fit_noise_model(r->tau, r->dev, fit_edf, fit_alpha, r->lo, r->hi, static_cast<double>(N - 1) * tau0);
+        const core::EdfOf edf_of = [&](int alpha, std::size_t i) { return core::equivalent_dof(stat, alpha, factors[i], N); };
+        r->fit = core::fit_noise_model(r->tau, r->dev, fit_edf, fit_alpha, r->lo, r->hi, static_cast<double>(N - 1) * tau0,
+                                       edf_of);
         r->slopes = core::slope_noise_terms(r->tau, r->dev, r->lo, r->hi);
         a->result = std::move(r);
     });
@@ -447,8 +449,11 @@ extern "C" GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_strea
             r->hi.push_back(ch);
             r->simple.push_back(r->dev[i] / std::sqrt(r->count[i]));
         }
+        const core::EdfOf edf_of = [&](int alpha, std::size_t i) {
+            return core::equivalent_dof(core::AllanStat::oadev, alpha, static_cast<std::size_t>(r->af[i]), N);
+        };
         r->fit = core::fit_noise_model(r->tau, r->dev, r->edf, fit_alpha, r->lo, r->hi,
-                                       static_cast<double>(N - 1) * tau0);
+                                       static_cast<double>(N - 1) * tau0, edf_of);
         r->slopes = core::slope_noise_terms(r->tau, r->dev, r->lo, r->hi);
         a->result = std::move(r);
     });

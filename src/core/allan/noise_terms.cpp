@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 namespace gyrf::core {
@@ -293,7 +294,7 @@ BiasInstability bias_instability_from_floor(const std::vector<double> &tau, cons
 NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<double> &dev,
                          const std::vector<double> &edf, const std::vector<double> &alpha,
                          const std::vector<double> &ci_low, const std::vector<double> &ci_high,
-                         double record_s)
+                         double record_s, const EdfOf &edf_of)
 {
     NoiseFit out;
     out.terms.sigma.fill(kNaN);
@@ -425,14 +426,54 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
     // bound from the fit that still had it free) and is refitted as zero, so
     // that it neither bends the curve where it was not fitted (a small
     // quantization term extrapolated below the fitted taus) nor borrows from
-    // the others; repeated until every remaining term dominates somewhere. A
-    // term that shapes the curve but whose interval includes 0 stays in the
-    // curve and is still reported as unresolved, with its bound.
+    // the others; then, one at a time, an unresolved term the data do not
+    // need. A term that shapes the curve (removing it costs chi^2 >= 4) but
+    // whose interval includes 0 stays in the curve and is still reported as
+    // unresolved, with its bound.
     int allowed = (1 << kTerms) - 1;
     double eps = 0.0;
     WeightedFit wf = fit_terms(allowed, eps);
     if (wf.fit.set == 0)
         return out;
+    if (edf_of) {
+        // Each point's EDF from the mixture the model puts there: Q is white
+        // PM (alpha 2), N white FM (0), B flicker FM (-1), K and R random-walk
+        // FM (-2); refitted twice (the shares barely move after the first).
+        const int term_alpha[kTerms] = {2, 0, -1, -2, -2};
+        std::vector<std::array<double, kTerms>> edf_k(static_cast<std::size_t>(rows));
+        for (Eigen::Index r = 0; r < rows; ++r)
+            for (int k = 0; k < kTerms; ++k) {
+                double d = kNaN;
+                try {
+                    d = edf_of(term_alpha[k], use[rows_of[static_cast<std::size_t>(r)]]);
+                } catch (const std::exception &) {
+                    d = kNaN;
+                }
+                edf_k[static_cast<std::size_t>(r)][k] = d;
+            }
+        for (int pass = 0; pass < 2; ++pass) {
+            for (Eigen::Index r = 0; r < rows; ++r) {
+                double total = 0.0, acc = 0.0;
+                bool ok = true;
+                for (int k = 0; k < kTerms; ++k)
+                    total += wf.coef[k] * X(r, k);
+                for (int k = 0; k < kTerms && ok; ++k) {
+                    const double share = total > 0 ? wf.coef[k] * X(r, k) / total : 0.0;
+                    if (share <= 0.0)
+                        continue;
+                    const double d = edf_k[static_cast<std::size_t>(r)][k];
+                    ok = std::isfinite(d) && d > 0;
+                    acc += share / std::sqrt(d);
+                }
+                if (ok && acc > 0)
+                    e[r] = 1.0 / (acc * acc);
+            }
+            const WeightedFit next = fit_terms(allowed, eps);
+            if (next.fit.set == 0)
+                break;
+            wf = next;
+        }
+    }
     std::array<double, kTerms> sd2 = squared_sds(wf);
     for (int k = 0; k < kTerms; ++k)
         out.upper[k] = std::isfinite(sd2[k]) ? std::sqrt(wf.coef[k] + 2.0 * sd2[k]) : kNaN;
@@ -441,6 +482,23 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
         for (int k = 0; k < kTerms; ++k)
             if ((allowed & (1 << k)) && !dominates_some_tau(wf, k))
                 drop |= 1 << k;
+        if (drop == 0) {
+            // An unresolved term whose removal the data do not object to
+            // (chi^2 up by less than 4, about 2 sigma) goes too: left in, it
+            // trades off against the resolved terms and inflates their
+            // uncertainty (white noise alone: a B fitted to the last tau made
+            // N's intervals cover the truth 80 % of the time, not 68 %).
+            double best = 4.0;
+            for (int k = 0; k < kTerms; ++k) {
+                if (!(allowed & (1 << k)) || is_resolved(wf, sd2, k) || (allowed & ~(1 << k)) == 0)
+                    continue;
+                const WeightedFit alt = fit_diagonal(X, v, e, eps, allowed & ~(1 << k));
+                if (alt.fit.set != 0 && alt.chi2 - wf.chi2 < best) {
+                    best = alt.chi2 - wf.chi2;
+                    drop = 1 << k;
+                }
+            }
+        }
         if (drop == 0 || drop == allowed)
             break;
         for (int k = 0; k < kTerms; ++k)

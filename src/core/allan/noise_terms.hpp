@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace gyrf::core {
@@ -55,10 +56,17 @@ struct NoiseFit {
 // under the white-noise line (a sensor's own low-pass filter: the log-log
 // curve turns concave, which no sum of these power laws can do) are left out
 // of the fit. Inputs in increasing or any order; ci_low/ci_high may be NaN.
+// edf_of(alpha, i), when given, is the EDF of input point i for power-law noise
+// alpha: the fit then takes each point's variance from the noise mixture its own
+// model puts there (1/sqrt(edf) = sum_k f_k / sqrt(edf_k), f_k the share of term k
+// in the variance), not from the one integer noise type identified at that tau,
+// which at a tau shared by two terms understates the EDF (measured: N's 1-sigma
+// intervals covered the truth 81 % of the time instead of 68 %).
+using EdfOf = std::function<double(int alpha, std::size_t index)>;
 NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<double> &dev,
                          const std::vector<double> &edf, const std::vector<double> &alpha,
                          const std::vector<double> &ci_low, const std::vector<double> &ci_high,
-                         double record_s);
+                         double record_s, const EdfOf &edf_of = {});
 
 BiasInstability bias_instability_from_floor(const std::vector<double> &tau, const std::vector<double> &dev,
                                             const std::vector<double> &edf, const std::vector<double> &ci_low,
