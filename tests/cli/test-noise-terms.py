@@ -12,9 +12,9 @@ The series is built here, independently of libgyrf, from closed forms:
     so AVAR = 2 ln2 h_-1 = (2 ln2 / pi) B^2: exactly IEEE 952's B.
   rate random walk K: cumulative sum of white noise of sd K sqrt(tau0)
   rate ramp R: R t
-Each fitted term must lie within 3 of its stated 1-sigma uncertainties. (Over 20
-seeds of this recipe the z-scores had sd 0.7-1.3 per term and max |z| 2.7; see
-docs/allan.md.)
+Each fitted term must lie within 3 of its stated 1-sigma uncertainties. (Over 300
+seeds of this recipe, tests/studies/noise_coverage.py: z-score sd 0.89-1.03 per term;
+see docs/allan.md.)
 """
 import json
 import os
