@@ -217,8 +217,10 @@ void write_allan_plot(const std::string &file, const AllanPlot &p)
         line(log10_of(c.tau), log10_of(c.dev), strong(ci), 1, 2.0);
         entries.push_back({c.label + " " + p.stat, strong(ci), 1});
         if (!c.model.empty()) { // the whole fitted model: where it leaves the band, the fit is poor
-            line(log10_of(c.tau), log10_of(c.model), strong(ci), 6, 2.5);
-            entries.push_back({c.label + " fitted IEEE 952 model", strong(ci), 6});
+            // Black for a single curve, so it stands apart from the asymptotes in the curve's colour.
+            const int colour = p.curves.size() == 1 ? kInk : strong(ci);
+            line(log10_of(c.tau), log10_of(c.model), colour, 6, 2.5);
+            entries.push_back({c.label + " fitted IEEE 952 model (all terms)", colour, 6});
         }
         for (int k = 0; k < 5; ++k) {
             if (!(c.terms[static_cast<std::size_t>(k)] > 0.0))
