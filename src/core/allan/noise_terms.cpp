@@ -49,8 +49,13 @@ struct SubsetFit {
 };
 
 // Exact NNLS over five unknowns: the optimum is the unconstrained LS solution
-// of some active set, so solve all 31 and keep the best feasible one.
-SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, int allowed = (1 << kTerms) - 1)
+// of some active set, so solve all 31 and keep the best feasible one. Each
+// subset is screened on the 5 x 5 normal matrix of the column-scaled design
+// (a few hundred flops instead of a QR of the whole design: the fit calls this
+// hundreds of times), and the chosen one is solved again by QR for its exact
+// coefficients and residual. The full QR search is the fallback should the
+// two disagree on feasibility.
+SubsetFit nnls_by_qr(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, int allowed)
 {
     SubsetFit best;
     for (int set = 1; set < (1 << kTerms); ++set) {
@@ -71,6 +76,63 @@ SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, in
             best = {set, c, rss};
     }
     return best;
+}
+
+SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, int allowed = (1 << kTerms) - 1)
+{
+    const Eigen::Index p = A.cols();
+    Eigen::VectorXd scale(p);
+    for (Eigen::Index j = 0; j < p; ++j) {
+        const double norm = A.col(j).norm();
+        scale[j] = norm > 0 && std::isfinite(norm) ? 1.0 / norm : 0.0;
+    }
+    const Eigen::MatrixXd As = A * scale.asDiagonal();
+    const Eigen::MatrixXd G = As.transpose() * As;
+    const Eigen::VectorXd g = As.transpose() * b;
+    const double bb = b.squaredNorm();
+    int best_set = 0;
+    double best_rss = std::numeric_limits<double>::infinity();
+    for (int set = 1; set < (1 << kTerms); ++set) {
+        if (set & ~allowed)
+            continue;
+        const std::vector<int> cols = columns_of(set);
+        const auto k = static_cast<Eigen::Index>(cols.size());
+        if (k > A.rows())
+            continue;
+        Eigen::MatrixXd Gs(k, k);
+        Eigen::VectorXd gs(k);
+        bool usable = true;
+        for (Eigen::Index i = 0; i < k; ++i) {
+            usable = usable && scale[cols[static_cast<std::size_t>(i)]] > 0;
+            gs[i] = g[cols[static_cast<std::size_t>(i)]];
+            for (Eigen::Index j = 0; j < k; ++j)
+                Gs(i, j) = G(cols[static_cast<std::size_t>(i)], cols[static_cast<std::size_t>(j)]);
+        }
+        if (!usable)
+            continue;
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(Gs);
+        if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.rcond() > 1e-13))
+            continue;
+        const Eigen::VectorXd c = ldlt.solve(gs);
+        if ((c.array() < 0.0).any())
+            continue;
+        const double rss = bb - c.dot(gs);
+        if (rss < best_rss) {
+            best_rss = rss;
+            best_set = set;
+        }
+    }
+    if (best_set != 0) {
+        const std::vector<int> cols = columns_of(best_set);
+        const Eigen::MatrixXd Ac = select_columns(A, cols);
+        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ac);
+        if (qr.rank() == static_cast<Eigen::Index>(cols.size())) {
+            const Eigen::VectorXd c = qr.solve(b);
+            if (!(c.array() < 0.0).any())
+                return {best_set, c, (Ac * c - b).squaredNorm()};
+        }
+    }
+    return nnls_by_qr(A, b, allowed);
 }
 
 // Correlation of overlapping Allan-variance estimates one octave apart, by
@@ -196,7 +258,7 @@ WeightedFit fit_diagonal(const Eigen::MatrixXd &X, const Eigen::VectorXd &v, con
     const Eigen::Index rows = X.rows();
     WeightedFit out;
     Eigen::VectorXd model = v;
-    for (int pass = 0; pass < 30; ++pass) {
+    for (int pass = 0; pass < 12; ++pass) {
         Eigen::VectorXd w(rows), var(rows);
         for (Eigen::Index r = 0; r < rows; ++r) {
             const double m = std::max(model[r], 1e-300);
@@ -214,7 +276,7 @@ WeightedFit fit_diagonal(const Eigen::MatrixXd &X, const Eigen::VectorXd &v, con
             full[cols[j]] = next.c[static_cast<Eigen::Index>(j)];
         const Eigen::VectorXd next_model = X * full;
         const bool settled = pass > 0 && next.set == out.fit.set &&
-                             ((next_model - model).cwiseAbs().array() <= 1e-10 * model.array()).all();
+                             ((next_model - model).cwiseAbs().array() <= 1e-7 * model.array()).all();
         out.fit = next;
         out.coef = full;
         model = next_model;
@@ -367,7 +429,7 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
             hi *= 4.0;
             at_hi = fit_diagonal(X, v, e, hi, allowed);
         }
-        for (int it = 0; it < 50 && hi - lo > 1e-4 * hi; ++it) {
+        for (int it = 0; it < 40 && hi - lo > 2e-3 * hi; ++it) {
             const double mid = 0.5 * (lo + hi);
             const WeightedFit m = fit_diagonal(X, v, e, mid, allowed);
             (m.chi2 > dof_of(m) ? lo : hi) = mid;
@@ -438,20 +500,18 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
     if (edf_of) {
         // Each point's EDF from the mixture the model puts there: Q is white
         // PM (alpha 2), N white FM (0), B flicker FM (-1), K and R random-walk
-        // FM (-2); refitted twice (the shares barely move after the first).
+        // FM (-2); refitted once (the shares barely move after that).
         const int term_alpha[kTerms] = {2, 0, -1, -2, -2};
-        std::vector<std::array<double, kTerms>> edf_k(static_cast<std::size_t>(rows));
-        for (Eigen::Index r = 0; r < rows; ++r)
-            for (int k = 0; k < kTerms; ++k) {
-                double d = kNaN;
-                try {
-                    d = edf_of(term_alpha[k], use[rows_of[static_cast<std::size_t>(r)]]);
-                } catch (const std::exception &) {
-                    d = kNaN;
-                }
-                edf_k[static_cast<std::size_t>(r)][k] = d;
+        // Computed only for the terms present at a point (Greenhall's EDF is
+        // not cheap).
+        auto edf_k = [&](Eigen::Index r, int k) {
+            try {
+                return edf_of(term_alpha[k], use[rows_of[static_cast<std::size_t>(r)]]);
+            } catch (const std::exception &) {
+                return kNaN;
             }
-        for (int pass = 0; pass < 2; ++pass) {
+        };
+        for (int pass = 0; pass < 1; ++pass) {
             for (Eigen::Index r = 0; r < rows; ++r) {
                 double total = 0.0, acc = 0.0;
                 bool ok = true;
@@ -461,7 +521,7 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
                     const double share = total > 0 ? wf.coef[k] * X(r, k) / total : 0.0;
                     if (share <= 0.0)
                         continue;
-                    const double d = edf_k[static_cast<std::size_t>(r)][k];
+                    const double d = edf_k(r, k);
                     ok = std::isfinite(d) && d > 0;
                     acc += share / std::sqrt(d);
                 }
