@@ -314,6 +314,15 @@ BiasInstability bias_instability_from_floor(const std::vector<double> &tau, cons
     std::sort(pts.begin(), pts.end(), [&](std::size_t i, std::size_t j) { return tau[i] < tau[j]; });
     if (pts.empty())
         return out;
+    // The datasheet reading at point i: its deviation and interval / 0.664.
+    auto reading_at = [&](std::size_t i, bool resolved) {
+        out.value = dev[i] * scale;
+        out.tau = tau[i];
+        out.ci_low = ci_low[i] * scale;
+        out.ci_high = ci_high[i] * scale;
+        out.resolved = resolved;
+        return out;
+    };
     // The first interior point below its predecessor that is the lowest from
     // half its tau to four times it: the bottom of the bucket, not a wiggle
     // of a dense tau grid, and not a dip the long, noisy taus happen to take
@@ -332,25 +341,14 @@ BiasInstability bias_instability_from_floor(const std::vector<double> &tau, cons
             if (dev[j] < dev[i])
                 lowest = false;
         }
-        if (lowest && has_later) {
-            out.value = dev[i] * scale;
-            out.tau = tau[i];
-            out.ci_low = ci_low[i] * scale;
-            out.ci_high = ci_high[i] * scale;
-            out.resolved = true;
-            return out;
-        }
+        if (lowest && has_later)
+            return reading_at(i, true);
     }
     std::size_t imin = pts[0];
     for (std::size_t i : pts)
         if (dev[i] < dev[imin])
             imin = i;
-    out.value = dev[imin] * scale;
-    out.tau = tau[imin];
-    out.ci_low = ci_low[imin] * scale;
-    out.ci_high = ci_high[imin] * scale;
-    out.resolved = false;
-    return out;
+    return reading_at(imin, false);
 }
 
 NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<double> &dev,
