@@ -63,7 +63,9 @@ Options shared by *identify*, *allan* and *filter*:
 	Time stamps in seconds. The rate and the gaps come from a sample grid
 	fitted to the stamps: bursts of host stamps are not gaps, a hole after
 	which every sample is late is one. Gaps are counted and reported on
-	stderr (*filter* bridges them with prediction-only steps, *identify* and
+	stderr (*filter* bridges them with prediction-only steps, or, for a
+	gap longer than the model's memory, a restart from its stationary
+	prior; *identify* and
 	*allan* treat the samples as evenly spaced). Stamps going back, or not
 	following one rate, are an error naming the line.
 

@@ -77,13 +77,18 @@ typedef struct gyrf_state {
     double ess;            /* effective sample size before resampling (particle methods), else 0 */
     uint64_t resamples;    /* resampling steps so far (particle methods) */
     uint64_t samples;      /* samples pushed (prediction-only gap steps not counted) */
-    uint64_t gap_steps;    /* prediction-only steps run for gaps in the time stamps */
+    uint64_t gap_steps;    /* sample periods missing in the time stamps (bridged by prediction-only
+                              steps or a restart from the prior, see gyrf_push_sample) */
     /* Since 0.3 (struct_size tells whether the library filled them): */
     uint64_t collapsed_steps;        /* particle methods: steps whose weighted cloud was under half the width
                                         no posterior of the model goes below, sqrt(var_w var_v / (var_w + var_v))
                                         (drift_std is never reported below that floor, so never 0) */
     uint64_t guarded_steps;          /* PF/RPF: steps drawn from the locally optimal proposal by the
                                         collapse guard (GYRF_PARAM_COLLAPSE_GUARD) */
+    /* Since 0.4: */
+    uint64_t predicted_steps;        /* prediction-only steps run for gaps on this axis */
+    uint64_t prior_resets;           /* gaps past this axis's prior horizon, bridged by one restart
+                                        from the stationary prior instead of steps */
 } gyrf_state;
 
 /* Create an estimator for `axes` axes (1..16) with method `method`, all of AR
@@ -117,10 +122,18 @@ GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, si
 GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g);
 
 /* One sample of every axis, y[0..axes-1], taken at t_s seconds. Time stamps
- * must increase: a step of k sample periods (rounded; k >= 2) runs k - 1
- * prediction-only steps first (a dropout). A time stamp less than half a period
- * after the previous one, a non-finite t_s or y: GYRF_E_BAD_DATA, state
- * unchanged. The first sample's time stamp is free. RT-safe. Since 0.1. */
+ * must increase: a step of k sample periods (rounded; k >= 2) is a gap of
+ * k - 1 missing samples. Each axis bridges it with k - 1 prediction-only steps,
+ * or, when k - 1 reaches the axis's prior horizon H (the least power of two
+ * with ||F^H|| below 1e-9, F the companion matrix; such a prediction equals the
+ * stationary prior to that precision), with one restart from the stationary
+ * prior (counted in prior_resets). H is at most 2^20, so a gap costs at most
+ * 2^20 prediction steps per axis whatever its length. A model without a horizon
+ * (non-stationary, or memory longer than 2^20 steps) refuses a gap of more
+ * than 2^20 periods. Errors (GYRF_E_BAD_DATA, state unchanged): a time stamp
+ * less than half a period after the previous one, a step of more than 2^62
+ * periods, a gap too long for the model, a non-finite t_s or y. The first
+ * sample's time stamp is free. RT-safe. Since 0.1 (horizon since 0.4). */
 GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y);
 
 /* n uniformly spaced samples, y row-major n x axes; the first at the next

@@ -11,13 +11,21 @@
  *   serial:PATH                a serial port; options: baud=115200 (default),
  *                              proto=witmotion|vectornav|ascii (required),
  *                              for ascii sep=comma|tab|space|semicolon and
- *                              cols=X,Y,Z (0-based fields, default 0,1,2)
+ *                              cols=X,Y,Z (0-based fields, default 0,1,2),
+ *                              rate=HZ (the sender's rate, if known)
  * e.g. "iio:mpu6050?rate=200", "serial:/dev/ttyUSB0?baud=115200&proto=witmotion".
  *
  * Units: IIO gives rad/s (the kernel's unit: (raw + offset) x scale);
  * VectorNav rad/s; WitMotion deg/s; ASCII the sender's (gyrf_source_info
  * says which). Time stamps: IIO's timestamp channel (s), else sample count /
- * rate; serial: seconds since open on the host's monotonic clock at receipt.
+ * rate; serial: seconds since open on the host's monotonic clock, one stamp per
+ * sample: the last sample of a read at its arrival, each one before it a
+ * period earlier (rate=, else the rate measured from the arrivals so far);
+ * where that would reach back before the previous read's last stamp (rate not
+ * known yet, a burst after a stall), spread evenly between that stamp and the
+ * arrival. Stamps always increase. IIO devices open only as a character device
+ * (or a FIFO, which tests and simulators use); a _scale or _offset attribute
+ * that is not one finite number, a malformed _index, or buffer=0 is an error.
  *
  * Thread-safety: one reader thread per handle; different handles are
  * independent. Errors: gyrf_status, with gyrf_source_last_error() detail. */
@@ -43,7 +51,8 @@ typedef struct gyrf_source gyrf_source;
  * device without a buffer). On failure *out is NULL. Since 0.2. */
 GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri);
 
-/* The last gyrf_source_open() failure's message on this thread. Never NULL. Since 0.2. */
+/* The last gyrf_source_open() or gyrf_iio_list() failure's message on this thread. Never
+ * NULL. Since 0.2. */
 GYRF_API const char *gyrf_source_open_error(void);
 
 /* Axes per sample (3 for the serial protocols; the gyro's channels for IIO),
@@ -71,7 +80,8 @@ GYRF_API const char *gyrf_source_last_error(const gyrf_source *s);
 typedef struct gyrf_iio_info {
     size_t struct_size;
     char id[32];          /* "iio:device0" */
-    char name[64];        /* the driver's name, e.g. "mpu6050" */
+    char name[64];        /* the driver's name, e.g. "mpu6050"; one of 64 bytes or more is cut to
+                             60 and ends in "..." (open such a device by its number) */
     unsigned axes;        /* bit 0: x, bit 1: y, bit 2: z (in_anglvel_* present) */
     double rate_hz;       /* sampling_frequency, 0 if not exposed */
     char available[128];  /* sampling_frequency_available as listed, may be "" */
@@ -80,7 +90,8 @@ typedef struct gyrf_iio_info {
 /* The IIO devices with gyro channels under sysfs_root (NULL: /sys/bus/iio/
  * devices), in id order: up to capacity into out (each out[i].struct_size
  * set by the caller), *count the number found (two-call idiom: out may be
- * NULL). Errors: GYRF_E_INVALID_ARG. Thread-safe. Since 0.2. */
+ * NULL). Errors: GYRF_E_INVALID_ARG, GYRF_E_IO (sysfs_root missing or not a
+ * folder); the detail in gyrf_source_open_error(). Thread-safe. Since 0.2. */
 GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count);
 
 /* Close: an IIO device's buffer settings are restored. NULL is a no-op. Since 0.2. */

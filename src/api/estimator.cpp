@@ -7,6 +7,7 @@
 #include "filter/kalman_ar.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -22,9 +23,14 @@ namespace core = gyrf::core;
 namespace {
 constexpr std::uint32_t kTagEstimator = 0x67796573u; // "gyes"
 constexpr std::size_t kMaxAxes = 16;
+// Longest time-stamp step accepted by gyrf_push_sample, in sample periods: the
+// count of missing periods must fit gap_steps (uint64) exactly enough.
+constexpr double kMaxGapPeriods = 4611686018427387904.0; // 2^62
 
 struct AxisState {
     std::unique_ptr<core::DriftFilter> filter;
+    std::uint64_t horizon = core::kNoPriorHorizon; // core::prior_horizon of its model
+    std::uint64_t predicted_steps = 0, prior_resets = 0;
     double last_y = 0.0;
 };
 } // namespace
@@ -48,8 +54,10 @@ struct gyrf_estimator : gyrf::api::HandleBase {
     {
         rng.reseed(seed);
         std::vector<AxisState> fresh(models.size());
-        for (std::size_t i = 0; i < models.size(); ++i)
+        for (std::size_t i = 0; i < models.size(); ++i) {
             fresh[i].filter = core::make_drift_filter(method, models[i], particles, ukf, rng);
+            fresh[i].horizon = core::prior_horizon(models[i]);
+        }
         axes = std::move(fresh);
         started = false;
         samples = gap_steps = 0;
@@ -180,14 +188,23 @@ extern "C" GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g)
 {
     return guard<kTagEstimator>(g, [&] {
         g->rng.reseed(g->seed);
-        for (auto &ax : g->axes)
+        for (auto &ax : g->axes) {
             ax.filter->reset();
+            ax.predicted_steps = ax.prior_resets = 0;
+        }
         g->started = false;
         g->samples = g->gap_steps = 0;
     });
 }
 
 namespace {
+std::string short_number(double x)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return buf;
+}
+
 void check_values(const double *y, std::size_t n, const char *what)
 {
     for (std::size_t i = 0; i < n; ++i)
@@ -209,11 +226,35 @@ extern "C" GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, 
             if (!(steps >= 0.5))
                 core::fail(core::ErrorKind::bad_data, "time stamp does not increase by a sample period (step of " +
                                                           std::to_string(steps) + " periods)");
+            if (steps > kMaxGapPeriods)
+                core::fail(core::ErrorKind::bad_data, "time stamp jumps by " + short_number(steps) +
+                                                          " sample periods (more than 2^62)");
             k = static_cast<std::uint64_t>(std::llround(steps));
         }
-        for (std::uint64_t s = 1; s < k; ++s) // dropout: prediction-only steps
-            for (auto &ax : g->axes)
+        // A gap runs k - 1 prediction-only steps, or, past the axis's prior
+        // horizon, one restart from the stationary prior (what those steps
+        // would have converged to). A model without a horizon (non-stationary,
+        // or memory longer than kMaxPredictionSteps) cannot bridge a longer gap.
+        const std::uint64_t missing = k - 1;
+        for (const auto &ax : g->axes)
+            if (ax.horizon == core::kNoPriorHorizon && missing > core::kMaxPredictionSteps)
+                core::fail(core::ErrorKind::bad_data,
+                           "gap of " + std::to_string(missing) + " sample periods is longer than the " +
+                               std::to_string(core::kMaxPredictionSteps) +
+                               " prediction steps allowed, and this model's prediction does not reach its "
+                               "stationary prior within them; gyrf_reset and push again");
+        for (auto &ax : g->axes) {
+            if (missing == 0)
+                break;
+            if (missing >= ax.horizon) {
+                ax.filter->restart_from_prior();
+                ++ax.prior_resets;
+                continue;
+            }
+            for (std::uint64_t s = 0; s < missing; ++s)
                 ax.filter->predict();
+            ax.predicted_steps += missing;
+        }
         for (std::size_t a = 0; a < g->axes.size(); ++a) {
             g->axes[a].filter->step(y[a]);
             g->axes[a].last_y = y[a];
@@ -270,6 +311,8 @@ extern "C" GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t ax
         s.gap_steps = g->gap_steps;
         s.collapsed_steps = f.collapsed_steps();
         s.guarded_steps = f.guarded_steps();
+        s.predicted_steps = g->axes[axis].predicted_steps;
+        s.prior_resets = g->axes[axis].prior_resets;
         const std::size_t n = out->struct_size < sizeof s ? out->struct_size : sizeof s;
         std::memcpy(out, &s, n);
         out->struct_size = n;

@@ -7,6 +7,7 @@
 #include "source/serial_port.hpp"
 #include "util/error.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -109,6 +110,37 @@ struct gyrf_source : gyrf::api::HandleBase {
     std::deque<double> pending_t, pending_v;
     std::vector<double> t_buf, v_buf;
     std::vector<core::RateSample> samples;
+    // Serial time stamps (see stamp_serial): the previous sample's stamp (0,
+    // the moment of opening, before the first), the first read's arrival and
+    // the samples since.
+    double last_stamp = 0.0, first_arrival = -1.0;
+    std::uint64_t since_first = 0;
+
+    // One stamp per sample of a serial read that arrived at `arrival` s: the
+    // last sample at the arrival, each one before it a period earlier (the
+    // configured rate=, else the rate measured from the arrivals so far);
+    // where that would reach back to the previous read's stamps (the rate is
+    // not known yet, or the data came in a burst after a stall), spread evenly
+    // between the previous stamp and the arrival. Stamps always increase.
+    void stamp_serial(double arrival, std::size_t n)
+    {
+        if (n == 0)
+            return;
+        arrival = std::max(arrival, last_stamp + 1e-9 * static_cast<double>(n));
+        double period = rate > 0.0 ? 1.0 / rate : 0.0;
+        if (period == 0.0 && first_arrival >= 0.0 && since_first > 0 && arrival > first_arrival)
+            period = (arrival - first_arrival) / static_cast<double>(since_first);
+        const double back = period * static_cast<double>(n - 1);
+        const bool spread = !(period > 0.0) || arrival - back <= last_stamp;
+        for (std::size_t i = 0; i < n; ++i)
+            pending_t.push_back(spread ? last_stamp + (arrival - last_stamp) * static_cast<double>(i + 1) / static_cast<double>(n)
+                                       : arrival - period * static_cast<double>(n - 1 - i));
+        last_stamp = pending_t.back();
+        if (first_arrival < 0.0)
+            first_arrival = arrival;
+        else
+            since_first += n;
+    }
 };
 
 extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri)
@@ -137,7 +169,8 @@ extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *
                 s->rate = s->iio->rate_hz();
                 s->unit = "rad/s";
             } else if (u.scheme == "serial") {
-                check_keys(u, {"baud", "proto", "sep", "cols"});
+                check_keys(u, {"baud", "proto", "sep", "cols", "rate"});
+                s->rate = u.query.count("rate") ? double_option(u, "rate", 0.0) : 0.0;
                 const auto proto = u.query.find("proto");
                 if (proto == u.query.end())
                     core::fail(core::ErrorKind::invalid_argument, "serial source: proto= is required (witmotion, vectornav or ascii)");
@@ -215,10 +248,9 @@ extern "C" GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, do
                 const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - s->opened).count();
                 s->samples.clear();
                 s->decoder->feed(buf, n, s->samples);
-                for (const auto &smp : s->samples) {
-                    s->pending_t.push_back(t);
+                s->stamp_serial(t, s->samples.size());
+                for (const auto &smp : s->samples)
                     s->pending_v.insert(s->pending_v.end(), smp.rate.begin(), smp.rate.end());
-                }
             }
         }
         while (*count < capacity && !s->pending_t.empty()) {
@@ -262,7 +294,8 @@ extern "C" GYRF_API void gyrf_source_close(gyrf_source *s) { gyrf::api::destroy_
 
 extern "C" GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count)
 {
-    return guard_stateless([&] {
+    g_open_error[0] = '\0';
+    try {
         if (count == nullptr)
             core::fail(core::ErrorKind::invalid_argument, "count must not be NULL");
         core::IioRoots roots;
@@ -275,12 +308,18 @@ extern "C" GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_i
                 core::fail(core::ErrorKind::invalid_argument, "out[i].struct_size must be sizeof(gyrf_iio_info)");
             gyrf_iio_info &o = out[i];
             std::snprintf(o.id, sizeof o.id, "%s", found[i].id.c_str());
-            std::snprintf(o.name, sizeof o.name, "%s", found[i].name.c_str());
+            if (found[i].name.size() < sizeof o.name)
+                std::snprintf(o.name, sizeof o.name, "%s", found[i].name.c_str());
+            else // cut, and marked as cut: such a name cannot open the device
+                std::snprintf(o.name, sizeof o.name, "%.*s...", static_cast<int>(sizeof o.name - 4), found[i].name.c_str());
             o.axes = 0;
             for (const auto &a : found[i].axes)
                 o.axes |= a == "x" ? 1u : a == "y" ? 2u : 4u;
             o.rate_hz = found[i].sampling_frequency_hz;
             std::snprintf(o.available, sizeof o.available, "%s", found[i].available_frequencies.c_str());
         }
-    });
+        return GYRF_OK;
+    } catch (...) {
+        return gyrf::api::map_current_exception(g_open_error);
+    }
 }

@@ -283,6 +283,86 @@ static void test_dropout(void **state)
     gyrf_destroy(h);
 }
 
+/* Gaps past the model's prior horizon cost one restart from the stationary
+ * prior, not one step per missing period: counted in prior_resets and
+ * predicted_steps (no clock). The KF estimate after such a gap equals the
+ * closed form of one update from the stationary prior: for AR(2) the prior
+ * variance is g0 = q (1 - a2) / ((1 + a2) ((1 - a2)^2 - a1^2)) (Box & Jenkins
+ * 3.2.13), and one prediction of N(0, Sigma) is N(0, Sigma), so the drift after
+ * the sample y is g0 / (g0 + r) y. Steps run just below the horizon give the
+ * same value to 1e-8. */
+static void test_long_gaps(void **state)
+{
+    (void)state;
+    const double q = 1, r = 0.5, yv = 0.7, a1 = kA[0], a2 = kA[1];
+    const double g0 = q * (1 - a2) / ((1 + a2) * ((1 - a2) * (1 - a2) - a1 * a1));
+    const double closed = g0 / (g0 + r) * yv;
+    /* |roots| = sqrt(0.2411) = 0.49: ||F^h|| < 1e-9 needs h of about 30, so the
+     * horizon is 32 periods. */
+    const double missing[4] = {30, 31, 1e7, 1e12};
+    const uint64_t steps_run[4] = {30, 31, 0, 0}, resets[4] = {0, 0, 1, 1};
+    for (int c = 0; c < 4; ++c) {
+        gyrf_estimator *g = make(GYRF_METHOD_KF, q, r, 0, 0);
+        double y0 = -2.0;
+        for (int k = 0; k < 20; ++k)
+            assert_int_equal(gyrf_push_sample(g, 0.1 * k, &y0), GYRF_OK);
+        assert_int_equal(gyrf_push_sample(g, 1.9 + 0.1 * (missing[c] + 1), &yv), GYRF_OK);
+        gyrf_state s;
+        s.struct_size = sizeof s;
+        assert_int_equal(gyrf_estimate(g, 0, &s), GYRF_OK);
+        assert_true(s.gap_steps == (uint64_t)missing[c]);
+        assert_true(s.predicted_steps == steps_run[c]);
+        assert_true(s.prior_resets == resets[c]);
+        assert_true(fabs(s.drift - closed) <= 1e-8 * fabs(closed));
+        gyrf_destroy(g);
+    }
+    /* A particle filter over a jump of 1e12 periods: one restart, the
+     * resampling count kept, then filtering goes on. */
+    gyrf_estimator *pf = make(GYRF_METHOD_RPF, q, r, 200, 3);
+    for (int k = 0; k < 20; ++k)
+        assert_int_equal(gyrf_push_sample(pf, 0.1 * k, &yv), GYRF_OK);
+    gyrf_state before, after;
+    before.struct_size = after.struct_size = sizeof before;
+    gyrf_estimate(pf, 0, &before);
+    assert_int_equal(gyrf_push_sample(pf, 1e11, &yv), GYRF_OK);
+    assert_int_equal(gyrf_push_sample(pf, 1e11 + 0.1, &yv), GYRF_OK);
+    gyrf_estimate(pf, 0, &after);
+    assert_true(after.prior_resets == 1 && after.predicted_steps == 0 && after.samples == 22);
+    assert_true(after.gap_steps == 999999999980ull);
+    assert_true(after.resamples >= before.resamples);
+    /* More than 2^62 periods: refused, state unchanged. */
+    assert_int_equal(gyrf_push_sample(pf, 1e30, &yv), GYRF_E_BAD_DATA);
+    assert_non_null(strstr(gyrf_last_error(pf), "2^62"));
+    gyrf_estimate(pf, 0, &before);
+    assert_true(before.samples == 22 && before.gap_steps == after.gap_steps);
+    gyrf_destroy(pf);
+
+    /* A random walk (forced non-stationary) never forgets: gaps up to 2^20
+     * periods are stepped, a longer one is refused with the state unchanged. */
+    const double one = 1.0;
+    gyrf_estimator *rw = NULL;
+    assert_int_equal(gyrf_create(&rw, GYRF_METHOD_KF, 1, &one, 1, &q, &r, 10.0, 1), GYRF_OK);
+    assert_int_equal(gyrf_push_sample(rw, 0.0, &yv), GYRF_OK);
+    assert_int_equal(gyrf_push_sample(rw, 0.1 * 1001, &yv), GYRF_OK);
+    gyrf_state w;
+    w.struct_size = sizeof w;
+    gyrf_estimate(rw, 0, &w);
+    assert_true(w.predicted_steps == 1000 && w.prior_resets == 0);
+    const double sd = w.drift_std;
+    assert_int_equal(gyrf_push_sample(rw, 100.1 + 0.1 * ((1 << 20) + 2), &yv), GYRF_E_BAD_DATA);
+    assert_non_null(strstr(gyrf_last_error(rw), "stationary prior"));
+    gyrf_estimate(rw, 0, &w);
+    assert_true(w.samples == 2 && w.predicted_steps == 1000 && w.drift_std == sd);
+    gyrf_destroy(rw);
+    /* A stationary model whose memory outlasts 2^20 steps (root 1 - 1e-8) is
+     * treated the same way. */
+    const double slow = 1.0 - 1e-8;
+    assert_int_equal(gyrf_create(&rw, GYRF_METHOD_KF, 1, &slow, 1, &q, &r, 10.0, 0), GYRF_OK);
+    assert_int_equal(gyrf_push_sample(rw, 0.0, &yv), GYRF_OK);
+    assert_int_equal(gyrf_push_sample(rw, 1e9, &yv), GYRF_E_BAD_DATA);
+    gyrf_destroy(rw);
+}
+
 /* Three axes, each its own model, equal three single-axis handles. */
 static void test_three_axes(void **state)
 {
@@ -384,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_particle_filters_honest_across_likelihoods),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_dropout),
+        cmocka_unit_test(test_long_gaps),
         cmocka_unit_test(test_three_axes),
         cmocka_unit_test(test_bad_input),
     };

@@ -160,6 +160,88 @@ static void test_ascii_over_pty(void **state)
     gyrf_source_close(s);
 }
 
+/* Bursts: 10 ASCII lines every 100 ms (a sender that buffers). Each sample
+ * gets its own stamp, increasing, and the stamps follow the sender's 100 Hz:
+ * the least-squares slope of stamp against index is 10 ms within 10 %, with
+ * and without rate= given. */
+struct burst_feed {
+    int fd;
+    int bursts;
+};
+
+static void *burst_writer(void *arg)
+{
+    const struct burst_feed *f = arg;
+    char line[64];
+    for (int b = 0; b < f->bursts; ++b) {
+        char block[1024] = "";
+        for (int k = 0; k < 10; ++k) {
+            snprintf(line, sizeof line, "%d,0.5,-0.5\n", b * 10 + k);
+            strcat(block, line);
+        }
+        if (write(f->fd, block, strlen(block)) < 0)
+            break;
+        usleep(100000);
+    }
+    return NULL;
+}
+
+static void test_serial_bursts_stamped_per_sample(void **state)
+{
+    (void)state;
+    const char *queries[2] = {"proto=ascii", "proto=ascii&rate=100"};
+    for (int q = 0; q < 2; ++q) {
+        int master, slave;
+        char name[128];
+        assert_int_equal(openpty(&master, &slave, name, NULL, NULL), 0);
+        struct termios tio;
+        tcgetattr(slave, &tio);
+        cfmakeraw(&tio);
+        tcsetattr(slave, TCSANOW, &tio);
+        char uri[256];
+        snprintf(uri, sizeof uri, "serial:%s?%s", name, queries[q]);
+        gyrf_source *s = NULL;
+        assert_int_equal(gyrf_source_open(&s, uri), GYRF_OK);
+        double rate_hz = -1;
+        gyrf_source_info(s, NULL, &rate_hz, NULL);
+        assert_true(rate_hz == (q == 0 ? 0.0 : 100.0));
+        struct burst_feed f = {master, 20};
+        pthread_t th;
+        pthread_create(&th, NULL, burst_writer, &f);
+        static double t[400], v[1200];
+        size_t got = 0;
+        for (int tries = 0; tries < 400 && got < 200; ++tries) {
+            size_t c = 0;
+            assert_int_equal(gyrf_source_read(s, t + got, v + 3 * got, 400 - got, &c, 50), GYRF_OK);
+            got += c;
+        }
+        pthread_join(th, NULL);
+        assert_int_equal(got, 200);
+        size_t increasing = 0;
+        for (size_t k = 1; k < got; ++k)
+            increasing += t[k] > t[k - 1];
+        assert_int_equal(increasing, got - 1);
+        for (size_t k = 0; k < got; ++k)
+            assert_true(v[3 * k] == (double)k); /* nothing lost, in order */
+        /* slope over the samples after the first burst (the rate is measured
+         * from the arrivals after it) */
+        double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+        for (size_t k = 10; k < got; ++k) {
+            sx += (double)k;
+            sy += t[k];
+            sxx += (double)k * (double)k;
+            sxy += (double)k * t[k];
+            m += 1;
+        }
+        const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+        printf("# %s: 200 samples, 200 distinct stamps, slope %.5f s per sample\n", queries[q], slope);
+        assert_true(fabs(slope - 0.01) < 0.001);
+        gyrf_source_close(s);
+        close(slave);
+        close(master);
+    }
+}
+
 /* The port disappears (the other end of the pty closes): a clean GYRF_E_IO. */
 static void test_port_disappears(void **state)
 {
@@ -243,6 +325,7 @@ int main(void)
         cmocka_unit_test(test_witmotion_over_pty),
         cmocka_unit_test(test_vectornav_over_pty),
         cmocka_unit_test(test_ascii_over_pty),
+        cmocka_unit_test(test_serial_bursts_stamped_per_sample),
         cmocka_unit_test(test_port_disappears),
         cmocka_unit_test(test_bad_sources),
     };

@@ -118,7 +118,7 @@ inline void report_gaps(const Recording &rec, bool uniform)
     std::cerr << "gyrf: " << rec.file << ": " << rec.gaps << " gap" << (rec.gaps == 1 ? "" : "s") << " in "
               << rec.time_column << ", " << rec.missing_samples << " sample" << (rec.missing_samples == 1 ? "" : "s")
               << " missing (largest " << rec.largest_gap << " before line " << rec.largest_gap_line << ")"
-              << (uniform ? "; analysed as evenly spaced" : "; filtered with prediction-only steps") << "\n";
+              << (uniform ? "; analysed as evenly spaced" : "; bridged by prediction-only steps (a gap longer than the model's memory: a restart from its prior)") << "\n";
 }
 
 } // namespace gyrf_tool

@@ -69,13 +69,19 @@ void report_collapse(const std::string &label, gyrf_method method, const gyrf_st
 {
     if (method < GYRF_METHOD_PF || s.struct_size < offsetof(gyrf_state, guarded_steps) + sizeof s.guarded_steps)
         return;
-    const std::uint64_t steps = s.samples + s.gap_steps;
+    const bool has_predicted = s.struct_size >= offsetof(gyrf_state, prior_resets) + sizeof s.prior_resets;
+    // Steps the filter ran: the samples and the prediction-only steps of gaps
+    // (a gap past the model's horizon is one restart from the prior instead).
+    const std::uint64_t steps = s.samples + (has_predicted ? s.predicted_steps : s.gap_steps);
     if (s.collapsed_steps > 0)
         std::cerr << "gyrf: warning: " << label << ": " << gyrf_method_name(method) << ": the particle cloud collapsed at "
                   << s.collapsed_steps << " of " << steps
                   << " steps (narrower than any posterior of the model: std reported at that floor)";
     else
         std::cerr << "gyrf: " << label << ": " << gyrf_method_name(method) << ": no collapse in " << steps << " steps";
+    if (has_predicted && s.prior_resets > 0)
+        std::cerr << "; " << s.prior_resets << (s.prior_resets == 1 ? " gap" : " gaps")
+                  << " longer than the model's memory restarted from its stationary prior";
     if (s.guarded_steps > 0)
         std::cerr << "; " << s.guarded_steps << " steps drawn from the locally optimal proposal (var_v < var_w: the "
                   << "likelihood is sharper than the prior)";

@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 namespace gyrf_tool {
@@ -30,15 +31,17 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
-// Seconds from "2h", "30m", "90s", "1.5" (s).
-double parse_duration(const std::string &text)
+// Seconds from "2h", "30m", "90s", "1.5" (s); `option` names it in the error.
+double parse_duration(const std::string &text, const char *option = "--duration")
 {
     char *end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     const std::string unit = end ? end : "";
     const double f = unit.empty() || unit == "s" ? 1.0 : unit == "m" || unit == "min" ? 60.0 : unit == "h" ? 3600.0 : -1.0;
     if (end == text.c_str() || !(v > 0.0) || f < 0.0)
-        throw CommandError{2, "--duration " + text + ": a positive time such as 2h, 30m, 90s or 1.5"};
+        throw CommandError{2, std::string(option) + " " + text + ": a positive time such as 2h, 30m, 90s or 1.5"};
+    if (!std::isfinite(v * f) || v * f > 1e9)
+        throw CommandError{2, std::string(option) + " " + text + ": longer than 1e9 s"};
     return v * f;
 }
 
@@ -46,6 +49,7 @@ double parse_duration(const std::string &text)
 struct ReplayOptions {
     std::string column, time_column, scale = "1";
     double rate = 0.0; // Hz; 0: the file's Fs preamble, else its time stamps
+    std::string no_data_timeout = "10s"; // live sources: silence that ends the command
 };
 
 // A sample source: a live one through the C API, or a file replayed.
@@ -54,6 +58,7 @@ public:
     Source(const std::string &spec, bool realtime, const ReplayOptions &ro) : spec_(spec), realtime_(realtime)
     {
         if (spec.rfind("iio:", 0) == 0 || spec.rfind("serial:", 0) == 0) {
+            no_data_s_ = parse_duration(ro.no_data_timeout, "--no-data-timeout");
             const gyrf_status st = gyrf_source_open(&live_, spec.c_str());
             if (st != GYRF_OK)
                 throw CommandError{exit_status_of(st) == 2 || st == GYRF_E_IO ? 2 : 1,
@@ -108,8 +113,10 @@ public:
     const std::string &unit() const { return unit_; }
     bool replay() const { return rec_ != nullptr; }
 
-    // Next block; false at the end of a replayed file.
-    bool read(std::vector<double> &t, std::vector<double> &v)
+    // Next block (a live source: what arrives within wait_ms, maybe nothing);
+    // false at the end of a replayed file. A live source silent for longer
+    // than --no-data-timeout is an error.
+    bool read(std::vector<double> &t, std::vector<double> &v, int wait_ms = 200)
     {
         t.clear();
         v.clear();
@@ -117,11 +124,17 @@ public:
             t.resize(256);
             v.resize(256 * axes_);
             size_t n = 0;
-            const gyrf_status st = gyrf_source_read(live_, t.data(), v.data(), 256, &n, 200);
+            const gyrf_status st = gyrf_source_read(live_, t.data(), v.data(), 256, &n, std::max(0, wait_ms));
             if (st != GYRF_OK)
                 throw CommandError{1, spec_ + ": " + gyrf_source_last_error(live_)};
             t.resize(n);
             v.resize(n * axes_);
+            const auto now = std::chrono::steady_clock::now();
+            if (n > 0)
+                last_data_ = now;
+            else if (std::chrono::duration<double>(now - last_data_).count() > no_data_s_)
+                throw CommandError{1, spec_ + ": no data for " + shortest(no_data_s_) +
+                                          " s (is the device streaming? --no-data-timeout sets the limit)"};
             return true;
         }
         const std::size_t count = rec_->axes.front().values.size();
@@ -149,23 +162,46 @@ private:
     double rate_ = 0.0;
     std::string unit_;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point last_data_ = start_;
+    double no_data_s_ = 10.0;
 };
 
 // ---------------------------------------------------------------- devices
 struct DevicesOptions {
     std::string sysfs = "/sys/bus/iio/devices";
+    bool sysfs_given = false;
     bool json = false;
 };
 
 int run_devices(const DevicesOptions &o)
 {
+    // No IIO subsystem in this kernel: no gyro, said as such; a folder the
+    // user named that is not there is an error.
+    if (!o.sysfs_given && ::access(o.sysfs.c_str(), F_OK) != 0) {
+        if (o.json)
+            std::cout << "[]\n";
+        else
+            std::printf("no IIO gyro (%s does not exist: no IIO driver is loaded)\n", o.sysfs.c_str());
+        return 0;
+    }
     size_t n = 0;
-    if (gyrf_iio_list(o.sysfs.c_str(), nullptr, 0, &n) != GYRF_OK)
-        throw CommandError{1, "cannot list " + o.sysfs};
+    if (const gyrf_status st = gyrf_iio_list(o.sysfs.c_str(), nullptr, 0, &n); st != GYRF_OK)
+        throw CommandError{2, std::string("cannot list IIO devices: ") + status_message(st, gyrf_source_open_error())};
     std::vector<gyrf_iio_info> info(n);
     for (auto &i : info)
         i.struct_size = sizeof i;
     gyrf_iio_list(o.sysfs.c_str(), info.data(), n, &n);
+    // The source to open each by: its name, unless the name was cut (too long
+    // to open by) or another device has the same one; then its number.
+    auto source_of = [&](const gyrf_iio_info &i) {
+        const std::string name = i.name;
+        const bool cut = name.size() >= 3 && name.compare(name.size() - 3, 3, "...") == 0 && name.size() >= 63;
+        std::size_t same = 0;
+        for (const auto &other : info)
+            same += name == other.name;
+        const std::string id = i.id;
+        return cut || same > 1 ? "iio:" + id.substr(id.find_first_of("0123456789")) : "iio:" + name;
+    };
     if (o.json) {
         nlohmann::json j = nlohmann::json::array();
         for (const auto &i : info) {
@@ -174,7 +210,7 @@ int run_devices(const DevicesOptions &o)
                 if (i.axes & (1u << a))
                     axes.push_back(std::string(1, "xyz"[a]));
             j.push_back({{"id", i.id}, {"name", i.name}, {"axes", axes}, {"rate_hz", i.rate_hz},
-                         {"available", i.available}, {"source", std::string("iio:") + i.name}});
+                         {"available", i.available}, {"source", source_of(i)}});
         }
         std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
@@ -183,13 +219,14 @@ int run_devices(const DevicesOptions &o)
         std::printf("no IIO gyro under %s\n", o.sysfs.c_str());
         return 0;
     }
-    std::printf("%-14s %-16s %-6s %10s  %s\n", "id", "name", "axes", "rate [Hz]", "available rates");
+    std::printf("%-14s %-16s %-6s %10s  %-16s %s\n", "id", "name", "axes", "rate [Hz]", "source", "available rates");
     for (const auto &i : info) {
         std::string axes;
         for (int a = 0; a < 3; ++a)
             if (i.axes & (1u << a))
                 axes += "xyz"[a];
-        std::printf("%-14s %-16s %-6s %10g  %s\n", i.id, i.name, axes.c_str(), i.rate_hz, i.available);
+        std::printf("%-14s %-16s %-6s %10g  %-16s %s\n", i.id, i.name, axes.c_str(), i.rate_hz, source_of(i).c_str(),
+                    i.available);
     }
     return 0;
 }
@@ -241,12 +278,20 @@ int run_record(const RecordOptions &o)
         throw CommandError{1, o.out + ": " + what + " failed after " + std::to_string(total) + " rows: " + why +
                                   " (the rows before it are complete)"};
     };
+    // A live source records for --duration of wall-clock time (a silent or
+    // stalled device cannot stretch it); a replayed file for that much of
+    // its own time line (exactly rate x duration rows).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    auto wait_ms = [&] {
+        const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+        return static_cast<int>(std::min(200.0, std::max(0.0, left * 1000.0)));
+    };
     try {
-        while (!g_stop && src.read(t, v)) {
+        while (!g_stop && (src.replay() || std::chrono::steady_clock::now() < deadline) && src.read(t, v, wait_ms())) {
             for (std::size_t k = 0; k < t.size(); ++k) {
                 if (t0 < 0)
                     t0 = t[k];
-                if (t[k] - t0 >= seconds) {
+                if (src.replay() && t[k] - t0 >= seconds) {
                     g_stop = true;
                     break;
                 }
@@ -295,6 +340,12 @@ int run_live(const LiveOptions &o)
 {
     const gyrf_method method = method_of(o.method);
     Source src(o.source, !o.fast, o.replay);
+    // Ctrl-C and SIGTERM end it cleanly, from the calibration on.
+    g_stop = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
     const std::size_t axes = src.axes();
     std::vector<double> t, v;
     // The model: given, or identified per axis (ML) on a calibration stretch.
@@ -332,14 +383,20 @@ int run_live(const LiveOptions &o)
             models[a] = identify_filter_model(o.source, y, rate, method >= GYRF_METHOD_PF, o.quiet);
         }
     }
-    const double rate = src.rate() > 0 ? src.rate() : 100.0;
+    // The filter's sample period: the source's rate, else the one measured
+    // on the calibration stretch; never a guess.
+    double rate = src.rate();
+    if (!(rate > 0.0)) {
+        if (calib_t.size() < 2 || !(calib_t.back() > calib_t.front()))
+            throw CommandError{2, o.source + ": the source's rate is unknown: give it (serial:...&rate=HZ, --rate for "
+                                             "a file) or let live calibrate (no --ar)"};
+        rate = static_cast<double>(calib_t.size() - 1) / (calib_t.back() - calib_t.front());
+        if (!o.quiet)
+            std::cerr << "gyrf: rate measured on the calibration: " << shortest(rate) << " Hz\n";
+    }
     std::vector<std::unique_ptr<Estimator>> est;
     for (const auto &m : models)
         est.push_back(std::make_unique<Estimator>(method, m, rate, o.particles, o.seed, GYRF_RESAMPLE_SYSTEMATIC, 0.5));
-    g_stop = false;
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, nullptr);
     std::printf("t");
     for (std::size_t a = 0; a < axes; ++a)
         std::printf(",measurement%zu,estimate%zu,std%zu", a, a, a);
@@ -348,6 +405,7 @@ int run_live(const LiveOptions &o)
     s.struct_size = sizeof s;
     std::size_t k_out = 0;
     std::vector<bool> warned(axes, false);
+    std::vector<std::uint64_t> skipped(axes, 0);
     auto filter_block = [&](const std::vector<double> &tb, const std::vector<double> &vb) {
         for (std::size_t k = 0; k < tb.size(); ++k) {
             const bool print = (k_out++ % o.every) == 0;
@@ -356,8 +414,19 @@ int run_live(const LiveOptions &o)
                 row = shortest(tb[k]);
             for (std::size_t a = 0; a < axes; ++a) {
                 const double y = vb[k * axes + a] - mean[a];
-                if (gyrf_push_sample(est[a]->g, tb[k], &y) != GYRF_OK)
-                    continue; // a repeated time stamp: the sample is skipped (the C API says why)
+                if (gyrf_push_sample(est[a]->g, tb[k], &y) != GYRF_OK) {
+                    // A time stamp not after the last one (or a gap the model
+                    // cannot bridge): the sample is left out, said once as it
+                    // happens and counted at the end.
+                    if (skipped[a]++ == 0) {
+                        std::fflush(stdout);
+                        std::cerr << "gyrf: warning: axis " << a << ": sample at t = " << shortest(tb[k])
+                                  << " s left out: " << gyrf_last_error(est[a]->g) << "\n";
+                    }
+                    if (print)
+                        row += "," + shortest(vb[k * axes + a]) + ",,";
+                    continue;
+                }
                 gyrf_estimate(est[a]->g, 0, &s);
                 if (s.collapsed_steps > 0 && !warned[a]) { // once per axis as it happens; the totals at the end
                     warned[a] = true;
@@ -383,9 +452,13 @@ int run_live(const LiveOptions &o)
     while (!g_stop && src.read(t, v))
         filter_block(t, v);
     std::fflush(stdout);
-    for (std::size_t a = 0; a < axes; ++a)
+    for (std::size_t a = 0; a < axes; ++a) {
         if (gyrf_estimate(est[a]->g, 0, &s) == GYRF_OK)
             report_collapse("axis " + std::to_string(a), method, s);
+        if (skipped[a] > 0)
+            std::cerr << "gyrf: warning: axis " << a << ": " << skipped[a]
+                      << " samples left out (time stamps not increasing; their rows have an empty estimate)\n";
+    }
     return 0;
 }
 
@@ -399,6 +472,8 @@ void add_replay_options(CLI::App *cmd, ReplayOptions &r)
     cmd->add_option("--scale", r.scale, "Replayed file: multiply raw values, e.g. 0.05 or 1/131");
     cmd->add_option("--rate", r.rate, "Replayed file: sample rate in Hz (default: its Fs preamble, else its time stamps)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--no-data-timeout", r.no_data_timeout,
+                    "Live source: end with an error after this long without a sample (default 10s)");
 }
 
 } // namespace
@@ -408,7 +483,8 @@ void add_live_commands(CLI::App &app, int *exit_status)
     {
         auto o = std::make_shared<DevicesOptions>();
         CLI::App *cmd = app.add_subcommand("devices", "List the IIO gyros the kernel exposes");
-        cmd->add_option("--sysfs", o->sysfs, "IIO devices folder (default /sys/bus/iio/devices)");
+        cmd->add_option("--sysfs", o->sysfs, "IIO devices folder (default /sys/bus/iio/devices)")
+            ->each([o](const std::string &) { o->sysfs_given = true; });
         cmd->add_flag("--json", o->json, "Print a JSON array");
         cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_devices(*o); }); });
     }
@@ -416,7 +492,9 @@ void add_live_commands(CLI::App &app, int *exit_status)
         auto o = std::make_shared<RecordOptions>();
         CLI::App *cmd = app.add_subcommand("record", "Record a gyro (iio:, serial:, or a file replayed) to CSV(.gz)");
         cmd->add_option("SOURCE", o->source, "iio:NAME|N, serial:PATH?baud=B&proto=P, or a recording")->required();
-        cmd->add_option("--duration", o->duration, "How long: 2h, 30m, 90s (default 1h; Ctrl-C ends it cleanly)");
+        cmd->add_option("--duration", o->duration,
+                        "How long: 2h, 30m, 90s of wall-clock time (a replayed file: of its time line; default 1h; "
+                        "Ctrl-C or SIGTERM end it cleanly)");
         cmd->add_option("--out", o->out, "Output file; .gz compresses (gzip)")->required();
         add_replay_options(cmd, o->replay);
         cmd->add_flag("--quiet", o->quiet, "No summary on stderr");

@@ -4,6 +4,7 @@
 
 #include "filter/kalman_ar.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,6 +16,24 @@ Eigen::MatrixXd prior_covariance(const DriftModel &m)
     if (m.force_nonstationary && !ar_is_stationary(m.a))
         return Eigen::MatrixXd::Identity(p, p) * (1e6 * m.var_w);
     return stationary_covariance(m.a, m.var_w);
+}
+
+std::uint64_t prior_horizon(const DriftModel &m)
+{
+    if (!ar_is_stationary(m.a))
+        return kNoPriorHorizon;
+    Eigen::MatrixXd power = companion_matrix(m.a); // F^(2^j)
+    double growth = 1.0;                            // bound on ||F^k|| for every k < 2^j
+    for (std::uint64_t h = 1; h <= kMaxPredictionSteps; h *= 2) {
+        const double norm = power.norm();
+        if (!std::isfinite(norm))
+            return kNoPriorHorizon;
+        if (norm * growth < 1e-9)
+            return h;
+        growth *= std::max(1.0, norm);
+        power = power * power;
+    }
+    return kNoPriorHorizon;
 }
 
 double epanechnikov_bandwidth(int n, std::size_t N)

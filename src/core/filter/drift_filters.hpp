@@ -47,6 +47,16 @@ public:
     virtual void step(double y) = 0; // predict, then update with y
     virtual double mean() const = 0;
     virtual double stddev() const = 0;
+    // Back to the stationary prior after a gap past prior_horizon(): reset()
+    // with the step counters kept.
+    void restart_from_prior()
+    {
+        const std::uint64_t r = resamples_, c = collapsed_, g = guarded_;
+        reset();
+        resamples_ = r;
+        collapsed_ = c;
+        guarded_ = g;
+    }
     double ess() const { return ess_; }
     std::uint64_t resamples() const { return resamples_; }
     // Steps whose weighted cloud was under half the width no posterior of this
@@ -64,6 +74,18 @@ protected:
 // Stationary prior covariance (Toeplitz of the autocovariances), or 1e6 var_w I
 // for a forced non-stationary model.
 Eigen::MatrixXd prior_covariance(const DriftModel &m);
+
+// Prediction-only steps after which the prediction of the model has forgotten
+// any starting state: the least power of two h with ||F^h||_F times the bound
+// prod_i max(1, ||F^(2^i)||_F) on every shorter power below 1e-9 (F the
+// companion matrix; the product bounds the transient growth of a non-normal
+// F). The k-step prediction is N(F^k m, Sigma + F^k (P - Sigma) F^k'), so past
+// h it equals the stationary prior N(0, Sigma) to 1e-9 of the state's scale.
+// kNoPriorHorizon for a non-stationary model or when h would exceed
+// kMaxPredictionSteps.
+constexpr std::uint64_t kMaxPredictionSteps = std::uint64_t(1) << 20;
+constexpr std::uint64_t kNoPriorHorizon = ~std::uint64_t(0);
+std::uint64_t prior_horizon(const DriftModel &m);
 
 // Optimal kernel bandwidth for the Epanechnikov kernel in dimension n with N
 // particles (Musso, Oudjane & Le Gland 2001, eq. 2.3):

@@ -75,6 +75,36 @@ double number_attr(const std::string &path, double fallback)
     return end != s.c_str() && std::isfinite(v) ? v : fallback;
 }
 
+// A calibration attribute (_scale, _offset): absent is `fallback` (the IIO ABI:
+// no _scale means the raw value is already in the channel's unit); present, it
+// must be one finite number, or the samples would be labelled with a unit they
+// are not in.
+double calibration_attr(const std::string &path, double fallback)
+{
+    std::string s;
+    if (!exists(path))
+        return fallback;
+    if (!read_attr(path, s))
+        fail(ErrorKind::io, path + ": unreadable");
+    char *end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end == s.c_str() || *end != '\0' || !std::isfinite(v))
+        fail(ErrorKind::bad_data, path + ": \"" + s.substr(0, 40) + "\" is not a finite number");
+    return v;
+}
+
+// A scan element's _index: a decimal integer below 2^31 (the kernel's are
+// small), nothing else on the line.
+unsigned index_attr(const std::string &path, const std::string &text)
+{
+    if (text.empty() || text.size() > 10 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        fail(ErrorKind::bad_data, path + ": \"" + text.substr(0, 40) + "\" is not a scan index");
+    const unsigned long v = std::strtoul(text.c_str(), nullptr, 10);
+    if (v > 0x7fffffffUL)
+        fail(ErrorKind::bad_data, path + ": " + text + " is not a scan index");
+    return static_cast<unsigned>(v);
+}
+
 std::vector<std::string> list_dir(const std::string &path)
 {
     std::vector<std::string> out;
@@ -107,6 +137,11 @@ IioGyroInfo describe(const std::string &sysfs, const std::string &id)
 
 std::vector<IioGyroInfo> iio_list_gyros(const IioRoots &roots)
 {
+    struct stat st;
+    if (::stat(roots.sysfs.c_str(), &st) != 0)
+        fail(ErrorKind::io, roots.sysfs + ": " + std::strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        fail(ErrorKind::io, roots.sysfs + ": not a folder");
     std::vector<IioGyroInfo> out;
     for (const std::string &id : list_dir(roots.sysfs))
         if (id.compare(0, 10, "iio:device") == 0) {
@@ -133,6 +168,8 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
                 break;
             }
         }
+    if (buffer_length < 1)
+        fail(ErrorKind::invalid_argument, "buffer=0: the buffer needs at least 1 scan");
     if (id.empty() || !exists(roots.sysfs + "/" + id))
         fail(ErrorKind::io, "IIO device \"" + which + "\": no such device under " + roots.sysfs);
     dir_ = roots.sysfs + "/" + id;
@@ -167,8 +204,8 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
         }
         save(buffer_dir_ + "/length");
         write_attr(buffer_dir_ + "/length", std::to_string(buffer_length));
-        const double shared_scale = number_attr(dir_ + "/in_anglvel_scale", 1.0);
-        const double shared_offset = number_attr(dir_ + "/in_anglvel_offset", 0.0);
+        const double shared_scale = calibration_attr(dir_ + "/in_anglvel_scale", 1.0);
+        const double shared_offset = calibration_attr(dir_ + "/in_anglvel_offset", 0.0);
         for (const std::string &a : info_.axes) {
             const std::string base = scan_dir_ + "/in_anglvel_" + a;
             save(base + "_en");
@@ -177,10 +214,17 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
             if (!read_attr(base + "_type", type) || !read_attr(base + "_index", index))
                 fail(ErrorKind::bad_data, base + "_type/_index: unreadable");
             Axis ax;
-            ax.element.index = static_cast<unsigned>(std::strtoul(index.c_str(), nullptr, 10));
+            ax.element.index = index_attr(base + "_index", index);
             ax.element.type = parse_iio_type(type);
-            ax.scale = number_attr(dir_ + "/in_anglvel_" + a + "_scale", shared_scale);
-            ax.offset = number_attr(dir_ + "/in_anglvel_" + a + "_offset", shared_offset);
+            ax.scale = calibration_attr(dir_ + "/in_anglvel_" + a + "_scale", shared_scale);
+            ax.offset = calibration_attr(dir_ + "/in_anglvel_" + a + "_offset", shared_offset);
+            // Every raw value the element can hold must convert to a finite
+            // rate, and a zero scale would record zeros.
+            const double raw_max = std::ldexp(1.0, static_cast<int>(ax.element.type.bits));
+            if (ax.scale == 0.0 || !std::isfinite((raw_max + std::abs(ax.offset)) * ax.scale))
+                fail(ErrorKind::bad_data, "in_anglvel_" + a + "_scale " + std::to_string(ax.scale).substr(0, 24) +
+                                              " with offset " + std::to_string(ax.offset).substr(0, 24) +
+                                              ": raw values would not convert to finite nonzero rates");
             axes_.push_back(ax);
         }
         if (exists(scan_dir_ + "/in_timestamp_en")) {
@@ -188,7 +232,7 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
             write_attr(scan_dir_ + "/in_timestamp_en", "1");
             std::string type, index;
             if (read_attr(scan_dir_ + "/in_timestamp_type", type) && read_attr(scan_dir_ + "/in_timestamp_index", index)) {
-                stamp_.index = static_cast<unsigned>(std::strtoul(index.c_str(), nullptr, 10));
+                stamp_.index = index_attr(scan_dir_ + "/in_timestamp_index", index);
                 stamp_.type = parse_iio_type(type);
                 have_stamp_ = true;
             }
@@ -205,7 +249,7 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
             std::string type, index;
             if (!read_attr(base + "_type", type) || !read_attr(base + "_index", index))
                 fail(ErrorKind::bad_data, base + "_type/_index: unreadable");
-            all.push_back({static_cast<unsigned>(std::strtoul(index.c_str(), nullptr, 10)), parse_iio_type(type), 0});
+            all.push_back({index_attr(base + "_index", index), parse_iio_type(type), 0});
         }
         scan_bytes_ = iio_layout(all);
         for (Axis &ax : axes_)
@@ -221,6 +265,11 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
         fd_ = roots.open_node ? roots.open_node(node.c_str()) : ::open(node.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
         if (fd_ < 0)
             fail(ErrorKind::io, node + ": " + errno_text(errno));
+        // A character device (a FIFO stands in for one in tests and
+        // simulators); a regular file would read as endless end-of-file.
+        struct stat st;
+        if (::fstat(fd_, &st) != 0 || !(S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)))
+            fail(ErrorKind::io, node + ": not a character device");
     } catch (...) {
         restore();
         throw;
@@ -256,13 +305,15 @@ std::size_t IioGyro::read(std::vector<double> &t_s, std::vector<double> &values,
 {
     pollfd p{fd_, POLLIN, 0};
     const int r = ::poll(&p, 1, timeout_ms);
+    if (r < 0 && errno == EINTR)
+        return 0; // a signal: the caller decides whether to stop
     if (r < 0)
         fail(ErrorKind::io, "IIO " + info_.id + ": poll: " + std::strerror(errno));
     if (r == 0)
         return 0;
     const ssize_t n = ::read(fd_, buf_.data(), buf_.size());
     if (n < 0) {
-        if (errno == EAGAIN)
+        if (errno == EAGAIN || errno == EINTR)
             return 0;
         fail(ErrorKind::io, "IIO " + info_.id + ": read: " + errno_text(errno));
     }
@@ -279,7 +330,7 @@ std::size_t IioGyro::read(std::vector<double> &t_s, std::vector<double> &values,
         const std::uint8_t *scan = buf_.data() + s * scan_bytes_;
         double t = rate_ > 0.0 ? static_cast<double>(count_) / rate_ : static_cast<double>(count_);
         if (have_stamp_)
-            t = static_cast<double>(iio_decode(scan, stamp_)) * 1e-9; // ns
+            t = iio_value(scan, stamp_) * 1e-9; // ns
         if (have_stamp_ && last_t_ >= 0.0 && rate_ > 0.0) {
             const double steps = (t - last_t_) * rate_;
             if (steps > 1.5) {
@@ -291,7 +342,7 @@ std::size_t IioGyro::read(std::vector<double> &t_s, std::vector<double> &values,
         ++count_;
         t_s.push_back(t);
         for (const Axis &ax : axes_)
-            values.push_back((static_cast<double>(iio_decode(scan, ax.element)) + ax.offset) * ax.scale);
+            values.push_back((iio_value(scan, ax.element) + ax.offset) * ax.scale);
     }
     return scans;
 }

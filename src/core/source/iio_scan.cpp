@@ -109,4 +109,12 @@ std::int64_t iio_decode(const std::uint8_t *scan, const IioElement &e, unsigned 
     return static_cast<std::int64_t>(v);
 }
 
+double iio_value(const std::uint8_t *scan, const IioElement &e, unsigned r)
+{
+    const std::int64_t v = iio_decode(scan, e, r);
+    if (!e.type.is_signed && e.type.bits >= 64)
+        return static_cast<double>(static_cast<std::uint64_t>(v));
+    return static_cast<double>(v);
+}
+
 } // namespace gyrf::core

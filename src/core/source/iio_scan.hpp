@@ -41,6 +41,11 @@ std::size_t iio_layout(std::vector<IioElement> &elements);
 
 // The raw value of repeat r of an element at `scan` (the scan's first byte):
 // endianness, shift, mask to `bits`, sign extension.
+// Signed elements only: an unsigned element of 64 bits does not fit.
 std::int64_t iio_decode(const std::uint8_t *scan, const IioElement &e, unsigned r = 0);
+
+// The raw value as a double, signed or unsigned as the type says (a u64
+// element of 2^64 - 1 is 1.8e19, not -1).
+double iio_value(const std::uint8_t *scan, const IioElement &e, unsigned r = 0);
 
 } // namespace gyrf::core
