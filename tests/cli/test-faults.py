@@ -115,4 +115,149 @@ n = json.loads(r.stdout)["n"] if r.returncode == 0 else 0
 report(n >= 900, f"kill -9 after 10 s at 100 Hz: {n} rows readable by gyrf (>= 900: all but the last 1 s flush interval)",
        r.stderr.decode())
 
+# --- Live sources: signals, silence, deadlines ----------------------------
+import pty
+import struct
+import threading
+
+
+def fake_iio(name, index=0, long_name=None):
+    """A gyro in a fake sysfs tree (buffer0/ layout, le:s16 x, y, z at 100 Hz)
+    and a FIFO standing in for its /dev node."""
+    root = os.path.join(tmp, f"iio-{name}")
+    dev = os.path.join(root, "sys", f"iio:device{index}")
+    os.makedirs(os.path.join(dev, "buffer0"), exist_ok=True)
+    os.makedirs(os.path.join(root, "dev"), exist_ok=True)
+    files = {"name": long_name or name, "sampling_frequency": "100", "in_anglvel_scale": "0.001",
+             "buffer0/enable": "0", "buffer0/length": "2"}
+    for i, a in enumerate("xyz"):
+        files[f"in_anglvel_{a}_raw"] = "0"
+        files[f"buffer0/in_anglvel_{a}_en"] = "0"
+        files[f"buffer0/in_anglvel_{a}_index"] = str(i)
+        files[f"buffer0/in_anglvel_{a}_type"] = "le:s16/16>>0"
+    for f, text in files.items():
+        with open(os.path.join(dev, f), "w") as fh:
+            fh.write(text + "\n")
+    fifo = os.path.join(root, "dev", f"iio:device{index}")
+    if not os.path.exists(fifo):
+        os.mkfifo(fifo)
+    return f"iio:{index}?sysfs={root}/sys&dev={root}/dev", fifo
+
+
+def feed_fifo(fifo, seconds, stop):
+    """Writes one scan every 10 ms for `seconds` (or until stop is set)."""
+    fd = os.open(fifo, os.O_WRONLY)
+    k = 0
+    t0 = time.monotonic()
+    while not stop.is_set() and time.monotonic() - t0 < seconds:
+        try:
+            os.write(fd, struct.pack("<hhh", k % 1000, -k % 1000, 7))
+        except BrokenPipeError:
+            break
+        k += 1
+        time.sleep(0.01)
+    os.close(fd)
+
+
+for sig in (signal.SIGINT, signal.SIGTERM):
+    for cmd in ("record", "live"):
+        uri, fifo = fake_iio(f"sig{int(sig)}{cmd}")
+        stop = threading.Event()
+        th = threading.Thread(target=feed_fifo, args=(fifo, 30, stop))
+        th.start()
+        out = os.path.join(tmp, f"sig-{cmd}.csv")
+        args = [GYRF, cmd, uri] + (["--out", out] if cmd == "record" else ["--method", "kf", "--ar", "0.5", "--q", "1", "--r", "1"])
+        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        time.sleep(1.5)
+        p.send_signal(sig)
+        try:
+            so, se = p.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            so, se = p.communicate()
+        stop.set()
+        th.join()
+        rows = (len(open(out).read().splitlines()) - 3) if cmd == "record" else len(so.splitlines()) - 1
+        summary = b"recorded" in se if cmd == "record" else True
+        report(p.returncode == 0 and rows > 20 and summary and b"Interrupted" not in se,
+               f"{cmd} on IIO, {signal.Signals(sig).name} after 1.5 s: exit 0, {rows} rows", se.decode()[-300:])
+
+# A device that sends nothing: --duration is wall-clock time, and a silence
+# longer than --no-data-timeout is an error with a message; no busy loop.
+uri, fifo = fake_iio("silent")
+holder = os.open(fifo, os.O_RDWR)  # a writer that never writes (no hang-up)
+t0 = time.monotonic()
+r = gyrf("record", uri, "--out", os.path.join(tmp, "silent.csv"), "--duration", "2s", timeout=30)
+wall = time.monotonic() - t0
+report(r.returncode == 0 and wall < 8, f"record --duration 2s on a silent IIO device: ends after {wall:.1f} s, exit 0",
+       r.stderr.decode())
+t0 = time.monotonic()
+usage0 = os.times()
+r = gyrf("record", uri, "--out", os.path.join(tmp, "silent2.csv"), "--no-data-timeout", "1.5s", timeout=30)
+usage1 = os.times()
+cpu = usage1.children_user + usage1.children_system - usage0.children_user - usage0.children_system
+report(r.returncode == 1 and b"no data for 1.5 s" in r.stderr and cpu < 0.5,
+       f"--no-data-timeout 1.5s on a silent device: exit 1 with the reason, {cpu:.2f} s of CPU (no busy loop)",
+       r.stderr.decode())
+os.close(holder)
+master, slave = pty.openpty()
+r = gyrf("record", f"serial:{os.ttyname(slave)}?proto=ascii", "--out", os.path.join(tmp, "silent3.csv"), "--duration",
+         "1s", timeout=30)
+report(r.returncode == 0, "record --duration 1s on a silent serial port: ends, exit 0", r.stderr.decode())
+os.close(master)
+os.close(slave)
+
+# A serial sender that writes 10 lines every 100 ms: one stamp per sample,
+# and the recording reads back by its time stamps at the sender's rate.
+master, slave = pty.openpty()
+import termios, tty  # noqa: E401,E402
+tty.setraw(slave)
+stop = threading.Event()
+
+
+def bursts():
+    k = 0
+    while not stop.is_set():
+        os.write(master, "".join(f"{(k + i) % 17},0.5,-0.5\n" for i in range(10)).encode())
+        k += 10
+        time.sleep(0.1)
+
+
+th = threading.Thread(target=bursts)
+th.start()
+rec = os.path.join(tmp, "bursts.csv")
+r = gyrf("record", f"serial:{os.ttyname(slave)}?proto=ascii", "--out", rec, "--duration", "4s", timeout=30)
+stop.set()
+th.join()
+lines = open(rec).read().splitlines()
+stamps = [float(l.split(",")[0]) for l in lines if l and l[0].isdigit()]
+distinct = len(set(stamps))
+a = gyrf("allan", rec, "--time-column", "t", "--column", "x", "--json")
+rate = json.loads(a.stdout)["rate_hz"] if a.returncode == 0 else 0
+report(r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate - 100) < 5,
+       f"serial bursts: {len(stamps)} samples, {distinct} distinct stamps, read back at {rate:.1f} Hz",
+       (r.stderr + a.stderr).decode()[-300:])
+os.close(master)
+os.close(slave)
+
+# --- Time jumps: bounded work, counted in steps ----------------------------
+rows = ["t,gx"] + [f"{k / 10!r},{random.gauss(0, 1)!r}" for k in range(100)] + \
+       [f"{1e12 + k / 10!r},{random.gauss(0, 1)!r}" for k in range(100)]
+jump = write("jump.csv", "\n".join(rows) + "\n")
+r = gyrf("filter", jump, "--time-column", "t", "--column", "gx", "--ar", "0.9", "--q", "0.01", "--r", "0.1", timeout=60)
+report(r.returncode == 0 and len(r.stdout.splitlines()) == 201 and b"no collapse in 200 steps" in r.stderr
+       and b"1 gap longer than the model's memory restarted" in r.stderr,
+       "filter over a 1e12 s time jump: 200 filter steps, the gap one restart from the prior", r.stderr.decode()[-400:])
+
+# --- Hostile sysfs ---------------------------------------------------------
+uri, _ = fake_iio("long", 3, long_name="g" * 80)
+root = uri.split("sysfs=")[1].split("&")[0]
+r = gyrf("devices", "--sysfs", root, "--json")
+d = json.loads(r.stdout) if r.returncode == 0 else [{}]
+report(d[0].get("source") == "iio:3" and d[0].get("name", "").endswith("..."),
+       "devices: an 80-character name is marked as cut and the device offered by number", r.stdout.decode()[:200])
+r = gyrf("devices", "--sysfs", os.path.join(tmp, "no-such-sysfs"))
+report(r.returncode == 2 and b"No such file" in r.stderr, "devices --sysfs on a missing folder: exit 2 with the reason",
+       r.stderr.decode())
+
 finish()

@@ -251,6 +251,83 @@ static void test_bad_devices(void **)
                 gyros[0].sampling_frequency_hz == 100.0);
 }
 
+// Hostile attributes: each refused at open with the attribute named, and the
+// settings touched put back.
+static void test_hostile_attributes(void **)
+{
+    struct Case {
+        const char *what, *file, *text, *expect;
+    };
+    const Case cases[] = {
+        {"garbage scale", "in_anglvel_scale", "banana", "in_anglvel_scale: \"banana\" is not a finite number"},
+        {"empty scale", "in_anglvel_scale", "", "is not a finite number"},
+        {"nan scale", "in_anglvel_scale", "nan", "is not a finite number"},
+        {"scale -1e308", "in_anglvel_scale", "-1e308", "would not convert to finite"},
+        {"zero scale", "in_anglvel_scale", "0", "would not convert to finite nonzero"},
+        {"scale with a tail", "in_anglvel_x_scale", "0.001 rad", "is not a finite number"},
+        {"garbage offset", "in_anglvel_offset", "x", "in_anglvel_offset"},
+        {"malformed index", "buffer0/in_anglvel_y_index", "1x", "in_anglvel_y_index: \"1x\" is not a scan index"},
+        {"negative index", "buffer0/in_anglvel_y_index", "-1", "is not a scan index"},
+        {"index 2^32-1", "buffer0/in_anglvel_y_index", "4294967295", "is not a scan index"},
+    };
+    int n = 20;
+    for (const Case &c : cases) {
+        make_device(n, {"hostile", "le:s16/16>>0", false, false, 0.001, 2, false});
+        const std::string dev = g_root + "/sys/iio:device" + std::to_string(n);
+        write_file(dev + "/" + c.file, c.text);
+        std::string message;
+        try {
+            IioGyro g({g_root + "/sys", g_root + "/dev"}, std::to_string(n));
+        } catch (const Error &e) {
+            message = e.what();
+        }
+        std::printf("# %s: %s\n", c.what, message.c_str());
+        assert_true(message.find(c.expect) != std::string::npos);
+        assert_true(read_file(dev + "/buffer0/enable") == "0");
+        assert_true(read_file(dev + "/buffer0/in_anglvel_x_en") == "0");
+        ++n;
+    }
+    // buffer=0, and a device node that is a regular file (it would read as
+    // endless end-of-file: a busy loop).
+    make_device(n, {"hostile", "le:s16/16>>0", false, false, 0.001, 2, false});
+    bool refused = false;
+    try {
+        IioGyro g({g_root + "/sys", g_root + "/dev"}, std::to_string(n), 0.0, 0);
+    } catch (const Error &e) {
+        refused = std::string(e.what()).find("buffer=0") != std::string::npos;
+    }
+    assert_true(refused);
+    const std::string node = g_root + "/dev/iio:device" + std::to_string(n);
+    unlink(node.c_str());
+    write_file(node, "not a device");
+    std::string message;
+    try {
+        IioGyro g({g_root + "/sys", g_root + "/dev"}, std::to_string(n));
+    } catch (const Error &e) {
+        message = e.what();
+    }
+    std::printf("# regular file as node: %s\n", message.c_str());
+    assert_true(message.find("not a character device") != std::string::npos);
+    // Listing a folder that does not exist is an error, not an empty list.
+    bool listed = true;
+    try {
+        iio_list_gyros({g_root + "/no-such-sysfs", g_root + "/dev"});
+    } catch (const Error &e) {
+        listed = e.kind() != ErrorKind::io;
+    }
+    assert_false(listed);
+}
+
+// A u64 element decodes unsigned: 2^64 - 1 is 1.8e19, not -1.
+static void test_unsigned_64(void **)
+{
+    std::vector<IioElement> e{{0, parse_iio_type("le:u64/64>>0"), 0}, {1, parse_iio_type("le:s64/64>>0"), 0}};
+    iio_layout(e);
+    std::vector<std::uint8_t> scan(16, 0xff);
+    assert_true(iio_value(scan.data(), e[0]) == 18446744073709551615.0);
+    assert_true(iio_value(scan.data(), e[1]) == -1.0);
+}
+
 int main(void)
 {
     char tmpl[] = "/tmp/gyrf-iio-XXXXXX";
@@ -262,6 +339,8 @@ int main(void)
         cmocka_unit_test(test_short_read),
         cmocka_unit_test(test_busy_device),
         cmocka_unit_test(test_bad_devices),
+        cmocka_unit_test(test_hostile_attributes),
+        cmocka_unit_test(test_unsigned_64),
     };
     const int rc = cmocka_run_group_tests(tests, NULL, NULL);
     (void)!std::system(("rm -rf " + g_root).c_str());

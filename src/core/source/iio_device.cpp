@@ -222,9 +222,12 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
             // rate, and a zero scale would record zeros.
             const double raw_max = std::ldexp(1.0, static_cast<int>(ax.element.type.bits));
             if (ax.scale == 0.0 || !std::isfinite((raw_max + std::abs(ax.offset)) * ax.scale))
-                fail(ErrorKind::bad_data, "in_anglvel_" + a + "_scale " + std::to_string(ax.scale).substr(0, 24) +
-                                              " with offset " + std::to_string(ax.offset).substr(0, 24) +
-                                              ": raw values would not convert to finite nonzero rates");
+            {
+                char why[160];
+                std::snprintf(why, sizeof why, "%s: scale %.6g with offset %.6g: raw values would not convert to finite nonzero rates",
+                              ("in_anglvel_" + a).c_str(), ax.scale, ax.offset);
+                fail(ErrorKind::bad_data, why);
+            }
             axes_.push_back(ax);
         }
         if (exists(scan_dir_ + "/in_timestamp_en")) {
