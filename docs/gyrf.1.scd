@@ -188,8 +188,11 @@ Example: *gyrf mc --runs 100 --json*
 ## devices
 
 Lists the IIO gyros the kernel exposes (devices with *in_anglvel_\** channels):
-id, driver name, axes, sampling frequency and the available rates. *--sysfs*
-_DIR_ (default /sys/bus/iio/devices), *--json*.
+id, driver name, axes, sampling frequency, the source to open it by (its name,
+or its number when the name is too long to open by or not unique) and the
+available rates. *--sysfs* _DIR_ (default /sys/bus/iio/devices; a folder given
+that does not exist is an error, the default one missing means no IIO driver),
+*--json*.
 
 Example: *gyrf devices*
 
@@ -197,13 +200,19 @@ Example: *gyrf devices*
 
 Records _SOURCE_ to *--out* _FILE_ (CSV with an *Fs* preamble and a header;
 *.gz* compresses) for *--duration* _T_ (*2h*, *30m*, *90s*, seconds; default
-1h). SIGINT (Ctrl-C) or SIGTERM ends it cleanly: the file is complete and
-valid. *--quiet*.
+1h) of wall-clock time (a replayed file: of its own time line). SIGINT (Ctrl-C)
+or SIGTERM ends it cleanly: the file is complete and valid. A compressed file
+is flushed at least every second, so a killed recorder loses at most the last
+second. A live source that sends nothing for *--no-data-timeout* _T_ (default
+10s) ends the command with exit 1 and that reason. *--quiet*.
 
 _SOURCE_ is *iio:*_NAME_|_N_[*?rate=*_HZ_*&buffer=*_N_*&sysfs=*_DIR_*&dev=*_DIR_],
-*serial:*_PATH_*?baud=*_B_*&proto=witmotion|vectornav|ascii* (ascii:
+*serial:*_PATH_*?baud=*_B_*&proto=witmotion|vectornav|ascii*[*&rate=*_HZ_] (ascii:
 *&sep=comma|tab|space|semicolon&cols=*_X,Y,Z_), or a recording replayed at its
-own rate. A replayed file is read as every command reads it: *--column*,
+own rate. Serial samples get one time stamp each: the last of a read at its
+arrival, the ones before it a period apart (*rate=*, else the rate measured
+from the arrivals), spread evenly since the previous stamp where that would
+overlap it; the recording reads back with *--time-column t*. A replayed file is read as every command reads it: *--column*,
 *--time-column*, *--scale*, *--rate* (default: its *Fs* preamble, else its time
 stamps); without *--column* a gyrf recording (header *t* and one column per
 axis) replays whole with its stamps, so recording it reproduces it, any other
@@ -219,7 +228,12 @@ identified (exact ML, order by BIC up to 4) on the first *--calibrate* _T_
 (default 30s, keep the gyro still). *--method kf|ukf|pf|rpf|opf*,
 *--particles* _N_, *--seed* _S_, *--every* _N_ (print every N-th sample),
 *--fast* (replay a file without waiting), *--column*, *--time-column*,
-*--scale*, *--rate* for a replayed file (as *record*), *--quiet*.
+*--scale*, *--rate* for a replayed file (as *record*), *--no-data-timeout*
+(as *record*), *--quiet*. A source of unknown rate (serial without *rate=*)
+takes the rate measured on the calibration; with *--ar* it needs *rate=*.
+SIGINT or SIGTERM ends it cleanly (exit 0), from the calibration on. A sample
+whose time stamp is not after the previous one is left out of the filter
+(its row has an empty estimate), said when it happens and counted at the end.
 
 Example: *gyrf live "serial:/dev/ttyUSB0?baud=115200&proto=witmotion" --method rpf --every 10*
 

@@ -76,7 +76,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_p
         auto need_int = [&](double lo, double hi, const char *name) {
             if (!std::isfinite(value) || value < lo || value > hi || value != std::floor(value))
                 invalid(std::string(name) + " must be an integer in [" + std::to_string(static_cast<int>(lo)) + ", " +
-                        std::to_string(static_cast<int>(hi)) + "], got " + std::to_string(value));
+                        std::to_string(static_cast<int>(hi)) + "], got " + gyrf::api::number_text(value));
             return static_cast<int>(value);
         };
         switch (k) {
@@ -86,12 +86,12 @@ extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_p
         case GYRF_ALLAN_PARAM_POINTS_PER_DECADE: a->per_decade = need_int(1, 1000, "points_per_decade"); return;
         case GYRF_ALLAN_PARAM_CI_LEVEL:
             if (!(value > 0.0 && value < 1.0))
-                invalid("ci_level must be in (0, 1), got " + std::to_string(value));
+                invalid("ci_level must be in (0, 1), got " + gyrf::api::number_text(value));
             a->level = value;
             return;
         case GYRF_ALLAN_PARAM_TAU_LIMIT:
             if (!(value > 0.0 && value <= 0.5))
-                invalid("tau_limit must be in (0, 0.5] (a fraction of the record), got " + std::to_string(value));
+                invalid("tau_limit must be in (0, 0.5] (a fraction of the record), got " + gyrf::api::number_text(value));
             a->tau_limit = value;
             return;
         }

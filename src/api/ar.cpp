@@ -86,11 +86,11 @@ extern "C" GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key
         if (!param_spec(k, spec))
             invalid("unknown parameter key " + std::to_string(k));
         if (!std::isfinite(value) || value < spec.lo || value > spec.hi)
-            invalid(std::string("parameter '") + spec.name + "' must be in [" + std::to_string(spec.lo) +
-                    ", " + std::to_string(spec.hi) + "], got " + std::to_string(value));
+            invalid(std::string("parameter '") + spec.name + "' must be in [" + gyrf::api::number_text(spec.lo) +
+                    ", " + gyrf::api::number_text(spec.hi) + "], got " + gyrf::api::number_text(value));
         if (spec.integer && value != std::floor(value))
             invalid(std::string("parameter '") + spec.name + "' must be an integer, got " +
-                    std::to_string(value));
+                    gyrf::api::number_text(value));
         core::IdentifySettings &s = ar->settings;
         const auto u = static_cast<std::size_t>(value);
         switch (k) {
@@ -282,7 +282,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_kalman_filter(const double *coef, size_t
         if (var_w == 0.0 && var_v == 0.0)
             invalid("var_w and var_v are both 0");
         const Eigen::Map<const Eigen::VectorXd> a(coef, static_cast<Eigen::Index>(p));
-        if (!core::ar_is_stationary(a))
+        if (!core::ar_has_stationary_variance(a))
             invalid("AR model is not stationary");
         for (size_t k = 0; k < n; ++k)
             if (!std::isfinite(y[k]))

@@ -101,7 +101,7 @@ extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method me
             model.var_w = var_w[a];
             model.var_v = var_v[a];
             model.force_nonstationary = force_nonstationary != 0;
-            if (!core::ar_is_stationary(model.a) && !model.force_nonstationary)
+            if (!core::ar_has_stationary_variance(model.a) && !model.force_nonstationary)
                 invalid("AR model of axis " + std::to_string(a) + " is not stationary (pass force_nonstationary)");
             g->models.push_back(model);
         }
@@ -123,7 +123,7 @@ extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key
             invalid("parameter value must be finite");
         auto integer = [&](double lo, double hi, const char *name) {
             if (value < lo || value > hi || value != std::floor(value))
-                invalid(std::string(name) + " out of range or not an integer: " + std::to_string(value));
+                invalid(std::string(name) + " out of range or not an integer: " + gyrf::api::number_text(value));
         };
         const core::ParticleSettings ps = g->particles;
         const core::UkfSettings us = g->ukf;

@@ -8,6 +8,7 @@
 #include "util/error.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <new>
 #include <string>
@@ -26,6 +27,15 @@ struct HandleBase {
 
 constexpr std::uint32_t kTagAr = 0x67796172u;   // "gyar"
 constexpr std::uint32_t kTagDead = 0xdeadbeefu;
+
+// A number for a message: at most 10 significant digits ("1e+300", not 300
+// digits), integers below 1e10 exact.
+inline std::string number_text(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
 
 inline void set_message(char *buf, const char *text) noexcept
 {

@@ -260,4 +260,33 @@ r = gyrf("devices", "--sysfs", os.path.join(tmp, "no-such-sysfs"))
 report(r.returncode == 2 and b"No such file" in r.stderr, "devices --sysfs on a missing folder: exit 2 with the reason",
        r.stderr.decode())
 
+# --- Numbers out of range: a clear message, never an internal error --------
+for args, expect in (
+        (["simulate", "--n", "-1"], b"--n: Value -1 not in range"),
+        (["simulate", "--r", "nan", "--n", "3"], b"--r must be a finite number"),
+        (["simulate", "--ar", "1.5", "--n", "3"], b"not stationary"),
+        (["simulate", "--ar", "2,-1", "--n", "3"], b"not stationary"),
+        (["simulate", "--seed", "18446744073709551615", "--n", "2"], b"--seed: Value"),
+        (["filter", plain, "--rate", "nan", "--method", "kf", "--ar", "0.5", "--q", "1", "--r", "1"], b"--rate: must be a finite"),
+        (["mc", "--n", "1000000000000", "--methods", "kf"], b"--n: Value"),
+        (["mc", "--particles", "1e300", "--runs", "1", "--n", "10", "--methods", "pf"], b"--particles: integers 1..1e15"),
+        (["live", plain, "--calibrate", "abc"], b"--calibrate abc"),
+        (["allan", plain, "--taus", "99999999999999"], b"points per decade must be 1..1000")):
+    r = gyrf(*args)
+    report(r.returncode == 2 and expect in r.stderr and b"internal error" not in r.stderr and len(r.stderr) < 400,
+           f"{' '.join(a if len(a) < 30 else '...' for a in args)}: exit 2, {expect.decode()}", r.stderr.decode())
+# mc with runs too large for memory: the worker's failure is the command's error.
+if "ASAN_OPTIONS" in os.environ:  # AddressSanitizer reserves terabytes of address space: no RLIMIT_AS
+    report(True, "mc --n 9e8 under a 4 GiB limit # SKIP under AddressSanitizer")
+else:
+    r = gyrf("mc", "--n", "900000000", "--runs", "2", "--methods", "kf", "--quiet",
+             preexec_fn=lambda: __import__("resource").setrlimit(__import__("resource").RLIMIT_AS, (4 << 30, 4 << 30)))
+    report(r.returncode == 1 and b"out of memory" in r.stderr,
+           "mc --n 9e8 under a 4 GiB limit: exit 1, out of memory (no abort)", r.stderr.decode())
+# Repeated taus: one row each.
+r = gyrf("allan", plain, "--taus", "0.1,0.1,0.02", "--csv")
+taus = [l.split(",")[0] for l in r.stdout.decode().splitlines()[1:]]
+report(r.returncode == 0 and taus == ["0.02", "0.1"] and b"1 repeated tau" in r.stderr,
+       "--taus with a repeat: each tau once, in order, said on stderr", r.stdout.decode()[:200])
+
 finish()

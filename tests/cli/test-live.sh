@@ -60,7 +60,7 @@ echo "25 50 100 200 400" > "$tmp/sys/iio:device0/sampling_frequency_available"
 echo adxl345 > "$tmp/sys/iio:device1/name"; echo 0 > "$tmp/sys/iio:device1/in_accel_x_raw"
 echo adis16475 > "$tmp/sys/iio:device2/name"; echo 0 > "$tmp/sys/iio:device2/in_anglvel_z_raw"
 "$gyrf" devices --sysfs "$tmp/sys" > "$tmp/dev.txt"
-if grep -qE "^iio:device0 +bmi160 +xyz +200 +25 50 100 200 400" "$tmp/dev.txt" && grep -qE "adis16475 +z " "$tmp/dev.txt" &&
+if grep -qE "^iio:device0 +bmi160 +xyz +200 +iio:bmi160 +25 50 100 200 400" "$tmp/dev.txt" && grep -qE "adis16475 +z " "$tmp/dev.txt" &&
    ! grep -q adxl345 "$tmp/dev.txt"; then ok "devices lists the gyros (name, channels, rates), not the accelerometer"
 else not_ok "devices" "$(cat "$tmp/dev.txt")"; fi
 "$gyrf" devices --sysfs "$tmp/sys" --json | "$python" -c "import json,sys; d=json.load(sys.stdin); assert [x['name'] for x in d]==['bmi160','adis16475'] and d[0]['axes']==['x','y','z'] and d[0]['source']=='iio:bmi160'" &&

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -120,7 +121,7 @@ void configure_taus(AllanHandle &a, const std::string &spec, double rate)
     }
     if (spec.find(',') == std::string::npos && !spec.empty() &&
         spec.find_first_not_of("0123456789") == std::string::npos) {
-        const int per = std::stoi(spec);
+        const int per = spec.size() > 4 ? 100000 : std::stoi(spec);
         if (per < 1 || per > 1000)
             throw CommandError{2, "--taus: points per decade must be 1..1000, got " + spec};
         a.set(GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_PER_DECADE);
@@ -142,6 +143,13 @@ void configure_taus(AllanHandle &a, const std::string &spec, double rate)
                                       std::to_string(1.0 / rate) + " s"};
         m.push_back(r);
     }
+    // One row per tau, in increasing order, whatever order and repeats the
+    // list had.
+    const std::size_t given = m.size();
+    std::sort(m.begin(), m.end());
+    m.erase(std::unique(m.begin(), m.end()), m.end());
+    if (m.size() < given)
+        std::cerr << "gyrf: --taus: " << given - m.size() << " repeated tau(s) analysed once\n";
     a.set(GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_EXPLICIT);
     if (gyrf_allan_set_taus(a.h, m.data(), m.size()) != GYRF_OK)
         throw CommandError{2, gyrf_allan_last_error(a.h)};
@@ -412,7 +420,7 @@ void add_allan_command(CLI::App &app, int *exit_status)
     CLI::App *cmd = app.add_subcommand("allan", "Allan deviation with confidence intervals and IEEE 952 noise terms");
     cmd->add_option("FILE", o->file, "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin")->required();
     cmd->add_option("--rate", o->rate_hz, "Sample rate in Hz (default: the file's Fs preamble)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveFinite);
     cmd->add_option("--input", o->input, "rate (gyro output, default) or angle (integrated output)")
         ->check(CLI::IsMember({"rate", "angle"}));
     cmd->add_option("--stat", o->stat, "oadev (default), adev, mdev, hdev, ohdev, tdev or totdev")

@@ -6,12 +6,24 @@
 
 #include <gyrf/gyrf.h>
 
+#include <CLI/CLI.hpp>
+
 #include <charconv>
 #include <cmath>
 #include <iostream>
 #include <string>
 
 namespace gyrf_tool {
+
+// A number > 0 and finite (CLI::PositiveNumber lets nan and inf through).
+inline const CLI::Validator kPositiveFinite(
+    [](std::string &text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || !(v > 0.0))
+            return "must be a finite number > 0: " + text.substr(0, 40);
+        return {};
+    },
+    "POSITIVE");
 
 // A failure of a command with its exit status (2: bad input or usage, 1: other).
 struct CommandError {

@@ -417,12 +417,12 @@ void add_demo_command(CLI::App &app, int *exit_status)
     cmd->add_option("--column", o->column, "Axis column (default: gx of the bundled file, else the first numeric)");
     cmd->add_option("--scale", o->scale, "Multiply raw values (default: 1/131 for the bundled MPU6050 counts, else 1)");
     cmd->add_option("--rate", o->rate, "Sample rate in Hz (default: the file's Fs preamble or time stamps)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveFinite);
     cmd->add_option("--units", o->units, "Unit of the scaled rate: deg/s, rad/s or none (default: deg/s for the bundled file, else none)")
         ->check(CLI::IsMember({"deg/s", "rad/s", "none"}));
     cmd->add_option("--out", o->out, "Folder for the plots (default gyrf-demo)");
     cmd->add_option("--particles", o->particles, "Particles of PF, RPF and OPF (default 200)")->check(CLI::Range(1, 100000));
-    cmd->add_option("--seed", o->seed, "random seed (default 1)");
+    cmd->add_option("--seed", o->seed, "random seed, 0..2^53 (default 1)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740992ull}));
     cmd->add_flag("--no-plots", o->no_plots, "Do not write plots");
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->add_flag("--quiet", o->quiet, "No progress bar");

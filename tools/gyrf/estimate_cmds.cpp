@@ -41,8 +41,7 @@ struct SimulateOptions {
 int run_simulate(const SimulateOptions &o)
 {
     Model m{parse_list(o.ar, "--ar"), o.q, o.r};
-    if (!(o.q > 0.0) || o.r < 0.0)
-        throw CommandError{2, "--q must be > 0 and --r >= 0"};
+    check_model(m, o.rate);
     std::vector<double> z, y;
     simulate(m, o.n, o.seed, z, y);
     std::printf("t,truth,measurement\n");
@@ -264,8 +263,8 @@ int run_mc(const McOptions &o)
     const Model m{parse_list(o.ar, "--ar"), o.q, o.r};
     std::vector<std::size_t> counts;
     for (double v : parse_list(o.particles, "--particles")) {
-        if (v < 1 || v != std::floor(v))
-            throw CommandError{2, "--particles: positive integers"};
+        if (v < 1 || v > 1e15 || v != std::floor(v))
+            throw CommandError{2, "--particles: integers 1..1e15"};
         counts.push_back(static_cast<std::size_t>(v));
     }
     std::vector<gyrf_method> methods;
@@ -277,6 +276,7 @@ int run_mc(const McOptions &o)
     }
     if (o.runs < 1 || o.n < 1)
         throw CommandError{2, "--runs and --n must be >= 1"};
+    check_model(m, o.rate);
     // Cases: (method, particles); KF and UKF once.
     struct Case {
         gyrf_method method;
@@ -299,18 +299,22 @@ int run_mc(const McOptions &o)
     std::string error;
     Progress progress("mc", o.runs, o.quiet);
     auto worker = [&] {
-        std::vector<double> z, y, est(o.n);
+        std::vector<double> z, y, est;
         for (;;) {
             const std::size_t run = next++;
             if (run >= o.runs)
                 return;
+            // Every failure stays in this thread and becomes the command's
+            // error (an exception leaving a thread would abort the process).
             try {
+                est.resize(o.n);
                 simulate(m, o.n, o.same_data ? o.seed : o.seed * 1000003ull + run, z, y);
                 for (std::size_t c = 0; c < cases.size(); ++c) {
                     Estimator e(cases[c].method, m, o.rate, cases[c].particles,
                                 o.seed * 7919ull + run * 131ull + c + 1, GYRF_RESAMPLE_SYSTEMATIC, 0.5, !o.no_guard);
                     const auto t0 = std::chrono::steady_clock::now();
-                    gyrf_push_block(e.g, y.data(), o.n, est.data());
+                    if (const gyrf_status st = gyrf_push_block(e.g, y.data(), o.n, est.data()); st != GYRF_OK)
+                        throw CommandError{1, status_message(st, gyrf_last_error(e.g))};
                     secs[run * cases.size() + c] =
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                     double s = 0.0;
@@ -321,6 +325,17 @@ int run_mc(const McOptions &o)
             } catch (const CommandError &e) {
                 std::lock_guard<std::mutex> lock(err_mutex);
                 error = e.message;
+                next = o.runs; // the other workers stop too
+                return;
+            } catch (const std::bad_alloc &) {
+                std::lock_guard<std::mutex> lock(err_mutex);
+                error = "out of memory for " + std::to_string(o.n) + " samples per run (--n)";
+                next = o.runs;
+                return;
+            } catch (const std::exception &e) {
+                std::lock_guard<std::mutex> lock(err_mutex);
+                error = e.what();
+                next = o.runs;
                 return;
             }
             progress.advance();
@@ -384,23 +399,24 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
         cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default the paper's 0.5235,-0.2411)");
         cmd->add_option("--q", o->q, "var(w), process noise variance (default 1)");
         cmd->add_option("--r", o->r, "var(v), measurement noise variance (default 1)");
-        cmd->add_option("--n", o->n, "samples (default 5000)");
-        cmd->add_option("--rate", o->rate, "sample rate in Hz (default 10)")->check(CLI::PositiveNumber);
-        cmd->add_option("--seed", o->seed, "random seed (default 1)");
+        cmd->add_option("--n", o->n, "samples, 1..1e9 (default 5000)")
+            ->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}));
+        cmd->add_option("--rate", o->rate, "sample rate in Hz (default 10)")->check(kPositiveFinite);
+        cmd->add_option("--seed", o->seed, "random seed, 0..2^53 (default 1)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740992ull}));
         cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_simulate(*o); }); });
     }
     {
         auto o = std::make_shared<FilterOptions>();
         CLI::App *cmd = app.add_subcommand("filter", "Estimate the drift of a recording (CSV t,measurement,estimate,std)");
         cmd->add_option("FILE", o->file, "Recording (formats as identify), - for stdin")->required();
-        cmd->add_option("--rate", o->rate, "Sample rate in Hz (default: the file's Fs preamble)")->check(CLI::PositiveNumber);
+        cmd->add_option("--rate", o->rate, "Sample rate in Hz (default: the file's Fs preamble)")->check(kPositiveFinite);
         cmd->add_option("--method", o->method, "kf, ukf, pf, rpf (default) or opf")
             ->check(CLI::IsMember({"kf", "ukf", "pf", "rpf", "opf"}));
         cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified from FILE by ML)");
         cmd->add_option("--q", o->q, "var(w) with --ar");
         cmd->add_option("--r", o->r, "var(v) with --ar");
         cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
-        cmd->add_option("--seed", o->seed, "random seed (default 1)");
+        cmd->add_option("--seed", o->seed, "random seed, 0..2^53 (default 1)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740992ull}));
         cmd->add_option("--resampler", o->resampler, "systematic (default), stratified, multinomial, residual")
             ->check(CLI::IsMember({"systematic", "stratified", "multinomial", "residual"}));
         cmd->add_option("--ess-threshold", o->ess, "resample when ESS < F N (default 0.5; 1 = every step)")
@@ -425,12 +441,13 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
         cmd->add_option("--ar", o->ar, "AR coefficients (default 0.5235,-0.2411)");
         cmd->add_option("--q", o->q, "var(w) (default 45)");
         cmd->add_option("--r", o->r, "var(v) (default 0.3)");
-        cmd->add_option("--n", o->n, "samples per run (default 5000)");
+        cmd->add_option("--n", o->n, "samples per run, 1..1e9 (default 5000)")
+            ->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}));
         cmd->add_option("--runs", o->runs, "Monte Carlo runs (default 100)");
         cmd->add_option("--particles", o->particles, "particle counts (default 50,100,200)");
         cmd->add_option("--methods", o->methods, "methods (default kf,ukf,pf,rpf,opf)");
-        cmd->add_option("--rate", o->rate, "sample rate in Hz (default 10)")->check(CLI::PositiveNumber);
-        cmd->add_option("--seed", o->seed, "random seed (default 1)");
+        cmd->add_option("--rate", o->rate, "sample rate in Hz (default 10)")->check(kPositiveFinite);
+        cmd->add_option("--seed", o->seed, "random seed, 0..2^53 (default 1)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740992ull}));
         cmd->add_flag("--same-data", o->same_data, "one truth/measurement sequence for every run (filters reseeded)");
         cmd->add_flag("--no-collapse-guard", o->no_guard,
                       "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior (the paper's PF)");

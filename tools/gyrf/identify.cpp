@@ -318,7 +318,7 @@ void add_identify_command(CLI::App &app, int *exit_status)
     cmd->add_option("FILE", o->file, "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin")
         ->required();
     cmd->add_option("--rate", o->rate_hz, "Sample rate in Hz (default: the file's Fs preamble)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveFinite);
     cmd->add_option("--column", o->column,
                     "Column(s) by 0-based index or header name, comma-separated for several axes (default: first numeric)");
     cmd->add_option("--time-column", o->time_column, "Time stamps in s (index or name): rate derived, gaps reported");

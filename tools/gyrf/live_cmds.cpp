@@ -359,7 +359,7 @@ int run_live(const LiveOptions &o)
         for (auto &m : models)
             m = Model{parse_list(o.ar, "--ar"), o.q, o.r};
     } else {
-        const double need = parse_duration(o.calibrate);
+        const double need = parse_duration(o.calibrate, "--calibrate");
         if (!o.quiet)
             std::cerr << "gyrf: calibrating on " << need << " s of data (keep the gyro still)\n";
         while (!g_stop && src.read(t, v)) {
@@ -471,7 +471,7 @@ void add_replay_options(CLI::App *cmd, ReplayOptions &r)
     cmd->add_option("--time-column", r.time_column, "Replayed file: time stamps in s (default t in a gyrf recording)");
     cmd->add_option("--scale", r.scale, "Replayed file: multiply raw values, e.g. 0.05 or 1/131");
     cmd->add_option("--rate", r.rate, "Replayed file: sample rate in Hz (default: its Fs preamble, else its time stamps)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveFinite);
     cmd->add_option("--no-data-timeout", r.no_data_timeout,
                     "Live source: end with an error after this long without a sample (default 10s)");
 }
@@ -511,7 +511,7 @@ void add_live_commands(CLI::App &app, int *exit_status)
         cmd->add_option("--r", o->r, "var(v) with --ar");
         cmd->add_option("--calibrate", o->calibrate, "Still stretch the model is identified on (default 30s)");
         cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
-        cmd->add_option("--seed", o->seed, "random seed (default 1)");
+        cmd->add_option("--seed", o->seed, "random seed, 0..2^53 (default 1)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740992ull}));
         cmd->add_option("--every", o->every, "print every N-th sample (default 1)")->check(CLI::Range(1, 1000000));
         cmd->add_flag("--fast", o->fast, "Replay a file as fast as possible (not at its own rate)");
         add_replay_options(cmd, o->replay);

@@ -264,9 +264,9 @@ void add_paper_command(CLI::App &app, int *exit_status)
     cmd->add_option("--runs", o->runs, "Monte Carlo runs (default 100)")->check(CLI::Range(1, 100000));
     cmd->add_option("--n", o->n, "samples per run (default 5000, the paper's)")->check(CLI::Range(16, 100000000));
     cmd->add_option("--q", o->q, "var(w) (default 45: reproduces the paper's PF column; the paper states none)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--r", o->r, "var(v) (default 0.3)")->check(CLI::PositiveNumber);
-    cmd->add_option("--seed", o->seed, "random seed (default 1)");
+        ->check(kPositiveFinite);
+    cmd->add_option("--r", o->r, "var(v) (default 0.3)")->check(kPositiveFinite);
+    cmd->add_option("--seed", o->seed, "random seed, 0..2^53 (default 1)")->check(CLI::Range(std::uint64_t{0}, std::uint64_t{9007199254740992ull}));
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->add_flag("--quiet", o->quiet, "No progress bar");
     cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_paper(*o); }); });

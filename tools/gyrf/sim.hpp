@@ -93,21 +93,51 @@ inline gyrf_method method_of(const std::string &name)
 // when the cloud collapsed (its std was floored). Nothing for KF/UKF.
 void report_collapse(const std::string &label, gyrf_method method, const gyrf_state &s);
 
+// The model and rate as the estimator and the simulator need them, each
+// fault named by its option (gyrf_create reports only a status).
+inline void check_model(const Model &m, double rate, bool particle_method = false)
+{
+    if (m.a.empty() || m.a.size() > 64)
+        throw CommandError{2, "--ar: 1 to 64 coefficients"};
+    if (!std::isfinite(m.q) || !(m.q > 0.0))
+        throw CommandError{2, "--q must be a finite number > 0"};
+    if (!std::isfinite(m.r) || m.r < 0.0 || (particle_method && !(m.r > 0.0)))
+        throw CommandError{2, particle_method ? "--r must be a finite number > 0 for a particle filter"
+                                              : "--r must be a finite number >= 0"};
+    if (!std::isfinite(rate) || !(rate > 0.0))
+        throw CommandError{2, "--rate must be a finite number > 0"};
+    // The exact filter on one sample checks stationarity (a root on or
+    // outside the unit circle is GYRF_E_INVALID_ARG) without a handle.
+    const double y0 = 0.0;
+    if (gyrf_ar_kalman_filter(m.a.data(), m.a.size(), m.q, m.r > 0 ? m.r : 1.0, &y0, 1, nullptr, nullptr, nullptr) ==
+        GYRF_E_INVALID_ARG)
+        throw CommandError{2, "--ar: the AR model is not stationary (a root on or outside the unit circle)"};
+}
+
 struct Estimator {
     gyrf_estimator *g = nullptr;
     Estimator(gyrf_method method, const Model &m, double rate, std::size_t particles, std::uint64_t seed,
               int resampler, double ess, bool collapse_guard = true)
     {
+        check_model(m, rate, method >= GYRF_METHOD_PF);
         const gyrf_status st = gyrf_create(&g, method, 1, m.a.data(), m.a.size(), &m.q, &m.r, rate, 0);
         if (st != GYRF_OK)
-            throw CommandError{exit_status_of(st), std::string("cannot create the estimator: ") + gyrf_strerror(st) +
-                                                       " (check --ar: a stationary model, --q > 0, --r > 0)"};
-        if (method >= GYRF_METHOD_PF) {
-            set(GYRF_PARAM_PARTICLES, static_cast<double>(particles));
-            set(GYRF_PARAM_SEED, static_cast<double>(seed % 9007199254740993ull));
-            set(GYRF_PARAM_RESAMPLER, resampler);
-            set(GYRF_PARAM_ESS_THRESHOLD, ess);
-            set(GYRF_PARAM_COLLAPSE_GUARD, collapse_guard ? 1.0 : 0.0);
+            throw CommandError{exit_status_of(st), std::string("cannot create the estimator: ") + gyrf_strerror(st)};
+        // A setting refused: the handle goes with the exception (the
+        // destructor does not run for a constructor that throws).
+        try {
+            if (method >= GYRF_METHOD_PF) {
+                set(GYRF_PARAM_PARTICLES, static_cast<double>(particles));
+                // Seeds derived per run (mc) wrap into the C API's 0..2^53.
+                set(GYRF_PARAM_SEED, static_cast<double>(seed % 9007199254740993ull));
+                set(GYRF_PARAM_RESAMPLER, resampler);
+                set(GYRF_PARAM_ESS_THRESHOLD, ess);
+                set(GYRF_PARAM_COLLAPSE_GUARD, collapse_guard ? 1.0 : 0.0);
+            }
+        } catch (...) {
+            gyrf_destroy(g);
+            g = nullptr;
+            throw;
         }
     }
     ~Estimator() { gyrf_destroy(g); }

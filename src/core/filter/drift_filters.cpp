@@ -13,7 +13,7 @@ namespace gyrf::core {
 Eigen::MatrixXd prior_covariance(const DriftModel &m)
 {
     const Eigen::Index p = m.a.size();
-    if (m.force_nonstationary && !ar_is_stationary(m.a))
+    if (m.force_nonstationary && !ar_has_stationary_variance(m.a))
         return Eigen::MatrixXd::Identity(p, p) * (1e6 * m.var_w);
     return stationary_covariance(m.a, m.var_w);
 }

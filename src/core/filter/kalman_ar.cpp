@@ -51,6 +51,18 @@ bool ar_is_stationary(const Eigen::VectorXd &a)
     return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
 }
 
+bool ar_has_stationary_variance(const Eigen::VectorXd &a)
+{
+    if (!ar_is_stationary(a))
+        return false;
+    try {
+        const Eigen::VectorXd g = ar_autocovariance(a, 1.0, 1);
+        return std::isfinite(g[0]) && g[0] > 0.0;
+    } catch (const Error &) {
+        return false;
+    }
+}
+
 Eigen::MatrixXd stationary_covariance(const Eigen::VectorXd &a, double var_w)
 {
     const Eigen::Index p = a.size();

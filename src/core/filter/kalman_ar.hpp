@@ -22,6 +22,12 @@ Eigen::MatrixXd companion_matrix(const Eigen::VectorXd &a);
 // True when every root of z^p - a_1 z^{p-1} - ... - a_p has modulus < 1.
 bool ar_is_stationary(const Eigen::VectorXd &a);
 
+// ar_is_stationary, and the stationary variance exists, finite and positive:
+// false too for a root on the unit circle that rounding put just inside
+// (a = 2, -1: the eigenvalues come out 1 -+ 1e-8), whose autocovariance
+// system is singular. For checking a model a caller gives.
+bool ar_has_stationary_variance(const Eigen::VectorXd &a);
+
 // Stationary covariance of the companion state: the Toeplitz matrix of the
 // autocovariances gamma(|i - j|), i, j < p.
 Eigen::MatrixXd stationary_covariance(const Eigen::VectorXd &a, double var_w);
