@@ -289,4 +289,24 @@ taus = [l.split(",")[0] for l in r.stdout.decode().splitlines()[1:]]
 report(r.returncode == 0 and taus == ["0.02", "0.1"] and b"1 repeated tau" in r.stderr,
        "--taus with a repeat: each tau once, in order, said on stderr", r.stdout.decode()[:200])
 
+# --- A file-size limit (ulimit -f 20 KiB): every output says it is incomplete
+def fsize_limit():
+    import resource
+    resource.setrlimit(resource.RLIMIT_FSIZE, (20 << 10, 20 << 10))
+
+
+big = write("big.csv", "Fs,100\nrate\n" + "".join(f"{random.gauss(0, 1)!r}\n" for _ in range(6000)))
+with open(os.path.join(tmp, "limited.csv"), "w") as fout:
+    r = gyrf("filter", big, "--method", "kf", "--ar", "0.5", "--q", "1", "--r", "1", "--quiet", stdout=fout,
+             preexec_fn=fsize_limit)
+report(r.returncode == 1 and b"File too large" in r.stderr and b"incomplete" in r.stderr,
+       "filter output past ulimit -f: exit 1, 'File too large', output named incomplete", r.stderr.decode())
+png = os.path.join(tmp, "limited.png")
+r = gyrf("allan", big, "--plot", png, preexec_fn=fsize_limit, stdout=subprocess.DEVNULL)
+report(r.returncode == 1 and not os.path.exists(png) and b"incomplete file was removed" in r.stderr,
+       "--plot past ulimit -f: exit 1, the cut PNG removed", r.stderr.decode())
+r = gyrf("record", big, "--rate", "100000", "--out", os.path.join(tmp, "limited.csv.gz"), "--quiet", preexec_fn=fsize_limit)
+report(r.returncode == 1 and b"File too large" in r.stderr and b"rows before it are complete" in r.stderr,
+       "record past ulimit -f: exit 1 at once with the reason", r.stderr.decode())
+
 finish()

@@ -1,15 +1,21 @@
 #!/bin/bash
 # Fuzzes a target with clang's libFuzzer (+ ASan, UBSan) and adds what it finds
 # to the committed corpus. usage: tests/fuzz/run-libfuzzer.sh TARGET SECONDS
-#   TARGET: protocols | iio_type   (needs clang from Debian: apt-get install clang)
+#   TARGET: protocols | iio_type | text_reader   (needs clang from Debian: apt-get install clang;
+#   text_reader also zlib1g-dev)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 target=$1; seconds=${2:-60}
 out=$(mktemp -d)
-clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
-    "tests/fuzz/fuzz_$target.cpp" src/core/source/protocols.cpp src/core/source/iio_scan.cpp -o "$out/fuzz"
+if [ "$target" = text_reader ]; then
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf \
+        tests/fuzz/fuzz_text_reader.cpp tools/gyrf/input.cpp tools/gyrf/time_grid.cpp -lz -o "$out/fuzz"
+else
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
+        "tests/fuzz/fuzz_$target.cpp" src/core/source/protocols.cpp src/core/source/iio_scan.cpp -o "$out/fuzz"
+fi
 mkdir -p "$out/new"
-"$out/fuzz" -max_total_time="$seconds" -max_len=4096 "$out/new" "tests/fuzz/corpus/$target" 2>&1 | tail -n 5
+"$out/fuzz" -max_total_time="$seconds" -max_len=4096 -close_fd_mask=2 "$out/new" "tests/fuzz/corpus/$target" 2>&1 | tail -n 5
 # Keep a minimal set: merge the new finds into the committed corpus.
 "$out/fuzz" -merge=1 "tests/fuzz/corpus/$target" "$out/new" 2>&1 | tail -n 1
 rm -rf "$out"

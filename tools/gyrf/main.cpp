@@ -19,6 +19,9 @@
 
 int main(int argc, char **argv)
 {
+    // A file-size limit (ulimit -f) makes a write fail with EFBIG, which every
+    // command checks and reports, instead of killing the process mid-file.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"gyrf: model, filter and characterise MEMS gyro random drift (libgyrf " +
                  std::string(gyrf_version_string()) + ")"};
     app.set_version_flag("--version", std::string("gyrf ") + gyrf_version_string());

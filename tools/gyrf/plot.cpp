@@ -64,6 +64,7 @@ int pale(std::size_t i) { return strong(i) + 1; }
 struct Page {
     Page(const std::string &file, int nx, int ny, int width, int height)
     {
+        file_ = file;
         check_plot_target(file);
         const char *dev = device_for(file);
         const bool png = std::string(dev) == "pngcairo";
@@ -87,9 +88,42 @@ struct Page {
         plfontld(1);
         plschr(0.0, ny > 1 ? 0.85 : 1.0);
     }
-    ~Page() { plend(); }
+    ~Page()
+    {
+        if (!finished_)
+            plend();
+    }
+    // Ends the plot and checks the file PLplot wrote (PLplot reports no write
+    // errors): it must end as its format ends (PNG IEND chunk, "</svg>",
+    // "%%EOF"). A file cut short (disk full, a size limit) is removed and the
+    // failure reported.
+    void finish()
+    {
+        plend();
+        finished_ = true;
+        std::string tail;
+        if (FILE *f = std::fopen(file_.c_str(), "rb")) {
+            std::fseek(f, 0, SEEK_END);
+            const long size = std::ftell(f);
+            std::fseek(f, size > 64 ? size - 64 : 0, SEEK_SET);
+            char buf[64];
+            tail.assign(buf, std::fread(buf, 1, sizeof buf, f));
+            std::fclose(f);
+        }
+        const std::string dev = device_for(file_);
+        const char *end = dev == "pngcairo" ? "IEND" : dev == "svg" || dev == "svgcairo" ? "</svg>" : "%%EOF";
+        if (tail.find(end) == std::string::npos) {
+            std::remove(file_.c_str());
+            throw CommandError{1, "--plot " + file_ + ": writing failed (disk full or a file-size limit?); the "
+                                                      "incomplete file was removed"};
+        }
+    }
     Page(const Page &) = delete;
     Page &operator=(const Page &) = delete;
+
+private:
+    std::string file_;
+    bool finished_ = false;
 };
 
 void line(const std::vector<double> &x, const std::vector<double> &y, int colour, int style = 1, double width = 1.5)
@@ -269,6 +303,7 @@ void write_allan_plot(const std::string &file, const AllanPlot &p)
         marker(c.floor_tau, c.floor_dev, ci == 0 ? "floor: bias instability" : "");
     }
     legend(entries, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE);
+    page.finish();
 }
 
 namespace {
@@ -397,6 +432,7 @@ void write_filter_plot(const std::string &file, const FilterPlot &p)
         legend({{"measurement", kGrey, 1}, {p.method + " estimate", strong(0), 1}, {"+-2#gs band", pale(0), 0}},
                PL_POSITION_RIGHT | PL_POSITION_OUTSIDE);
     }
+    page.finish();
 }
 
 void write_identify_plot(const std::string &file, const std::string &source, const std::vector<IdentifyPlot> &axes)
@@ -473,6 +509,7 @@ void write_identify_plot(const std::string &file, const std::string &source, con
                PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE);
     }
     (void)source;
+    page.finish();
 }
 
 #endif
