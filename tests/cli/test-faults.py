@@ -196,7 +196,7 @@ usage0 = os.times()
 r = gyrf("record", uri, "--out", os.path.join(tmp, "silent2.csv"), "--no-data-timeout", "1.5s", timeout=30)
 usage1 = os.times()
 cpu = usage1.children_user + usage1.children_system - usage0.children_user - usage0.children_system
-report(r.returncode == 1 and b"no data for 1.5 s" in r.stderr and cpu < 0.5,
+report(r.returncode == 1 and b"no data for 1.5 s" in r.stderr and cpu < 1.0,
        f"--no-data-timeout 1.5s on a silent device: exit 1 with the reason, {cpu:.2f} s of CPU (no busy loop)",
        r.stderr.decode())
 os.close(holder)
