@@ -301,10 +301,13 @@ Recording read_recording(const std::string &path, const std::string &columns, co
         for (std::size_t i = 0; i < header.size(); ++i)
             if (header[i] == name)
                 return i;
+        // The first 12 names, each cut at 24 bytes: a message, not the header.
         std::string names;
-        for (const auto &h : header)
-            names += (names.empty() ? "" : ", ") + h;
-        throw InputError(where + " no " + what + " named \"" + name + "\"" +
+        for (std::size_t i = 0; i < header.size() && i < 12; ++i)
+            names += (i ? ", " : "") + (header[i].size() > 24 ? header[i].substr(0, 24) + "..." : header[i]);
+        if (header.size() > 12)
+            names += ", ... " + std::to_string(header.size()) + " in all";
+        throw InputError(where + " no " + what + " named \"" + name.substr(0, 40) + "\"" +
                          (header.empty() ? std::string(" (the file has no header row)") : " (columns: " + names + ")"));
     };
     auto choose_columns = [&](const std::vector<std::string> &first_row, std::size_t line_no) {
