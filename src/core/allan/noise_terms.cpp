@@ -176,12 +176,17 @@ SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, in
 // Correlation of overlapping Allan-variance estimates one octave apart, by
 // dominant power-law noise alpha (PSD of the rate ~ f^alpha), measured on 400
 // realisations of 2^14 samples per type (octave m = 1..1024): white PM 0.40,
-// flicker PM 0.42, white FM 0.53, flicker FM 0.64, random-walk FM 0.86.
+// flicker PM 0.42, white FM 0.53, flicker FM 0.64, random-walk FM 0.86. On
+// 300 realisations of 2^21 samples (m = 4..65536, the records the noise
+// terms are fitted on) random-walk FM gave 0.87-0.92, mean 0.88, and 0.68 /
+// 0.50 two / three octaves apart (the kernel below with 0.88: 0.67 / 0.47;
+// with 0.86 it gave 0.63 / 0.42 and K's intervals were too narrow); white FM
+// 0.52 / 0.22 / 0.09, as before.
 double octave_correlation(double alpha)
 {
     if (!std::isfinite(alpha))
         return 0.53;
-    const double table[5] = {0.86, 0.64, 0.53, 0.42, 0.40}; // alpha -2 .. 2
+    const double table[5] = {0.88, 0.64, 0.53, 0.42, 0.40}; // alpha -2 .. 2
     const double a = std::min(2.0, std::max(-2.0, alpha)) + 2.0;
     const int i = std::min(3, static_cast<int>(a));
     return table[i] + (a - i) * (table[i + 1] - table[i]);
@@ -542,6 +547,7 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
     for (int k = 0; k < kTerms; ++k)
         if (response.applies[static_cast<std::size_t>(k)])
             allowed |= 1 << k;
+    const int applicable = allowed;
     double eps = 0.0;
     WeightedFit wf = fit_terms(allowed, eps);
     if (wf.fit.set == 0)
@@ -622,6 +628,23 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
         eps = eps_next;
         sd2 = squared_sds(wf);
     }
+    // The sd of a kept long-tau term (B, K, R) comes from the fit with every
+    // applicable term free (at the kept terms' estimates; the larger of the
+    // two): a term dropped as unresolved may still be in the data, and a sd
+    // conditional on its being exactly zero is too small where the data are
+    // few and noisy, at the longest taus: a rate ramp below its detection
+    // level trades off with K there. Over 300 synthetic seeds K's intervals
+    // covered the truth 60.7 % of the time with the conditional sd, 64.7 %
+    // with this, B 64.3 -> 65.7 %. Q and N, fitted at the short taus where
+    // the EDF is large, keep the conditional sd (freeing all terms changed
+    // neither on synthetic data, but doubled N's sd on real gyros, where an
+    // unresolved Q beside N is bounded far tighter than the linear sd says).
+    for (int k = 2; k < kTerms; ++k)
+        if (allowed & (1 << k)) {
+            const double free_all = sd_of_squared(wf, applicable, k);
+            if (std::isfinite(free_all))
+                sd2[k] = std::max(sd2[k], free_all);
+        }
     out.model_error = eps;
     out.dof = dof_of(wf);
     // Goodness of fit with the EDF-based variances alone (what the data's
