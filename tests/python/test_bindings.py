@@ -86,6 +86,15 @@ last = None
 for k in range(500):
     f2.push(k / 10.0, y[k])
 check("push() one by one equals run() on the block", f2.estimate.drift == block[-1] and f2.estimate.samples == 500)
+# A gap of 1e9 periods: one restart from the prior (the paper's AR(2) forgets in 32 steps),
+# one of 10 periods: 10 prediction steps; counted, not timed.
+fg = gyrf.Filter(coef=[0.5235, -0.2411], noise_var=1.0, measurement_var=0.5, rate=10.0, method="kf")
+fg.push(0.0, 0.1)
+fg.push(1.1, 0.1)
+fg.push(1.1 + 1e8, 0.1)
+st = fg.estimate
+check("push() over gaps: predicted_steps 10, prior_resets 1, gap_steps 10 + 999999999",
+      st.predicted_steps == 10 and st.prior_resets == 1 and st.gap_steps == 10 + 999999999, str(st))
 
 # 3. identify: a model with the library's numbers, attributes as documented.
 m = gyrf.identify(y, rate=10.0, method="yw", order=2)

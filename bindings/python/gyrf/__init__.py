@@ -157,10 +157,10 @@ class Filter:
     samples give bit-identical output.
 
     push(t, y): one sample per axis at time t (s; a gap of k periods runs k-1
-    predictions). run(y): a block (n,) or (n, axes) of evenly spaced samples;
+    predictions, or one restart from the prior past the model's horizon). run(y): a block (n,) or (n, axes) of evenly spaced samples;
     returns the filtered drift, same shape (GIL released). estimate: the last
     axis-0 state (drift, drift_std, compensated, ess, resamples, samples,
-    gap_steps); estimate_axis(i) for others. Models identified with the mean
+    gap_steps, predicted_steps, prior_resets); estimate_axis(i) for others. Models identified with the mean
     removed filter x - model.mean: run() subtracts it and adds it back.
     """
 
@@ -222,10 +222,12 @@ class Filter:
         self._g.reset()
 
     def estimate_axis(self, axis):
-        """The current state of one axis: drift, drift_std, compensated, ess, resamples, samples, gap_steps."""
+        """The current state of one axis: drift, drift_std, compensated, ess, resamples, samples,
+        gap_steps (missing periods), predicted_steps (prediction-only steps run for them) and
+        prior_resets (gaps past the model's horizon, bridged by one restart from the prior)."""
         s = self._g.estimate(axis)
         return _State(s.drift + self.offset[axis], s.drift_std, s.compensated, s.ess, int(s.resamples),
-                      int(s.samples), int(s.gap_steps))
+                      int(s.samples), int(s.gap_steps), int(s.predicted_steps), int(s.prior_resets))
 
     @property
     def estimate(self):
@@ -242,6 +244,8 @@ class _State:
     resamples: int
     samples: int
     gap_steps: int
+    predicted_steps: int
+    prior_resets: int
 
 
 @dataclass
