@@ -7,7 +7,6 @@
 #include "filter/kalman_ar.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -198,13 +197,6 @@ extern "C" GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g)
 }
 
 namespace {
-std::string short_number(double x)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", x);
-    return buf;
-}
-
 void check_values(const double *y, std::size_t n, const char *what)
 {
     for (std::size_t i = 0; i < n; ++i)
@@ -227,7 +219,7 @@ extern "C" GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, 
                 core::fail(core::ErrorKind::bad_data, "time stamp does not increase by a sample period (step of " +
                                                           std::to_string(steps) + " periods)");
             if (steps > kMaxGapPeriods)
-                core::fail(core::ErrorKind::bad_data, "time stamp jumps by " + short_number(steps) +
+                core::fail(core::ErrorKind::bad_data, "time stamp jumps by " + gyrf::api::number_text(steps) +
                                                           " sample periods (more than 2^62)");
             k = static_cast<std::uint64_t>(std::llround(steps));
         }
