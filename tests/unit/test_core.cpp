@@ -180,6 +180,69 @@ static void test_ljung_box_white_noise_closed_form(void **)
     assert_true(std::abs(lb.q - q) < 1e-9);
 }
 
+static void test_kalman_gradient_closed_form(void **)
+{
+    // AR(1), var_w = 1, one observation: f = P0 + lambda with P0 = 1 / (1 - a^2),
+    // S = y^2 / f, L = ln f; dP0/da = 2a / (1 - a^2)^2.
+    Eigen::VectorXd a(1);
+    a << 0.6;
+    const double lambda = 0.7, y = 1.3;
+    const KalmanSumsGradient g = kalman_ar_gradient(a, lambda, &y, 1);
+    const double P0 = 1.0 / (1 - 0.36), f = P0 + lambda, dP0 = 1.2 / ((1 - 0.36) * (1 - 0.36));
+    assert_true(std::abs(g.sums.sum_e2_over_f - y * y / f) < 1e-14);
+    assert_true(std::abs(g.sums.sum_log_f - std::log(f)) < 1e-14);
+    assert_true(std::abs(g.d_e2_over_f[0] + y * y * dP0 / (f * f)) < 1e-13);
+    assert_true(std::abs(g.d_e2_over_f[1] + y * y / (f * f)) < 1e-14);
+    assert_true(std::abs(g.d_log_f[0] - dP0 / f) < 1e-13);
+    assert_true(std::abs(g.d_log_f[1] - 1.0 / f) < 1e-14);
+}
+
+static void test_kalman_gradient_matches_differences(void **)
+{
+    // On AR(2) and AR(3) + noise records long enough to reach the steady gain,
+    // the sums equal kalman_ar's and the derivatives equal central differences
+    // of kalman_ar (steps 1e-6: truncation error about 1e-12 relative).
+    std::mt19937_64 gen(7);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const std::vector<std::vector<double>> models = {{1.2, -0.3}, {0.5, 0.2, -0.25}};
+    for (const auto &coef : models) {
+        Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(coef.data(), static_cast<Eigen::Index>(coef.size()));
+        const Eigen::Index p = a.size();
+        const double lambda = 0.8;
+        std::vector<double> y(20000), z(coef.size(), 0.0);
+        for (double &v : y) {
+            double next = normal(gen);
+            for (std::size_t i = 0; i < z.size(); ++i)
+                next += coef[i] * z[i];
+            std::rotate(z.rbegin(), z.rbegin() + 1, z.rend());
+            z[0] = next;
+            v = next + std::sqrt(lambda) * normal(gen);
+        }
+        const KalmanSumsGradient g = kalman_ar_gradient(a, lambda, y.data(), y.size());
+        const KalmanSums s = kalman_ar(a, 1.0, lambda, y.data(), y.size(), nullptr, nullptr, nullptr);
+        assert_true(std::abs(g.sums.sum_e2_over_f / s.sum_e2_over_f - 1.0) < 1e-12);
+        assert_true(std::abs(g.sums.sum_log_f / s.sum_log_f - 1.0) < 1e-12);
+        for (Eigen::Index m = 0; m <= p; ++m) {
+            const double h = 1e-6;
+            Eigen::VectorXd ap = a, am = a;
+            double lp = lambda, lm = lambda;
+            if (m < p) {
+                ap[m] += h;
+                am[m] -= h;
+            } else {
+                lp += h;
+                lm -= h;
+            }
+            const KalmanSums sp = kalman_ar(ap, 1.0, lp, y.data(), y.size(), nullptr, nullptr, nullptr);
+            const KalmanSums sm = kalman_ar(am, 1.0, lm, y.data(), y.size(), nullptr, nullptr, nullptr);
+            const double de2 = (sp.sum_e2_over_f - sm.sum_e2_over_f) / (2 * h);
+            const double dlf = (sp.sum_log_f - sm.sum_log_f) / (2 * h);
+            assert_true(std::abs(g.d_e2_over_f[m] - de2) <= 1e-6 * (std::abs(de2) + 1.0));
+            assert_true(std::abs(g.d_log_f[m] - dlf) <= 1e-6 * (std::abs(dlf) + 1.0));
+        }
+    }
+}
+
 int main()
 {
     const struct CMUnitTest tests[] = {
@@ -188,6 +251,8 @@ int main()
         cmocka_unit_test(test_autocovariance_closed_forms),
         cmocka_unit_test(test_reflection_round_trip),
         cmocka_unit_test(test_kalman_scalar_closed_form),
+        cmocka_unit_test(test_kalman_gradient_closed_form),
+        cmocka_unit_test(test_kalman_gradient_matches_differences),
         cmocka_unit_test(test_mackinnon_branches),
         cmocka_unit_test(test_ljung_box_white_noise_closed_form),
     };

@@ -332,45 +332,169 @@ double concentrated_negloglik_per_sample(const double *x, std::size_t n, const E
     return -loglik / dn;
 }
 
+// d a / d r of reflection_to_ar (column i: the derivative by r_i), by
+// forward-mode differentiation of the same step-up recursion.
+Eigen::MatrixXd reflection_to_ar_jacobian(const Eigen::VectorXd &r)
+{
+    const Eigen::Index p = r.size();
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(p), prev(p);
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(p, p), prevD(p, p);
+    for (Eigen::Index m = 0; m < p; ++m) {
+        prev = a;
+        prevD = D;
+        a[m] = r[m];
+        D.row(m).setZero();
+        D(m, m) = 1.0;
+        for (Eigen::Index j = 0; j < m; ++j) {
+            a[j] = prev[j] - r[m] * prev[m - 1 - j];
+            D.row(j) = prevD.row(j) - r[m] * prevD.row(m - 1 - j);
+            D(j, m) -= prev[m - 1 - j];
+        }
+    }
+    return D;
+}
+
+// The gradient of concentrated_negloglik_per_sample in theta, from one pass
+// of the filter with derivatives: J = (ln 2 pi + 1 + ln(S/n) + L/n) / 2 with
+// S = sum e^2/f, L = sum ln f, so dJ = dS / (2 S) + dL / (2 n), chained through
+// a(r = tanh theta) and lambda = exp(theta_p). Empty where the objective is
+// not finite.
+Eigen::VectorXd concentrated_negloglik_gradient(const double *x, std::size_t n, const Eigen::VectorXd &theta,
+                                                Eigen::Index p)
+{
+    Eigen::VectorXd a;
+    double lambda = 0.0;
+    Eigen::VectorXd g = Eigen::VectorXd::Constant(p + 1, std::numeric_limits<double>::quiet_NaN());
+    if (!theta_to_model(theta, p, a, lambda))
+        return g;
+    const KalmanSumsGradient kg = kalman_ar_gradient(a, lambda, x, n);
+    const double S = kg.sums.sum_e2_over_f, dn = static_cast<double>(n);
+    if (!(S > 0.0))
+        return g;
+    const Eigen::VectorXd dpsi = kg.d_e2_over_f / (2.0 * S) + kg.d_log_f / (2.0 * dn);
+    const Eigen::VectorXd r = theta.head(p).array().tanh().matrix();
+    const Eigen::MatrixXd D = reflection_to_ar_jacobian(r);
+    g.head(p) = (D.transpose() * dpsi.head(p)).cwiseProduct((1.0 - r.array().square()).matrix());
+    g[p] = dpsi[p] * lambda;
+    return g;
+}
+
 } // namespace
 
-ArFit max_likelihood(const double *x, std::size_t n, std::size_t p)
+namespace {
+// Records longer than this are searched on their first kSearchPrefix samples
+// first: every start runs to its optimum there, and only the best of those
+// optima (by the full record's likelihood) is refined on the whole record.
+// The starts exist to find the right basin (the AR + noise likelihood can
+// have a second optimum that puts the variance in v); a prefix of 2^17
+// samples separates basins whose log-likelihoods differ by more than a few
+// units per 1e5 samples, and the optimum itself is that of the full record's
+// exact likelihood.
+constexpr std::size_t kSearchPrefix = std::size_t{1} << 17;
+
+MinimizeResult minimize_ml(const double *x, std::size_t n, Eigen::Index p, const Eigen::VectorXd &theta0,
+                           const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd())
+{
+    auto objective = [&](const Eigen::VectorXd &theta) { return concentrated_negloglik_per_sample(x, n, theta, p); };
+    auto gradient = [&](const Eigen::VectorXd &theta) { return concentrated_negloglik_gradient(x, n, theta, p); };
+    return minimize_bfgs_with_gradient(objective, gradient, theta0, 400, 1e-14, 1e-9, inverse_hessian0);
+}
+} // namespace
+
+MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower)
 {
     require_length(n, p + 1);
     const Eigen::Index ip = static_cast<Eigen::Index>(p);
-    // Start from the Yule-Walker AR fit (always stationary) and several noise
-    // ratios: the likelihood of AR + noise can have a local optimum that puts
-    // all the variance in v, so a single start is not enough.
+    // Starts: the Yule-Walker AR fit (always stationary) with several noise
+    // ratios, and the lower order's optimum extended by r_p = 0 (the same
+    // model, so the same likelihood) when given.
     const ArFit yw = yule_walker(x, n, p);
     Eigen::VectorXd r0;
     if (!ar_to_reflection(yw.a, r0))
         r0 = Eigen::VectorXd::Zero(ip);
     r0 = r0.cwiseMax(-0.99).cwiseMin(0.99);
-    auto objective = [&](const Eigen::VectorXd &theta) {
-        return concentrated_negloglik_per_sample(x, n, theta, ip);
-    };
-    MinimizeResult best;
-    best.value = std::numeric_limits<double>::infinity();
+    std::vector<Eigen::VectorXd> starts;
     for (double ratio : {0.01, 0.3, 3.0}) {
         Eigen::VectorXd theta0(ip + 1);
         theta0.head(ip) = r0.array().atanh().matrix();
         theta0[ip] = std::log(ratio);
-        MinimizeResult res = minimize_bfgs(objective, theta0, 400, 1e-14, 1e-9);
+        starts.push_back(theta0);
+    }
+    const bool warm = lower && lower->theta.size() == ip;
+    if (warm) {
+        Eigen::VectorXd theta0(ip + 1);
+        theta0.head(ip - 1) = lower->theta.head(ip - 1);
+        theta0[ip - 1] = 0.0;
+        theta0[ip] = lower->theta[ip - 1];
+        starts.push_back(theta0);
+    }
+    const std::size_t m = n > 2 * kSearchPrefix ? kSearchPrefix : n;
+    MinimizeResult best;
+    best.value = std::numeric_limits<double>::infinity();
+    for (const Eigen::VectorXd &theta0 : starts) {
+        MinimizeResult res = minimize_ml(x, m, ip, theta0);
+        if (!std::isfinite(res.value))
+            continue;
+        if (m < n) // compare on the whole record
+            res.value = concentrated_negloglik_per_sample(x, n, res.x, ip);
         if (std::isfinite(res.value) && res.value < best.value)
             best = res;
     }
+    // The lower order's optimum is a candidate as it stands, so that the
+    // likelihood never falls as the order rises (the models are nested).
+    if (m < n && warm) {
+        const double v = concentrated_negloglik_per_sample(x, n, starts.back(), ip);
+        if (std::isfinite(v) && v < best.value) {
+            best.x = starts.back();
+            best.value = v;
+            // The lower order's final inverse Hessian, with r_p uncorrelated
+            // and of unit scale.
+            const Eigen::MatrixXd &H = lower->inverse_hessian;
+            best.inverse_hessian = Eigen::MatrixXd::Identity(ip + 1, ip + 1);
+            if (H.rows() == ip && H.cols() == ip) {
+                std::vector<Eigen::Index> to;
+                for (Eigen::Index i = 0; i < ip - 1; ++i)
+                    to.push_back(i);
+                to.push_back(ip);
+                for (Eigen::Index i = 0; i < ip; ++i)
+                    for (Eigen::Index j = 0; j < ip; ++j)
+                        best.inverse_hessian(to[static_cast<std::size_t>(i)], to[static_cast<std::size_t>(j)]) = H(i, j);
+            }
+        }
+    }
     if (!std::isfinite(best.value))
         fail(ErrorKind::numerical, "ML: likelihood could not be evaluated at any start point");
-    if (!best.converged)
+    // The per-sample objective of the prefix and of the record have about the
+    // same curvature: the prefix run's inverse Hessian starts the refinement.
+    if (m < n)
+        best = minimize_ml(x, n, ip, best.x, best.inverse_hessian);
+    if (!best.converged || !std::isfinite(best.value))
         fail(ErrorKind::numerical, "ML: optimiser did not converge for AR(" + std::to_string(p) + ")");
-
-    ArFit fit;
+    MlOptimum opt;
+    opt.theta = best.x;
+    opt.inverse_hessian = best.inverse_hessian;
     double lambda = 0.0;
-    theta_to_model(best.x, ip, fit.a, lambda);
-    concentrated_negloglik_per_sample(x, n, best.x, ip, &fit.var_w);
-    fit.var_v = lambda * fit.var_w;
+    theta_to_model(best.x, ip, opt.a, lambda);
+    concentrated_negloglik_per_sample(x, n, best.x, ip, &opt.var_w);
+    opt.var_v = lambda * opt.var_w;
+    opt.loglik = -best.value * static_cast<double>(n);
+    return opt;
+}
+
+ArFit max_likelihood(const double *x, std::size_t n, std::size_t p)
+{
+    return max_likelihood_fit(x, n, max_likelihood_optimum(x, n, p, nullptr));
+}
+
+ArFit max_likelihood_fit(const double *x, std::size_t n, const MlOptimum &opt)
+{
+    const Eigen::Index ip = opt.a.size();
+    ArFit fit;
+    fit.a = opt.a;
+    fit.var_w = opt.var_w;
+    fit.var_v = opt.var_v;
     fit.nobs = static_cast<double>(n);
-    fit.free_parameters = static_cast<double>(p) + 2.0;
+    fit.free_parameters = static_cast<double>(ip) + 2.0;
     fit.residuals.resize(n);
     fit.loglik = kalman_ar(fit.a, fit.var_w, fit.var_v, x, n, nullptr, nullptr, fit.residuals.data()).loglik;
 

@@ -44,6 +44,22 @@ ArFit least_squares(const double *x, std::size_t n, std::size_t p);
 // point converges.
 ArFit max_likelihood(const double *x, std::size_t n, std::size_t p);
 
+// The optimum alone (no standard errors, no residuals): what order selection
+// compares. `lower`, when not null, is the optimum of order p - 1 and becomes
+// one more start. The optimiser works on theta = (atanh r_1..r_p, ln var_v /
+// var_w) with var_w concentrated out, using the analytic gradient.
+struct MlOptimum {
+    Eigen::VectorXd a;
+    double var_w = 0.0, var_v = 0.0;
+    double loglik = 0.0;
+    Eigen::VectorXd theta;
+    Eigen::MatrixXd inverse_hessian; // the optimiser's, in theta, per sample
+};
+MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower);
+// The full fit at an optimum: standard errors from the observed information
+// and the standardised innovations.
+ArFit max_likelihood_fit(const double *x, std::size_t n, const MlOptimum &opt);
+
 // Residuals x_t - sum a_i x_{t-i}, t = p..n-1.
 std::vector<double> ar_residuals(const double *x, std::size_t n, const Eigen::VectorXd &a);
 

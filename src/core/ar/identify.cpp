@@ -105,7 +105,10 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
         case ArMethod::max_likelihood: break;
         }
         std::size_t best = 0;
-        ArFit best_fit;
+        // ML: each order's optimum starts (among others) from the order
+        // below's; standard errors and residuals only for the chosen order.
+        MlOptimum best_opt, lower;
+        bool have_lower = false;
         for (std::size_t p = 1; p <= pmax; ++p) {
             double crit;
             if (s.method == ArMethod::max_likelihood) {
@@ -113,17 +116,20 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
                 // high orders on white data drive var_w to 0 and the stationary
                 // covariance singular) is left out of the selection (NaN in
                 // criterion_by_order) instead of failing the whole identification.
-                ArFit f;
+                MlOptimum opt;
                 try {
-                    f = max_likelihood(y.data(), n, p);
+                    opt = max_likelihood_optimum(y.data(), n, p, have_lower ? &lower : nullptr);
                 } catch (const Error &e) {
                     if (e.kind() != ErrorKind::numerical || (p == pmax && best == 0))
                         throw;
+                    have_lower = false;
                     continue;
                 }
-                crit = -2.0 * f.loglik + penalty(s.criterion, f.free_parameters, f.nobs);
+                crit = -2.0 * opt.loglik + penalty(s.criterion, static_cast<double>(p) + 2.0, dn);
                 if (best == 0 || crit < id.criterion_by_order[best - 1])
-                    best_fit = std::move(f);
+                    best_opt = opt;
+                lower = std::move(opt);
+                have_lower = true;
             } else {
                 crit = -2.0 * gaussian_loglik(m, vars[p - 1]) +
                        penalty(s.criterion, static_cast<double>(p) + 1.0, m);
@@ -132,7 +138,8 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
             if (best == 0 || crit < id.criterion_by_order[best - 1])
                 best = p;
         }
-        fit = s.method == ArMethod::max_likelihood ? std::move(best_fit) : fit_order(s.method, y.data(), n, best);
+        fit = s.method == ArMethod::max_likelihood ? max_likelihood_fit(y.data(), n, best_opt)
+                                                   : fit_order(s.method, y.data(), n, best);
     }
     id.order = static_cast<std::size_t>(fit.a.size());
     id.coef = fit.a;

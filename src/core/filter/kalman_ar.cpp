@@ -2,7 +2,10 @@
 
 #include "util/error.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 namespace gyrf::core {
 
@@ -94,6 +97,73 @@ void predict_covariance(const Eigen::VectorXd &a, double var_w, const Eigen::Mat
         Pp.bottomRightCorner(p - 1, p - 1) = P.topLeftCorner(p - 1, p - 1);
 }
 
+namespace {
+// The steady-state stretch of the filter, the hot loop of the exact
+// likelihood (every evaluation of the ML objective runs it over the whole
+// record). The state lives in a sliding window of one buffer: each step
+// writes the new predicted z in front of the previous state instead of
+// shifting p values, and the window moves back to the buffer's end once
+// every kWindow steps. Sums are accumulated in the same order as the
+// transient loop (e^2/f per step); ln f, constant here, is added once.
+constexpr std::size_t kWindow = 4096;
+
+// P > 0: the order fixed at compile time (the small orders, whose loops the
+// compiler then unrolls); P = 0: any order.
+template <std::size_t P>
+void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, double f, const Eigen::VectorXd &x_start,
+                    const double *y, std::size_t begin, std::size_t n, double z_sd_value, double *z, double *z_sd,
+                    double *std_innovation, KalmanSums &sums)
+{
+    const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size());
+    std::vector<double> buf(kWindow + p);
+    std::size_t h = kWindow; // state x[i] = buf[h + i]
+    for (std::size_t i = 0; i < p; ++i)
+        buf[h + i] = x_start[static_cast<Eigen::Index>(i)];
+    const double *ad = a.data();
+    const double *kd = gain.data();
+    const double inv_f = 1.0 / f, inv_sqrt_f = 1.0 / std::sqrt(f);
+    double sum_e2_over_f = sums.sum_e2_over_f;
+    for (std::size_t k = begin; k < n; ++k) {
+        if (h == 0) {
+            for (std::size_t i = 0; i < p; ++i)
+                buf[kWindow + i] = buf[i];
+            h = kWindow;
+        }
+        const double *x = buf.data() + h;
+        double pred = 0.0;
+        for (std::size_t i = 0; i < p; ++i)
+            pred += ad[i] * x[i];
+        --h;
+        double *xn = buf.data() + h; // xn[i + 1] = x[i] already: the shift
+        xn[0] = pred;
+        const double e = y[k] - pred;
+        for (std::size_t i = 0; i < p; ++i)
+            xn[i] += kd[i] * e;
+        sum_e2_over_f += e * e * inv_f;
+        if (z)
+            z[k] = xn[0];
+        if (z_sd)
+            z_sd[k] = z_sd_value;
+        if (std_innovation)
+            std_innovation[k] = e * inv_sqrt_f;
+    }
+    sums.sum_e2_over_f = sum_e2_over_f;
+    sums.sum_log_f += static_cast<double>(n - begin) * std::log(f);
+}
+// Dispatch on the order: 1..4 compiled with fixed loops.
+template <typename F>
+void with_order(std::size_t p, F &&body)
+{
+    switch (p) {
+    case 1: body(std::integral_constant<std::size_t, 1>{}); break;
+    case 2: body(std::integral_constant<std::size_t, 2>{}); break;
+    case 3: body(std::integral_constant<std::size_t, 3>{}); break;
+    case 4: body(std::integral_constant<std::size_t, 4>{}); break;
+    default: body(std::integral_constant<std::size_t, 0>{}); break;
+    }
+}
+} // namespace
+
 KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
                      std::size_t n, double *z, double *z_sd, double *std_innovation)
 {
@@ -104,26 +174,16 @@ KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const
     Eigen::VectorXd aP(p), K(p);
     Eigen::MatrixXd Pp(p, p), Pold(p, p);
     KalmanSums sums;
-    bool steady = false;
-    double f = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
+    std::size_t k = 0;
+    for (; k < n; ++k) {
         predict_state(a, x);
-        if (!steady) {
-            predict_covariance(a, var_w, P, Pp, aP);
-            f = Pp(0, 0) + var_v;
-            K = Pp.col(0) / f;
-        }
+        predict_covariance(a, var_w, P, Pp, aP);
+        const double f = Pp(0, 0) + var_v;
+        K = Pp.col(0) / f;
         const double e = y[k] - x[0];
         x += K * e;
-        if (!steady) {
-            Pold = P;
-            P.noalias() = Pp - K * Pp.row(0);
-            // Once converged, P (and so K, f) no longer change.
-            const double scale = P.cwiseAbs().maxCoeff();
-            if (k > static_cast<std::size_t>(p) &&
-                (P - Pold).cwiseAbs().maxCoeff() <= 1e-15 * scale)
-                steady = true;
-        }
+        Pold = P;
+        P.noalias() = Pp - K * Pp.row(0);
         sums.sum_e2_over_f += e * e / f;
         sums.sum_log_f += std::log(f);
         if (z)
@@ -132,9 +192,214 @@ KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const
             z_sd[k] = std::sqrt(std::max(P(0, 0), 0.0));
         if (std_innovation)
             std_innovation[k] = e / std::sqrt(f);
+        // Once converged, P (and so K, f) no longer change: the rest of the
+        // record runs on the steady gain.
+        const double scale = P.cwiseAbs().maxCoeff();
+        if (k > static_cast<std::size_t>(p) && (P - Pold).cwiseAbs().maxCoeff() <= 1e-15 * scale) {
+            predict_covariance(a, var_w, P, Pp, aP);
+            const double f_steady = Pp(0, 0) + var_v;
+            const Eigen::VectorXd gain = Pp.col(0) / f_steady;
+            const double sd = std::sqrt(std::max(P(0, 0), 0.0));
+            with_order(static_cast<std::size_t>(p), [&](auto order) {
+                steady_stretch<decltype(order)::value>(a, gain, f_steady, x, y, k + 1, n, sd, z, z_sd,
+                                                      std_innovation, sums);
+            });
+            break;
+        }
     }
     sums.loglik = -0.5 * (static_cast<double>(n) * kLog2Pi + sums.sum_log_f + sums.sum_e2_over_f);
     return sums;
+}
+
+namespace {
+// gamma(0..p) of the AR(p) at var_w = 1 and d gamma / d a_i as column i - 1:
+// M gamma = e_0 with M = I - sum_i a_i S_i (ar_autocovariance), so
+// M d gamma / d a_i = S_i gamma, whose k-th entry is gamma(|k - i|).
+void autocovariance_and_derivatives(const Eigen::VectorXd &a, Eigen::VectorXd &gamma, Eigen::MatrixXd &d_gamma)
+{
+    const Eigen::Index p = a.size();
+    Eigen::MatrixXd M = Eigen::MatrixXd::Identity(p + 1, p + 1);
+    for (Eigen::Index k = 0; k <= p; ++k)
+        for (Eigen::Index i = 1; i <= p; ++i)
+            M(k, std::abs(k - i)) -= a[i - 1];
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+    if (!lu.isInvertible())
+        fail(ErrorKind::numerical, "autocovariance system of the AR model is singular");
+    gamma = lu.solve(Eigen::VectorXd::Unit(p + 1, 0));
+    d_gamma.resize(p + 1, p);
+    Eigen::VectorXd w(p + 1);
+    for (Eigen::Index i = 1; i <= p; ++i) {
+        for (Eigen::Index k = 0; k <= p; ++k)
+            w[k] = gamma[std::abs(k - i)];
+        d_gamma.col(i - 1) = lu.solve(w);
+    }
+}
+
+// The steady stretch with derivatives: rows of the sliding buffer hold
+// [x_i, d x_i / d psi_0 .. d psi_p] (width 1 + q), the same window trick as
+// steady_stretch. gain_rows(i, c) multiplies the innovation e in row i,
+// column c: [K_i, dK_i / d psi].
+template <std::size_t P>
+void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K, const Eigen::MatrixXd &gain_rows,
+                             double f, const Eigen::VectorXd &df, const Eigen::VectorXd &x_start,
+                             const Eigen::MatrixXd &dx_start, const double *y, std::size_t begin, std::size_t n,
+                             KalmanSumsGradient &out)
+{
+    const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size()), q = p + 1, W = 1 + q;
+    std::vector<double> buf((kWindow + p) * W);
+    std::size_t h = kWindow;
+    for (std::size_t i = 0; i < p; ++i) {
+        const auto ii = static_cast<Eigen::Index>(i);
+        buf[(h + i) * W] = x_start[ii];
+        for (std::size_t m = 0; m < q; ++m)
+            buf[(h + i) * W + 1 + m] = dx_start(ii, static_cast<Eigen::Index>(m));
+    }
+    std::vector<double> G(p * W), pred(W), t(W, 0.0), sum_e_de(q, 0.0);
+    for (std::size_t i = 0; i < p; ++i)
+        for (std::size_t c = 0; c < W; ++c)
+            G[i * W + c] = gain_rows(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c));
+    const double *ad = a.data();
+    const double *kd = K.data();
+    double sum_e2 = 0.0;
+    for (std::size_t k = begin; k < n; ++k) {
+        if (h == 0) {
+            for (std::size_t i = 0; i < p * W; ++i)
+                buf[kWindow * W + i] = buf[i];
+            h = kWindow;
+        }
+        const double *cur = buf.data() + h * W;
+        for (std::size_t c = 0; c < W; ++c)
+            pred[c] = 0.0;
+        for (std::size_t i = 0; i < p; ++i)
+            for (std::size_t c = 0; c < W; ++c)
+                pred[c] += ad[i] * cur[i * W + c];
+        for (std::size_t m = 0; m < p; ++m) // d(A x)/d a_m = e_0 x_m
+            pred[1 + m] += cur[m * W];
+        --h;
+        double *nw = buf.data() + h * W; // rows 1..p-1 are the old rows 0..p-2
+        for (std::size_t c = 0; c < W; ++c)
+            nw[c] = pred[c];
+        const double e = y[k] - pred[0];
+        for (std::size_t c = 1; c < W; ++c)
+            t[c] = -pred[c]; // de / d psi
+        for (std::size_t i = 0; i < p; ++i) {
+            double *row = nw + i * W;
+            const double *g = G.data() + i * W;
+            for (std::size_t c = 0; c < W; ++c)
+                row[c] += e * g[c] + kd[i] * t[c];
+        }
+        sum_e2 += e * e;
+        for (std::size_t m = 0; m < q; ++m)
+            sum_e_de[m] += e * t[1 + m];
+    }
+    const double count = static_cast<double>(n - begin);
+    out.sums.sum_e2_over_f += sum_e2 / f;
+    out.sums.sum_log_f += count * std::log(f);
+    for (std::size_t m = 0; m < q; ++m) {
+        const auto mm = static_cast<Eigen::Index>(m);
+        out.d_e2_over_f[mm] += 2.0 * sum_e_de[m] / f - sum_e2 * df[mm] / (f * f);
+        out.d_log_f[mm] += count * df[mm] / f;
+    }
+}
+} // namespace
+
+KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, const double *y, std::size_t n)
+{
+    const Eigen::Index p = a.size(), q = p + 1;
+    static const double kLog2Pi = std::log(2.0 * M_PI);
+    Eigen::VectorXd gamma;
+    Eigen::MatrixXd d_gamma;
+    autocovariance_and_derivatives(a, gamma, d_gamma);
+    // Prior: the stationary covariance and its derivatives (none for var_v).
+    Eigen::MatrixXd P(p, p);
+    std::vector<Eigen::MatrixXd> dP(static_cast<std::size_t>(q), Eigen::MatrixXd::Zero(p, p));
+    for (Eigen::Index i = 0; i < p; ++i)
+        for (Eigen::Index j = 0; j < p; ++j) {
+            P(i, j) = gamma[std::abs(i - j)];
+            for (Eigen::Index m = 0; m < p; ++m)
+                dP[static_cast<std::size_t>(m)](i, j) = d_gamma(std::abs(i - j), m);
+        }
+    const Eigen::MatrixXd A = companion_matrix(a);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(p), xp(p), K(p), df(q);
+    Eigen::MatrixXd dx = Eigen::MatrixXd::Zero(p, q), dxp(p, q), dK(p, q);
+    Eigen::MatrixXd AP(p, p), Pp(p, p), Pold(p, p);
+    std::vector<Eigen::MatrixXd> dPp(static_cast<std::size_t>(q), Eigen::MatrixXd(p, p));
+    KalmanSumsGradient out;
+    out.d_e2_over_f = Eigen::VectorXd::Zero(q);
+    out.d_log_f = Eigen::VectorXd::Zero(q);
+    // Pp = A P A' + e0 e0' and dPp = A dP A' + (e0 u' + u e0') with u = A P e_m
+    // for the AR coefficient a_m (dA = e0 e_m').
+    auto predict = [&]() {
+        AP.noalias() = A * P;
+        Pp.noalias() = AP * A.transpose();
+        Pp(0, 0) += 1.0;
+        for (Eigen::Index m = 0; m < q; ++m) {
+            Eigen::MatrixXd &d = dPp[static_cast<std::size_t>(m)];
+            d.noalias() = A * dP[static_cast<std::size_t>(m)] * A.transpose();
+            if (m < p) {
+                d.row(0) += AP.col(m).transpose();
+                d.col(0) += AP.col(m);
+            }
+        }
+    };
+    auto gains = [&](double &f) {
+        f = Pp(0, 0) + var_v;
+        K = Pp.col(0) / f;
+        for (Eigen::Index m = 0; m < q; ++m) {
+            df[m] = dPp[static_cast<std::size_t>(m)](0, 0) + (m == p ? 1.0 : 0.0);
+            dK.col(m) = (dPp[static_cast<std::size_t>(m)].col(0) - K * df[m]) / f;
+        }
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+        xp = x;
+        predict_state(a, xp);
+        dxp.noalias() = A * dx;
+        for (Eigen::Index m = 0; m < p; ++m)
+            dxp(0, m) += x[m];
+        predict();
+        double f = 0.0;
+        gains(f);
+        const double e = y[k] - xp[0];
+        const Eigen::VectorXd de = -dxp.row(0).transpose();
+        x = xp + K * e;
+        dx = dxp + dK * e + K * de.transpose();
+        Pold = P;
+        P = Pp - Pp.col(0) * Pp.row(0) / f;
+        double d_change = 0.0, d_scale = 0.0;
+        for (Eigen::Index m = 0; m < q; ++m) {
+            const Eigen::MatrixXd &dpp = dPp[static_cast<std::size_t>(m)];
+            const Eigen::MatrixXd next = dpp - (dpp.col(0) * Pp.row(0) + Pp.col(0) * dpp.row(0)) / f +
+                                         Pp.col(0) * Pp.row(0) * (df[m] / (f * f));
+            d_change = std::max(d_change, (next - dP[static_cast<std::size_t>(m)]).cwiseAbs().maxCoeff());
+            d_scale = std::max(d_scale, next.cwiseAbs().maxCoeff());
+            dP[static_cast<std::size_t>(m)] = next;
+        }
+        out.sums.sum_e2_over_f += e * e / f;
+        out.sums.sum_log_f += std::log(f);
+        for (Eigen::Index m = 0; m < q; ++m) {
+            out.d_e2_over_f[m] += 2.0 * e * de[m] / f - e * e * df[m] / (f * f);
+            out.d_log_f[m] += df[m] / f;
+        }
+        // Steady once P and every dP have stopped changing (the derivatives
+        // converge at the same geometric rate as P, squared closed-loop
+        // pole radius).
+        const double scale = P.cwiseAbs().maxCoeff();
+        if (k > static_cast<std::size_t>(p) && (P - Pold).cwiseAbs().maxCoeff() <= 1e-15 * scale &&
+            d_change <= 1e-14 * d_scale) {
+            predict();
+            double f_steady = 0.0;
+            gains(f_steady);
+            Eigen::MatrixXd rows(p, 1 + q);
+            rows.col(0) = K;
+            rows.rightCols(q) = dK;
+            with_order(static_cast<std::size_t>(p), [&](auto order) {
+                steady_stretch_gradient<decltype(order)::value>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
+            });
+            break;
+        }
+    }
+    out.sums.loglik = -0.5 * (static_cast<double>(n) * kLog2Pi + out.sums.sum_log_f + out.sums.sum_e2_over_f);
+    return out;
 }
 
 } // namespace gyrf::core

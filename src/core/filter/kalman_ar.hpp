@@ -56,4 +56,20 @@ struct KalmanSums {
 KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
                      std::size_t n, double *z, double *z_sd, double *std_innovation);
 
+// The filter of kalman_ar at var_w = 1 together with the derivatives of its
+// two sums with respect to psi = (a_1..a_p, var_v): the analytic gradient of
+// the exact likelihood, by forward-mode differentiation of the Riccati and
+// state recursions (the stationary prior's derivative from the
+// autocovariance equations). One pass over y costs about (p + 2) times the
+// function alone and replaces the 2 (p + 1) passes of a central-difference
+// gradient, without its truncation error. The derivatives are exact for the
+// recursion as run; once P and every dP have converged the steady gain and
+// its derivatives are reused, as in kalman_ar.
+struct KalmanSumsGradient {
+    KalmanSums sums;             // as kalman_ar(a, 1, var_v, ...)
+    Eigen::VectorXd d_e2_over_f; // d sum e^2/f / d psi, p + 1 entries
+    Eigen::VectorXd d_log_f;     // d sum ln f / d psi
+};
+KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, const double *y, std::size_t n);
+
 } // namespace gyrf::core

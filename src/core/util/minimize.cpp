@@ -56,14 +56,25 @@ Eigen::MatrixXd numerical_hessian(const std::function<double(const Eigen::Vector
 MinimizeResult minimize_bfgs(const std::function<double(const Eigen::VectorXd &)> &f,
                              const Eigen::VectorXd &x0, int max_iterations, double ftol, double gtol)
 {
+    return minimize_bfgs_with_gradient(
+        f, [&](const Eigen::VectorXd &x) { return numerical_gradient(f, x); }, x0, max_iterations, ftol, gtol);
+}
+
+MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
+                                           const std::function<Eigen::VectorXd(const Eigen::VectorXd &)> &gradient,
+                                           const Eigen::VectorXd &x0, int max_iterations, double ftol, double gtol,
+                                           const Eigen::MatrixXd &inverse_hessian0)
+{
     const Eigen::Index n = x0.size();
     MinimizeResult r;
     r.x = x0;
     r.value = f(x0);
     if (!std::isfinite(r.value))
         return r;
-    Eigen::MatrixXd Hinv = Eigen::MatrixXd::Identity(n, n);
-    Eigen::VectorXd g = numerical_gradient(f, r.x);
+    Eigen::MatrixXd Hinv = inverse_hessian0.rows() == n && inverse_hessian0.cols() == n
+                               ? inverse_hessian0
+                               : Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n));
+    Eigen::VectorXd g = gradient(r.x);
     int small_steps = 0;
     for (int it = 0; it < max_iterations; ++it) {
         r.iterations = it + 1;
@@ -99,7 +110,7 @@ MinimizeResult minimize_bfgs(const std::function<double(const Eigen::VectorXd &)
             break;
         }
         const Eigen::VectorXd s = xn - r.x;
-        const Eigen::VectorXd gn = numerical_gradient(f, xn);
+        const Eigen::VectorXd gn = gradient(xn);
         const Eigen::VectorXd y = gn - g;
         const double change = r.value - fn;
         r.x = xn;
@@ -121,6 +132,7 @@ MinimizeResult minimize_bfgs(const std::function<double(const Eigen::VectorXd &)
             small_steps = 0;
         }
     }
+    r.inverse_hessian = Hinv;
     return r;
 }
 

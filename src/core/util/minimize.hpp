@@ -1,12 +1,12 @@
 // Unconstrained quasi-Newton minimisation (BFGS with a backtracking Armijo line
-// search and central-difference gradients).
+// search; central-difference gradients unless one is supplied).
 //
 // Written here because no Debian-packaged library fits: Eigen has no
 // general optimiser (its unsupported LevenbergMarquardt is for least squares),
 // and Boost.Math 1.74 has only one-dimensional minimisers. The ML estimator
-// needs a small (p + 1 parameters), smooth, derivative-free problem solved
-// reliably; this is Nocedal & Wright (2006), Algorithm 6.1 with their
-// update-skipping safeguard (eq. 6.17 curvature condition).
+// needs a small (p + 1 parameters), smooth problem solved reliably; this is
+// Nocedal & Wright (2006), Algorithm 6.1 with their update-skipping safeguard
+// (eq. 6.17 curvature condition).
 #pragma once
 
 #include <Eigen/Dense>
@@ -20,6 +20,7 @@ struct MinimizeResult {
     double value = 0.0;
     int iterations = 0;
     bool converged = false;
+    Eigen::MatrixXd inverse_hessian; // the final BFGS approximation
 };
 
 // Minimises f from x0. f may return +inf or NaN for points outside its domain;
@@ -28,6 +29,16 @@ struct MinimizeResult {
 MinimizeResult minimize_bfgs(const std::function<double(const Eigen::VectorXd &)> &f,
                              const Eigen::VectorXd &x0, int max_iterations = 500,
                              double ftol = 1e-13, double gtol = 1e-9);
+
+// The same with the gradient supplied (analytic, or any other), called once
+// per accepted step; f alone serves the line search. inverse_hessian0, when
+// not empty, replaces the identity as the first approximation (e.g. the one a
+// previous run on a similar objective ended with).
+MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
+                                           const std::function<Eigen::VectorXd(const Eigen::VectorXd &)> &gradient,
+                                           const Eigen::VectorXd &x0, int max_iterations = 500,
+                                           double ftol = 1e-13, double gtol = 1e-9,
+                                           const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd());
 
 // Central-difference gradient with steps h_i = step * max(1, |x_i|).
 Eigen::VectorXd numerical_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
