@@ -10,7 +10,10 @@
 #include "util/error.hpp"
 #include "util/minimize.hpp"
 
+#include <unsupported/Eigen/FFT>
+
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <string>
 
@@ -382,15 +385,66 @@ Eigen::VectorXd concentrated_negloglik_gradient(const double *x, std::size_t n, 
 } // namespace
 
 namespace {
-// Records longer than this are searched on their first kSearchPrefix samples
-// first: every start runs to its optimum there, and only the best of those
-// optima (by the full record's likelihood) is refined on the whole record.
-// The starts exist to find the right basin (the AR + noise likelihood can
-// have a second optimum that puts the variance in v); a prefix of 2^17
-// samples separates basins whose log-likelihoods differ by more than a few
-// units per 1e5 samples, and the optimum itself is that of the full record's
-// exact likelihood.
-constexpr std::size_t kSearchPrefix = std::size_t{1} << 17;
+// Records longer than this are searched in the frequency domain first: every
+// start runs to the optimum of the Whittle likelihood of a Welch spectrum
+// (cheap: a few thousand frequencies), the exact likelihood of the whole
+// record picks the best of those optima, and the exact likelihood is then
+// maximised from it, starting from the Whittle run's inverse Hessian (both
+// objectives are per sample and asymptotically equivalent, so their curvature
+// agrees). The starts exist to find the right basin (the AR + noise
+// likelihood can have a second optimum that puts the variance in v); the
+// optimum returned is the exact likelihood's.
+constexpr std::size_t kWhittleFrom = std::size_t{1} << 18;
+constexpr std::size_t kWelchSegment = 8192;
+
+// Welch estimate of the spectrum of x at the frequencies 2 pi j / L,
+// j = 1..L/2 (Hann window, half-overlapping segments; any constant factor is
+// irrelevant to the Whittle fit below, whose scale is concentrated out).
+std::vector<double> welch_spectrum(const double *x, std::size_t n, std::size_t L)
+{
+    Eigen::FFT<double> fft;
+    std::vector<double> window(L), segment(L), power(L / 2, 0.0);
+    for (std::size_t t = 0; t < L; ++t)
+        window[t] = 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(t) / static_cast<double>(L));
+    std::vector<std::complex<double>> spectrum;
+    for (std::size_t start = 0; start + L <= n; start += L / 2) {
+        for (std::size_t t = 0; t < L; ++t)
+            segment[t] = window[t] * x[start + t];
+        fft.fwd(spectrum, segment);
+        for (std::size_t j = 1; j <= L / 2; ++j)
+            power[j - 1] += std::norm(spectrum[j]);
+    }
+    return power;
+}
+
+// -ln L_Whittle per sample up to a constant: (ln mean(I/g) + mean(ln g)) / 2
+// with g(w) = 1 / |1 - sum a_k e^{-ikw}|^2 + lambda, the spectrum of AR(p) +
+// noise in units of var_w / (2 pi).
+double whittle_objective(const std::vector<double> &power, std::size_t L, const Eigen::VectorXd &theta,
+                         Eigen::Index p)
+{
+    Eigen::VectorXd a;
+    double lambda = 0.0;
+    if (!theta_to_model(theta, p, a, lambda))
+        return std::numeric_limits<double>::infinity();
+    double sum_ratio = 0.0, sum_log = 0.0;
+    for (std::size_t j = 1; j <= power.size(); ++j) {
+        const double w = 2.0 * M_PI * static_cast<double>(j) / static_cast<double>(L);
+        const std::complex<double> step = std::polar(1.0, -w);
+        std::complex<double> zk = 1.0, A = 1.0;
+        for (Eigen::Index k = 0; k < p; ++k) {
+            zk *= step;
+            A -= a[k] * zk;
+        }
+        const double g = 1.0 / std::norm(A) + lambda;
+        sum_ratio += power[j - 1] / g;
+        sum_log += std::log(g);
+    }
+    const double m = static_cast<double>(power.size());
+    if (!(sum_ratio > 0.0))
+        return std::numeric_limits<double>::infinity();
+    return 0.5 * (std::log(sum_ratio / m) + sum_log / m);
+}
 
 MinimizeResult minimize_ml(const double *x, std::size_t n, Eigen::Index p, const Eigen::VectorXd &theta0,
                            const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd())
@@ -428,21 +482,27 @@ MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, 
         theta0[ip] = lower->theta[ip - 1];
         starts.push_back(theta0);
     }
-    const std::size_t m = n > 2 * kSearchPrefix ? kSearchPrefix : n;
+    const bool whittle = n >= kWhittleFrom;
+    std::vector<double> power;
+    if (whittle)
+        power = welch_spectrum(x, n, kWelchSegment);
     MinimizeResult best;
     best.value = std::numeric_limits<double>::infinity();
     for (const Eigen::VectorXd &theta0 : starts) {
-        MinimizeResult res = minimize_ml(x, m, ip, theta0);
-        if (!std::isfinite(res.value))
-            continue;
-        if (m < n) // compare on the whole record
-            res.value = concentrated_negloglik_per_sample(x, n, res.x, ip);
+        MinimizeResult res;
+        if (whittle) {
+            res = minimize_bfgs([&](const Eigen::VectorXd &t) { return whittle_objective(power, kWelchSegment, t, ip); },
+                                theta0, 400, 1e-14, 1e-9);
+            res.value = concentrated_negloglik_per_sample(x, n, res.x, ip); // compared on the exact likelihood
+        } else {
+            res = minimize_ml(x, n, ip, theta0);
+        }
         if (std::isfinite(res.value) && res.value < best.value)
             best = res;
     }
     // The lower order's optimum is a candidate as it stands, so that the
     // likelihood never falls as the order rises (the models are nested).
-    if (m < n && warm) {
+    if (whittle && warm) {
         const double v = concentrated_negloglik_per_sample(x, n, starts.back(), ip);
         if (std::isfinite(v) && v < best.value) {
             best.x = starts.back();
@@ -464,10 +524,17 @@ MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, 
     }
     if (!std::isfinite(best.value))
         fail(ErrorKind::numerical, "ML: likelihood could not be evaluated at any start point");
-    // The per-sample objective of the prefix and of the record have about the
-    // same curvature: the prefix run's inverse Hessian starts the refinement.
-    if (m < n)
+    if (whittle) {
+        // The Whittle objective's Hessian at the start point (central
+        // differences: cheap on the spectrum) predicts the exact one's better
+        // than the BFGS approximation a run ends with.
+        auto w = [&](const Eigen::VectorXd &t) { return whittle_objective(power, kWelchSegment, t, ip); };
+        const Eigen::MatrixXd H = numerical_hessian(w, best.x, Eigen::VectorXd::Constant(ip + 1, 1e-4));
+        Eigen::LLT<Eigen::MatrixXd> llt(H);
+        if (H.allFinite() && llt.info() == Eigen::Success)
+            best.inverse_hessian = llt.solve(Eigen::MatrixXd::Identity(ip + 1, ip + 1));
         best = minimize_ml(x, n, ip, best.x, best.inverse_hessian);
+    }
     if (!best.converged || !std::isfinite(best.value))
         fail(ErrorKind::numerical, "ML: optimiser did not converge for AR(" + std::to_string(p) + ")");
     MlOptimum opt;

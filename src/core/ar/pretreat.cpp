@@ -44,6 +44,27 @@ void median_mad(const double *x, std::size_t count, std::vector<double> &scratch
     mad = median_inplace(scratch);
 }
 
+// The k-th smallest (0-based) of the union of two ascending sequences a(0..na)
+// and b(0..nb), k < na + nb, by bisection on how many of the k + 1 smallest
+// come from a: O(log min(na, nb)) instead of a merge of k steps.
+template <typename A, typename B>
+double kth_of_two(const A &a, std::size_t na, const B &b, std::size_t nb, std::size_t k)
+{
+    std::size_t lo = k + 1 > nb ? k + 1 - nb : 0, hi = std::min(k + 1, na);
+    while (lo < hi) {
+        const std::size_t i = lo + (hi - lo) / 2; // take i from a, k + 1 - i from b
+        if (a(i) < b(k - i))                      // a(i) belongs among the k + 1 smallest
+            lo = i + 1;
+        else
+            hi = i;
+    }
+    const std::size_t i = lo;
+    if (i == 0)
+        return b(k);
+    if (i == k + 1)
+        return a(k);
+    return std::max(a(i - 1), b(k - i));
+}
 } // namespace
 
 OutlierScan hampel_outliers(const std::vector<double> &x, std::size_t half_window, double threshold)
@@ -69,9 +90,10 @@ OutlierScan hampel_outliers(const std::vector<double> &x, std::size_t half_windo
     }
     // Sliding window kept sorted: each step erases the sample leaving and inserts
     // the one entering (O(w) moves of contiguous doubles, no allocation), the
-    // median is read off directly and the MAD by merging the two sorted runs of
-    // deviations below and above the median. About 20x faster than two
-    // nth_element calls per sample for w = 101, with identical results.
+    // median is read off directly and the MAD as an order statistic of the two
+    // sorted runs of deviations below and above the median (kth_of_two). Much
+    // faster than two nth_element calls per sample for w = 101, with identical
+    // results.
     std::vector<double> window;
     window.reserve(2 * half_window + 2);
     std::size_t lo = 0, hi = 0; // window = x[lo, hi)
@@ -88,16 +110,10 @@ OutlierScan hampel_outliers(const std::vector<double> &x, std::size_t half_windo
         // from the median up, window[j] - med for j = b, b+1, ... (ascending).
         const std::size_t b = static_cast<std::size_t>(
             std::lower_bound(window.begin(), window.end(), med) - window.begin());
-        std::size_t down = b, up = b;
-        auto next_dev = [&]() {
-            const bool take_down = down > 0 && (up >= w || med - window[down - 1] <= window[up] - med);
-            return take_down ? med - window[--down] : window[up++] - med;
-        };
-        double dev_prev = 0.0, dev = 0.0;
-        for (std::size_t k = 0; k <= w / 2; ++k) {
-            dev_prev = dev;
-            dev = next_dev();
-        }
+        auto below = [&](std::size_t j) { return med - window[b - 1 - j]; };
+        auto above = [&](std::size_t j) { return window[b + j] - med; };
+        const double dev = kth_of_two(below, b, above, w - b, w / 2);
+        const double dev_prev = w % 2 == 1 ? 0.0 : kth_of_two(below, b, above, w - b, w / 2 - 1);
         double mad = (w % 2 == 1) ? dev : 0.5 * (dev_prev + dev);
         if (mad == 0.0)
             mad = global_mad;
