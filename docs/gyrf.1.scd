@@ -156,8 +156,9 @@ Example: *gyrf allan data.csv.gz --column gx --scale 1/131 --units deg/s --plot 
 Drift estimate of a recording, one CSV row per sample: *t,measurement,estimate,std*
 (several axes: *t,gx_measurement,gx_estimate,gx_std,...*). *--method
 kf|ukf|pf|rpf|opf* (default rpf); the model is identified from the file by
-exact ML (order by BIC up to 4) unless *--ar a1,a2,...* *--q* _VAR_W_ *--r*
-_VAR_V_ give it; *--particles* _N_, *--seed* _S_, *--resampler
+exact ML (order by BIC up to 4) on its first *--identify-samples* _N_ samples
+(default 1048576, 0 = all; said on stderr when the record is longer) unless
+*--ar a1,a2,...* *--q* _VAR_W_ *--r* _VAR_V_ give it; *--particles* _N_, *--seed* _S_, *--resampler
 systematic|stratified|multinomial|residual*, *--ess-threshold* _F_;
 *--detrend mean|none*; *--quiet*. *--plot* draws measurement, estimate and the
 +-2 sigma band. Particle methods print on stderr how many steps the cloud

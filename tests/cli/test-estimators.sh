@@ -36,6 +36,9 @@ then ok "filter kf equals the statsmodels Kalman filter"; else not_ok "filter kf
 if head -n 1 "$tmp/kf.csv" | grep -qx "t,measurement,estimate,std"; then ok "filter: CSV header"; else not_ok "filter: CSV header"; fi
 "$gyrf" filter "$fixtures/ar2_noise.csv" --column y --rate 10 --method rpf --particles 300 --seed 2 > "$tmp/rpf.csv" 2>"$tmp/err"
 if grep -q "model by ML: AR(" "$tmp/err" && [ "$(wc -l < "$tmp/rpf.csv")" -eq 5001 ]; then ok "filter: model identified by ML by default"; else not_ok "filter: model identified by ML by default" "$(cat "$tmp/err")"; fi
+# A bounded identification stretch: said on stderr, the filter still runs over every sample.
+"$gyrf" filter "$fixtures/ar2_noise.csv" --column y --rate 10 --method kf --identify-samples 2000 > "$tmp/kf2.csv" 2>"$tmp/err"
+if grep -q "exact ML on the first 2000 of 5000 samples" "$tmp/err" && [ "$(wc -l < "$tmp/kf2.csv")" -eq 5001 ]; then ok "filter: --identify-samples bounds the identification"; else not_ok "filter: --identify-samples bounds the identification" "$(cat "$tmp/err")"; fi
 
 # A peaked likelihood (the issue seen on ADIS16405 run 1 x: AR(3), var(w) 0.119, var(v) 3.7e-5):
 # the particle filters' std is never 0, stays near the KF's, and the counters are printed.

@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <limits>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -75,6 +76,7 @@ struct FilterOptions {
     std::string method = "rpf", ar, resampler = "systematic", detrend = "mean", plot;
     double q = 0.0, r = -1.0, ess = 0.5;
     std::size_t particles = 200;
+    std::size_t identify_samples = kIdentifySamples;
     std::uint64_t seed = 1;
     bool json = false, quiet = false, no_guard = false;
 };
@@ -105,16 +107,23 @@ void report_collapse(const std::string &label, gyrf_method method, const gyrf_st
 }
 
 Model identify_filter_model(const std::string &file, const std::vector<double> &y, double rate, bool particles,
-                            bool quiet)
+                            bool quiet, std::size_t max_samples)
 {
-    // The model from the data: exact ML of AR(p) + white noise, order by BIC up to 4.
+    // The model from the data: exact ML of AR(p) + white noise, order by BIC
+    // up to 4, on the first max_samples samples (0: all).
     ArHandle ar;
     ar.set(GYRF_AR_PARAM_METHOD, GYRF_AR_MAX_LIKELIHOOD);
     ar.set(GYRF_AR_PARAM_MAX_ORDER, 4);
     ar.set(GYRF_AR_PARAM_DETREND, GYRF_DETREND_NONE);
-    if (!quiet)
-        std::cerr << "gyrf: identifying AR(1..4) by exact ML on " << y.size() << " samples\n";
-    const gyrf_status st = gyrf_ar_identify(ar.h, y.data(), y.size(), rate);
+    const std::size_t n = max_samples > 0 ? std::min(max_samples, y.size()) : y.size();
+    if (!quiet) {
+        if (n < y.size())
+            std::cerr << "gyrf: identifying AR(1..4) by exact ML on the first " << n << " of " << y.size()
+                      << " samples (--identify-samples; 0 = all)\n";
+        else
+            std::cerr << "gyrf: identifying AR(1..4) by exact ML on " << n << " samples\n";
+    }
+    const gyrf_status st = gyrf_ar_identify(ar.h, y.data(), n, rate);
     if (st != GYRF_OK)
         throw CommandError{exit_status_of(st), file + ": identification failed: " + gyrf_ar_last_error(ar.h)};
     Model m;
@@ -169,7 +178,7 @@ int run_filter(const FilterOptions &o)
         if (!o.ar.empty()) {
             fa.model = Model{parse_list(o.ar, "--ar"), o.q, o.r};
         } else {
-            fa.model = identify_filter_model(o.in.file, y, rate, is_particle(method), o.quiet);
+            fa.model = identify_filter_model(o.in.file, y, rate, is_particle(method), o.quiet, o.identify_samples);
             if (!o.quiet)
                 std::cerr << "gyrf: " << series.column << ": model by ML: AR(" << fa.model.a.size()
                           << ") var(w) = " << fa.model.q << ", var(v) = " << fa.model.r << "\n";
@@ -374,6 +383,10 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
         cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified from FILE by ML)");
         cmd->add_option("--q", o->q, "var(w) with --ar");
         cmd->add_option("--r", o->r, "var(v) with --ar");
+        cmd->add_option("--identify-samples", o->identify_samples,
+                        "Identify the model on the first N samples (default 1048576; 0 = all); the filter runs on all")
+            ->check(CLI::Range(std::size_t{0}, std::numeric_limits<std::size_t>::max()))
+            ->excludes("--ar");
         cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
         add_seed_option(cmd, o->seed);
         add_choice_option(cmd, "--resampler", o->resampler, gyrf_resampler_name);

@@ -378,7 +378,7 @@ int run_live(const LiveOptions &o)
             std::vector<double> y = calib[a];
             for (double &x : y)
                 x -= mean[a];
-            models[a] = identify_filter_model(o.source, y, rate, is_particle(method), o.quiet);
+            models[a] = identify_filter_model(o.source, y, rate, is_particle(method), o.quiet, 0); // --calibrate bounds it
         }
     }
     // The filter's sample period: the source's rate, else the one measured

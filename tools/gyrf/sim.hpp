@@ -162,9 +162,15 @@ struct Estimator {
 };
 
 // The drift model of a recording, as `gyrf filter` identifies it: exact ML of
-// AR(p) + white noise, order by BIC up to 4; var(v) floored at 1e-6 var(w)
-// for particle filters (estimate_cmds.cpp).
+// AR(p) + white noise, order by BIC up to 4, on the first max_samples samples
+// (0: all; said on stderr unless quiet); var(v) floored at 1e-6 var(w) for
+// particle filters (estimate_cmds.cpp).
 Model identify_filter_model(const std::string &file, const std::vector<double> &y, double rate, bool particles,
-                            bool quiet);
+                            bool quiet, std::size_t max_samples);
+
+// The default bound of that stretch: 2^20 samples (2.9 h at 100 Hz), where
+// the ML of orders 1..4 takes a few seconds; a drift model identified on
+// hours of a static record does not change with more of the same.
+constexpr std::size_t kIdentifySamples = std::size_t{1} << 20;
 
 } // namespace gyrf_tool
