@@ -1,12 +1,14 @@
 #include "input.hpp"
 #include "time_grid.hpp"
 
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -233,6 +235,35 @@ public:
     }
     std::size_t number() const { return number_; }
 
+    // Uncompressed bytes consumed so far, and an estimate of the whole
+    // file's (the size of a plain file; a gzip file's ISIZE trailer, the
+    // length mod 2^32, when it is plausible; 0 when unknown, e.g. stdin):
+    // enough to reserve the sample arrays once instead of growing them.
+    std::size_t consumed() const
+    {
+        const z_off_t at = gztell(file_);
+        return at > 0 ? static_cast<std::size_t>(at) - (len_ - pos_) : 0;
+    }
+    std::size_t size_hint() const
+    {
+        struct stat st {};
+        if (path_ == "-" || stat(path_.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+            return 0;
+        const auto size = static_cast<std::size_t>(st.st_size);
+        if (gzdirect(file_))
+            return size;
+        std::FILE *f = std::fopen(path_.c_str(), "rb");
+        if (!f)
+            return 0;
+        unsigned char trailer[4] = {};
+        const bool ok = std::fseek(f, -4, SEEK_END) == 0 && std::fread(trailer, 1, 4, f) == 4;
+        std::fclose(f);
+        const std::size_t isize = ok ? (std::size_t{trailer[0]} | std::size_t{trailer[1]} << 8 |
+                                        std::size_t{trailer[2]} << 16 | std::size_t{trailer[3]} << 24)
+                                     : 0;
+        return isize >= size ? isize : 0; // smaller than the compressed file: wrapped past 4 GiB
+    }
+
 private:
     // More bytes into the buffer; false at the end. On a truncated gzip
     // stream the bytes after the last newline are dropped (a partial row).
@@ -438,6 +469,24 @@ Recording read_recording(const std::string &path, const std::string &columns, co
             rec.time_s.push_back(cell_value(cells, time_index, time_column, line_no, 1.0));
     };
 
+    // After the first rows, the arrays are sized for the whole file from its
+    // bytes per row so far (plus 2 %): one allocation instead of doubling,
+    // whose copies and page faults were a third of the reading time.
+    constexpr std::size_t kRowsBeforeReserve = 4096;
+    const std::size_t file_bytes = reader.size_hint();
+    auto reserve_rows = [&] {
+        const std::size_t used = reader.consumed();
+        if (file_bytes == 0 || used == 0 || file_bytes <= used)
+            return;
+        const double per_row = static_cast<double>(used) / static_cast<double>(rec.axes[0].values.size());
+        const double rows = static_cast<double>(file_bytes) / per_row * 1.02 + 64.0;
+        if (!(rows < 4e9))
+            return;
+        for (Series &s : rec.axes)
+            s.values.reserve(static_cast<std::size_t>(rows));
+        if (time_index != SIZE_MAX)
+            rec.time_s.reserve(static_cast<std::size_t>(rows));
+    };
     FastRow fast;
     std::vector<std::size_t> fast_index; // the data columns, then the time column
     std::size_t fast_needed = 0;         // fields a row must have
@@ -459,6 +508,8 @@ Recording read_recording(const std::string &path, const std::string &columns, co
                 }
                 if (time_index != SIZE_MAX)
                     rec.time_s.push_back(fast.value(rec.axes.size()));
+                if (rec.axes[0].values.size() == kRowsBeforeReserve)
+                    reserve_rows();
                 continue;
             }
         }

@@ -20,12 +20,44 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// The source line of each sample, stored as runs of samples on consecutive
+// lines (a regular file is one run: a few words instead of one per sample).
+// lines[i] is the 1-based line of sample i.
+class LineMap {
+public:
+    void push_back(std::size_t line)
+    {
+        if (runs_.empty() || line != last_ + 1)
+            runs_.push_back({count_, line});
+        last_ = line;
+        ++count_;
+    }
+    std::size_t operator[](std::size_t sample) const
+    {
+        std::size_t lo = 0, hi = runs_.size(); // last run starting at or before sample
+        while (hi - lo > 1) {
+            const std::size_t mid = lo + (hi - lo) / 2;
+            (runs_[mid].first_sample <= sample ? lo : hi) = mid;
+        }
+        return runs_[lo].first_line + (sample - runs_[lo].first_sample);
+    }
+    std::size_t size() const { return count_; }
+    bool empty() const { return count_ == 0; }
+
+private:
+    struct Run {
+        std::size_t first_sample, first_line;
+    };
+    std::vector<Run> runs_;
+    std::size_t last_ = 0, count_ = 0;
+};
+
 struct Series {
     std::string file;                          // as given ("-" for stdin)
     std::string column;                        // header name, or "column N"
     std::size_t column_index = 0;              // 0-based
     std::vector<double> values;                // scaled samples, finite
-    std::vector<std::size_t> lines;            // 1-based source line of each sample
+    LineMap lines;                             // 1-based source line of each sample
     std::map<std::string, std::string> preamble; // key -> value, in file order of keys
     std::optional<double> rate_hz;             // from an `Fs`/`rate`/`sample_rate` preamble entry
 };
