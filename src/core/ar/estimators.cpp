@@ -394,7 +394,7 @@ namespace {
 // agrees). The starts exist to find the right basin (the AR + noise
 // likelihood can have a second optimum that puts the variance in v); the
 // optimum returned is the exact likelihood's.
-constexpr std::size_t kWhittleFrom = std::size_t{1} << 18;
+constexpr std::size_t kWhittleFrom = std::size_t{1} << 16;
 constexpr std::size_t kWelchSegment = 8192;
 
 // Welch estimate of the spectrum of x at the frequencies 2 pi j / L,
