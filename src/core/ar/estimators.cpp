@@ -420,8 +420,17 @@ std::vector<double> welch_spectrum(const double *x, std::size_t n, std::size_t L
 // -ln L_Whittle per sample up to a constant: (ln mean(I/g) + mean(ln g)) / 2
 // with g(w) = 1 / |1 - sum a_k e^{-ikw}|^2 + lambda, the spectrum of AR(p) +
 // noise in units of var_w / (2 pi).
-double whittle_objective(const std::vector<double> &power, std::size_t L, const Eigen::VectorXd &theta,
-                         Eigen::Index p)
+// e^{-i w_j} at the Welch frequencies w_j = 2 pi j / L, j = 1..L/2.
+std::vector<std::complex<double>> welch_phasors(std::size_t L)
+{
+    std::vector<std::complex<double>> out(L / 2);
+    for (std::size_t j = 1; j <= L / 2; ++j)
+        out[j - 1] = std::polar(1.0, -2.0 * M_PI * static_cast<double>(j) / static_cast<double>(L));
+    return out;
+}
+
+double whittle_objective(const std::vector<double> &power, const std::vector<std::complex<double>> &phasors,
+                         const Eigen::VectorXd &theta, Eigen::Index p)
 {
     Eigen::VectorXd a;
     double lambda = 0.0;
@@ -429,8 +438,7 @@ double whittle_objective(const std::vector<double> &power, std::size_t L, const 
         return std::numeric_limits<double>::infinity();
     double sum_ratio = 0.0, sum_log = 0.0;
     for (std::size_t j = 1; j <= power.size(); ++j) {
-        const double w = 2.0 * M_PI * static_cast<double>(j) / static_cast<double>(L);
-        const std::complex<double> step = std::polar(1.0, -w);
+        const std::complex<double> step = phasors[j - 1];
         std::complex<double> zk = 1.0, A = 1.0;
         for (Eigen::Index k = 0; k < p; ++k) {
             zk *= step;
@@ -446,17 +454,45 @@ double whittle_objective(const std::vector<double> &power, std::size_t L, const 
     return 0.5 * (std::log(sum_ratio / m) + sum_log / m);
 }
 
+// Stopping rules of the exact maximisation (on -lnL / n): full, and the
+// looser one order selection compares orders at (a change below about
+// 3e-11 per sample, 3e-5 lnL units on 1e6 samples: far below any BIC
+// difference that decides an order).
+struct MlTolerance {
+    double ftol, gtol;
+};
+constexpr MlTolerance kFullTolerance{1e-14, 1e-9};
+constexpr MlTolerance kSelectionTolerance{1e-11, 1e-7};
+
 MinimizeResult minimize_ml(const double *x, std::size_t n, Eigen::Index p, const Eigen::VectorXd &theta0,
-                           const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd())
+                           const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd(),
+                           MlTolerance tol = kFullTolerance)
 {
     auto objective = [&](const Eigen::VectorXd &theta) { return concentrated_negloglik_per_sample(x, n, theta, p); };
     auto gradient = [&](const Eigen::VectorXd &theta) { return concentrated_negloglik_gradient(x, n, theta, p); };
-    return minimize_bfgs_with_gradient(objective, gradient, theta0, 400, 1e-14, 1e-9, inverse_hessian0);
+    return minimize_bfgs_with_gradient(objective, gradient, theta0, 400, tol.ftol, tol.gtol, inverse_hessian0);
+}
+
+MlOptimum optimum_of(const double *x, std::size_t n, Eigen::Index ip, const MinimizeResult &best)
+{
+    if (!best.converged || !std::isfinite(best.value))
+        fail(ErrorKind::numerical, "ML: optimiser did not converge for AR(" + std::to_string(ip) + ")");
+    MlOptimum opt;
+    opt.theta = best.x;
+    opt.inverse_hessian = best.inverse_hessian;
+    double lambda = 0.0;
+    theta_to_model(best.x, ip, opt.a, lambda);
+    concentrated_negloglik_per_sample(x, n, best.x, ip, &opt.var_w);
+    opt.var_v = lambda * opt.var_w;
+    opt.loglik = -best.value * static_cast<double>(n);
+    return opt;
 }
 } // namespace
 
-MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower)
+MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower,
+                                 bool for_selection)
 {
+    const MlTolerance tol = for_selection ? kSelectionTolerance : kFullTolerance;
     require_length(n, p + 1);
     const Eigen::Index ip = static_cast<Eigen::Index>(p);
     // Starts: the Yule-Walker AR fit (always stationary) with several noise
@@ -484,18 +520,21 @@ MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, 
     }
     const bool whittle = n >= kWhittleFrom;
     std::vector<double> power;
-    if (whittle)
+    std::vector<std::complex<double>> phasors;
+    if (whittle) {
         power = welch_spectrum(x, n, kWelchSegment);
+        phasors = welch_phasors(kWelchSegment);
+    }
     MinimizeResult best;
     best.value = std::numeric_limits<double>::infinity();
     for (const Eigen::VectorXd &theta0 : starts) {
         MinimizeResult res;
         if (whittle) {
-            res = minimize_bfgs([&](const Eigen::VectorXd &t) { return whittle_objective(power, kWelchSegment, t, ip); },
+            res = minimize_bfgs([&](const Eigen::VectorXd &t) { return whittle_objective(power, phasors, t, ip); },
                                 theta0, 400, 1e-14, 1e-9);
             res.value = concentrated_negloglik_per_sample(x, n, res.x, ip); // compared on the exact likelihood
         } else {
-            res = minimize_ml(x, n, ip, theta0);
+            res = minimize_ml(x, n, ip, theta0, Eigen::MatrixXd(), tol);
         }
         if (std::isfinite(res.value) && res.value < best.value)
             best = res;
@@ -528,29 +567,25 @@ MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, 
         // The Whittle objective's Hessian at the start point (central
         // differences: cheap on the spectrum) predicts the exact one's better
         // than the BFGS approximation a run ends with.
-        auto w = [&](const Eigen::VectorXd &t) { return whittle_objective(power, kWelchSegment, t, ip); };
+        auto w = [&](const Eigen::VectorXd &t) { return whittle_objective(power, phasors, t, ip); };
         const Eigen::MatrixXd H = numerical_hessian(w, best.x, Eigen::VectorXd::Constant(ip + 1, 1e-4));
         Eigen::LLT<Eigen::MatrixXd> llt(H);
         if (H.allFinite() && llt.info() == Eigen::Success)
             best.inverse_hessian = llt.solve(Eigen::MatrixXd::Identity(ip + 1, ip + 1));
-        best = minimize_ml(x, n, ip, best.x, best.inverse_hessian);
+        best = minimize_ml(x, n, ip, best.x, best.inverse_hessian, tol);
     }
-    if (!best.converged || !std::isfinite(best.value))
-        fail(ErrorKind::numerical, "ML: optimiser did not converge for AR(" + std::to_string(p) + ")");
-    MlOptimum opt;
-    opt.theta = best.x;
-    opt.inverse_hessian = best.inverse_hessian;
-    double lambda = 0.0;
-    theta_to_model(best.x, ip, opt.a, lambda);
-    concentrated_negloglik_per_sample(x, n, best.x, ip, &opt.var_w);
-    opt.var_v = lambda * opt.var_w;
-    opt.loglik = -best.value * static_cast<double>(n);
-    return opt;
+    return optimum_of(x, n, ip, best);
+}
+
+MlOptimum refine_max_likelihood(const double *x, std::size_t n, const MlOptimum &opt)
+{
+    const Eigen::Index ip = opt.a.size();
+    return optimum_of(x, n, ip, minimize_ml(x, n, ip, opt.theta, opt.inverse_hessian, kFullTolerance));
 }
 
 ArFit max_likelihood(const double *x, std::size_t n, std::size_t p)
 {
-    return max_likelihood_fit(x, n, max_likelihood_optimum(x, n, p, nullptr));
+    return max_likelihood_fit(x, n, max_likelihood_optimum(x, n, p, nullptr, false));
 }
 
 ArFit max_likelihood_fit(const double *x, std::size_t n, const MlOptimum &opt)

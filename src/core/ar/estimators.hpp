@@ -55,7 +55,12 @@ struct MlOptimum {
     Eigen::VectorXd theta;
     Eigen::MatrixXd inverse_hessian; // the optimiser's, in theta, per sample
 };
-MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower);
+// for_selection: stop at the looser tolerance order selection needs (lnL to
+// about 3e-11 per sample); refine_max_likelihood then takes the chosen
+// order's optimum to full tolerance.
+MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower,
+                                 bool for_selection);
+MlOptimum refine_max_likelihood(const double *x, std::size_t n, const MlOptimum &opt);
 // The full fit at an optimum: standard errors from the observed information
 // and the standardised innovations.
 ArFit max_likelihood_fit(const double *x, std::size_t n, const MlOptimum &opt);

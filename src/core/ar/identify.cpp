@@ -118,7 +118,7 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
                 // criterion_by_order) instead of failing the whole identification.
                 MlOptimum opt;
                 try {
-                    opt = max_likelihood_optimum(y.data(), n, p, have_lower ? &lower : nullptr);
+                    opt = max_likelihood_optimum(y.data(), n, p, have_lower ? &lower : nullptr, true);
                 } catch (const Error &e) {
                     if (e.kind() != ErrorKind::numerical || (p == pmax && best == 0))
                         throw;
@@ -137,6 +137,11 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
             id.criterion_by_order[p - 1] = crit;
             if (best == 0 || crit < id.criterion_by_order[best - 1])
                 best = p;
+        }
+        if (s.method == ArMethod::max_likelihood) { // the chosen order to full tolerance
+            best_opt = refine_max_likelihood(y.data(), n, best_opt);
+            id.criterion_by_order[best - 1] =
+                -2.0 * best_opt.loglik + penalty(s.criterion, static_cast<double>(best) + 2.0, dn);
         }
         fit = s.method == ArMethod::max_likelihood ? max_likelihood_fit(y.data(), n, best_opt)
                                                    : fit_order(s.method, y.data(), n, best);

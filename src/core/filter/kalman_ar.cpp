@@ -268,11 +268,16 @@ void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K,
             h = kWindow;
         }
         const double *cur = buf.data() + h * W;
+        double *pr = pred.data();
         for (std::size_t c = 0; c < W; ++c)
-            pred[c] = 0.0;
-        for (std::size_t i = 0; i < p; ++i)
+            pr[c] = 0.0;
+        for (std::size_t i = 0; i < p; ++i) {
+            const double ai = ad[i];
+            const double *ci = cur + i * W;
+#pragma omp simd
             for (std::size_t c = 0; c < W; ++c)
-                pred[c] += ad[i] * cur[i * W + c];
+                pr[c] += ai * ci[c];
+        }
         for (std::size_t m = 0; m < p; ++m) // d(A x)/d a_m = e_0 x_m
             pred[1 + m] += cur[m * W];
         --h;
@@ -282,11 +287,14 @@ void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K,
         const double e = y[k] - pred[0];
         for (std::size_t c = 1; c < W; ++c)
             t[c] = -pred[c]; // de / d psi
+        const double *tt = t.data();
         for (std::size_t i = 0; i < p; ++i) {
             double *row = nw + i * W;
             const double *g = G.data() + i * W;
+            const double ki = kd[i];
+#pragma omp simd
             for (std::size_t c = 0; c < W; ++c)
-                row[c] += e * g[c] + kd[i] * t[c];
+                row[c] += e * g[c] + ki * tt[c];
         }
         sum_e2 += e * e;
         for (std::size_t m = 0; m < q; ++m)
