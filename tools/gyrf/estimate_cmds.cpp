@@ -19,10 +19,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
-#include <limits>
 #include <string>
 #include <thread>
 #include <unistd.h>

@@ -389,9 +389,9 @@ namespace {
 // start runs to the optimum of the Whittle likelihood of a Welch spectrum
 // (cheap: a few thousand frequencies), the exact likelihood of the whole
 // record picks the best of those optima, and the exact likelihood is then
-// maximised from it, starting from the Whittle run's inverse Hessian (both
-// objectives are per sample and asymptotically equivalent, so their curvature
-// agrees). The starts exist to find the right basin (the AR + noise
+// maximised from it, starting from the inverse of the Whittle objective's
+// Hessian there (both objectives are per sample and asymptotically
+// equivalent, so their curvature agrees). The starts exist to find the right basin (the AR + noise
 // likelihood can have a second optimum that puts the variance in v); the
 // optimum returned is the exact likelihood's.
 constexpr std::size_t kWhittleFrom = std::size_t{1} << 16;
@@ -417,9 +417,6 @@ std::vector<double> welch_spectrum(const double *x, std::size_t n, std::size_t L
     return power;
 }
 
-// -ln L_Whittle per sample up to a constant: (ln mean(I/g) + mean(ln g)) / 2
-// with g(w) = 1 / |1 - sum a_k e^{-ikw}|^2 + lambda, the spectrum of AR(p) +
-// noise in units of var_w / (2 pi).
 // e^{-i w_j} at the Welch frequencies w_j = 2 pi j / L, j = 1..L/2.
 std::vector<std::complex<double>> welch_phasors(std::size_t L)
 {
@@ -428,6 +425,10 @@ std::vector<std::complex<double>> welch_phasors(std::size_t L)
         out[j - 1] = std::polar(1.0, -2.0 * M_PI * static_cast<double>(j) / static_cast<double>(L));
     return out;
 }
+
+// -ln L_Whittle per sample up to a constant: (ln mean(I/g) + mean(ln g)) / 2
+// with g(w) = 1 / |1 - sum a_k e^{-ikw}|^2 + lambda, the spectrum of AR(p) +
+// noise in units of var_w / (2 pi).
 
 double whittle_objective(const std::vector<double> &power, const std::vector<std::complex<double>> &phasors,
                          const Eigen::VectorXd &theta, Eigen::Index p)
@@ -547,7 +548,8 @@ MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, 
             best.x = starts.back();
             best.value = v;
             // The lower order's final inverse Hessian, with r_p uncorrelated
-            // and of unit scale.
+            // and of unit scale: the refinement's start should the Whittle
+            // Hessian below not be positive definite there.
             const Eigen::MatrixXd &H = lower->inverse_hessian;
             best.inverse_hessian = Eigen::MatrixXd::Identity(ip + 1, ip + 1);
             if (H.rows() == ip && H.cols() == ip) {

@@ -9,19 +9,30 @@
 
 namespace gyrf::core {
 
-Eigen::VectorXd ar_autocovariance(const Eigen::VectorXd &a, double var_w, std::size_t lags)
+namespace {
+// The autocovariance equations of the AR(p), M gamma = var_w e_0 with
+// M = I - sum_i a_i S_i (S_i(k, |k - i|) = 1), factored; throws numerical when
+// M is singular.
+Eigen::FullPivLU<Eigen::MatrixXd> autocovariance_system(const Eigen::VectorXd &a)
 {
     const Eigen::Index p = a.size();
     Eigen::MatrixXd M = Eigen::MatrixXd::Identity(p + 1, p + 1);
     for (Eigen::Index k = 0; k <= p; ++k)
         for (Eigen::Index i = 1; i <= p; ++i)
             M(k, std::abs(k - i)) -= a[i - 1];
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p + 1);
-    rhs[0] = var_w;
     Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
     if (!lu.isInvertible())
         fail(ErrorKind::numerical, "autocovariance system of the AR model is singular");
-    Eigen::VectorXd g = lu.solve(rhs);
+    return lu;
+}
+} // namespace
+
+Eigen::VectorXd ar_autocovariance(const Eigen::VectorXd &a, double var_w, std::size_t lags)
+{
+    const Eigen::Index p = a.size();
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p + 1);
+    rhs[0] = var_w;
+    Eigen::VectorXd g = autocovariance_system(a).solve(rhs);
     Eigen::VectorXd out(lags);
     for (std::size_t k = 0; k < lags; ++k) {
         if (k <= static_cast<std::size_t>(p)) {
@@ -213,18 +224,12 @@ KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const
 
 namespace {
 // gamma(0..p) of the AR(p) at var_w = 1 and d gamma / d a_i as column i - 1:
-// M gamma = e_0 with M = I - sum_i a_i S_i (ar_autocovariance), so
-// M d gamma / d a_i = S_i gamma, whose k-th entry is gamma(|k - i|).
+// M gamma = e_0 (autocovariance_system), so M d gamma / d a_i = S_i gamma,
+// whose k-th entry is gamma(|k - i|).
 void autocovariance_and_derivatives(const Eigen::VectorXd &a, Eigen::VectorXd &gamma, Eigen::MatrixXd &d_gamma)
 {
     const Eigen::Index p = a.size();
-    Eigen::MatrixXd M = Eigen::MatrixXd::Identity(p + 1, p + 1);
-    for (Eigen::Index k = 0; k <= p; ++k)
-        for (Eigen::Index i = 1; i <= p; ++i)
-            M(k, std::abs(k - i)) -= a[i - 1];
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-    if (!lu.isInvertible())
-        fail(ErrorKind::numerical, "autocovariance system of the AR model is singular");
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu = autocovariance_system(a);
     gamma = lu.solve(Eigen::VectorXd::Unit(p + 1, 0));
     d_gamma.resize(p + 1, p);
     Eigen::VectorXd w(p + 1);
@@ -279,14 +284,14 @@ void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K,
                 pr[c] += ai * ci[c];
         }
         for (std::size_t m = 0; m < p; ++m) // d(A x)/d a_m = e_0 x_m
-            pred[1 + m] += cur[m * W];
+            pr[1 + m] += cur[m * W];
         --h;
         double *nw = buf.data() + h * W; // rows 1..p-1 are the old rows 0..p-2
         for (std::size_t c = 0; c < W; ++c)
-            nw[c] = pred[c];
-        const double e = y[k] - pred[0];
+            nw[c] = pr[c];
+        const double e = y[k] - pr[0];
         for (std::size_t c = 1; c < W; ++c)
-            t[c] = -pred[c]; // de / d psi
+            t[c] = -pr[c]; // de / d psi
         const double *tt = t.data();
         for (std::size_t i = 0; i < p; ++i) {
             double *row = nw + i * W;
