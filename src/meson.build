@@ -27,30 +27,71 @@ core_sources = files(
   'core/source/decode/source_uri.cpp',
   'core/source/source.cpp',
 )
+
+# Bag readers, each behind its feature: a build without them has none of
+# these dependencies. The MCAP and ROS 1 parsers are pure code over bytes.
+bag_deps = []
+bag_args = []
+zlib_lib = dependency('zlib', required: get_option('mcap'))
+have_mcap = get_option('mcap').allowed() and zlib_lib.found()
+sqlite_dep = dependency('sqlite3', required: get_option('rosbag2'))
+have_rosbag2 = get_option('rosbag2').allowed() and sqlite_dep.found()
+have_rosbag1 = get_option('rosbag1').allowed()
+any_bag = have_mcap or have_rosbag1 or have_rosbag2
+zstd_dep = dependency('libzstd', required: get_option('zstd').require(any_bag))
+lz4_dep = dependency('liblz4', required: get_option('lz4').require(have_mcap or have_rosbag1))
+bz2_dep = cxx.find_library('bz2', has_headers: ['bzlib.h'], required: get_option('bzip2').require(have_rosbag1))
+foreach pair : [['MCAP', have_mcap], ['ROSBAG1', have_rosbag1], ['ROSBAG2', have_rosbag2],
+                ['ZSTD', zstd_dep.found()], ['LZ4', lz4_dep.found()], ['BZIP2', bz2_dep.found()]]
+  bag_args += '-DGYRF_HAVE_@0@=@1@'.format(pair[0], pair[1] ? 1 : 0)
+endforeach
+if any_bag
+  core_sources += files(
+    'core/bag/msg_schema.cpp',
+    'core/bag/msg_decode.cpp',
+    'core/bag/compression.cpp',
+    'core/bag/mcap.cpp',
+    'core/bag/rosbag1.cpp',
+    'core/bag/imu_reader.cpp',
+    'core/bag/open_bag.cpp',
+  )
+  if have_rosbag2
+    core_sources += files('core/bag/rosbag2_sqlite.cpp')
+  endif
+  foreach d : [zlib_lib, sqlite_dep, zstd_dep, lz4_dep, bz2_dep]
+    if d.found()
+      bag_deps += d
+    endif
+  endforeach
+endif
+bag_args += '-DGYRF_HAVE_BAGS=@0@'.format(any_bag ? 1 : 0)
+summary({'MCAP': have_mcap, 'ROS 1 bags': have_rosbag1, 'ROS 2 SQLite bags': have_rosbag2,
+         'zstd': zstd_dep.found(), 'lz4': lz4_dep.found(), 'bz2': bz2_dep.found()}, section: 'Bag readers')
 # -fopenmp-simd: honour `#pragma omp simd` (vectorised reductions in the hot
 # Allan loops) without linking any OpenMP runtime.
 # -fno-trapping-math: FP traps are never enabled here; without it GCC will not
 # if-convert the compares in those loops (the particle weight pass stayed scalar).
-core_args = cxx.get_supported_arguments('-fopenmp-simd', '-fno-trapping-math')
+core_args = cxx.get_supported_arguments('-fopenmp-simd', '-fno-trapping-math') + bag_args
 gyrf_core = static_library('gyrf-core', core_sources,
   include_directories: [inc, core_inc],
   cpp_args: core_args,
-  dependencies: [eigen_dep, boost_dep],
+  dependencies: [eigen_dep, boost_dep] + bag_deps,
   pic: true,
   gnu_symbol_visibility: 'hidden',
   install: false)
 gyrf_core_dep = declare_dependency(
   link_with: gyrf_core,
   include_directories: [inc, core_inc],
-  dependencies: [eigen_dep, boost_dep])
+  compile_args: bag_args,
+  dependencies: [eigen_dep, boost_dep] + bag_deps)
 
 api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,
   include_directories: [inc, core_inc],
-  cpp_args: ['-DGYRF_BUILDING_LIBRARY'],
-  dependencies: [eigen_dep, boost_dep],
+  cpp_args: ['-DGYRF_BUILDING_LIBRARY'] + bag_args,
+  dependencies: [eigen_dep, boost_dep] + bag_deps,
   link_whole: gyrf_core,
   gnu_symbol_visibility: 'hidden',
   link_args: cxx.get_supported_link_arguments('-Wl,--version-script=' + map_file, '-Wl,--no-undefined'),

@@ -29,6 +29,12 @@ test('particles', particles_test, env: test_env, protocol: 'tap', suite: 'unit',
 sources_test = executable('test-sources', 'unit/test_sources.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('sources', sources_test, env: test_env, protocol: 'tap', suite: 'unit')
+if any_bag
+  bags_test = executable('test-bags', 'unit/test_bags.cpp',
+    cpp_args: ['-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
+    dependencies: [gyrf_core_dep, cmocka_dep])
+  test('bags', bags_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
+endif
 iio_test = executable('test-iio-device', 'unit/test_iio_device.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep, dependency('threads')])
 test('iio-device', iio_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)

@@ -1,0 +1,126 @@
+#include "bag/compression.hpp"
+
+#include "util/error.hpp"
+
+#if GYRF_HAVE_ZSTD
+#include <zstd.h>
+#endif
+#if GYRF_HAVE_LZ4
+#include <lz4frame.h>
+#endif
+#if GYRF_HAVE_BZIP2
+#include <bzlib.h>
+#endif
+
+#include <climits>
+#include <memory>
+
+namespace gyrf::core::bag {
+
+bool codec_available(Codec c)
+{
+    switch (c) {
+    case Codec::none:
+        return true;
+    case Codec::zstd:
+        return GYRF_HAVE_ZSTD != 0;
+    case Codec::lz4_frame:
+        return GYRF_HAVE_LZ4 != 0;
+    case Codec::bzip2:
+        return GYRF_HAVE_BZIP2 != 0;
+    }
+    return false;
+}
+
+const char *codec_name(Codec c)
+{
+    switch (c) {
+    case Codec::zstd:
+        return "zstd";
+    case Codec::lz4_frame:
+        return "lz4";
+    case Codec::bzip2:
+        return "bz2";
+    default:
+        return "none";
+    }
+}
+
+void decompress(Codec c, const std::uint8_t *data, std::size_t n, std::uint64_t expected, std::vector<std::uint8_t> &out,
+                const std::string &what)
+{
+    if (!codec_available(c))
+        fail(ErrorKind::unsupported, what + ": " + codec_name(c) + " compression, and this libgyrf was built without it");
+    // A chunk claiming more than 4 GiB is corrupt for any IMU bag (and would
+    // be allocated before it could be checked).
+    if (expected > (std::uint64_t{1} << 32))
+        fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " uncompressed bytes");
+    out.resize(static_cast<std::size_t>(expected));
+    auto wrong_size = [&](std::uint64_t got) {
+        fail(ErrorKind::bad_data, what + ": " + codec_name(c) + " data decompresses to " + std::to_string(got) +
+                                      " bytes, the record says " + std::to_string(expected));
+    };
+    switch (c) {
+    case Codec::none:
+        if (n != expected)
+            wrong_size(n);
+        std::copy(data, data + n, out.begin());
+        return;
+    case Codec::zstd: {
+#if GYRF_HAVE_ZSTD
+        const std::size_t got = ZSTD_decompress(out.data(), out.size(), data, n);
+        if (ZSTD_isError(got))
+            fail(ErrorKind::bad_data, what + ": zstd: " + ZSTD_getErrorName(got));
+        if (got != expected)
+            wrong_size(got);
+#endif
+        return;
+    }
+    case Codec::lz4_frame: {
+#if GYRF_HAVE_LZ4
+        LZ4F_dctx *raw = nullptr;
+        if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION)))
+            fail(ErrorKind::numerical, what + ": lz4: cannot create a decompression context");
+        const std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> dctx(raw, LZ4F_freeDecompressionContext);
+        std::size_t in_pos = 0, out_pos = 0;
+        for (;;) {
+            std::size_t dst = out.size() - out_pos, src = n - in_pos;
+            const std::size_t hint = LZ4F_decompress(dctx.get(), out.data() + out_pos, &dst, data + in_pos, &src, nullptr);
+            if (LZ4F_isError(hint))
+                fail(ErrorKind::bad_data, what + ": lz4: " + LZ4F_getErrorName(hint));
+            in_pos += src;
+            out_pos += dst;
+            if (hint == 0)
+                break; // frame complete
+            if (src == 0 && dst == 0) {
+                if (out_pos == out.size())
+                    wrong_size(out_pos + 1); // more output than the record says
+                fail(ErrorKind::bad_data, what + ": lz4: frame truncated");
+            }
+        }
+        if (out_pos != expected)
+            wrong_size(out_pos);
+#endif
+        return;
+    }
+    case Codec::bzip2: {
+#if GYRF_HAVE_BZIP2
+        if (n > UINT_MAX)
+            fail(ErrorKind::bad_data, what + ": bz2 data over 4 GiB");
+        unsigned int got = static_cast<unsigned int>(out.size());
+        const int rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char *>(out.data()), &got,
+                                                  const_cast<char *>(reinterpret_cast<const char *>(data)),
+                                                  static_cast<unsigned int>(n), 0, 0);
+        if (rc == BZ_OUTBUFF_FULL)
+            wrong_size(expected + 1);
+        if (rc != BZ_OK)
+            fail(ErrorKind::bad_data, what + ": bz2: corrupt data (code " + std::to_string(rc) + ")");
+        if (got != expected)
+            wrong_size(got);
+#endif
+        return;
+    }
+    }
+}
+
+} // namespace gyrf::core::bag

@@ -1,0 +1,61 @@
+// What every bag format offers the IMU reader: its topics, each with its
+// type, wire format and embedded definition, and a pull cursor over one
+// topic's serialized messages. MCAP (mcap.hpp) and ROS 1 bags (rosbag1.hpp)
+// parse a file's bytes in memory; ROS 2 SQLite bags (rosbag2_sqlite.hpp) go
+// through libsqlite3.
+#pragma once
+
+#include "bag/msg_decode.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gyrf::core::bag {
+
+struct TopicInfo {
+    std::string name;       // "/imu/data"
+    std::string type;       // "sensor_msgs/msg/Imu", as the bag spells it
+    WireFormat format = WireFormat::cdr;
+    std::string message_encoding; // "cdr", "ros1" (others cannot be decoded)
+    std::string schema_encoding;  // "ros2msg", "ros1msg"; "" when the bag stores none
+    std::string definition; // the .msg text with its dependencies; "" when the bag has none
+    std::uint64_t messages = 0;
+    std::int64_t first_ns = 0, last_ns = 0; // receive (log) times; 0, 0 when not known without a scan
+};
+
+// One serialized message; data is valid until the cursor's next call.
+struct RawMessage {
+    const std::uint8_t *data = nullptr;
+    std::size_t size = 0;
+    std::int64_t log_time_ns = 0; // the bag's receive time
+    std::uint64_t index = 0;      // 0-based among the topic's messages, in the cursor's order
+    std::string where() const;    // "message N"
+};
+
+class MessageCursor {
+public:
+    virtual ~MessageCursor() = default;
+    // The next message of the topic; false at the end. Throws Error(bad_data)
+    // naming the file and offset (a truncated record, a chunk whose CRC fails,
+    // a chunk that does not decompress), Error(unsupported) for a codec this
+    // build lacks.
+    virtual bool next(RawMessage &out) = 0;
+    // Where the last message came from, for error messages ("chunk at offset 123").
+    virtual std::string position() const = 0;
+};
+
+class Container {
+public:
+    virtual ~Container() = default;
+    virtual const char *format_name() const = 0; // "MCAP", "ROS 1 bag", "ROS 2 SQLite bag"
+    virtual const std::string &path() const = 0;
+    // Every topic, in the bag's order; counts are exact.
+    virtual const std::vector<TopicInfo> &topics() = 0;
+    // Messages of one topic (one of topics()), in file order.
+    virtual std::unique_ptr<MessageCursor> messages(const std::string &topic) = 0;
+};
+
+} // namespace gyrf::core::bag

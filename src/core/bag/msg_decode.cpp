@@ -1,0 +1,480 @@
+#include "bag/msg_decode.hpp"
+
+#include "util/error.hpp"
+
+#include <cstring>
+#include <deque>
+#include <map>
+
+namespace gyrf::core::bag {
+
+namespace {
+
+using Path = std::vector<std::size_t>; // field indices from the root
+constexpr std::int8_t kSlotStampSec = 6, kSlotStampNsec = 7, kSlotRos1Time = 8;
+
+int field_index(const MessageDef &def, const char *name)
+{
+    for (std::size_t i = 0; i < def.fields.size(); ++i)
+        if (def.fields[i].name == name)
+            return static_cast<int>(i);
+    return -1;
+}
+
+// x, y, z: scalar numeric fields of a vector type; -1s when def is not one.
+struct VectorFields {
+    int x = -1, y = -1, z = -1;
+    bool ok() const { return x >= 0; }
+};
+
+VectorFields vector_fields(const MessageDef &def)
+{
+    VectorFields v;
+    const int ix = field_index(def, "x"), iy = field_index(def, "y"), iz = field_index(def, "z");
+    if (ix < 0 || iy < 0 || iz < 0)
+        return v;
+    for (int i : {ix, iy, iz}) {
+        const FieldDef &f = def.fields[static_cast<std::size_t>(i)];
+        if (f.array != ArrayKind::scalar || !prim_is_number(f.prim))
+            return v;
+    }
+    v.x = ix;
+    v.y = iy;
+    v.z = iz;
+    return v;
+}
+
+const MessageDef *scalar_message(const MessageSchema &s, const MessageDef &def, int index)
+{
+    if (index < 0)
+        return nullptr;
+    const FieldDef &f = def.fields[static_cast<std::size_t>(index)];
+    if (f.prim != Prim::message || f.array != ArrayKind::scalar)
+        return nullptr;
+    return s.find(f.type);
+}
+
+const MessageDef &def_at(const MessageSchema &s, const Path &path)
+{
+    const MessageDef *d = &s.root();
+    for (std::size_t i : path)
+        d = s.find(d->fields[i].type);
+    return *d;
+}
+
+std::string path_text(const MessageSchema &s, const Path &path)
+{
+    std::string out;
+    const MessageDef *d = &s.root();
+    for (std::size_t i : path) {
+        if (!out.empty())
+            out += '.';
+        out += d->fields[i].name;
+        d = s.find(d->fields[i].type);
+    }
+    return out;
+}
+
+Path child(Path p, std::size_t i)
+{
+    p.push_back(i);
+    return p;
+}
+
+struct Compiler {
+    const MessageSchema &schema;
+    std::map<Path, std::int8_t> slots;
+    std::vector<std::vector<ImuDecoder::Op>> &programs;
+    std::map<std::string, std::int32_t> subs;
+
+    void inline_fields(const MessageDef &def, const Path &path, std::vector<ImuDecoder::Op> &out, int depth)
+    {
+        if (depth > 64)
+            fail(ErrorKind::bad_data, "definition of " + schema.root().name + ": types nested deeper than 64 levels");
+        for (std::size_t i = 0; i < def.fields.size(); ++i) {
+            const FieldDef &f = def.fields[i];
+            const Path fp = child(path, i);
+            if (f.prim == Prim::message && f.array == ArrayKind::scalar) {
+                inline_fields(*schema.find(f.type), fp, out, depth + 1);
+                continue;
+            }
+            ImuDecoder::Op op{f.prim, f.array, f.count, -1, -1};
+            if (f.prim == Prim::message)
+                op.sub = sub_program(f.type, depth + 1);
+            else if (f.array == ArrayKind::scalar)
+                if (const auto it = slots.find(fp); it != slots.end())
+                    op.slot = it->second;
+            out.push_back(op);
+        }
+    }
+    std::int32_t sub_program(const std::string &type, int depth)
+    {
+        if (const auto it = subs.find(type); it != subs.end())
+            return it->second;
+        std::vector<ImuDecoder::Op> ops;
+        inline_fields(*schema.find(type), Path{}, ops, depth);
+        programs.push_back(std::move(ops));
+        const auto index = static_cast<std::int32_t>(programs.size() - 1);
+        subs[type] = index;
+        return index;
+    }
+};
+
+// ---- decoding --------------------------------------------------------------
+
+struct Cursor {
+    const std::uint8_t *base; // alignment origin (the CDR payload's start)
+    const std::uint8_t *p;
+    const std::uint8_t *end;
+    bool cdr;
+    bool swap; // big-endian CDR
+};
+
+[[noreturn]] void truncated(const Cursor &c, std::size_t need)
+{
+    fail(ErrorKind::bad_data, "truncated message (needs " + std::to_string(need) + " bytes at byte " +
+                                  std::to_string(c.p - c.base) + " of the payload, " + std::to_string(c.end - c.p) +
+                                  " left)");
+}
+
+inline void align(Cursor &c, std::size_t size)
+{
+    if (!c.cdr || size <= 1)
+        return;
+    const std::size_t off = static_cast<std::size_t>(c.p - c.base);
+    const std::size_t pad = (size - off % size) % size;
+    if (pad > static_cast<std::size_t>(c.end - c.p))
+        truncated(c, pad);
+    c.p += pad;
+}
+
+inline void need(const Cursor &c, std::size_t n)
+{
+    if (n > static_cast<std::size_t>(c.end - c.p))
+        truncated(c, n);
+}
+
+template <class T> inline T load(Cursor &c)
+{
+    T v;
+    std::memcpy(&v, c.p, sizeof v);
+    c.p += sizeof v;
+    if (c.swap) {
+        if constexpr (sizeof(T) == 2) {
+            std::uint16_t u;
+            std::memcpy(&u, &v, 2);
+            u = __builtin_bswap16(u);
+            std::memcpy(&v, &u, 2);
+        } else if constexpr (sizeof(T) == 4) {
+            std::uint32_t u;
+            std::memcpy(&u, &v, 4);
+            u = __builtin_bswap32(u);
+            std::memcpy(&v, &u, 4);
+        } else if constexpr (sizeof(T) == 8) {
+            std::uint64_t u;
+            std::memcpy(&u, &v, 8);
+            u = __builtin_bswap64(u);
+            std::memcpy(&v, &u, 8);
+        }
+    }
+    return v;
+}
+
+std::uint32_t length(Cursor &c)
+{
+    align(c, 4);
+    need(c, 4);
+    return load<std::uint32_t>(c);
+}
+
+void skip_string(Cursor &c)
+{
+    const std::uint32_t n = length(c);
+    need(c, n);
+    c.p += n;
+}
+
+// A numeric primitive as double (the gyro and accelerometer slots).
+double number(Cursor &c, Prim p)
+{
+    const std::size_t size = static_cast<std::size_t>(prim_size(p));
+    align(c, size);
+    need(c, size);
+    switch (p) {
+    case Prim::boolean:
+    case Prim::uint8:
+        return load<std::uint8_t>(c);
+    case Prim::int8:
+        return load<std::int8_t>(c);
+    case Prim::int16:
+        return load<std::int16_t>(c);
+    case Prim::uint16:
+        return load<std::uint16_t>(c);
+    case Prim::int32:
+        return load<std::int32_t>(c);
+    case Prim::uint32:
+        return load<std::uint32_t>(c);
+    case Prim::int64:
+        return static_cast<double>(load<std::int64_t>(c));
+    case Prim::uint64:
+        return static_cast<double>(load<std::uint64_t>(c));
+    case Prim::float32:
+        return load<float>(c);
+    default:
+        return load<double>(c);
+    }
+}
+
+std::int64_t integer(Cursor &c, Prim p)
+{
+    const std::size_t size = static_cast<std::size_t>(prim_size(p));
+    align(c, size);
+    need(c, size);
+    switch (p) {
+    case Prim::int32:
+        return load<std::int32_t>(c);
+    case Prim::uint32:
+        return load<std::uint32_t>(c);
+    case Prim::int64:
+        return load<std::int64_t>(c);
+    case Prim::uint64:
+        return static_cast<std::int64_t>(load<std::uint64_t>(c));
+    case Prim::int16:
+        return load<std::int16_t>(c);
+    case Prim::uint16:
+        return load<std::uint16_t>(c);
+    default:
+        return load<std::uint8_t>(c);
+    }
+}
+
+void run(const std::vector<std::vector<ImuDecoder::Op>> &programs, std::size_t index, Cursor &c, ImuValues &out,
+         std::int64_t &sec, std::int64_t &nsec, int depth);
+
+void elements(const std::vector<std::vector<ImuDecoder::Op>> &programs, const ImuDecoder::Op &op, std::uint64_t n,
+              Cursor &c, ImuValues &out, std::int64_t &sec, std::int64_t &nsec, int depth)
+{
+    if (op.prim == Prim::message) {
+        // Every element takes at least a byte in CDR (ROS 2 gives empty types a
+        // placeholder member); a count beyond the bytes left is corrupt.
+        if (n > static_cast<std::uint64_t>(c.end - c.p))
+            fail(ErrorKind::bad_data, "array of " + std::to_string(n) + " elements in a payload of " +
+                                              std::to_string(c.end - c.p) + " bytes left");
+        for (std::uint64_t i = 0; i < n; ++i)
+            run(programs, static_cast<std::size_t>(op.sub), c, out, sec, nsec, depth + 1);
+        return;
+    }
+    if (op.prim == Prim::string) {
+        if (n > static_cast<std::uint64_t>(c.end - c.p) / 4)
+            truncated(c, static_cast<std::size_t>(n * 4 > SIZE_MAX ? SIZE_MAX : n * 4));
+        for (std::uint64_t i = 0; i < n; ++i)
+            skip_string(c);
+        return;
+    }
+    if (op.prim == Prim::wstring)
+        fail(ErrorKind::unsupported, "wstring fields are not supported");
+    const std::size_t size = static_cast<std::size_t>(prim_size(op.prim));
+    // ROS 1 time/duration are two 4-byte words: aligned to 4 in CDR terms (unused there).
+    align(c, op.prim == Prim::time || op.prim == Prim::duration ? 4 : size);
+    if (n > static_cast<std::uint64_t>(c.end - c.p) / size)
+        truncated(c, static_cast<std::size_t>(n > SIZE_MAX / size ? SIZE_MAX : n * size));
+    c.p += n * size;
+}
+
+void run(const std::vector<std::vector<ImuDecoder::Op>> &programs, std::size_t index, Cursor &c, ImuValues &out,
+         std::int64_t &sec, std::int64_t &nsec, int depth)
+{
+    if (depth > 64)
+        fail(ErrorKind::bad_data, "message nested deeper than 64 levels");
+    for (const ImuDecoder::Op &op : programs[index]) {
+        if (op.array == ArrayKind::scalar) {
+            if (op.slot >= 0) {
+                if (op.slot < kSlotStampSec) {
+                    const double v = number(c, op.prim);
+                    (op.slot < 3 ? out.gyro[op.slot] : out.accel[op.slot - 3]) = v;
+                } else if (op.slot == kSlotRos1Time) {
+                    need(c, 8);
+                    sec = load<std::uint32_t>(c);
+                    nsec = load<std::uint32_t>(c);
+                } else {
+                    (op.slot == kSlotStampSec ? sec : nsec) = integer(c, op.prim);
+                }
+            } else if (op.prim == Prim::string) {
+                skip_string(c);
+            } else {
+                elements(programs, op, 1, c, out, sec, nsec, depth);
+            }
+            continue;
+        }
+        std::uint64_t n = op.count;
+        if (op.array == ArrayKind::dynamic) {
+            n = length(c);
+            if (op.count != 0 && n > op.count)
+                fail(ErrorKind::bad_data, "array of " + std::to_string(n) + " elements exceeds its bound " +
+                                              std::to_string(op.count));
+        }
+        elements(programs, op, n, c, out, sec, nsec, depth);
+    }
+}
+
+} // namespace
+
+ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std::string &field) : format_(format)
+{
+    const MessageDef &root = schema.root();
+    // The parent of the gyro vector and the gyro field's index in it.
+    Path parent;
+    int gyro = -1;
+    if (field.empty()) {
+        std::deque<Path> queue{Path{}};
+        while (!queue.empty() && gyro < 0) {
+            const Path p = queue.front();
+            queue.pop_front();
+            const MessageDef &def = def_at(schema, p);
+            const int av = field_index(def, "angular_velocity");
+            if (const MessageDef *v = scalar_message(schema, def, av); v && vector_fields(*v).ok()) {
+                parent = p;
+                gyro = av;
+                break;
+            }
+            for (std::size_t i = 0; i < def.fields.size(); ++i)
+                if (scalar_message(schema, def, static_cast<int>(i)))
+                    queue.push_back(child(p, i));
+        }
+        if (gyro < 0) {
+            const int vec = field_index(root, "vector");
+            if (const MessageDef *v = scalar_message(schema, root, vec); v && vector_fields(*v).ok())
+                gyro = vec;
+        }
+        if (gyro < 0)
+            fail(ErrorKind::bad_data, "type " + root.name +
+                                          " holds no angular_velocity vector (nor is it a Vector3Stamped); name the "
+                                          "gyro's field with --field");
+    } else {
+        Path p;
+        std::size_t start = 0;
+        while (start <= field.size()) {
+            const std::size_t dot = std::min(field.find('.', start), field.size());
+            const std::string name = field.substr(start, dot - start);
+            const MessageDef &def = def_at(schema, p);
+            const int i = field_index(def, name.c_str());
+            if (i < 0 || !scalar_message(schema, def, i))
+                fail(ErrorKind::bad_data, "type " + root.name + " has no message field \"" + field.substr(0, dot) + "\"" +
+                                              (i >= 0 ? " (it is not a message, or is an array)" : ""));
+            p.push_back(static_cast<std::size_t>(i));
+            start = dot + 1;
+        }
+        const MessageDef &target = def_at(schema, p);
+        if (vector_fields(target).ok()) {
+            gyro = static_cast<int>(p.back());
+            p.pop_back();
+            parent = p;
+        } else {
+            const int av = field_index(target, "angular_velocity");
+            const MessageDef *v = scalar_message(schema, target, av);
+            if (!v || !vector_fields(*v).ok())
+                fail(ErrorKind::bad_data, "field \"" + field + "\" of " + root.name +
+                                              " is neither a vector (x, y, z) nor holds an angular_velocity vector");
+            parent = p;
+            gyro = av;
+        }
+    }
+
+    std::map<Path, std::int8_t> slots;
+    const MessageDef &pdef = def_at(schema, parent);
+    auto add_vector = [&](int index, std::int8_t first) {
+        const Path vp = child(parent, static_cast<std::size_t>(index));
+        const VectorFields v = vector_fields(def_at(schema, vp));
+        slots[child(vp, static_cast<std::size_t>(v.x))] = first;
+        slots[child(vp, static_cast<std::size_t>(v.y))] = static_cast<std::int8_t>(first + 1);
+        slots[child(vp, static_cast<std::size_t>(v.z))] = static_cast<std::int8_t>(first + 2);
+        return path_text(schema, vp);
+    };
+    gyro_path_ = add_vector(gyro, 0);
+    const int acc = field_index(pdef, "linear_acceleration");
+    if (const MessageDef *v = scalar_message(schema, pdef, acc); acc != gyro && v && vector_fields(*v).ok()) {
+        accel_path_ = add_vector(acc, 3);
+        has_accel_ = true;
+    }
+    // The stamp: the header of the parent or of its nearest ancestor.
+    for (Path p = parent;; p.pop_back()) {
+        const MessageDef &def = def_at(schema, p);
+        const int h = field_index(def, "header");
+        if (const MessageDef *hdr = scalar_message(schema, def, h)) {
+            const int st = field_index(*hdr, "stamp");
+            const Path sp = child(child(p, static_cast<std::size_t>(h)), static_cast<std::size_t>(st < 0 ? 0 : st));
+            if (st >= 0 && hdr->fields[static_cast<std::size_t>(st)].prim == Prim::time &&
+                hdr->fields[static_cast<std::size_t>(st)].array == ArrayKind::scalar) {
+                slots[sp] = kSlotRos1Time;
+                has_stamp_ = true;
+            } else if (const MessageDef *t = scalar_message(schema, *hdr, st)) {
+                int s = field_index(*t, "sec");
+                if (s < 0)
+                    s = field_index(*t, "secs");
+                int ns = field_index(*t, "nanosec");
+                if (ns < 0)
+                    ns = field_index(*t, "nsec");
+                if (ns < 0)
+                    ns = field_index(*t, "nsecs");
+                auto is_int = [&](int i) {
+                    if (i < 0)
+                        return false;
+                    const FieldDef &f = t->fields[static_cast<std::size_t>(i)];
+                    return f.array == ArrayKind::scalar && prim_is_number(f.prim) && f.prim != Prim::float32 &&
+                           f.prim != Prim::float64;
+                };
+                if (is_int(s) && is_int(ns)) {
+                    slots[child(sp, static_cast<std::size_t>(s))] = kSlotStampSec;
+                    slots[child(sp, static_cast<std::size_t>(ns))] = kSlotStampNsec;
+                    has_stamp_ = true;
+                }
+            }
+            if (has_stamp_) {
+                stamp_path_ = path_text(schema, sp);
+                break;
+            }
+        }
+        if (p.empty())
+            break;
+    }
+
+    programs_.emplace_back();
+    Compiler comp{schema, slots, programs_, {}};
+    std::vector<Op> root_ops;
+    comp.inline_fields(root, Path{}, root_ops, 0);
+    // Nothing after the last field read matters: stop there.
+    std::size_t last = 0;
+    for (std::size_t i = 0; i < root_ops.size(); ++i)
+        if (root_ops[i].slot >= 0)
+            last = i + 1;
+    root_ops.resize(last);
+    for (const Op &op : root_ops)
+        if (op.prim == Prim::wstring)
+            fail(ErrorKind::unsupported, "type " + root.name + ": a wstring field precedes the IMU fields (not supported)");
+    programs_[0] = std::move(root_ops);
+}
+
+void ImuDecoder::decode(const std::uint8_t *data, std::size_t size, ImuValues &out) const
+{
+    Cursor c{data, data, data + size, format_ == WireFormat::cdr, false};
+    if (c.cdr) {
+        // Encapsulation: 2 bytes of kind (big-endian), 2 of options.
+        if (size < 4)
+            fail(ErrorKind::bad_data, "CDR payload of " + std::to_string(size) + " bytes has no encapsulation header");
+        const unsigned kind = static_cast<unsigned>(data[0]) << 8 | data[1];
+        if (kind > 1) {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "0x%04x", kind);
+            fail(ErrorKind::unsupported, std::string("CDR encapsulation ") + hex +
+                                             " (only plain CDR, 0x0000 big- and 0x0001 little-endian, is supported)");
+        }
+        c.swap = kind == 0;
+        c.base = c.p = data + 4;
+    }
+    std::int64_t sec = 0, nsec = 0;
+    out.accel[0] = out.accel[1] = out.accel[2] = 0.0;
+    run(programs_, 0, c, out, sec, nsec, 0);
+    out.stamp_ns = sec * 1000000000 + nsec;
+}
+
+} // namespace gyrf::core::bag

@@ -1,0 +1,328 @@
+#include "bag/open_bag.hpp"
+
+#include "bag/mcap.hpp"
+#include "bag/rosbag1.hpp"
+#include "util/error.hpp"
+
+#if GYRF_HAVE_ROSBAG2
+#include "bag/rosbag2_sqlite.hpp"
+#endif
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace gyrf::core::bag {
+
+namespace {
+
+// A read-only memory map of a whole file: the parsers read records in place,
+// and the kernel pages hours of data in as the walk reaches them.
+class MappedFile {
+public:
+    explicit MappedFile(const std::string &path)
+    {
+        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0)
+            fail(ErrorKind::io, path + ": " + std::strerror(errno));
+        struct stat st {};
+        if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+            ::close(fd);
+            fail(ErrorKind::io, path + ": not a regular file");
+        }
+        size_ = static_cast<std::size_t>(st.st_size);
+        if (size_ > 0) {
+            void *p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+            if (p == MAP_FAILED) {
+                const int e = errno;
+                ::close(fd);
+                fail(ErrorKind::io, path + ": cannot map: " + std::strerror(e));
+            }
+            ::madvise(p, size_, MADV_SEQUENTIAL);
+            data_ = static_cast<const std::uint8_t *>(p);
+        }
+        ::close(fd);
+    }
+    ~MappedFile()
+    {
+        if (data_)
+            ::munmap(const_cast<std::uint8_t *>(data_), size_);
+    }
+    MappedFile(const MappedFile &) = delete;
+    MappedFile &operator=(const MappedFile &) = delete;
+    ByteSpan span() const { return {data_, size_, 0}; }
+
+private:
+    const std::uint8_t *data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+// A container over a mapped file, keeping the mapping alive.
+template <class Inner> class MappedContainer : public Container {
+public:
+    explicit MappedContainer(const std::string &path) : file_(path), inner_(file_.span(), path) {}
+    const char *format_name() const override { return inner_.format_name(); }
+    const std::string &path() const override { return inner_.path(); }
+    const std::vector<TopicInfo> &topics() override { return inner_.topics(); }
+    std::unique_ptr<MessageCursor> messages(const std::string &topic) override { return inner_.messages(topic); }
+
+private:
+    MappedFile file_;
+    Inner inner_;
+};
+
+// The files of a split bag, one after the other: topics by name with their
+// counts added, messages file by file.
+class ChainContainer : public Container {
+public:
+    ChainContainer(std::string path, std::vector<std::unique_ptr<Container>> parts) : path_(std::move(path)), parts_(std::move(parts))
+    {
+        for (const auto &p : parts_)
+            for (const TopicInfo &t : p->topics()) {
+                TopicInfo *same = nullptr;
+                for (TopicInfo &u : topics_)
+                    if (u.name == t.name)
+                        same = &u;
+                if (same == nullptr) {
+                    topics_.push_back(t);
+                    continue;
+                }
+                if (t.messages > 0)
+                    same->first_ns = same->messages == 0 ? t.first_ns : std::min(same->first_ns, t.first_ns);
+                same->last_ns = std::max(same->last_ns, t.last_ns);
+                same->messages += t.messages;
+                if (same->definition.empty())
+                    same->definition = t.definition;
+            }
+    }
+    const char *format_name() const override { return parts_.front()->format_name(); }
+    const std::string &path() const override { return path_; }
+    const std::vector<TopicInfo> &topics() override { return topics_; }
+    std::unique_ptr<MessageCursor> messages(const std::string &topic) override
+    {
+        return std::make_unique<Cursor>(*this, topic);
+    }
+
+private:
+    class Cursor : public MessageCursor {
+    public:
+        Cursor(ChainContainer &c, std::string topic) : c_(c), topic_(std::move(topic)) {}
+        bool next(RawMessage &out) override
+        {
+            for (;;) {
+                if (!cur_) {
+                    if (part_ == c_.parts_.size())
+                        return false;
+                    Container &p = *c_.parts_[part_++];
+                    bool has = false;
+                    for (const TopicInfo &t : p.topics())
+                        has = has || t.name == topic_;
+                    if (!has)
+                        continue;
+                    cur_ = p.messages(topic_);
+                    where_ = p.path();
+                }
+                if (cur_->next(out)) {
+                    out.index = index_++;
+                    return true;
+                }
+                cur_.reset();
+            }
+        }
+        std::string position() const override { return where_ + (cur_ ? ", " + cur_->position() : ""); }
+
+    private:
+        ChainContainer &c_;
+        std::string topic_;
+        std::size_t part_ = 0;
+        std::unique_ptr<MessageCursor> cur_;
+        std::string where_;
+        std::uint64_t index_ = 0;
+    };
+
+    std::string path_;
+    std::vector<std::unique_ptr<Container>> parts_;
+    std::vector<TopicInfo> topics_;
+};
+
+bool is_dir(const std::string &path)
+{
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+bool ends_with(const std::string &s, const char *suffix)
+{
+    const std::size_t n = std::strlen(suffix);
+    return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
+}
+
+// The first bytes of a file (fewer when it is shorter; none when unreadable).
+std::string first_bytes(const std::string &path, std::size_t n)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::string out(n, '\0');
+    in.read(out.data(), static_cast<std::streamsize>(n));
+    out.resize(static_cast<std::size_t>(in.gcount()));
+    return out;
+}
+
+// What a ROS 2 bag folder's metadata.yaml says about its files. Read by a
+// line scan of the few keys needed, not a YAML library: rosbag2 writes this
+// file itself in a fixed block layout (rosbag2_storage's metadata_io), and
+// the keys read are plain scalars and one list of plain scalars.
+struct BagMetadata {
+    std::string storage;                 // "sqlite3", "mcap"
+    std::vector<std::string> files;      // relative_file_paths
+    std::string compression_format, compression_mode;
+};
+
+std::string yaml_scalar(std::string v)
+{
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\r'))
+        v.pop_back();
+    std::size_t a = 0;
+    while (a < v.size() && v[a] == ' ')
+        ++a;
+    v = v.substr(a);
+    if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
+        v = v.substr(1, v.size() - 2);
+    return v;
+}
+
+BagMetadata read_metadata(const std::string &file)
+{
+    std::ifstream in(file);
+    if (!in)
+        fail(ErrorKind::io, file + ": cannot open");
+    BagMetadata m;
+    std::string line;
+    bool in_files = false;
+    std::size_t files_indent = 0;
+    while (std::getline(in, line)) {
+        const std::size_t indent = line.find_first_not_of(' ');
+        if (indent == std::string::npos)
+            continue;
+        const std::string body = line.substr(indent);
+        if (in_files) {
+            if (body.compare(0, 2, "- ") == 0 && indent >= files_indent) {
+                m.files.push_back(yaml_scalar(body.substr(2)));
+                continue;
+            }
+            in_files = false;
+        }
+        auto take = [&](const char *key, std::string &out) {
+            const std::size_t n = std::strlen(key);
+            if (body.compare(0, n, key) != 0)
+                return false;
+            out = yaml_scalar(body.substr(n));
+            return true;
+        };
+        if (take("storage_identifier:", m.storage) || take("compression_format:", m.compression_format) ||
+            take("compression_mode:", m.compression_mode))
+            continue;
+        if (body.compare(0, 19, "relative_file_paths") == 0) {
+            in_files = true;
+            files_indent = indent;
+        }
+    }
+    return m;
+}
+
+std::unique_ptr<Container> open_file(const std::string &path, bool compressed_messages)
+{
+    const std::string head = first_bytes(path, 16);
+    const auto *h = reinterpret_cast<const std::uint8_t *>(head.data());
+    if (is_mcap(h, head.size())) {
+#if GYRF_HAVE_MCAP
+        return std::make_unique<MappedContainer<McapContainer>>(path);
+#else
+        fail(ErrorKind::unsupported, path + ": an MCAP file, and this libgyrf was built without MCAP support");
+#endif
+    }
+    if (head.compare(0, 9, "#ROSBAG V") == 0) {
+#if GYRF_HAVE_ROSBAG1
+        return std::make_unique<MappedContainer<Rosbag1Container>>(path);
+#else
+        fail(ErrorKind::unsupported, path + ": a ROS 1 bag, and this libgyrf was built without ROS 1 bag support");
+#endif
+    }
+    if (head.compare(0, 15, "SQLite format 3") == 0) {
+#if GYRF_HAVE_ROSBAG2
+        return open_rosbag2_sqlite(path, compressed_messages);
+#else
+        (void)compressed_messages;
+        fail(ErrorKind::unsupported, path + ": a ROS 2 SQLite bag, and this libgyrf was built without ROS 2 SQLite support");
+#endif
+    }
+    if (head.size() >= 4 && static_cast<unsigned char>(head[0]) == 0x28 && static_cast<unsigned char>(head[1]) == 0xb5 &&
+        static_cast<unsigned char>(head[2]) == 0x2f && static_cast<unsigned char>(head[3]) == 0xfd)
+        fail(ErrorKind::unsupported, path + ": a zstd-compressed file (a rosbag2 bag compressed per file): decompress it "
+                                            "first (zstd -d)");
+    if (head.empty())
+        fail(ErrorKind::bad_data, path + ": empty file");
+    fail(ErrorKind::bad_data, path + ": not a bag (neither MCAP, ROS 1 bag 2.0 nor SQLite)");
+}
+
+} // namespace
+
+std::string RawMessage::where() const { return "message " + std::to_string(index); }
+
+bool looks_like_bag(const std::string &path)
+{
+    if (is_dir(path)) {
+        struct stat st {};
+        return ::stat((path + "/metadata.yaml").c_str(), &st) == 0;
+    }
+    const std::string head = first_bytes(path, 16);
+    if (!head.empty()) {
+        const auto *h = reinterpret_cast<const std::uint8_t *>(head.data());
+        return is_mcap(h, head.size()) || head.compare(0, 9, "#ROSBAG V") == 0 ||
+               (head.compare(0, 15, "SQLite format 3") == 0);
+    }
+    return ends_with(path, ".bag") || ends_with(path, ".mcap") || ends_with(path, ".db3");
+}
+
+std::unique_ptr<Container> open_bag(const std::string &path)
+{
+    if (!is_dir(path)) {
+        struct stat st {};
+        if (::stat(path.c_str(), &st) != 0)
+            fail(ErrorKind::io, path + ": " + std::strerror(errno));
+        return open_file(path, false);
+    }
+    const std::string meta = path + "/metadata.yaml";
+    const BagMetadata m = read_metadata(meta);
+    if (m.files.empty())
+        fail(ErrorKind::bad_data, meta + ": lists no relative_file_paths");
+    const bool per_message = m.compression_mode == "MESSAGE" || m.compression_mode == "message";
+    if (!m.compression_format.empty() && m.compression_format != "zstd")
+        fail(ErrorKind::unsupported, meta + ": compression_format " + m.compression_format + " (only zstd is known)");
+    std::vector<std::unique_ptr<Container>> parts;
+    for (const std::string &f : m.files)
+        parts.push_back(open_file(path + "/" + f, per_message && !m.compression_format.empty()));
+    if (parts.size() == 1)
+        return std::move(parts.front());
+    return std::make_unique<ChainContainer>(path, std::move(parts));
+}
+
+std::string bag_formats_built()
+{
+    std::string out;
+    auto add = [&](bool on, const char *name) {
+        if (on)
+            out += (out.empty() ? "" : ", ") + std::string(name);
+    };
+    add(GYRF_HAVE_MCAP, "MCAP");
+    add(GYRF_HAVE_ROSBAG1, "ROS 1 bag");
+    add(GYRF_HAVE_ROSBAG2, "ROS 2 SQLite");
+    return out.empty() ? "none" : out;
+}
+
+} // namespace gyrf::core::bag

@@ -1,0 +1,30 @@
+// Opening a recording as a bag, whatever its format: an MCAP file, a ROS 1
+// bag, a ROS 2 SQLite .db3, or a ROS 2 bag folder (metadata.yaml with its
+// .db3 or .mcap files, read in the order metadata.yaml lists them). MCAP and
+// ROS 1 files are memory-mapped and parsed in place. Formats this build left
+// out (Meson features mcap, rosbag1, rosbag2) are refused with
+// Error(unsupported).
+#pragma once
+
+#include "bag/container.hpp"
+
+#include <memory>
+#include <string>
+
+namespace gyrf::core::bag {
+
+// Whether path names a bag by its form: a .bag, .mcap or .db3 file (by its
+// first bytes when it exists, else by its extension), or a folder holding
+// metadata.yaml. Does not throw.
+bool looks_like_bag(const std::string &path);
+
+// Throws Error(io) for a missing or unreadable file, Error(bad_data) naming
+// the file for one that is none of the formats or is corrupt where its
+// layout is read (header, index, summary), Error(unsupported) for a format or
+// compression this build lacks.
+std::unique_ptr<Container> open_bag(const std::string &path);
+
+// Which formats this build reads: "MCAP, ROS 1, ROS 2 SQLite" (for messages).
+std::string bag_formats_built();
+
+} // namespace gyrf::core::bag
