@@ -34,6 +34,10 @@ if any_bag
     cpp_args: ['-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
     dependencies: [gyrf_core_dep, cmocka_dep])
   test('bags', bags_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
+  bag_source_test = executable('test-bag-source', 'api/test_bag_source.c',
+    c_args: ['-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
+    dependencies: [gyrf_dep, cmocka_dep])
+  test('bag-source', bag_source_test, env: test_env, protocol: 'tap', suite: 'api', timeout: 120)
 endif
 iio_test = executable('test-iio-device', 'unit/test_iio_device.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep, dependency('threads')])

@@ -1,5 +1,5 @@
-/* gyrf-source.h: live gyro sources behind one handle, whatever the transport:
- * a Linux IIO device or an IMU on a serial port. A navigation stack reads
+/* gyrf-source.h: gyro sources behind one handle, whatever the transport:
+ * a Linux IIO device, an IMU on a serial port, or a recorded ROS bag. A navigation stack reads
  * blocks of time-stamped angular-rate samples without knowing where they come
  * from.
  *
@@ -13,11 +13,32 @@
  *                              for ascii sep=comma|tab|space|semicolon and
  *                              cols=X,Y,Z (0-based fields, default 0,1,2),
  *                              rate=HZ (the sender's rate, if known)
- * e.g. "iio:mpu6050?rate=200", "serial:/dev/ttyUSB0?baud=115200&proto=witmotion".
+ *   bag:PATH                   a recorded bag replayed: an MCAP file, a ROS 1
+ *                              bag (2.0), a ROS 2 SQLite .db3 or a ROS 2 bag
+ *                              folder (metadata.yaml); options: topic=NAME
+ *                              (default: the only sensor_msgs/Imu topic, else
+ *                              the only topic holding an IMU reading; several
+ *                              or none: GYRF_E_INVALID_ARG listing them),
+ *                              field=PATH (the gyro vector's field in a vendor
+ *                              type, e.g. imu.angular_velocity), pace=fast
+ *                              (default: as fast as it can be read) or
+ *                              pace=realtime (at the bag's own rate, from its
+ *                              stamps). Needs a build with the mcap, rosbag1
+ *                              or rosbag2 feature (else GYRF_E_UNSUPPORTED).
+ * e.g. "iio:mpu6050?rate=200", "serial:/dev/ttyUSB0?baud=115200&proto=witmotion",
+ * "bag:run1.mcap?topic=/imu/data".
  *
  * Units: IIO gives rad/s (the kernel's unit: (raw + offset) x scale);
  * VectorNav rad/s; WitMotion deg/s; ASCII the sender's (gyrf_source_info
- * says which). Time stamps: IIO's timestamp channel (s), else sample count /
+ * says which). A bag gives 6 channels, gyro x, y, z in rad/s then
+ * accelerometer x, y, z in m/s^2 (the units of sensor_msgs/Imu), or the 3
+ * gyro channels when its type has no accelerometer (gyrf_source_channel
+ * names each). Bag stamps: each message's header stamp (ns since the epoch,
+ * exact through gyrf_source_read_ns), the bag's receive time when the type
+ * has no header or its first stamp is zero; stamps that go back or repeat are
+ * handed out as they are and counted (gyrf_source_stamp_stats); gaps (a step
+ * over 1.5 periods, the rate from the topic's count and span) counted as for
+ * IIO. Time stamps: IIO's timestamp channel (s), else sample count /
  * rate; serial: seconds since open on the host's monotonic clock, one stamp per
  * sample: the last sample of a read at its arrival, each one before it a
  * period earlier (rate=, else the rate measured from the arrivals so far);
@@ -93,6 +114,51 @@ typedef struct gyrf_iio_info {
  * NULL). Errors: GYRF_E_INVALID_ARG, GYRF_E_IO (sysfs_root missing or not a
  * folder); the detail in gyrf_source_open_error(). Thread-safe. Since 0.2. */
 GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count);
+
+/* As gyrf_source_read, with the stamps in integer ns (a bag's header stamps
+ * exactly; IIO's kernel stamps; serial: ns since open). For a bag, count 0
+ * with gyrf_source_ended() true means the end: no more samples. Since 0.5. */
+GYRF_API gyrf_status gyrf_source_read_ns(gyrf_source *s, int64_t *t_ns, double *values, size_t capacity,
+                                         size_t *count, int timeout_ms);
+
+/* Channel index (0 .. axes-1) of the values: its name ("gyro_x", "gyro_y",
+ * "gyro_z", "accel_x", "accel_y", "accel_z"; an IIO device names its present
+ * axes) and unit ("rad/s", "deg/s", "input unit", "m/s^2"); static or
+ * handle-owned strings valid until the handle is closed. Either output may be
+ * NULL. Errors: GYRF_E_INVALID_ARG (index out of range). Since 0.5. */
+GYRF_API gyrf_status gyrf_source_channel(const gyrf_source *s, size_t index, const char **name, const char **unit);
+
+/* *ended = 1 once a bag has handed out its last sample (then every read
+ * gives count 0); always 0 for devices. Since 0.5. */
+GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *ended);
+
+/* Stamps so far that went back (before the previous one) and that repeated
+ * the previous one (bags; 0 for devices). Either output may be NULL.
+ * Since 0.5. */
+GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, uint64_t *out_of_order, uint64_t *duplicates);
+
+/* One topic of a bag, from gyrf_bag_topics(). Size-versioned: set struct_size. */
+typedef struct gyrf_bag_topic {
+    size_t struct_size;
+    char name[256];     /* "/imu/data"; one of 256 bytes or more is cut to 252 and ends in "..." */
+    char type[256];     /* as the bag spells it, e.g. "sensor_msgs/msg/Imu"; cut likewise */
+    uint64_t messages;  /* exact count */
+    int64_t first_ns;   /* receive times of the first and last message (ns since */
+    int64_t last_ns;    /* the epoch); both 0 when the bag's index does not give them */
+    int holds_imu;      /* 1: its type holds an IMU reading a "bag:" source can read */
+} gyrf_bag_topic;
+
+/* The topics of the bag at path (as for "bag:" URIs), in the bag's order: up
+ * to capacity into out (each out[i].struct_size set by the caller), *count
+ * the number of topics (two-call idiom: out may be NULL); *format (may be
+ * NULL) the format's name, "MCAP", "ROS 1 bag" or "ROS 2 SQLite bag" (static).
+ * Reads the bag's index where it has one, else the whole file. Errors:
+ * GYRF_E_INVALID_ARG, GYRF_E_IO (no such file), GYRF_E_BAD_DATA (not a bag, or
+ * corrupt: the message names the file and offset), GYRF_E_UNSUPPORTED (a
+ * format or compression this build lacks); the detail in
+ * gyrf_source_open_error(). Thread-safe. Since 0.5. */
+GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
+                                     const char **format);
 
 /* Close: an IIO device's buffer settings are restored. NULL is a no-op. Since 0.2. */
 GYRF_API void gyrf_source_close(gyrf_source *s);

@@ -39,6 +39,16 @@ inline void set_message(char *buf, const char *text) noexcept
     buf[kMessageSize - 1] = '\0';
 }
 
+// Copies text into a fixed field of a public struct, NUL-terminated; text
+// that does not fit is cut and ends in "..." so it is never mistaken for whole.
+inline void copy_cut(char *field, std::size_t size, const std::string &text) noexcept
+{
+    if (text.size() < size)
+        std::snprintf(field, size, "%s", text.c_str());
+    else
+        std::snprintf(field, size, "%.*s...", static_cast<int>(size - 4), text.c_str());
+}
+
 inline gyrf_status status_of(core::ErrorKind kind) noexcept
 {
     switch (kind) {

@@ -8,6 +8,11 @@
 #include "source/source.hpp"
 #include "util/error.hpp"
 
+#if GYRF_HAVE_BAGS
+#include "bag/imu_reader.hpp"
+#include "bag/open_bag.hpp"
+#endif
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -26,6 +31,7 @@ thread_local char g_open_error[gyrf::api::kMessageSize] = "";
 struct gyrf_source : gyrf::api::HandleBase {
     gyrf_source() : HandleBase(kTagSource) {}
     std::unique_ptr<core::Source> src;
+    std::vector<std::int64_t> stamps; // gyrf_source_read's ns stamps before conversion
 };
 
 extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri)
@@ -73,7 +79,63 @@ extern "C" GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, do
         if (!t_s || !values || !count)
             core::fail(core::ErrorKind::invalid_argument, "t_s, values and count must not be NULL");
         *count = 0;
-        *count = s->src->read(t_s, values, capacity, timeout_ms);
+        // The stamps are read in ns into the caller's seconds array, in place:
+        // an int64 and a double have the same size.
+        static_assert(sizeof(std::int64_t) == sizeof(double), "in-place stamp conversion");
+        std::vector<std::int64_t> &ns = s->stamps;
+        ns.resize(capacity);
+        const std::size_t n = s->src->read(ns.data(), values, capacity, timeout_ms);
+        for (std::size_t i = 0; i < n; ++i)
+            t_s[i] = static_cast<double>(ns[i]) * 1e-9;
+        *count = n;
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_read_ns(gyrf_source *s, int64_t *t_ns, double *values, size_t capacity,
+                                                    size_t *count, int timeout_ms)
+{
+    return guard<kTagSource>(s, [&] {
+        if (!t_ns || !values || !count)
+            core::fail(core::ErrorKind::invalid_argument, "t_ns, values and count must not be NULL");
+        *count = 0;
+        *count = s->src->read(t_ns, values, capacity, timeout_ms);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_channel(const gyrf_source *s, size_t index, const char **name,
+                                                    const char **unit)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        if (index >= h->src->axes())
+            core::fail(core::ErrorKind::invalid_argument,
+                       "channel " + std::to_string(index) + " of a source with " + std::to_string(h->src->axes()));
+        if (name)
+            *name = h->src->channel_name(index).c_str();
+        if (unit)
+            *unit = h->src->channel_unit(index);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *ended)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        if (!ended)
+            core::fail(core::ErrorKind::invalid_argument, "ended must not be NULL");
+        *ended = h->src->ended() ? 1 : 0;
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, uint64_t *out_of_order,
+                                                        uint64_t *duplicates)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        if (out_of_order)
+            *out_of_order = h->src->out_of_order();
+        if (duplicates)
+            *duplicates = h->src->duplicates();
     });
 }
 
@@ -143,4 +205,40 @@ extern "C" GYRF_API const char *gyrf_protocol_name(int index)
 extern "C" GYRF_API const char *gyrf_protocol_description(int index)
 {
     return gyrf::api::row_description(core::find_protocol(index));
+}
+
+extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
+                                                const char **format)
+{
+    g_open_error[0] = '\0';
+    try {
+        if (path == nullptr || count == nullptr)
+            core::fail(core::ErrorKind::invalid_argument, "path and count must not be NULL");
+#if GYRF_HAVE_BAGS
+        const auto bag = core::bag::open_bag(path);
+        const auto &topics = bag->topics();
+        for (std::size_t i = 0; out && i < topics.size() && i < capacity; ++i)
+            if (out[i].struct_size < sizeof(gyrf_bag_topic))
+                core::fail(core::ErrorKind::invalid_argument, "out[i].struct_size must be sizeof(gyrf_bag_topic)");
+        for (std::size_t i = 0; out && i < topics.size() && i < capacity; ++i) {
+            const core::bag::TopicInfo &t = topics[i];
+            gyrf_bag_topic &o = out[i];
+            gyrf::api::copy_cut(o.name, sizeof o.name, t.name);
+            gyrf::api::copy_cut(o.type, sizeof o.type, t.type);
+            o.messages = t.messages;
+            o.first_ns = t.first_ns;
+            o.last_ns = t.last_ns;
+            o.holds_imu = core::bag::holds_imu(t) ? 1 : 0;
+        }
+        *count = topics.size();
+        if (format)
+            *format = bag->format_name();
+        return GYRF_OK;
+#else
+        (void)out, (void)capacity, (void)format;
+        core::fail(core::ErrorKind::unsupported, "this libgyrf was built without bag readers");
+#endif
+    } catch (...) {
+        return gyrf::api::map_current_exception(g_open_error);
+    }
 }

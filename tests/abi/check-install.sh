@@ -1,7 +1,9 @@
 #!/bin/sh
 # Installs the build into a temporary DESTDIR, then builds and runs a tiny C
 # consumer with nothing but `pkg-config --cflags --libs gyrf` from that tree.
-# Also: the installed .pc has no Requires (Eigen stays private), no installed
+# Also: the installed .pc has no Requires (Eigen stays private; the bag
+# readers' zlib, sqlite3, zstd, lz4 and bz2 are Requires.private/Libs.private,
+# what a static link of libgyrf.a needs), no installed
 # header mentions Eigen, and the installed library's SONAME is libgyrf.so.0.
 # The C example of the README is compiled and run the same way.
 # usage: check-install.sh BUILD_DIR CC CONSUMER.c README.md
@@ -11,7 +13,7 @@ dest=$(mktemp -d); trap 'rm -rf "$dest"' EXIT
 meson install -C "$build" --destdir "$dest" --no-rebuild --quiet >/dev/null
 pc=$(find "$dest" -name gyrf.pc | head -n 1)
 [ -n "$pc" ] || { echo "FAIL: gyrf.pc not installed"; exit 1; }
-if grep -Ei '^Requires|eigen' "$pc"; then echo "FAIL: gyrf.pc leaks a dependency"; exit 1; fi
+if grep -Ei '^Requires:|eigen' "$pc"; then echo "FAIL: gyrf.pc leaks a dependency"; exit 1; fi
 incdir=$(find "$dest" -type d -path '*/include/gyrf' | head -n 1)
 if grep -rlE 'Eigen/|Eigen::|eigen3' "$incdir"; then echo "FAIL: an installed header mentions Eigen"; exit 1; fi
 so=$(find "$dest" -name 'libgyrf.so.0' | head -n 1)

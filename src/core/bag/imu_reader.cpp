@@ -15,8 +15,9 @@ std::string definition_of(const TopicInfo &t)
     return builtin_definition(t.type);
 }
 
-// Whether the topic's type holds an IMU reading the automatic rule finds.
-bool decodable(const TopicInfo &t)
+} // namespace
+
+bool holds_imu(const TopicInfo &t)
 {
     if (t.message_encoding != "cdr" && t.message_encoding != "ros1")
         return false;
@@ -31,8 +32,6 @@ bool decodable(const TopicInfo &t)
         return false;
     }
 }
-
-} // namespace
 
 std::string topic_listing(Container &bag)
 {
@@ -68,7 +67,7 @@ const TopicInfo &choose_imu_topic(Container &bag, const std::string &topic)
              bag.path() + ": " + std::to_string(imu) + " sensor_msgs/Imu topics; choose one with --topic:" + topic_listing(bag));
     int usable = 0;
     for (const TopicInfo &t : topics)
-        if (decodable(t)) {
+        if (holds_imu(t)) {
             only = &t;
             ++usable;
         }

@@ -18,6 +18,10 @@ namespace gyrf::core::bag {
 // holds an IMU reading; none or several: Error(invalid_argument) listing them.
 const TopicInfo &choose_imu_topic(Container &bag, const std::string &topic);
 
+// Whether the topic's type holds an IMU reading that the automatic field
+// choice finds (and its encoding and definition can be decoded).
+bool holds_imu(const TopicInfo &t);
+
 // "  /imu/data  sensor_msgs/msg/Imu  12000 messages" lines, for messages.
 std::string topic_listing(Container &bag);
 

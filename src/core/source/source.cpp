@@ -4,6 +4,8 @@
 #include "util/error.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <thread>
 
 namespace gyrf::core {
 
@@ -37,9 +39,143 @@ Source::Source(const std::string &text)
         decoder_ = info->make(options);
         port_ = std::make_unique<SerialPort>(u.target, u.unsigned_option("baud", 115200));
         unit_ = decoder_->unit();
+    } else if (u.scheme == "bag") {
+        open_bag(u);
+        return;
     } else {
-        fail(ErrorKind::invalid_argument, "unknown source kind \"" + u.scheme + "\" (iio or serial)");
+        fail(ErrorKind::invalid_argument, "unknown source kind \"" + u.scheme + "\" (iio, serial or bag)");
     }
+    gyro_axes_ = axes_;
+    static const char *const kLetters[] = {"x", "y", "z"};
+    for (std::size_t a = 0; a < axes_; ++a)
+        channel_names_.push_back("gyro_" + (iio_ ? iio_->axis_names().at(a) : std::string(kLetters[a])));
+}
+
+// bag:PATH?topic=NAME&field=PATH&pace=fast|realtime: the topic's samples in
+// file order, gyro x, y, z (rad/s, as ROS messages carry them) then, when the
+// type has one, accelerometer x, y, z (m/s^2).
+void Source::open_bag(const SourceUri &u)
+{
+#if GYRF_HAVE_BAGS
+    u.check_keys({"topic", "field", "pace"});
+    const auto get = [&](const char *key) {
+        const auto it = u.query.find(key);
+        return it == u.query.end() ? std::string() : it->second;
+    };
+    const std::string pace = get("pace");
+    if (!pace.empty() && pace != "fast" && pace != "realtime")
+        fail(ErrorKind::invalid_argument, u.text + ": pace=" + pace + " (fast or realtime)");
+    realtime_ = pace == "realtime";
+    if (u.target.empty())
+        fail(ErrorKind::invalid_argument, u.text + ": no bag path");
+    bag_ = bag::open_bag(u.target);
+    imu_ = std::make_unique<bag::ImuReader>(*bag_, get("topic"), get("field"));
+    gyro_axes_ = 3;
+    axes_ = imu_->has_accel() ? 6 : 3;
+    unit_ = "rad/s";
+    for (const char *n : {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"})
+        if (channel_names_.size() < axes_)
+            channel_names_.push_back(n);
+    const bag::TopicInfo &t = imu_->topic();
+    if (t.messages > 1 && t.last_ns > t.first_ns)
+        rate_ = static_cast<double>(t.messages - 1) * 1e9 / static_cast<double>(t.last_ns - t.first_ns);
+#else
+    fail(ErrorKind::unsupported, u.text + ": this libgyrf was built without bag readers");
+#endif
+}
+
+std::uint64_t Source::out_of_order() const
+{
+#if GYRF_HAVE_BAGS
+    if (imu_)
+        return imu_->counters().out_of_order;
+#endif
+    return 0;
+}
+
+std::uint64_t Source::duplicates() const
+{
+#if GYRF_HAVE_BAGS
+    if (imu_)
+        return imu_->counters().duplicates;
+#endif
+    return 0;
+}
+
+// Gaps as for IIO: a step of more than 1.5 periods between stamps (the
+// rate from the bag's count and span, else from the first second of stamps).
+void Source::count_gaps(const std::int64_t *t_ns, std::size_t n)
+{
+    for (std::size_t i = 0; i < n; ++i) {
+        if (handed_ > 0 && rate_ > 0.0) {
+            const double steps = static_cast<double>(t_ns[i] - last_bag_stamp_) * 1e-9 * rate_;
+            if (steps > 1.5) {
+                ++gaps_;
+                lost_ += static_cast<std::uint64_t>(std::llround(steps)) - 1;
+            }
+        }
+        if (handed_ == 0)
+            first_stamp_ = t_ns[i];
+        last_bag_stamp_ = t_ns[i];
+        ++handed_;
+    }
+}
+
+std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms)
+{
+#if GYRF_HAVE_BAGS
+    if (ended_ || capacity == 0)
+        return 0;
+    if (realtime_ && handed_ > 0) {
+        // Hand out what is due by now (stamps relative to the first, against
+        // the wall clock since the first read); wait up to timeout_ms for the next.
+        if (bag_t_.empty()) {
+            bag_t_.resize(1);
+            bag_gyro_.resize(3);
+            bag_accel_.resize(3);
+            if (imu_->read(bag_t_.data(), bag_gyro_.data(), bag_accel_.data(), 1) == 0) {
+                ended_ = true;
+                return 0;
+            }
+        }
+        const auto due = opened_ + std::chrono::nanoseconds(bag_t_[0] - first_stamp_);
+        const auto now = std::chrono::steady_clock::now();
+        if (due > now) {
+            const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(due - now);
+            if (timeout_ms >= 0 && wait.count() > timeout_ms) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+                return 0;
+            }
+            std::this_thread::sleep_until(due);
+        }
+        t_ns[0] = bag_t_[0];
+        for (std::size_t a = 0; a < axes_; ++a)
+            values[a] = a < 3 ? bag_gyro_[a] : bag_accel_[a - 3];
+        bag_t_.clear();
+        count_gaps(t_ns, 1);
+        return 1;
+    }
+    const std::size_t block = realtime_ ? 1 : capacity;
+    bag_gyro_.resize(3 * block);
+    bag_accel_.resize(3 * block);
+    const std::size_t n = imu_->read(t_ns, bag_gyro_.data(), bag_accel_.data(), block);
+    if (n == 0) {
+        ended_ = true;
+        return 0;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t a = 0; a < axes_; ++a)
+            values[i * axes_ + a] = a < 3 ? bag_gyro_[3 * i + a] : bag_accel_[3 * i + a - 3];
+    if (rate_ == 0.0 && n > 1 && t_ns[n - 1] > t_ns[0])
+        rate_ = static_cast<double>(n - 1) * 1e9 / static_cast<double>(t_ns[n - 1] - t_ns[0]);
+    if (realtime_)
+        opened_ = std::chrono::steady_clock::now(); // the clock starts at the first sample
+    count_gaps(t_ns, n);
+    return n;
+#else
+    (void)t_ns, (void)values, (void)capacity, (void)timeout_ms;
+    return 0;
+#endif
 }
 
 // One stamp per sample of a serial read that arrived at `arrival` s: the
@@ -68,8 +204,12 @@ void Source::stamp_serial(double arrival, std::size_t n)
         since_first_ += n;
 }
 
-std::size_t Source::read(double *t_s, double *values, std::size_t capacity, int timeout_ms)
+std::size_t Source::read(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms)
 {
+#if GYRF_HAVE_BAGS
+    if (imu_)
+        return read_bag(t_ns, values, capacity, timeout_ms);
+#endif
     if (pending_t_.empty()) {
         if (iio_) {
             t_buf_.clear();
@@ -90,7 +230,7 @@ std::size_t Source::read(double *t_s, double *values, std::size_t capacity, int 
     }
     std::size_t count = 0;
     while (count < capacity && !pending_t_.empty()) {
-        t_s[count] = pending_t_.front();
+        t_ns[count] = std::llround(pending_t_.front() * 1e9);
         pending_t_.pop_front();
         for (std::size_t a = 0; a < axes_; ++a) {
             values[count * axes_ + a] = pending_v_.front();

@@ -1,13 +1,19 @@
-// A live gyro source opened from a URI: an IIO device (iio:NAME|N?rate=&
-// buffer=&sysfs=&dev=) or a serial port with one of the protocols of
+// A gyro source opened from a URI: an IIO device (iio:NAME|N?rate=&
+// buffer=&sysfs=&dev=), a serial port with one of the protocols of
 // decode/protocols.hpp (serial:PATH?baud=&proto=&rate=, plus the protocol's
-// own keys). Reads hand out time-stamped samples, keeping what did not fit
-// the caller's buffer for the next read. Not thread-safe.
+// own keys), or a recorded bag replayed (bag:PATH?topic=&field=&pace=).
+// Reads hand out time-stamped samples, keeping what did not fit the
+// caller's buffer for the next read. Not thread-safe.
 #pragma once
 
 #include "source/decode/protocols.hpp"
 #include "source/device/iio_device.hpp"
 #include "source/device/serial_port.hpp"
+
+#if GYRF_HAVE_BAGS
+#include "bag/imu_reader.hpp"
+#include "bag/open_bag.hpp"
+#endif
 
 #include <chrono>
 #include <cstddef>
@@ -18,6 +24,8 @@
 #include <vector>
 
 namespace gyrf::core {
+
+struct SourceUri;
 
 class Source {
 public:
@@ -31,18 +39,43 @@ public:
     std::size_t axes() const { return axes_; }
     double rate_hz() const { return rate_; } // 0 for a serial port without rate=
     const char *unit() const { return unit_; }
+    // Channel i: "gyro_x".."gyro_z", "accel_x".."accel_z"; its unit ("rad/s",
+    // "deg/s", "input unit", "m/s^2"). i < axes().
+    const std::string &channel_name(std::size_t i) const { return channel_names_.at(i); }
+    const char *channel_unit(std::size_t i) const { return i >= gyro_axes_ ? "m/s^2" : unit_; }
 
-    // Up to capacity samples: t_s[i] in s since opening (IIO: the kernel's
-    // stamps), values[i * axes() + a]. Waits up to timeout_ms for the device
-    // only when nothing is pending. Throws Error(io) when the device fails.
-    std::size_t read(double *t_s, double *values, std::size_t capacity, int timeout_ms);
+    // Up to capacity samples: t_ns[i] in ns (IIO: the kernel's stamps; a bag:
+    // the message stamps; serial: since opening), values[i * axes() + a].
+    // Waits up to timeout_ms for the device only when nothing is pending (a
+    // bag paced in real time: until its next sample is due). Throws Error(io)
+    // when the device fails, Error(bad_data) for a message that does not decode.
+    std::size_t read(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms);
+    // True once a bag has handed out its last sample (never for devices).
+    bool ended() const { return ended_; }
 
-    std::uint64_t gaps() const { return iio_ ? iio_->gaps() : 0; }
-    std::uint64_t lost_samples() const { return iio_ ? iio_->lost_samples() : 0; }
+    std::uint64_t gaps() const { return iio_ ? iio_->gaps() : gaps_; }
+    std::uint64_t lost_samples() const { return iio_ ? iio_->lost_samples() : lost_; }
+    std::uint64_t out_of_order() const;
+    std::uint64_t duplicates() const;
     DecoderStats decoder_stats() const { return decoder_ ? decoder_->stats() : DecoderStats{}; }
 
 private:
     void stamp_serial(double arrival, std::size_t n);
+    void open_bag(const SourceUri &u);
+    std::size_t read_bag(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms);
+    void count_gaps(const std::int64_t *t_ns, std::size_t n);
+
+#if GYRF_HAVE_BAGS
+    std::unique_ptr<bag::Container> bag_;
+    std::unique_ptr<bag::ImuReader> imu_;
+#endif
+    bool realtime_ = false, ended_ = false;
+    std::vector<std::int64_t> bag_t_;
+    std::vector<double> bag_gyro_, bag_accel_;
+    std::int64_t first_stamp_ = 0, last_bag_stamp_ = 0;
+    std::uint64_t gaps_ = 0, lost_ = 0, handed_ = 0;
+    std::vector<std::string> channel_names_;
+    std::size_t gyro_axes_ = 3;
 
     std::unique_ptr<IioGyro> iio_;
     std::unique_ptr<SerialPort> port_;

@@ -47,6 +47,7 @@ public:
     IioGyro &operator=(const IioGyro &) = delete;
 
     std::size_t axes() const { return axes_.size(); }
+    const std::vector<std::string> &axis_names() const { return info_.axes; } // "x", "y", "z", in the order read
     const std::string &name() const { return info_.name; }
     double rate_hz() const { return rate_; }
 
