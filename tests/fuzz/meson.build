@@ -1,16 +1,20 @@
 # Fuzz targets (libFuzzer entry points) and their committed corpora, replayed
 # on every build by a plain driver; tests/fuzz/run-libfuzzer.sh fuzzes them
 # with clang's libFuzzer.
-foreach target : ['protocols', 'iio_type']
+fuzz_targets = ['protocols', 'iio_type']
+if any_bag
+  fuzz_targets += ['mcap', 'rosbag1', 'msg_decode']
+endif
+foreach target : fuzz_targets
   replay = executable('fuzz-replay-' + target, 'fuzz_' + target + '.cpp', 'replay.cpp',
     dependencies: [gyrf_core_dep])
   test('fuzz-corpus-' + target, replay, args: [meson.current_source_dir() / 'corpus' / target],
-    suite: 'unit')
+    suite: 'unit', timeout: 120)
 endforeach
 
 # The tool's text reader: built with the tool's own sources and zlib.
 if is_variable('gyrf_exe')
-  text_replay = executable('fuzz-replay-text_reader', 'fuzz_text_reader.cpp', 'replay.cpp',
+  text_replay = executable('fuzz-replay-text_reader', 'fuzz_text_reader.cpp', 'replay.cpp', 'bag_input_stub.cpp',
     meson.project_source_root() / 'tools/gyrf/input.cpp', meson.project_source_root() / 'tools/gyrf/time_grid.cpp',
     include_directories: include_directories('../../tools/gyrf'),
     cpp_args: fast_float_args,

@@ -46,8 +46,17 @@ struct AllanOptions {
 // noise is bias instability, a random walk of the rate is rate random walk);
 // the time-and-frequency names (SP 1065: PM/FM) for an angle input or on
 // request (--noise-names tf).
-std::string noise_name(double alpha, bool navigation)
+std::string noise_name(double alpha, bool navigation, bool accelerometer = false)
 {
+    if (navigation && accelerometer) // IEEE Std 1293's names for an accelerometer
+        switch (static_cast<int>(alpha)) {
+        case 2: return "quantization";
+        case 1: return "flicker velocity";
+        case 0: return "velocity random walk";
+        case -1: return "bias instability";
+        case -2: return "acceleration random walk";
+        default: return "unknown";
+        }
     switch (static_cast<int>(alpha)) {
     case 2: return navigation ? "quantization" : "white PM";
     case 1: return navigation ? "flicker angle" : "flicker PM";
@@ -58,14 +67,25 @@ std::string noise_name(double alpha, bool navigation)
     }
 }
 
+// 1 micro-g in m/s^2 (standard gravity 9.80665 m/s^2, CGPM 1901).
+constexpr double kMicroG = 9.80665e-6;
+
+std::string micro_g_text(double m_s2)
+{
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " (%.4g micro-g)", m_s2 / kMicroG);
+    return buf;
+}
+
 struct TermUnit {
     const char *name;
     double factor; // from the library's base units (rate unit U/s, tau in s)
     std::string unit;
 };
 
-// IEEE Std 952 units for a rate input in deg/s or rad/s; for any other input
-// the base units of the rate unit "u" with time in seconds.
+// IEEE Std 952 units for a rate input in deg/s or rad/s (IEEE Std 1293 names
+// for an accelerometer in m/s^2); for any other input the base units of the
+// rate unit "u" with time in seconds.
 std::vector<TermUnit> term_units(const std::string &units)
 {
     if (units == "deg/s" || units == "rad/s") {
@@ -75,6 +95,15 @@ std::vector<TermUnit> term_units(const std::string &units)
                 {"B", 3600.0, a + "/h"},
                 {"K", std::pow(3600.0, 1.5), a + "/h/sqrt(h)"},
                 {"R", 3600.0 * 3600.0, a + "/h^2"}};
+    }
+    if (units == "m/s^2") {
+        // An accelerometer: velocity quantization, velocity random walk (VRW),
+        // bias instability, acceleration random walk, acceleration ramp.
+        return {{"Q", 1.0, "m/s"},
+                {"N", 60.0, "m/s/sqrt(h)"},
+                {"B", 1.0, "m/s^2"},
+                {"K", 60.0, "m/s^2/sqrt(h)"},
+                {"R", 3600.0, "m/s^2/h"}};
     }
     return {{"Q", 1.0, "u*s"}, {"N", 1.0, "u*sqrt(s)"}, {"B", 1.0, "u"}, {"K", 1.0, "u/sqrt(s)"}, {"R", 1.0, "u/s"}};
 }
@@ -151,7 +180,11 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
             std::cerr << " " << m / rate << " s";
         std::cerr << "\n";
     }
-    const std::vector<TermUnit> units = term_units(o.in.units);
+    // --units names the (scaled) values' unit; without it a bag's channel carries its own.
+    const bool units_given = !o.in.units.empty() && o.in.units != "none";
+    const std::string axis_units = units_given || series.unit.empty() ? o.in.units : series.unit;
+    const bool accelerometer = axis_units == "m/s^2";
+    const std::vector<TermUnit> units = term_units(axis_units);
     const bool rate_gyro = o.input == "rate";
     const bool navigation_names = o.noise_names == "nav" || (o.noise_names.empty() && rate_gyro);
     struct Term {
@@ -182,7 +215,7 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
     };
     const double bi_factor = units[GYRF_NOISE_B].factor;
     const std::vector<double> model_dev = rate_gyro ? a.array(GYRF_ALLAN_MODEL_DEV) : std::vector<double>{};
-    const std::string unit_label = o.in.units.empty() ? "input unit" : o.in.units;
+    const std::string unit_label = axis_units.empty() ? "input unit" : axis_units;
     if (curve) {
         curve->label = series.column;
         curve->tau = tau;
@@ -242,7 +275,7 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
         j["column"] = series.column;
         j["n"] = series.values.size();
         j["rate_hz"] = rate;
-        j["units"] = o.in.units.empty() ? json(nullptr) : json(o.in.units);
+        j["units"] = axis_units.empty() ? json(nullptr) : json(axis_units);
         j["ci_level"] = o.ci;
         j["taus"] = arr(tau);
         j["dev"] = arr(dev);
@@ -253,7 +286,7 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
         j["simple_error"] = arr(a.array(GYRF_ALLAN_SIMPLE_ERROR));
         json names = json::array();
         for (double al : alpha)
-            names.push_back(noise_name(al, navigation_names));
+            names.push_back(noise_name(al, navigation_names, accelerometer));
         j["noise_type"] = names;
         j["alpha"] = arr(alpha);
         json skipped_taus = json::array();
@@ -282,6 +315,9 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
                 {"ci_low", num(fit_figure(GYRF_FIT_BIAS_INSTABILITY_LOW) * bi_factor)},
                 {"ci_high", num(fit_figure(GYRF_FIT_BIAS_INSTABILITY_HIGH) * bi_factor)},
                 {"resolved", fit_figure(GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0}};
+            if (accelerometer) // the datasheet unit beside SI: 1 g = 9.80665 m/s^2 (standard gravity, CGPM 1901)
+                j["noise"]["bias_instability"]["value_micro_g"] =
+                    num(fit_figure(GYRF_FIT_BIAS_INSTABILITY) * bi_factor / kMicroG);
             j["noise"]["model_dev"] = arr(model_dev);
             j["noise"]["goodness_of_fit"] = {
                 {"chi2_per_dof", num(fit_figure(GYRF_FIT_CHI2_PER_DOF))},
@@ -304,12 +340,16 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
     std::printf("%12s %14s %14s %14s %10s %10s  %s\n", "tau [s]", "dev", "ci_low", "ci_high", "edf", "count", "noise");
     for (std::size_t i = 0; i < tau.size(); ++i)
         std::printf("%12.6g %14.6g %14.6g %14.6g %10.4g %10.0f  %s\n", tau[i], dev[i], lo[i], hi[i], edf[i],
-                    count[i], noise_name(alpha[i], navigation_names).c_str());
+                    count[i], noise_name(alpha[i], navigation_names, accelerometer).c_str());
     std::printf("(dev in %s%s)\n", unit_label.c_str(), o.stat == "tdev" ? " x s" : "");
     if (rate_gyro) {
-        std::printf("IEEE Std 952 noise terms        %-28s %-28s\n", "weighted fit", "slope lines");
-        const char *labels[5] = {"quantization Q", "angle random walk N", "bias instability B", "rate random walk K",
-                                 "rate ramp R"};
+        std::printf("%-31s %-28s %-28s\n", accelerometer ? "IEEE Std 1293 noise terms" : "IEEE Std 952 noise terms",
+                    "weighted fit", "slope lines");
+        const char *gyro_labels[5] = {"quantization Q", "angle random walk N", "bias instability B", "rate random walk K",
+                                      "rate ramp R"};
+        const char *accel_labels[5] = {"quantization Q", "velocity random walk N", "bias instability B",
+                                       "accel. random walk K", "accel. ramp R"};
+        const char *const *labels = accelerometer ? accel_labels : gyro_labels;
         for (int k = 0; k < 5; ++k) {
             const Term f = term(GYRF_NOISE_FIT, k), s = term(GYRF_NOISE_SLOPES, k);
             char fb[64], sb[64];
@@ -329,9 +369,9 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
             std::printf("  bias instability, datasheet: not read from %s (its bias is not corrected)\n",
                         o.stat.c_str());
         else if (fit_figure(GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0)
-            std::printf("  bias instability, datasheet (%s): %.4g %s at tau = %.4g s, interval [%.4g, %.4g]\n", how, bi,
-                        units[GYRF_NOISE_B].unit.c_str(), fit_figure(GYRF_FIT_BIAS_INSTABILITY_TAU),
-                        fit_figure(GYRF_FIT_BIAS_INSTABILITY_LOW) * bi_factor,
+            std::printf("  bias instability, datasheet (%s): %.4g %s%s at tau = %.4g s, interval [%.4g, %.4g]\n", how, bi,
+                        units[GYRF_NOISE_B].unit.c_str(), accelerometer ? micro_g_text(bi).c_str() : "",
+                        fit_figure(GYRF_FIT_BIAS_INSTABILITY_TAU), fit_figure(GYRF_FIT_BIAS_INSTABILITY_LOW) * bi_factor,
                         fit_figure(GYRF_FIT_BIAS_INSTABILITY_HIGH) * bi_factor);
         else
             std::printf("  bias instability, datasheet (%s): < %.4g %s (the curve has no floor in this record)\n", how, bi,
@@ -358,7 +398,7 @@ int run_allan(const AllanOptions &o)
         throw CommandError{2, "--ci must be in (0, 1)"};
     const double scale = parse_scale(o.in.scale);
     std::unique_ptr<BusyIndicator> busy(new BusyIndicator("allan: reading " + o.in.file, o.quiet));
-    const Recording rec = read_recording(o.in.file, o.in.column, o.in.time_column, scale);
+    const Recording rec = read_recording(o.in.file, o.in.column, o.in.time_column, scale, BagChoice{o.in.topic, o.in.field});
     busy.reset();
     const double rate = resolve_rate(o.in.rate, rec);
     report_gaps(rec, true);
@@ -370,7 +410,11 @@ int run_allan(const AllanOptions &o)
         std::snprintf(level, sizeof level, "%.3g %%", 100.0 * o.ci);
         plot.ci_label = level;
     }
-    plot.unit = o.in.units.empty() ? "input unit" : o.in.units;
+    const bool units_given = !o.in.units.empty() && o.in.units != "none";
+    plot.unit = units_given || rec.axes[0].unit.empty() ? o.in.units : rec.axes[0].unit;
+    for (const Series &s : rec.axes)
+        if (!units_given && s.unit != rec.axes[0].unit)
+            plot.unit = rec.axes[0].unit + ", " + s.unit; // gyro and accelerometer axes on one plot
     plot.title = o.stat + " of " + rec.file.substr(rec.file.find_last_of('/') + 1) + " (" + std::to_string(rec.axes[0].values.size()) +
                  " samples at " + std::to_string(static_cast<int>(std::lround(rate))) + " Hz)";
     plot.curves.resize(rec.axes.size());

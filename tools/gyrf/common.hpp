@@ -31,20 +31,31 @@ inline const CLI::Validator kPositiveFinite(
 // help. time_use / units_use finish the help of --time-column and --units.
 struct InputOptions {
     std::string file, column, time_column, scale = "1", units = "none";
+    std::string topic, field; // a bag's topic and gyro field ("": automatic)
     double rate = 0.0; // 0: from the file
 };
 
 inline void add_input_options(CLI::App *cmd, InputOptions &in, const std::string &time_use,
                               const std::string &units_use)
 {
-    cmd->add_option("FILE", in.file, "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin")->required();
+    cmd->add_option("FILE", in.file,
+                    "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin; or a bag: .mcap, ROS 1 .bag, "
+                    "ROS 2 .db3 or bag folder")
+        ->required();
+    cmd->add_option("--topic", in.topic, "Bag topic to read (default: the only sensor_msgs/Imu topic)");
+    cmd->add_option("--field", in.field,
+                    "Bag: the gyro vector's field in a vendor message type, e.g. imu.angular_velocity (default: found "
+                    "by name)");
     cmd->add_option("--rate", in.rate, "Sample rate in Hz (default: the file's Fs preamble)")->check(kPositiveFinite);
     cmd->add_option("--column", in.column,
-                    "Column(s) by 0-based index or header name, comma-separated for several axes (default: first numeric)");
+                    "Column(s) by 0-based index or header name, comma-separated for several axes (default: first numeric; "
+                    "a bag: gyro_x,gyro_y,gyro_z, also accel_x..accel_z)");
     cmd->add_option("--time-column", in.time_column, "Time stamps in s (index or name): rate derived, " + time_use);
     cmd->add_option("--scale", in.scale, "Multiply raw values, e.g. 0.05 or 1/131 (counts to units)");
-    cmd->add_option("--units", in.units, "Unit of the (scaled) series: deg/s, rad/s or none (default), " + units_use)
-        ->check(CLI::IsMember({"deg/s", "rad/s", "none"}));
+    cmd->add_option("--units", in.units,
+                    "Unit of the (scaled) series: deg/s, rad/s, m/s^2 (accelerometer) or none (default; a bag's "
+                    "channels carry theirs), " + units_use)
+        ->check(CLI::IsMember({"deg/s", "rad/s", "m/s^2", "none"}));
 }
 
 // --seed: the random seed of the particle methods and simulations, 0..2^53

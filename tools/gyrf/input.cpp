@@ -1,4 +1,5 @@
 #include "input.hpp"
+#include "bag_input.hpp"
 #include "time_grid.hpp"
 
 #include <sys/stat.h>
@@ -351,6 +352,8 @@ std::vector<std::string> split_list(const std::string &spec)
 
 // Rate and gaps from the stamps; a series no one-rate grid explains stops
 // reading with the line at fault.
+} // namespace
+
 void analyse_time(Recording &r)
 {
     if (r.time_s.size() < 2)
@@ -359,7 +362,8 @@ void analyse_time(Recording &r)
     try {
         grid = fit_time_grid(r.time_s);
     } catch (const TimeStampError &e) {
-        throw InputError(r.file + ":" + std::to_string(r.axes[0].lines[e.row]) + ": " + r.time_column + ": " + e.what());
+        throw InputError(r.file + ":" + (r.row_name == "line" ? "" : " " + r.row_name + " ") +
+                         std::to_string(r.axes[0].lines[e.row]) + ": " + r.time_column + ": " + e.what());
     }
     r.time_rate_hz = 1.0 / grid.period_s;
     r.time_jitter_s = grid.jitter_s;
@@ -374,11 +378,15 @@ void analyse_time(Recording &r)
     }
 }
 
-} // namespace
 
 Recording read_recording(const std::string &path, const std::string &columns, const std::string &time_column,
-                         double scale)
+                         double scale, const BagChoice &bag)
 {
+    if (path != "-" && is_bag_path(path)) {
+        if (!time_column.empty())
+            throw InputError(path + ": --time-column: a bag's samples carry their own stamps (the messages' header stamps)");
+        return read_bag_recording(path, columns, scale, bag);
+    }
     Recording rec;
     rec.file = path;
     rec.time_column = time_column;

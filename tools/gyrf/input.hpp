@@ -54,6 +54,7 @@ private:
 
 struct Series {
     std::string file;                          // as given ("-" for stdin)
+    std::string unit;                          // "" (the --units option's), or the source's ("rad/s", "m/s^2")
     std::string column;                        // header name, or "column N"
     std::size_t column_index = 0;              // 0-based
     std::vector<double> values;                // scaled samples, finite
@@ -76,13 +77,25 @@ struct Recording {
     std::size_t gaps = 0, missing_samples = 0, largest_gap = 0, largest_gap_line = 0;
     std::vector<std::pair<std::size_t, std::uint64_t>> gap_rows; // (row, samples missing before it)
     double time_jitter_s = 0.0;                  // largest stamp offset from the grid
+    std::string row_name = "line";               // what LineMap numbers: "line", or "message" for a bag
+};
+
+// Which topic of a bag to read (--topic; "" the only IMU topic) and, for a
+// vendor type, the gyro vector's field (--field; "" automatic).
+struct BagChoice {
+    std::string topic, field;
 };
 
 // columns: "" for the first numeric column, or a comma-separated list of
 // 0-based indices and header names ("gx,gy,gz"). time_column: "" or one index
-// or name. Throws InputError naming the file and line.
+// or name. A bag (MCAP, ROS 1, ROS 2: bag_input.hpp) is read as one, with
+// `bag` choosing its topic. Throws InputError naming the file and line.
 Recording read_recording(const std::string &path, const std::string &columns, const std::string &time_column,
-                         double scale);
+                         double scale, const BagChoice &bag = {});
+
+// The rate and gaps of r.time_s from the sample grid fitted to it (time_grid.hpp);
+// a series no one-rate grid explains is an InputError naming the row.
+void analyse_time(Recording &r);
 
 // One axis only (column: "" for the first numeric column, digits for a 0-based index, else a
 // header name. scale multiplies every value.

@@ -1,0 +1,161 @@
+#include "bag_input.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace gyrf_tool {
+
+namespace {
+
+struct SourceCloser {
+    void operator()(gyrf_source *s) const { gyrf_source_close(s); }
+};
+
+const char *const kChannels[] = {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
+const char *const kShort[] = {"gx", "gy", "gz", "ax", "ay", "az"};
+
+std::size_t channel_index(const std::string &name, const std::string &path, std::size_t axes)
+{
+    for (std::size_t i = 0; i < 6; ++i)
+        if (name == kChannels[i] || name == kShort[i] || name == std::to_string(i)) {
+            if (i >= axes)
+                throw InputError(path + ": --column " + name + ": the topic's type has no accelerometer (channels gyro_x, "
+                                        "gyro_y, gyro_z)");
+            return i;
+        }
+    throw InputError(path + ": --column: no channel \"" + name + "\" in a bag (gyro_x, gyro_y, gyro_z, accel_x, accel_y, "
+                            "accel_z, or gx .. az, or 0 .. 5)");
+}
+
+// '?' and '&' would end the bag path or an option inside the URI.
+void check_uri_text(const std::string &text, const char *what)
+{
+    if (text.find_first_of("?&") != std::string::npos)
+        throw InputError(std::string(what) + " \"" + text + "\" contains '?' or '&', which a bag URI cannot carry");
+}
+
+} // namespace
+
+bool is_bag_path(const std::string &path)
+{
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0)
+        return false;
+    if (S_ISDIR(st.st_mode))
+        return ::stat((path + "/metadata.yaml").c_str(), &st) == 0;
+    std::ifstream in(path, std::ios::binary);
+    char head[16] = {};
+    in.read(head, sizeof head);
+    const std::size_t n = static_cast<std::size_t>(in.gcount());
+    static const char kMcap[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+    return (n >= 8 && std::memcmp(head, kMcap, 8) == 0) || (n >= 9 && std::memcmp(head, "#ROSBAG V", 9) == 0) ||
+           (n >= 15 && std::memcmp(head, "SQLite format 3", 15) == 0);
+}
+
+Recording read_bag_recording(const std::string &path, const std::string &columns, double scale, const BagChoice &bag)
+{
+    check_uri_text(path, "bag path");
+    check_uri_text(bag.topic, "--topic");
+    check_uri_text(bag.field, "--field");
+    std::string uri = "bag:" + path;
+    std::string sep = "?";
+    if (!bag.topic.empty()) {
+        uri += sep + "topic=" + bag.topic;
+        sep = "&";
+    }
+    if (!bag.field.empty())
+        uri += sep + "field=" + bag.field;
+    gyrf_source *raw = nullptr;
+    if (gyrf_source_open(&raw, uri.c_str()) != GYRF_OK)
+        throw InputError(gyrf_source_open_error());
+    const std::unique_ptr<gyrf_source, SourceCloser> src(raw);
+    std::size_t axes = 0;
+    gyrf_source_info(raw, &axes, nullptr, nullptr);
+
+    std::vector<std::size_t> chosen;
+    if (columns.empty()) {
+        chosen = {0, 1, 2};
+    } else {
+        std::size_t start = 0;
+        for (;;) {
+            const std::size_t comma = columns.find(',', start);
+            const std::string name = columns.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+            chosen.push_back(channel_index(name, path, axes));
+            if (comma == std::string::npos)
+                break;
+            start = comma + 1;
+        }
+    }
+
+    Recording rec;
+    rec.file = path;
+    rec.time_column = "header stamp";
+    rec.row_name = "message";
+    for (std::size_t c : chosen) {
+        Series s;
+        s.file = path;
+        s.column = kChannels[c];
+        s.column_index = c;
+        const char *unit = nullptr;
+        gyrf_source_channel(raw, c, nullptr, &unit);
+        s.unit = unit ? unit : "";
+        rec.axes.push_back(std::move(s));
+    }
+    constexpr std::size_t kBlock = 1 << 14;
+    std::vector<std::int64_t> t(kBlock);
+    std::vector<double> v(kBlock * axes);
+    std::vector<std::int64_t> stamps;
+    std::size_t count = 0;
+    for (;;) {
+        if (gyrf_source_read_ns(raw, t.data(), v.data(), kBlock, &count, 0) != GYRF_OK)
+            throw InputError(gyrf_source_last_error(raw));
+        if (count == 0) {
+            int ended = 0;
+            gyrf_source_ended(raw, &ended);
+            if (ended)
+                break;
+            continue;
+        }
+        stamps.insert(stamps.end(), t.begin(), t.begin() + static_cast<long>(count));
+        for (std::size_t k = 0; k < chosen.size(); ++k) {
+            Series &s = rec.axes[k];
+            for (std::size_t i = 0; i < count; ++i) {
+                s.values.push_back(v[i * axes + chosen[k]] * scale);
+                s.lines.push_back(s.values.size()); // 1-based message number
+            }
+        }
+    }
+    if (stamps.empty())
+        throw InputError(path + ": the topic has no messages");
+    std::uint64_t back = 0, repeated = 0;
+    gyrf_source_stamp_stats(raw, &back, &repeated);
+
+    // Stamps relative to the first: seconds since the epoch in a double would
+    // keep only ~0.2 us.
+    rec.time_s.reserve(stamps.size());
+    for (std::int64_t s : stamps)
+        rec.time_s.push_back(static_cast<double>(s - stamps.front()) * 1e-9);
+    std::fprintf(stderr, "gyrf: %s: %zu messages", path.c_str(), stamps.size());
+    if (back > 0 || repeated > 0)
+        std::fprintf(stderr, "; %llu stamp(s) went back, %llu repeated the previous one", static_cast<unsigned long long>(back),
+                     static_cast<unsigned long long>(repeated));
+    std::fprintf(stderr, "\n");
+    if (back == 0) {
+        analyse_time(rec);
+    } else if (stamps.size() > 1 && stamps.back() > stamps.front()) {
+        // No grid fits stamps that go back: the rate from the span, no gap search.
+        rec.time_rate_hz = static_cast<double>(stamps.size() - 1) * 1e9 / static_cast<double>(stamps.back() - stamps.front());
+        std::fprintf(stderr, "gyrf: %s: rate %.6g Hz from the stamps' span (no gap search: stamps go back)\n", path.c_str(),
+                     *rec.time_rate_hz);
+    }
+    return rec;
+}
+
+} // namespace gyrf_tool
