@@ -140,6 +140,16 @@ static void test_topics_and_choice(void **state)
     assert_null(s);
     assert_non_null(strstr(gyrf_source_open_error(), "/imu0/data  sensor_msgs/msg/Imu  600 messages"));
 
+    /* /imu0/data lost 10 samples after its 300th: one gap, found as for IIO. */
+    load_expected("two_imus.imu0", &e);
+    s = open_bag("two_imus.mcap", "?topic=/imu0/data");
+    check_source(s, &e, 6);
+    uint64_t gaps = 0, lost = 0;
+    assert_int_equal(gyrf_source_stats(s, &gaps, &lost, NULL, NULL), GYRF_OK);
+    assert_int_equal(gaps, 1);
+    assert_int_equal(lost, 10);
+    gyrf_source_close(s);
+
     load_expected("two_imus.imu1", &e);
     s = open_bag("two_imus.mcap", "?topic=/imu1/data");
     check_source(s, &e, 6);

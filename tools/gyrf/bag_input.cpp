@@ -136,6 +136,13 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
         throw InputError(path + ": the topic has no messages");
     std::uint64_t back = 0, repeated = 0;
     gyrf_source_stamp_stats(raw, &back, &repeated);
+    rec.stamps_back = back;
+    rec.stamps_repeated = repeated;
+    for (std::size_t c = 0; c < axes; ++c) {
+        const char *name = nullptr, *unit = nullptr;
+        gyrf_source_channel(raw, c, &name, &unit);
+        rec.channels.emplace_back(name ? name : "", unit ? unit : "");
+    }
 
     // Stamps relative to the first: seconds since the epoch in a double would
     // keep only ~0.2 us.

@@ -78,6 +78,10 @@ struct Recording {
     std::vector<std::pair<std::size_t, std::uint64_t>> gap_rows; // (row, samples missing before it)
     double time_jitter_s = 0.0;                  // largest stamp offset from the grid
     std::string row_name = "line";               // what LineMap numbers: "line", or "message" for a bag
+    // A bag's: stamps that went back or repeated the previous one, and every
+    // channel its topic offers (name, unit), chosen or not.
+    std::uint64_t stamps_back = 0, stamps_repeated = 0;
+    std::vector<std::pair<std::string, std::string>> channels;
 };
 
 // Which topic of a bag to read (--topic; "" the only IMU topic) and, for a

@@ -17,6 +17,10 @@
 
 namespace gyrf::core::bag {
 
+namespace {
+constexpr std::uint64_t kMaxChunk = std::uint64_t{256} << 20;
+} // namespace
+
 bool codec_available(Codec c)
 {
     switch (c) {
@@ -51,10 +55,26 @@ void decompress(Codec c, const std::uint8_t *data, std::size_t n, std::uint64_t 
 {
     if (!codec_available(c))
         fail(ErrorKind::unsupported, what + ": " + codec_name(c) + " compression, and this libgyrf was built without it");
-    // A chunk claiming more than 4 GiB is corrupt for any IMU bag (and would
-    // be allocated before it could be checked).
-    if (expected > (std::uint64_t{1} << 32))
-        fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " uncompressed bytes");
+    // The claimed size is allocated before the data can confirm it, so a
+    // corrupt claim must not reach the allocator: chunks beyond 256 MiB are
+    // refused (writers use kilobytes to a few MiB: rosbag 768 KiB, MCAP
+    // writers 1-8 MiB), and so are claims no codec could reach from n bytes
+    // (LZ4 expands at most 255-fold; a zstd frame states its size).
+    if (expected > kMaxChunk)
+        fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " uncompressed bytes (over 256 MiB)");
+    if (c == Codec::lz4_frame && expected > 255 * static_cast<std::uint64_t>(n) + 65536)
+        fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " bytes from " + std::to_string(n) +
+                                      " bytes of lz4");
+#if GYRF_HAVE_ZSTD
+    if (c == Codec::zstd) {
+        const unsigned long long stated = ZSTD_getFrameContentSize(data, n);
+        if (stated == ZSTD_CONTENTSIZE_ERROR)
+            fail(ErrorKind::bad_data, what + ": not a zstd frame");
+        if (stated != ZSTD_CONTENTSIZE_UNKNOWN && stated != expected)
+            fail(ErrorKind::bad_data, what + ": the zstd frame holds " + std::to_string(stated) + " bytes, the record says " +
+                                          std::to_string(expected));
+    }
+#endif
     out.resize(static_cast<std::size_t>(expected));
     auto wrong_size = [&](std::uint64_t got) {
         fail(ErrorKind::bad_data, what + ": " + codec_name(c) + " data decompresses to " + std::to_string(got) +
