@@ -234,3 +234,84 @@ static PyArrayObject *gyrf_py_new_vector(size_t n, int typenum)
 /* gyrf_shape's method, as an int (compare with the GYRF_METHOD_* constants). */
 %typemap(in, numinputs=0) gyrf_method *method (gyrf_method temp) { temp = GYRF_METHOD_KF; $1 = &temp; }
 %typemap(argout) gyrf_method *method { $result = SWIG_Python_AppendOutput($result, PyLong_FromLong((long)*$1)); }
+
+/* gyrf.capi.read_source(uri): every sample of a "bag:" source (or any source
+ * that ends) as (t_ns int64[n], values float64[n, axes], channel names,
+ * channel units, (gaps, lost, stamps back, stamps repeated)). Reads in blocks
+ * through gyrf_source_read_ns with the GIL released; an error raises with the
+ * source's message. (It releases the GIL itself: SWIG must not.) */
+%nothread read_source;
+%inline %{
+static PyObject *read_source(const char *uri)
+{
+    gyrf_source *s = NULL;
+    gyrf_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = gyrf_source_open(&s, uri);
+    Py_END_ALLOW_THREADS
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_source_open_error());
+        return NULL;
+    }
+    size_t axes = 0;
+    gyrf_source_info(s, &axes, NULL, NULL);
+    size_t cap = 1 << 16, n = 0;
+    int64_t *t = (int64_t *)malloc(cap * sizeof *t);
+    double *v = (double *)malloc(cap * axes * sizeof *v);
+    int ended = 0;
+    st = GYRF_OK;
+    Py_BEGIN_ALLOW_THREADS
+    while (t && v && st == GYRF_OK) {
+        if (n == cap) {
+            cap *= 2;
+            int64_t *t2 = (int64_t *)realloc(t, cap * sizeof *t);
+            if (t2) t = t2;
+            double *v2 = (double *)realloc(v, cap * axes * sizeof *v);
+            if (v2) v = v2;
+            if (!t2 || !v2) { st = GYRF_E_NO_MEMORY; break; }
+        }
+        size_t count = 0;
+        st = gyrf_source_read_ns(s, t + n, v + n * axes, cap - n, &count, 1000);
+        n += count;
+        if (st == GYRF_OK && count == 0) {
+            gyrf_source_ended(s, &ended);
+            if (ended) break;
+        }
+    }
+    Py_END_ALLOW_THREADS
+    PyObject *result = NULL;
+    if (!t || !v) {
+        PyErr_NoMemory();
+    } else if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_source_last_error(s));
+    } else {
+        npy_intp dt[1] = {(npy_intp)n}, dv[2] = {(npy_intp)n, (npy_intp)axes};
+        PyObject *ta = PyArray_SimpleNew(1, dt, NPY_INT64), *va = PyArray_SimpleNew(2, dv, NPY_DOUBLE);
+        PyObject *names = PyList_New((Py_ssize_t)axes), *units = PyList_New((Py_ssize_t)axes);
+        uint64_t gaps = 0, lost = 0, back = 0, dup = 0;
+        gyrf_source_stats(s, &gaps, &lost, NULL, NULL);
+        gyrf_source_stamp_stats(s, &back, &dup);
+        if (ta && va && names && units) {
+            memcpy(PyArray_DATA((PyArrayObject *)ta), t, n * sizeof *t);
+            memcpy(PyArray_DATA((PyArrayObject *)va), v, n * axes * sizeof *v);
+            for (size_t c = 0; c < axes; ++c) {
+                const char *name = "", *unit = "";
+                gyrf_source_channel(s, c, &name, &unit);
+                PyList_SET_ITEM(names, (Py_ssize_t)c, PyUnicode_FromString(name));
+                PyList_SET_ITEM(units, (Py_ssize_t)c, PyUnicode_FromString(unit));
+            }
+            result = Py_BuildValue("(NNNN(KKKK))", ta, va, names, units, (unsigned long long)gaps,
+                                   (unsigned long long)lost, (unsigned long long)back, (unsigned long long)dup);
+        } else {
+            Py_XDECREF(ta);
+            Py_XDECREF(va);
+            Py_XDECREF(names);
+            Py_XDECREF(units);
+        }
+    }
+    free(t);
+    free(v);
+    gyrf_source_close(s);
+    return result;
+}
+%}

@@ -36,3 +36,8 @@ test('cli-user-path', python3,
 test('cli-faults', python3,
   args: [files('test-faults.py'), gyrf_exe],
   protocol: 'tap', suite: 'cli', timeout: 600)
+if any_bag
+  test('cli-bags', python3,
+    args: [files('test-bags.py'), gyrf_exe, meson.project_source_root(), meson.project_build_root()],
+    protocol: 'tap', suite: 'cli', timeout: 300)
+endif

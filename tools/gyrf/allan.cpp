@@ -182,7 +182,9 @@ nlohmann::json allan_axis(const AllanOptions &o, const Series &series, double ra
     }
     // --units names the (scaled) values' unit; without it a bag's channel carries its own.
     const bool units_given = !o.in.units.empty() && o.in.units != "none";
-    const std::string axis_units = units_given || series.unit.empty() ? o.in.units : series.unit;
+    // An accelerometer axis (--accel-column, a bag's accel_*) is m/s^2 whatever --units says of the gyro.
+    const std::string axis_units =
+        series.unit == "m/s^2" ? series.unit : units_given || series.unit.empty() ? o.in.units : series.unit;
     const bool accelerometer = axis_units == "m/s^2";
     const std::vector<TermUnit> units = term_units(axis_units);
     const bool rate_gyro = o.input == "rate";
@@ -398,7 +400,7 @@ int run_allan(const AllanOptions &o)
         throw CommandError{2, "--ci must be in (0, 1)"};
     const double scale = parse_scale(o.in.scale);
     std::unique_ptr<BusyIndicator> busy(new BusyIndicator("allan: reading " + o.in.file, o.quiet));
-    const Recording rec = read_recording(o.in.file, o.in.column, o.in.time_column, scale, BagChoice{o.in.topic, o.in.field});
+    const Recording rec = read_input(o.in, scale);
     busy.reset();
     const double rate = resolve_rate(o.in.rate, rec);
     report_gaps(rec, true);
@@ -411,10 +413,13 @@ int run_allan(const AllanOptions &o)
         plot.ci_label = level;
     }
     const bool units_given = !o.in.units.empty() && o.in.units != "none";
-    plot.unit = units_given || rec.axes[0].unit.empty() ? o.in.units : rec.axes[0].unit;
+    auto unit_of = [&](const Series &s) {
+        return s.unit == "m/s^2" ? s.unit : units_given || s.unit.empty() ? o.in.units : s.unit;
+    };
+    plot.unit = unit_of(rec.axes[0]);
     for (const Series &s : rec.axes)
-        if (!units_given && s.unit != rec.axes[0].unit)
-            plot.unit = rec.axes[0].unit + ", " + s.unit; // gyro and accelerometer axes on one plot
+        if (unit_of(s) != plot.unit && plot.unit.find(", ") == std::string::npos)
+            plot.unit += ", " + unit_of(s); // gyro and accelerometer axes on one plot
     plot.title = o.stat + " of " + rec.file.substr(rec.file.find_last_of('/') + 1) + " (" + std::to_string(rec.axes[0].values.size()) +
                  " samples at " + std::to_string(static_cast<int>(std::lround(rate))) + " Hz)";
     plot.curves.resize(rec.axes.size());

@@ -54,6 +54,12 @@ bool is_bag_path(const std::string &path)
     char head[16] = {};
     in.read(head, sizeof head);
     const std::size_t n = static_cast<std::size_t>(in.gcount());
+    if (n == 0) { // an empty file: a bag by its name, so the error says what it should have been
+        for (const char *ext : {".mcap", ".bag", ".db3"})
+            if (path.size() > std::strlen(ext) && path.compare(path.size() - std::strlen(ext), std::string::npos, ext) == 0)
+                return true;
+        return false;
+    }
     static const char kMcap[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
     return (n >= 8 && std::memcmp(head, kMcap, 8) == 0) || (n >= 9 && std::memcmp(head, "#ROSBAG V", 9) == 0) ||
            (n >= 15 && std::memcmp(head, "SQLite format 3", 15) == 0);

@@ -32,6 +32,7 @@ inline const CLI::Validator kPositiveFinite(
 struct InputOptions {
     std::string file, column, time_column, scale = "1", units = "none";
     std::string topic, field; // a bag's topic and gyro field ("": automatic)
+    std::string accel_column, accel_scale = "1"; // accelerometer columns (m/s^2 after accel_scale)
     double rate = 0.0; // 0: from the file
 };
 
@@ -43,6 +44,10 @@ inline void add_input_options(CLI::App *cmd, InputOptions &in, const std::string
                     "ROS 2 .db3 or bag folder")
         ->required();
     cmd->add_option("--topic", in.topic, "Bag topic to read (default: the only sensor_msgs/Imu topic)");
+    cmd->add_option("--accel-column", in.accel_column,
+                    "Accelerometer column(s), after the --column ones: their values x --accel-scale are m/s^2 "
+                    "(a bag: accel_x,accel_y,accel_z)");
+    cmd->add_option("--accel-scale", in.accel_scale, "Multiply the accelerometer columns, e.g. 9.80665 (g to m/s^2)");
     cmd->add_option("--field", in.field,
                     "Bag: the gyro vector's field in a vendor message type, e.g. imu.angular_velocity (default: found "
                     "by name)");

@@ -152,7 +152,7 @@ int run_filter(const FilterOptions &o)
 {
     check_plot_target(o.plot);
     std::unique_ptr<BusyIndicator> busy(new BusyIndicator("filter: reading " + o.in.file, o.quiet));
-    const Recording rec = read_recording(o.in.file, o.in.column, o.in.time_column, parse_scale(o.in.scale), BagChoice{o.in.topic, o.in.field});
+    const Recording rec = read_input(o.in, parse_scale(o.in.scale));
     busy.reset();
     const double rate = resolve_rate(o.in.rate, rec);
     report_gaps(rec, false);

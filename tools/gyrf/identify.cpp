@@ -257,7 +257,7 @@ int run_identify(const IdentifyOptions &o)
     check_plot_target(o.plot);
     const double scale = parse_scale(o.in.scale);
     std::unique_ptr<BusyIndicator> busy(new BusyIndicator("identify: reading " + o.in.file, o.quiet));
-    const Recording rec = read_recording(o.in.file, o.in.column, o.in.time_column, scale, BagChoice{o.in.topic, o.in.field});
+    const Recording rec = read_input(o.in, scale);
     busy.reset();
     const double rate = resolve_rate(o.in.rate, rec);
     report_gaps(rec, true);

@@ -97,6 +97,12 @@ struct BagChoice {
 Recording read_recording(const std::string &path, const std::string &columns, const std::string &time_column,
                          double scale, const BagChoice &bag = {});
 
+// A recording as the input options describe it: --column (the gyro axes,
+// scaled by `scale`, in --units) then --accel-column (accelerometer axes,
+// scaled by --accel-scale, unit m/s^2). Throws InputError.
+struct InputOptions;
+Recording read_input(const InputOptions &in, double scale);
+
 // The rate and gaps of r.time_s from the sample grid fitted to it (time_grid.hpp);
 // a series no one-rate grid explains is an InputError naming the row.
 void analyse_time(Recording &r);

@@ -25,7 +25,8 @@ from . import capi
 from ._capi import DataError, Error  # created by the C module at import
 
 __version__ = capi.gyrf_version_string()
-__all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "Error", "DataError", "capi", "__version__"]
+__all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "read", "BagRecording", "Error", "DataError", "capi",
+           "__version__"]
 
 _AR_METHODS = {"yw": capi.GYRF_AR_YULE_WALKER, "burg": capi.GYRF_AR_BURG,
                "ls": capi.GYRF_AR_LEAST_SQUARES, "ml": capi.GYRF_AR_MAX_LIKELIHOOD}
@@ -380,3 +381,59 @@ def allan(x, rate, stat="oadev", taus="octave", input="rate", ci=0.683, m=None, 
                                          "ci_high": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY_HIGH),
                                          "resolved": h.fit_get(capi.GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0},
                        fit={name: h.fit_get(key) for name, key in _FIT_FIGURES.items()})
+
+
+class BagRecording:
+    """The IMU samples of one bag topic, from :func:`read`. Unpacks as
+    ``t, gyro, accel = gyrf.read(...)``.
+
+    Attributes: ``t`` (float64 [n], s since the epoch: the message header
+    stamps, about 0.2 us resolution), ``t_ns`` (int64 [n], the same stamps exact
+    in ns), ``gyro`` (float64 [n, 3], rad/s), ``accel`` (float64 [n, 3], m/s^2;
+    None when the message type has no accelerometer), ``channels`` and
+    ``units`` (names and units of the library's channels), ``gaps`` and
+    ``lost`` (holes in the stamps, found as for IIO), ``stamps_back`` and
+    ``stamps_repeated`` (stamps before, or equal to, the previous one: kept in
+    file order, counted).
+    """
+
+    def __init__(self, t_ns, values, channels, units, counters):
+        self.t_ns = t_ns
+        self.t = t_ns.astype(np.float64) * 1e-9
+        self.gyro = values[:, 0:3]
+        self.accel = values[:, 3:6] if values.shape[1] >= 6 else None
+        self.channels = channels
+        self.units = units
+        self.gaps, self.lost, self.stamps_back, self.stamps_repeated = counters
+
+    def __iter__(self):
+        return iter((self.t, self.gyro, self.accel))
+
+    def __len__(self):
+        return len(self.t_ns)
+
+
+def read(path, topic=None, field=None) -> BagRecording:
+    """Reads a bag's IMU topic: an MCAP file, a ROS 1 .bag, a ROS 2 .db3 or a
+    ROS 2 bag folder, with no ROS installation.
+
+    topic: the topic (default: the only sensor_msgs/Imu topic; a bag with
+    several, or none, raises ValueError listing its topics with their types
+    and counts). field: in a vendor message type, the gyro vector's field
+    (e.g. "imu.angular_velocity"; default: found by name). Values are exactly
+    those the bag holds; see :class:`BagRecording`. Errors: OSError (no such
+    file), gyrf.DataError (not a bag, corrupt: the message names the file and
+    the offset or message), ValueError (topic), gyrf.Error (unsupported
+    compression or encoding).
+    """
+    path = str(path)
+    for what, text in (("path", path), ("topic", topic or ""), ("field", field or "")):
+        if "?" in text or "&" in text:
+            raise ValueError("%s %r contains '?' or '&', which a bag source cannot carry" % (what, text))
+    options = []
+    if topic:
+        options.append("topic=" + topic)
+    if field:
+        options.append("field=" + field)
+    uri = "bag:" + path + ("?" + "&".join(options) if options else "")
+    return BagRecording(*capi.read_source(uri))

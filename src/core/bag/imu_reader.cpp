@@ -64,7 +64,7 @@ const TopicInfo &choose_imu_topic(Container &bag, const std::string &topic)
         return *only;
     if (imu > 1)
         fail(ErrorKind::invalid_argument,
-             bag.path() + ": " + std::to_string(imu) + " sensor_msgs/Imu topics; choose one with --topic:" + topic_listing(bag));
+             bag.path() + ": " + std::to_string(imu) + " sensor_msgs/Imu topics; choose one by its topic:" + topic_listing(bag));
     int usable = 0;
     for (const TopicInfo &t : topics)
         if (holds_imu(t)) {
@@ -75,8 +75,8 @@ const TopicInfo &choose_imu_topic(Container &bag, const std::string &topic)
         return *only;
     fail(ErrorKind::invalid_argument,
          bag.path() + (usable == 0 ? ": no topic holds an IMU reading (sensor_msgs/Imu, Vector3Stamped or a type with an "
-                                     "angular_velocity vector); name one with --topic and --field:"
-                                   : ": several topics hold IMU readings; choose one with --topic:") +
+                                     "angular_velocity vector); name the topic and the gyro vector's field:"
+                                   : ": several topics hold IMU readings; choose one by its topic:") +
              topic_listing(bag));
 }
 
