@@ -319,6 +319,12 @@ void test_definition_parser(void **)
     assert_int_equal(static_cast<int>(s.root().fields[0].array), static_cast<int>(bag::ArrayKind::dynamic));
     assert_int_equal(s.root().fields[0].count, 4);
     try {
+        bag::MessageSchema bad("pkg/T", "pkg/A a\n===\nMSG: pkg/A\nfloat64 x\npkg/B b\n===\nMSG: pkg/B\npkg/A[] back\n");
+        fail();
+    } catch (const Error &e) {
+        assert_non_null(std::strstr(e.what(), "contains itself"));
+    }
+    try {
         bag::MessageSchema bad("pkg/T", "pkg/Missing m\n");
         fail();
     } catch (const Error &e) {

@@ -3,6 +3,7 @@
 #include "util/error.hpp"
 
 #include <cctype>
+#include <functional>
 #include <sstream>
 
 namespace gyrf::core::bag {
@@ -186,6 +187,22 @@ MessageSchema::MessageSchema(const std::string &root_type, const std::string &te
             if (f.prim == Prim::message && types_.find(f.type) == types_.end())
                 fail(ErrorKind::bad_data, "definition of " + root_ + ": type " + f.type + " (field " + name + "." + f.name +
                                               ") is used but not defined");
+    // ROS types cannot contain themselves; a corrupt definition that does
+    // would make every walk over the type endless.
+    std::map<std::string, int> state; // 1: on the current path, 2: done
+    const std::function<void(const std::string &)> visit = [&](const std::string &type) {
+        int &st = state[type];
+        if (st == 2)
+            return;
+        if (st == 1)
+            fail(ErrorKind::bad_data, "definition of " + root_ + ": type " + type + " contains itself");
+        st = 1;
+        for (const FieldDef &f : types_.at(type).fields)
+            if (f.prim == Prim::message)
+                visit(f.type);
+        state[type] = 2;
+    };
+    visit(root_);
 }
 
 const MessageDef *MessageSchema::find(const std::string &type) const
