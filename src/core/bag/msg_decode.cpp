@@ -452,6 +452,33 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
         if (op.prim == Prim::wstring)
             fail(ErrorKind::unsupported, "type " + root.name + ": a wstring field precedes the IMU fields (not supported)");
     programs_[0] = std::move(root_ops);
+    for (auto &program : programs_)
+        merge_skips(program);
+}
+
+// Adjacent skipped numbers of one size (a quaternion and the covariance
+// after it) become one skip: after the first is aligned, so is every next
+// one in CDR, and ROS 1 has no alignment. Fewer steps per message.
+void ImuDecoder::merge_skips(std::vector<Op> &program)
+{
+    auto skippable = [](const Op &op) {
+        return op.slot < 0 && op.array != ArrayKind::dynamic && prim_is_number(op.prim);
+    };
+    std::vector<Op> out;
+    for (const Op &op : program) {
+        if (!out.empty() && skippable(out.back()) && skippable(op) && prim_size(out.back().prim) == prim_size(op.prim)) {
+            Op &last = out.back();
+            const std::uint32_t a = last.array == ArrayKind::scalar ? 1 : last.count;
+            const std::uint32_t b = op.array == ArrayKind::scalar ? 1 : op.count;
+            if (a <= UINT32_MAX - b) {
+                last.array = ArrayKind::fixed;
+                last.count = a + b;
+                continue;
+            }
+        }
+        out.push_back(op);
+    }
+    program = std::move(out);
 }
 
 void ImuDecoder::decode(const std::uint8_t *data, std::size_t size, ImuValues &out) const
@@ -474,7 +501,11 @@ void ImuDecoder::decode(const std::uint8_t *data, std::size_t size, ImuValues &o
     std::int64_t sec = 0, nsec = 0;
     out.accel[0] = out.accel[1] = out.accel[2] = 0.0;
     run(programs_, 0, c, out, sec, nsec, 0);
-    out.stamp_ns = sec * 1000000000 + nsec;
+    std::int64_t ns;
+    if (__builtin_mul_overflow(sec, std::int64_t{1000000000}, &ns) || __builtin_add_overflow(ns, nsec, &ns))
+        fail(ErrorKind::bad_data, "header stamp " + std::to_string(sec) + " s + " + std::to_string(nsec) +
+                                      " ns is beyond the ns range of int64");
+    out.stamp_ns = ns;
 }
 
 } // namespace gyrf::core::bag

@@ -67,6 +67,8 @@ public:
     };
 
 private:
+    static void merge_skips(std::vector<Op> &program);
+
     std::vector<std::vector<Op>> programs_; // [0]: the root's, cut after its last read field
     WireFormat format_;
     bool has_accel_ = false, has_stamp_ = false;
