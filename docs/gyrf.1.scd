@@ -28,6 +28,8 @@ gyrf - model, filter and characterise the random drift of MEMS gyroscopes
 
 *gyrf live* _SOURCE_ [*--method* _M_] [_OPTIONS_]
 
+*gyrf info* _FILE_ [*--topic* _T_] [*--json*]
+
 # DESCRIPTION
 
 *gyrf* is the command-line front end of libgyrf. It identifies an
@@ -48,7 +50,34 @@ preamble before it is read (*Fs,100* gives the rate in Hz). Files ending in
 *.gz* (any gzip data) are read directly; *-* reads standard input. Every
 error names the file and the line.
 
+A recording may also be a ROS bag, read with no ROS installation: an MCAP
+file (chunks uncompressed, zstd or lz4), a ROS 1 bag (format 2.0; chunks
+uncompressed, bz2 or lz4), a ROS 2 SQLite *.db3* or a ROS 2 bag folder
+(*metadata.yaml* with its files). The messages are *sensor_msgs/Imu*,
+*geometry_msgs/Vector3Stamped*, or any type holding them, decoded through the
+definition the bag embeds. Its channels are *gyro_x*, *gyro_y*, *gyro_z*
+(rad/s) and, when the type has them, *accel_x*, *accel_y*, *accel_z* (m/s^2);
+the header stamps are the time column. Errors name the file and the offset or
+the message. See docs/bags.md.
+
 Options shared by *identify*, *allan* and *filter*:
+
+*--topic* _T_
+	The bag topic to read. Default: the only *sensor_msgs/Imu* topic, else
+	the only topic holding an IMU reading; several or none is an error
+	listing the topics with their types and message counts.
+
+*--field* _PATH_
+	In a vendor message type, the gyro vector's field (e.g.
+	*imu.angular_velocity*); its sibling *linear_acceleration* is the
+	accelerometer. Default: found by name.
+
+*--accel-column* _NAME_|_INDEX_[,...]
+	Accelerometer column(s) of a text recording, analysed after the
+	*--column* ones, in m/s^2 after *--accel-scale* _S_ (e.g. *9.80665* for
+	g). Allan analysis gives their IEEE Std 1293 terms: velocity random walk
+	(m/s/sqrt(h)), bias instability (m/s^2, and micro-g), acceleration
+	random walk (m/s^2/sqrt(h)).
 
 *--rate* _HZ_
 	Sample rate. Default: the time stamps (*--time-column*), else the
@@ -237,6 +266,17 @@ whose time stamp is not after the previous one is left out of the filter
 (its row has an empty estimate), said when it happens and counted at the end.
 
 Example: *gyrf live "serial:/dev/ttyUSB0?baud=115200&proto=witmotion" --method rpf --every 10*
+
+## info
+
+What a recording holds. A bag: its format, its topics with their types and
+message counts, and for each topic holding an IMU reading its rate from the
+stamps, its span, the gaps (count, samples missing, largest), the stamps that
+went back or repeated, and its channels with their units. A text file: its
+columns, rows and *Fs*. *--topic* limits a bag to one topic; *--json* prints
+one object.
+
+Example: *gyrf info run1.mcap*
 
 # PROGRESS
 

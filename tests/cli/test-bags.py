@@ -37,7 +37,7 @@ checks = 0
 def check(ok, what):
     global checks
     checks += 1
-    print(("ok %d - " % checks if ok else "not ok %d - " % checks) + what)
+    print(("ok %d - " % checks if ok else "not ok %d - " % checks) + what.replace("\n", " | "))
     if not ok:
         failures.append(what)
 

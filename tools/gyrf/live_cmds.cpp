@@ -59,17 +59,27 @@ class Source {
 public:
     Source(const std::string &spec, bool realtime, const ReplayOptions &ro) : spec_(spec), realtime_(realtime)
     {
-        if (spec.rfind("iio:", 0) == 0 || spec.rfind("serial:", 0) == 0) {
+        const bool bag = spec.rfind("bag:", 0) == 0;
+        if (spec.rfind("iio:", 0) == 0 || spec.rfind("serial:", 0) == 0 || bag) {
             no_data_s_ = parse_duration(ro.no_data_timeout, "--no-data-timeout");
-            live_ = std::make_unique<SourceHandle>(spec);
+            // A bag replays at its own rate unless --fast (or the URI's pace=) says otherwise.
+            std::string uri = spec;
+            if (bag && realtime && spec.find("pace=") == std::string::npos)
+                uri += (spec.find('?') == std::string::npos ? "?" : "&") + std::string("pace=realtime");
+            live_ = std::make_unique<SourceHandle>(uri);
             size_t axes = 0;
             const char *unit = nullptr;
             gyrf_source_info(live_->h, &axes, &rate_, &unit);
             axes_ = axes;
             unit_ = unit;
             const char *xyz[3] = {"x", "y", "z"};
-            for (std::size_t a = 0; a < axes_; ++a)
-                names_.push_back(axes_ == 1 ? "rate" : xyz[a % 3]);
+            for (std::size_t a = 0; a < axes_; ++a) {
+                const char *name = nullptr;
+                if (bag && gyrf_source_channel(live_->h, a, &name, nullptr) == GYRF_OK && name)
+                    names_.push_back(name);
+                else
+                    names_.push_back(axes_ == 1 ? "rate" : xyz[a % 3]);
+            }
             return;
         }
         // A recording. A gyrf recording (header t, then one column per axis)
@@ -127,6 +137,9 @@ public:
                 throw CommandError{1, spec_ + ": " + gyrf_source_last_error(live_->h)};
             t.resize(n);
             v.resize(n * axes_);
+            int ended = 0;
+            if (n == 0 && gyrf_source_ended(live_->h, &ended) == GYRF_OK && ended)
+                return false; // a bag's last sample is out
             const auto now = std::chrono::steady_clock::now();
             if (n > 0)
                 last_data_ = now;
@@ -482,7 +495,7 @@ static std::string source_help()
     std::string protos;
     for (int i = 0; const char *p = gyrf_protocol_name(i); ++i)
         protos += std::string(i ? "|" : "") + p;
-    return "iio:NAME|N, serial:PATH?baud=B&proto=" + protos + ", or a recording";
+    return "iio:NAME|N, serial:PATH?baud=B&proto=" + protos + ", bag:FILE?topic=T, or a recording";
 }
 
 void add_live_commands(CLI::App &app, int *exit_status)
