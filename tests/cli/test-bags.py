@@ -122,6 +122,8 @@ try:
         (os.path.join(BAGS, "two_imus.mcap"), [], "2 sensor_msgs/Imu topics"),
         (os.path.join(BAGS, "two_imus.mcap"), ["--topic", "/status"], "std_msgs/msg/String"),
         (corrupt("imu_plain.mcap", lambda d: bytearray()), [], "empty file"),
+        (os.path.join(BAGS, "empty.mcap"), [], "an empty bag"),
+        (os.path.join(BAGS, "ros1_empty.bag"), [], "an empty bag"),
     ]
     for path, extra, needle in bad:
         r = run("allan", path, "--quiet", *extra)

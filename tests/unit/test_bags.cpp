@@ -300,6 +300,9 @@ void test_bad_input(void **)
         expect_error(p, "empty file");
         std::remove(p.c_str());
     }
+    // Well-formed bags without topics or messages (each writer's own empty file).
+    expect_error(kDir + "/empty.mcap", "an empty bag");
+    expect_error(kDir + "/ros1_empty.bag", "an empty bag");
     // Not a bag at all.
     {
         const std::string p = corrupted("imu_plain.mcap", [](std::string &b) { b = "t,gx\n0,1\n"; });
