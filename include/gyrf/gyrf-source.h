@@ -12,6 +12,11 @@
  *                              proto=witmotion|vectornav|ascii (required),
  *                              for ascii sep=comma|tab|space|semicolon and
  *                              cols=X,Y,Z (0-based fields, default 0,1,2),
+ *                              for witmotion and vectornav accel=1 (six
+ *                              channels: the gyro, then the accelerometer in
+ *                              m/s^2; WitMotion pairs each 0x52 rate frame
+ *                              with the 0x51 acceleration frame before it,
+ *                              a rate frame without one counts as malformed),
  *                              rate=HZ (the sender's rate, if known)
  *   bag:PATH                   a recorded bag replayed: an MCAP file, a ROS 1
  *                              bag (2.0), a ROS 2 SQLite .db3 or a ROS 2 bag

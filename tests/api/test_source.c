@@ -56,8 +56,8 @@ static size_t wit_frame(unsigned char *out, unsigned char type, const short v[4]
 
 /* Opens uri on the slave of a fresh pty, feeds bytes from a thread, reads
  * until want samples or 2 s; returns the count; rates into rate[]. */
-static size_t read_over_pty(const char *query, const unsigned char *bytes, size_t n, size_t want, double *rate,
-                            gyrf_source **keep)
+static size_t read_over_pty_axes(const char *query, const unsigned char *bytes, size_t n, size_t want, double *rate,
+                                 size_t axes, gyrf_source **keep)
 {
     int master, slave;
     char name[128];
@@ -73,7 +73,7 @@ static size_t read_over_pty(const char *query, const unsigned char *bytes, size_
     double t[64];
     for (int tries = 0; tries < 200 && got < want; ++tries) {
         size_t c = 0;
-        assert_int_equal(gyrf_source_read(s, t, rate + 3 * got, 5, &c, 10), GYRF_OK); /* small capacity: nothing lost */
+        assert_int_equal(gyrf_source_read(s, t, rate + axes * got, 5, &c, 10), GYRF_OK); /* small capacity: nothing lost */
         got += c;
     }
     pthread_join(th, NULL);
@@ -81,6 +81,48 @@ static size_t read_over_pty(const char *query, const unsigned char *bytes, size_
     close(master);
     *keep = s;
     return got;
+}
+
+static size_t read_over_pty(const char *query, const unsigned char *bytes, size_t n, size_t want, double *rate,
+                            gyrf_source **keep)
+{
+    return read_over_pty_axes(query, bytes, n, want, rate, 3, keep);
+}
+
+/* accel=1: six channels, the 0x51 acceleration (value / 32768 x 16 g, g =
+ * 9.80665 m/s^2, WT901 manual) beside each 0x52 rate frame. */
+static void test_witmotion_accel_over_pty(void **state)
+{
+    (void)state;
+    unsigned char bytes[512];
+    size_t n = 0;
+    for (int k = 0; k < 8; ++k) {
+        const short a[4] = {(short)(100 * k), (short)(-2048), (short)(2048 + k), 0};
+        const short g[4] = {(short)(1000 * k), 0, (short)(-k), 2500};
+        n += wit_frame(bytes + n, 0x51, a);
+        n += wit_frame(bytes + n, 0x52, g);
+    }
+    double v[64 * 6];
+    gyrf_source *s = NULL;
+    const size_t got = read_over_pty_axes("proto=witmotion&accel=1", bytes, n, 8, v, 6, &s);
+    assert_int_equal(got, 8);
+    size_t axes = 0;
+    assert_int_equal(gyrf_source_info(s, &axes, NULL, NULL), GYRF_OK);
+    assert_int_equal(axes, 6);
+    const char *name = NULL, *unit = NULL;
+    assert_int_equal(gyrf_source_channel(s, 2, &name, &unit), GYRF_OK);
+    assert_string_equal(name, "gyro_z");
+    assert_string_equal(unit, "deg/s");
+    assert_int_equal(gyrf_source_channel(s, 3, &name, &unit), GYRF_OK);
+    assert_string_equal(name, "accel_x");
+    assert_string_equal(unit, "m/s^2");
+    for (size_t k = 0; k < got; ++k) {
+        assert_true(v[6 * k] == 1000.0 * (double)k / 32768.0 * 2000.0);
+        assert_true(v[6 * k + 3] == 100.0 * (double)k / 32768.0 * 16.0 * 9.80665);
+        assert_true(v[6 * k + 4] == -2048.0 / 32768.0 * 16.0 * 9.80665);
+        assert_true(v[6 * k + 5] == (2048.0 + (double)k) / 32768.0 * 16.0 * 9.80665);
+    }
+    gyrf_source_close(s);
 }
 
 static void test_witmotion_over_pty(void **state)
@@ -339,6 +381,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_witmotion_over_pty),
+        cmocka_unit_test(test_witmotion_accel_over_pty),
         cmocka_unit_test(test_vectornav_over_pty),
         cmocka_unit_test(test_ascii_over_pty),
         cmocka_unit_test(test_serial_bursts_stamped_per_sample),

@@ -190,6 +190,49 @@ static void test_witmotion(void **)
     assert_int_equal(st.other_frames, 1);
 }
 
+// accel=1: the accelerometer beside the gyro. VectorNav: the sentences'
+// accel fields (m/s^2). WitMotion: the 0x51 frame before each 0x52, value /
+// 32768 x 16 g with g = 9.80665 m/s^2 (WT901 manual); a 0x52 with no fresh
+// 0x51 gives no sample and counts as malformed.
+static void test_protocol_accelerometers(void **)
+{
+    const ProtocolInfo *vn = find_protocol("vectornav"), *wit = find_protocol("witmotion");
+    auto vnd = vn->make({{"accel", "1"}});
+    assert_true(vnd->has_accel());
+    const std::string s =
+        vn_sentence("VNYMR,+010.5,-002.1,+000.3,+0.1,+0.2,+0.3,+0.01,-0.02,-9.81,+0.001234,-0.002000,+0.100000") +
+        vn_sentence("VNIMU,+0.1,+0.2,+0.3,+0.5,-0.25,-9.80,-0.5,+0.25,+0.125,+25.1,+101.3");
+    std::vector<RateSample> out;
+    vnd->feed(reinterpret_cast<const std::uint8_t *>(s.data()), s.size(), out);
+    assert_int_equal(out.size(), 2);
+    assert_true(out[0].accel[0] == 0.01 && out[0].accel[1] == -0.02 && out[0].accel[2] == -9.81);
+    assert_true(out[1].accel[0] == 0.5 && out[1].accel[1] == -0.25 && out[1].accel[2] == -9.80);
+    assert_true(out[1].rate[0] == -0.5);
+
+    auto wd = wit->make({{"accel", "1"}});
+    assert_true(wd->has_accel());
+    const std::int16_t acc[4] = {2048, -4096, 16384, 0}, g[4] = {16384, 0, -16384, 0};
+    std::vector<std::uint8_t> bytes;
+    for (auto f : {wit_frame(0x52, g), wit_frame(0x51, acc), wit_frame(0x52, g), wit_frame(0x52, g)})
+        bytes.insert(bytes.end(), f.begin(), f.end());
+    out.clear();
+    wd->feed(bytes.data(), bytes.size(), out);
+    assert_int_equal(out.size(), 1); // the first and the last 0x52 had no fresh 0x51
+    assert_int_equal(wd->stats().malformed, 2);
+    assert_true(out[0].accel[0] == 2048 / 32768.0 * 16.0 * 9.80665);
+    assert_true(out[0].accel[1] == -4096 / 32768.0 * 16.0 * 9.80665);
+    assert_true(out[0].accel[2] == 8.0 * 9.80665);
+    assert_true(out[0].rate[0] == 1000.0 && out[0].rate[2] == -1000.0);
+    bool threw = false;
+    try {
+        wit->make({{"accel", "yes"}});
+    } catch (const Error &) {
+        threw = true;
+    }
+    assert_true(threw);
+    assert_false(make_protocol_decoder("witmotion")->has_accel());
+}
+
 static void test_ascii_lines(void **)
 {
     const std::string s = "# t gx gy gz\n0.00 0.1 -0.2 0.3\r\n0.01 x 1 2\n0.02 1e-3 2e-3 3e-3\n" + std::string(5000, '9') +
@@ -255,6 +298,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_iio_type_strings), cmocka_unit_test(test_iio_layouts),
         cmocka_unit_test(test_vectornav),        cmocka_unit_test(test_witmotion),
+        cmocka_unit_test(test_protocol_accelerometers),
         cmocka_unit_test(test_ascii_lines),      cmocka_unit_test(test_source_uris),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -39,16 +39,19 @@ Source::Source(const std::string &text)
         decoder_ = info->make(options);
         port_ = std::make_unique<SerialPort>(u.target, u.unsigned_option("baud", 115200));
         unit_ = decoder_->unit();
+        axes_ = decoder_->has_accel() ? 6 : 3;
     } else if (u.scheme == "bag") {
         open_bag(u);
         return;
     } else {
         fail(ErrorKind::invalid_argument, "unknown source kind \"" + u.scheme + "\" (iio, serial or bag)");
     }
-    gyro_axes_ = axes_;
+    gyro_axes_ = axes_ == 6 ? 3 : axes_;
     static const char *const kLetters[] = {"x", "y", "z"};
-    for (std::size_t a = 0; a < axes_; ++a)
+    for (std::size_t a = 0; a < gyro_axes_; ++a)
         channel_names_.push_back("gyro_" + (iio_ ? iio_->axis_names().at(a) : std::string(kLetters[a])));
+    for (std::size_t a = gyro_axes_; a < axes_; ++a)
+        channel_names_.push_back("accel_" + std::string(kLetters[a - gyro_axes_]));
 }
 
 // bag:PATH?topic=NAME&field=PATH&pace=fast|realtime: the topic's samples in
@@ -224,8 +227,11 @@ std::size_t Source::read(std::int64_t *t_ns, double *values, std::size_t capacit
             samples_.clear();
             decoder_->feed(buf, n, samples_);
             stamp_serial(t, samples_.size());
-            for (const auto &smp : samples_)
+            for (const auto &smp : samples_) {
                 pending_v_.insert(pending_v_.end(), smp.rate.begin(), smp.rate.end());
+                if (axes_ == 6)
+                    pending_v_.insert(pending_v_.end(), smp.accel.begin(), smp.accel.end());
+            }
         }
     }
     std::size_t count = 0;

@@ -129,6 +129,8 @@ int hex_digit(char c)
 
 class VectorNavDecoder final : public ProtocolDecoder {
 public:
+    explicit VectorNavDecoder(bool accel) : accel_(accel) {}
+    bool has_accel() const override { return accel_; }
     void feed(const std::uint8_t *data, std::size_t n, std::vector<RateSample> &out) override
     {
         framer_.feed(data, n, stats_, [&](const std::string &raw) {
@@ -174,7 +176,8 @@ public:
             }
             RateSample s;
             for (int k = 0; k < 3; ++k)
-                if (!to_double(f[first + static_cast<std::size_t>(k)], s.rate[k])) {
+                if (!to_double(f[first + static_cast<std::size_t>(k)], s.rate[k]) ||
+                    (accel_ && !to_double(f[first - 3 + static_cast<std::size_t>(k)], s.accel[k]))) {
                     ++stats_.malformed;
                     return;
                 }
@@ -186,10 +189,13 @@ public:
 
 private:
     LineFramer framer_;
+    bool accel_;
 };
 
 class WitMotionDecoder final : public ProtocolDecoder {
 public:
+    explicit WitMotionDecoder(bool accel) : accel_(accel) {}
+    bool has_accel() const override { return accel_; }
     void feed(const std::uint8_t *data, std::size_t n, std::vector<RateSample> &out) override
     {
         for (std::size_t i = 0; i < n; ++i) {
@@ -225,15 +231,27 @@ public:
                 continue;
             }
             have_ = 0;
+            if (accel_ && frame_[1] == 0x51) {
+                for (int k = 0; k < 3; ++k)
+                    accel_value_[k] = word(k) / 32768.0 * 16.0 * kStandardGravity;
+                accel_fresh_ = true;
+                ++stats_.other_frames;
+                continue;
+            }
             if (frame_[1] != 0x52) {
                 ++stats_.other_frames;
                 continue;
             }
+            if (accel_ && !accel_fresh_) {
+                ++stats_.malformed; // a rate frame with no acceleration frame since the last one
+                continue;
+            }
             RateSample s;
-            for (int k = 0; k < 3; ++k) {
-                const auto raw = static_cast<std::int16_t>(static_cast<std::uint16_t>(frame_[2 + 2 * k]) |
-                                                           static_cast<std::uint16_t>(frame_[3 + 2 * k] << 8));
-                s.rate[k] = raw / 32768.0 * 2000.0;
+            for (int k = 0; k < 3; ++k)
+                s.rate[k] = word(k) / 32768.0 * 2000.0;
+            if (accel_) {
+                s.accel = accel_value_;
+                accel_fresh_ = false;
             }
             out.push_back(s);
             ++stats_.samples;
@@ -243,8 +261,18 @@ public:
 
 private:
     static constexpr std::size_t kFrame = 11;
+    static constexpr double kStandardGravity = 9.80665; // m/s^2 (CGPM 1901)
+    // Data word k of the frame: int16, little-endian.
+    double word(int k) const
+    {
+        return static_cast<std::int16_t>(static_cast<std::uint16_t>(frame_[2 + 2 * k]) |
+                                         static_cast<std::uint16_t>(frame_[3 + 2 * k] << 8));
+    }
     std::uint8_t frame_[kFrame] = {};
     std::size_t have_ = 0;
+    bool accel_;
+    bool accel_fresh_ = false;
+    std::array<double, 3> accel_value_{};
 };
 
 } // namespace
@@ -253,8 +281,8 @@ std::unique_ptr<ProtocolDecoder> make_ascii_decoder(char separator, std::array<u
 {
     return std::make_unique<AsciiDecoder>(separator, columns);
 }
-std::unique_ptr<ProtocolDecoder> make_vectornav_decoder() { return std::make_unique<VectorNavDecoder>(); }
-std::unique_ptr<ProtocolDecoder> make_witmotion_decoder() { return std::make_unique<WitMotionDecoder>(); }
+std::unique_ptr<ProtocolDecoder> make_vectornav_decoder(bool accel) { return std::make_unique<VectorNavDecoder>(accel); }
+std::unique_ptr<ProtocolDecoder> make_witmotion_decoder(bool accel) { return std::make_unique<WitMotionDecoder>(accel); }
 
 namespace {
 // ascii options: sep=comma|tab|space|semicolon, cols=X,Y,Z (0-based fields).
@@ -278,12 +306,24 @@ std::unique_ptr<ProtocolDecoder> make_ascii(const ProtocolOptions &options)
     }
     return make_ascii_decoder(sep, cols);
 }
-std::unique_ptr<ProtocolDecoder> make_vectornav(const ProtocolOptions &) { return make_vectornav_decoder(); }
-std::unique_ptr<ProtocolDecoder> make_witmotion(const ProtocolOptions &) { return make_witmotion_decoder(); }
+// accel=0|1: also the accelerometer (six channels).
+bool accel_option(const ProtocolOptions &options)
+{
+    const auto it = options.find("accel");
+    if (it == options.end() || it->second == "0")
+        return false;
+    if (it->second == "1")
+        return true;
+    fail(ErrorKind::invalid_argument, "accel=" + it->second + ": 0 or 1");
+}
+std::unique_ptr<ProtocolDecoder> make_vectornav(const ProtocolOptions &o) { return make_vectornav_decoder(accel_option(o)); }
+std::unique_ptr<ProtocolDecoder> make_witmotion(const ProtocolOptions &o) { return make_witmotion_decoder(accel_option(o)); }
 
 const ProtocolInfo kProtocols[] = {
-    {"witmotion", "WitMotion binary frames 0x55 0x52 (deg/s)", {nullptr}, make_witmotion},
-    {"vectornav", "VectorNav $VNYMR / $VNIMU ASCII sentences (rad/s)", {nullptr}, make_vectornav},
+    {"witmotion", "WitMotion binary frames 0x55 0x52 (deg/s); accel=1: with the 0x51 acceleration (m/s^2)",
+     {"accel", nullptr}, make_witmotion},
+    {"vectornav", "VectorNav $VNYMR / $VNIMU ASCII sentences (rad/s); accel=1: with their acceleration (m/s^2)",
+     {"accel", nullptr}, make_vectornav},
     {"ascii", "one sample per text line: sep=comma|tab|space|semicolon, cols=X,Y,Z", {"sep", "cols", nullptr},
      make_ascii},
 };

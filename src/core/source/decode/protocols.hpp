@@ -7,7 +7,8 @@
 //    (VectorNav VN-100 user manual, ASCII output; gyro fields in rad/s).
 //  - WitMotion binary frames: 0x55 0x52, 8 data bytes (int16 little-endian
 //    wx, wy, wz, temperature), one byte-sum checksum; rate = v / 32768 x 2000
-//    deg/s (WitMotion WT901 protocol manual).
+//    deg/s; 0x55 0x51 the acceleration, v / 32768 x 16 g (WitMotion WT901
+//    protocol manual).
 #pragma once
 
 #include <array>
@@ -21,7 +22,8 @@
 namespace gyrf::core {
 
 struct RateSample {
-    std::array<double, 3> rate{}; // x, y, z in the decoder's unit()
+    std::array<double, 3> rate{};  // x, y, z in the decoder's unit()
+    std::array<double, 3> accel{}; // x, y, z in m/s^2, when the decoder has_accel()
 };
 
 struct DecoderStats {
@@ -38,6 +40,8 @@ public:
     // Consumes n bytes; appends every complete sample to out.
     virtual void feed(const std::uint8_t *data, std::size_t n, std::vector<RateSample> &out) = 0;
     virtual const char *unit() const = 0; // "rad/s", "deg/s" or "input unit"
+    // Whether every sample carries an accelerometer reading (accel=1).
+    virtual bool has_accel() const { return false; }
     const DecoderStats &stats() const { return stats_; }
 
 protected:
@@ -47,8 +51,12 @@ protected:
 // separator: ',' ';' '\t', or ' ' for any whitespace; columns: three 0-based
 // field indices (x, y, z). Lines longer than 4096 bytes are dropped.
 std::unique_ptr<ProtocolDecoder> make_ascii_decoder(char separator, std::array<unsigned, 3> columns);
-std::unique_ptr<ProtocolDecoder> make_vectornav_decoder();
-std::unique_ptr<ProtocolDecoder> make_witmotion_decoder();
+// accel: also the accelerometer, in m/s^2 (VectorNav: the sentences' accel
+// fields; WitMotion: the 0x51 frame before each 0x52, int16 / 32768 x 16 g,
+// g = 9.80665 m/s^2; a 0x52 frame with no 0x51 since the previous one gives
+// no sample and counts as malformed).
+std::unique_ptr<ProtocolDecoder> make_vectornav_decoder(bool accel = false);
+std::unique_ptr<ProtocolDecoder> make_witmotion_decoder(bool accel = false);
 
 // By name with default options: "ascii" (comma, columns 0,1,2),
 // "vectornav", "witmotion"; nullptr for an unknown name.
