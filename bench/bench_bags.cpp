@@ -38,6 +38,8 @@ struct Bytes {
     }
     void put_bytes(const void *p, std::size_t n)
     {
+        if (n == 0)
+            return;
         const auto *q = static_cast<const std::uint8_t *>(p);
         b.insert(b.end(), q, q + n);
     }

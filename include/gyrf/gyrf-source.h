@@ -7,7 +7,9 @@
  *   iio:NAME or iio:N          an IIO device by driver name or index; query
  *                              options: rate=HZ (writes sampling_frequency),
  *                              buffer=N (buffer length), sysfs=DIR and dev=DIR
- *                              (the roots; defaults /sys/bus/iio/devices, /dev)
+ *                              (the roots; defaults /sys/bus/iio/devices, /dev),
+ *                              accel=1 (also its in_accel_* channels, m/s^2,
+ *                              after the gyro's; none: GYRF_E_BAD_DATA)
  *   serial:PATH                a serial port; options: baud=115200 (default),
  *                              proto=witmotion|vectornav|ascii (required),
  *                              for ascii sep=comma|tab|space|semicolon and

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <fcntl.h>
 #include <fstream>
@@ -163,6 +164,64 @@ static void test_three_layouts(void **)
     run_layout(0, {"mpu6050", "be:s16/16>>0", true, true, 0.001064724, 2, true});
     run_layout(1, {"bmi160", "le:s16/16>>0", false, false, 0.000266316, 2, false});
     run_layout(2, {"adis16475", "be:s32/32>>0", false, true, 6.658e-08, 4, true});
+}
+
+// accel=1: in_accel_x/y/z after the gyro, scaled by in_accel_scale (the
+// kernel's m/s^2 per LSB; here an MPU6050 at +-2 g: 9.80665 / 16384).
+static void test_accelerometer_channels(void **)
+{
+    const Layout l{"mpu6050acc", "le:s16/16>>0", false, false, 0.001, 2, false};
+    const std::string fifo = make_device(11, l);
+    const std::string dev = g_root + "/sys/iio:device11", scan = dev + "/buffer0";
+    const double accel_scale = 9.80665 / 16384.0;
+    char sc[64];
+    std::snprintf(sc, sizeof sc, "%.17g", accel_scale);
+    write_file(dev + "/in_accel_scale", sc);
+    for (int i = 0; i < 3; ++i) {
+        const std::string a = std::string(1, "xyz"[i]);
+        write_file(scan + "/in_accel_" + a + "_en", "0");
+        write_file(scan + "/in_accel_" + a + "_index", std::to_string(3 + i));
+        write_file(scan + "/in_accel_" + a + "_type", l.type);
+    }
+    const int count = 12;
+    std::vector<std::uint8_t> bytes(12 * static_cast<std::size_t>(count));
+    for (int k = 0; k < count; ++k)
+        for (int c = 0; c < 6; ++c)
+            put(bytes, 12 * static_cast<std::size_t>(k) + 2 * static_cast<std::size_t>(c),
+                static_cast<std::uint64_t>(raw_value(k, c)), 2, false);
+    std::thread writer([&] {
+        const int fd = open(fifo.c_str(), O_WRONLY);
+        (void)!write(fd, bytes.data(), bytes.size());
+        close(fd);
+    });
+    {
+        IioGyro g({g_root + "/sys", g_root + "/dev"}, l.name, 0.0, 16, true);
+        assert_int_equal(g.axes(), 6);
+        assert_int_equal(g.accel_axis_names().size(), 3);
+        assert_true(read_file(scan + "/in_accel_z_en") == "1");
+        std::vector<double> t, v;
+        for (int tries = 0; tries < 200 && t.size() < static_cast<std::size_t>(count); ++tries)
+            g.read(t, v, 50);
+        assert_int_equal(t.size(), count);
+        for (int k = 0; k < count; ++k)
+            for (int c = 0; c < 6; ++c) {
+                const double want = raw_value(k, c) * (c < 3 ? l.scale : accel_scale);
+                assert_true(std::abs(v[6 * static_cast<std::size_t>(k) + static_cast<std::size_t>(c)] - want) <=
+                            1e-15 * std::abs(want));
+            }
+    }
+    writer.join();
+    assert_true(read_file(scan + "/in_accel_z_en") == "0"); // restored
+    // A device without accelerometer channels refuses accel=1.
+    make_device(12, {"gyroonly", "le:s16/16>>0", false, false, 0.001, 2, false});
+    std::remove((g_root + "/sys/iio:device12/buffer0/in_accel_x_en").c_str());
+    bool threw = false;
+    try {
+        IioGyro g({g_root + "/sys", g_root + "/dev"}, "gyroonly", 0.0, 16, true);
+    } catch (const Error &e) {
+        threw = std::strstr(e.what(), "no accelerometer channels") != nullptr;
+    }
+    assert_true(threw);
 }
 
 static void test_short_read(void **)
@@ -337,6 +396,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_three_layouts),
         cmocka_unit_test(test_short_read),
+        cmocka_unit_test(test_accelerometer_channels),
         cmocka_unit_test(test_busy_device),
         cmocka_unit_test(test_bad_devices),
         cmocka_unit_test(test_hostile_attributes),

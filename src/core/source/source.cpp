@@ -13,13 +13,17 @@ Source::Source(const std::string &text)
 {
     const SourceUri u = parse_source_uri(text);
     if (u.scheme == "iio") {
-        u.check_keys({"rate", "buffer", "sysfs", "dev"});
+        u.check_keys({"rate", "buffer", "sysfs", "dev", "accel"});
         IioRoots roots;
         if (u.query.count("sysfs"))
             roots.sysfs = u.query.at("sysfs");
         if (u.query.count("dev"))
             roots.dev = u.query.at("dev");
-        iio_ = std::make_unique<IioGyro>(roots, u.target, u.positive_option("rate", 0.0), u.unsigned_option("buffer", 256));
+        const unsigned accel = u.unsigned_option("accel", 0);
+        if (accel > 1)
+            fail(ErrorKind::invalid_argument, u.text + ": accel=" + std::to_string(accel) + " (0 or 1)");
+        iio_ = std::make_unique<IioGyro>(roots, u.target, u.positive_option("rate", 0.0), u.unsigned_option("buffer", 256),
+                                         accel == 1);
         axes_ = iio_->axes();
         rate_ = iio_->rate_hz();
         unit_ = "rad/s";
@@ -46,12 +50,13 @@ Source::Source(const std::string &text)
     } else {
         fail(ErrorKind::invalid_argument, "unknown source kind \"" + u.scheme + "\" (iio, serial or bag)");
     }
-    gyro_axes_ = axes_ == 6 ? 3 : axes_;
+    gyro_axes_ = iio_ ? iio_->axis_names().size() : axes_ == 6 ? 3 : axes_;
     static const char *const kLetters[] = {"x", "y", "z"};
     for (std::size_t a = 0; a < gyro_axes_; ++a)
         channel_names_.push_back("gyro_" + (iio_ ? iio_->axis_names().at(a) : std::string(kLetters[a])));
     for (std::size_t a = gyro_axes_; a < axes_; ++a)
-        channel_names_.push_back("accel_" + std::string(kLetters[a - gyro_axes_]));
+        channel_names_.push_back("accel_" + (iio_ ? iio_->accel_axis_names().at(a - gyro_axes_)
+                                                  : std::string(kLetters[a - gyro_axes_])));
 }
 
 // bag:PATH?topic=NAME&field=PATH&pace=fast|realtime: the topic's samples in

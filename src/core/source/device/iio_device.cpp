@@ -152,7 +152,7 @@ std::vector<IioGyroInfo> iio_list_gyros(const IioRoots &roots)
     return out;
 }
 
-IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz, unsigned buffer_length)
+IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz, unsigned buffer_length, bool accel)
 {
     // Resolve the device: an index, an id, or a name.
     std::string id;
@@ -204,10 +204,12 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
         }
         save(buffer_dir_ + "/length");
         write_attr(buffer_dir_ + "/length", std::to_string(buffer_length));
-        const double shared_scale = calibration_attr(dir_ + "/in_anglvel_scale", 1.0);
-        const double shared_offset = calibration_attr(dir_ + "/in_anglvel_offset", 0.0);
-        for (const std::string &a : info_.axes) {
-            const std::string base = scan_dir_ + "/in_anglvel_" + a;
+        // One channel of kind "anglvel" (rad/s) or "accel" (m/s^2): enabled, its
+        // element and its calibration (per-axis attribute, else the shared one).
+        auto add_axis = [&](const std::string &kind, const std::string &a) {
+            const double shared_scale = calibration_attr(dir_ + "/in_" + kind + "_scale", 1.0);
+            const double shared_offset = calibration_attr(dir_ + "/in_" + kind + "_offset", 0.0);
+            const std::string base = scan_dir_ + "/in_" + kind + "_" + a;
             save(base + "_en");
             write_attr(base + "_en", "1");
             std::string type, index;
@@ -216,19 +218,31 @@ IioGyro::IioGyro(const IioRoots &roots, const std::string &which, double rate_hz
             Axis ax;
             ax.element.index = index_attr(base + "_index", index);
             ax.element.type = parse_iio_type(type);
-            ax.scale = calibration_attr(dir_ + "/in_anglvel_" + a + "_scale", shared_scale);
-            ax.offset = calibration_attr(dir_ + "/in_anglvel_" + a + "_offset", shared_offset);
+            ax.scale = calibration_attr(dir_ + "/in_" + kind + "_" + a + "_scale", shared_scale);
+            ax.offset = calibration_attr(dir_ + "/in_" + kind + "_" + a + "_offset", shared_offset);
             // Every raw value the element can hold must convert to a finite
             // rate, and a zero scale would record zeros.
             const double raw_max = std::ldexp(1.0, static_cast<int>(ax.element.type.bits));
             if (ax.scale == 0.0 || !std::isfinite((raw_max + std::abs(ax.offset)) * ax.scale))
             {
                 char why[160];
-                std::snprintf(why, sizeof why, "%s: scale %.6g with offset %.6g: raw values would not convert to finite nonzero rates",
-                              ("in_anglvel_" + a).c_str(), ax.scale, ax.offset);
+                std::snprintf(why, sizeof why, "%s: scale %.6g with offset %.6g: raw values would not convert to finite nonzero values",
+                              ("in_" + kind + "_" + a).c_str(), ax.scale, ax.offset);
                 fail(ErrorKind::bad_data, why);
             }
             axes_.push_back(ax);
+        };
+        for (const std::string &a : info_.axes)
+            add_axis("anglvel", a);
+        if (accel) {
+            for (const char *a : {"x", "y", "z"})
+                if (exists(scan_dir_ + "/in_accel_" + std::string(a) + "_en")) {
+                    add_axis("accel", a);
+                    accel_axes_.push_back(a);
+                }
+            if (accel_axes_.empty())
+                fail(ErrorKind::bad_data, "IIO device " + id + " (" + info_.name + "): accel=1, but it has no "
+                                                                                  "accelerometer channels (in_accel_*)");
         }
         if (exists(scan_dir_ + "/in_timestamp_en")) {
             save(scan_dir_ + "/in_timestamp_en");

@@ -41,13 +41,18 @@ public:
     // sampling_frequency (an error if it is not writable). Errors: Error with
     // kind io (no such device, permission denied, busy: the message says which)
     // or bad_data (no gyro channel, a malformed type).
-    IioGyro(const IioRoots &roots, const std::string &which, double rate_hz = 0.0, unsigned buffer_length = 256);
+    // accel: also the accelerometer channels (in_accel_x/y/z, m/s^2 after
+    // (raw + offset) x scale, the kernel's unit), after the gyro's; a device
+    // without them is Error(bad_data).
+    IioGyro(const IioRoots &roots, const std::string &which, double rate_hz = 0.0, unsigned buffer_length = 256,
+            bool accel = false);
     ~IioGyro();
     IioGyro(const IioGyro &) = delete;
     IioGyro &operator=(const IioGyro &) = delete;
 
     std::size_t axes() const { return axes_.size(); }
-    const std::vector<std::string> &axis_names() const { return info_.axes; } // "x", "y", "z", in the order read
+    const std::vector<std::string> &axis_names() const { return info_.axes; } // gyro "x", "y", "z", in the order read
+    const std::vector<std::string> &accel_axis_names() const { return accel_axes_; } // read after the gyro's
     const std::string &name() const { return info_.name; }
     double rate_hz() const { return rate_; }
 
@@ -68,7 +73,8 @@ private:
     void restore() noexcept;
     IioGyroInfo info_;
     std::string dir_, scan_dir_, buffer_dir_;
-    std::vector<Axis> axes_;
+    std::vector<Axis> axes_; // the gyro's, then the accelerometer's
+    std::vector<std::string> accel_axes_;
     IioElement stamp_;
     bool have_stamp_ = false;
     std::size_t scan_bytes_ = 0;
