@@ -33,15 +33,16 @@ struct Bytes {
     std::vector<std::uint8_t> b;
     template <class T> void put(T v)
     {
-        const auto *p = reinterpret_cast<const std::uint8_t *>(&v);
-        b.insert(b.end(), p, p + sizeof v);
+        put_bytes(&v, sizeof v);
     }
     void put_bytes(const void *p, std::size_t n)
     {
         if (n == 0)
             return;
-        const auto *q = static_cast<const std::uint8_t *>(p);
-        b.insert(b.end(), q, q + n);
+        // resize + memcpy, not insert: GCC 12 at -O3 warns falsely (-Wnonnull) on vector::insert.
+        const std::size_t at = b.size();
+        b.resize(at + n);
+        std::memcpy(b.data() + at, p, n);
     }
     void put_str32(const std::string &s)
     {
