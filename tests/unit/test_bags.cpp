@@ -109,7 +109,7 @@ void check_equal(const Read &got, const std::vector<Row> &want, bool accel, bool
 void test_mcap_layouts(void **)
 {
     const auto want = expected("imu_1000");
-    for (const char *f : {"imu_plain.mcap", "imu_zstd.mcap", "imu_lz4.mcap", "imu_unindexed.mcap"}) {
+    for (const char *f : {"imu_plain.mcap", "imu_zstd.mcap", "imu_lz4.mcap", "imu_unindexed.mcap", "imu_norepeat.mcap"}) {
         const Read got = read_all(f, "");
         check_equal(got, want, true);
         assert_true(got.has_accel);

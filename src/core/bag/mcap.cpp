@@ -412,6 +412,15 @@ const std::vector<TopicInfo> &McapContainer::topics()
 {
     if (topics_ready_)
         return topics_;
+    // Statistics count channels; a summary that does not repeat every channel
+    // record leaves some of them unnamed: then the walk finds them (and counts).
+    bool unnamed = false;
+    for (const auto &[id, n] : counts_)
+        unnamed = unnamed || (n > 0 && channels_.find(id) == channels_.end());
+    if (unnamed) {
+        counts_.clear();
+        have_counts_ = false;
+    }
     if (!have_counts_)
         count_by_scan();
     // One entry per topic name: several channels on one topic add up.
