@@ -135,7 +135,9 @@ try:
     # 4. Python: gyrf.read() bit for bit, with the stamps exact in ns.
     env = dict(os.environ, PYTHONPATH=os.path.join(BUILD, "bindings", "python"),
                LD_LIBRARY_PATH=os.path.join(BUILD, "src"))
-    probe = subprocess.run([sys.executable, "-c", "import gyrf"], env=env, capture_output=True)
+    # gyrf.capi, not gyrf: without the binding built, an empty build folder
+    # named gyrf still imports (as a namespace package).
+    probe = subprocess.run([sys.executable, "-c", "import gyrf.capi"], env=env, capture_output=True)
     if probe.returncode != 0:
         print("ok %d - # SKIP Python binding not built" % (checks + 1))
     else:
