@@ -139,7 +139,8 @@ try:
     # named gyrf still imports (as a namespace package).
     probe = subprocess.run([sys.executable, "-c", "import gyrf.capi"], env=env, capture_output=True)
     if probe.returncode != 0:
-        print("ok %d - # SKIP Python binding not built" % (checks + 1))
+        checks += 1
+        print("ok %d - # SKIP Python binding not built" % checks)
     else:
         code = r"""
 import sys, numpy as np, gyrf
