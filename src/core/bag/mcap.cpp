@@ -393,6 +393,7 @@ TopicInfo McapContainer::topic_of(std::uint16_t channel_id) const
     t.format = ch.encoding == "ros1" ? WireFormat::ros1 : WireFormat::cdr;
     if (const auto s = schemas_.find(ch.schema_id); s != schemas_.end()) {
         t.type = s->second.name;
+        t.schema_encoding = s->second.encoding;
         if (s->second.encoding == "ros2msg" || s->second.encoding == "ros1msg")
             t.definition = s->second.data;
     }
@@ -403,8 +404,6 @@ TopicInfo McapContainer::topic_of(std::uint16_t channel_id) const
         t.last_ns = f->second.second;
     }
     t.message_encoding = ch.encoding;
-    if (const auto s = schemas_.find(ch.schema_id); s != schemas_.end())
-        t.schema_encoding = s->second.encoding;
     return t;
 }
 
