@@ -20,6 +20,7 @@ core_sources = files(
   'core/filter/drift_filters.cpp',
   'core/filter/methods.cpp',
   'core/filter/estimator.cpp',
+  'core/filter/noise_model.cpp',
   'core/source/decode/iio_scan.cpp',
   'core/source/decode/protocols.cpp',
   'core/source/device/iio_device.cpp',

@@ -7,6 +7,7 @@ api_tests = {
   'ar': 'api/test_ar.c',
   'allan': 'api/test_allan.c',
   'estimator': 'api/test_estimator.c',
+  'state-space': 'api/test_state_space.c',
 }
 foreach name, src : api_tests
   exe = executable('test-' + name, src,

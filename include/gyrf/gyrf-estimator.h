@@ -102,6 +102,62 @@ typedef struct gyrf_state {
 GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method method, size_t axes, const double *coef, size_t p,
                                  const double *var_w, const double *var_v, double rate_hz, int force_nonstationary);
 
+/* Create an estimator whose drift is a general linear-Gaussian state model,
+ * per axis:  x_k = F x_{k-1} + w_k, w_k ~ N(0, Q);  y_k = x_k[0] + v_k,
+ * v_k ~ N(0, var_v);  x_0 ~ N(0, P0). The drift is the first state component
+ * (any model whose drift is a linear function of its state can be put in such
+ * a basis; gyrf_model_from_noise does). `axes` 1..16 axes of state dimension n
+ * (1..64): F, Q and P0 hold axes * n * n values, row-major, axis 0 first;
+ * var_v one value per axis, unit of y squared; rate_hz > 0. Arrays are copied.
+ * Q and P0 must be symmetric and positive semi-definite (to 1e-9 relative),
+ * Q[0][0] + var_v > 0; particle methods need var_v > 0. F need not be stable:
+ * a model with an eigenvalue of modulus >= 1 (a random walk) has no prior
+ * horizon, so a time-stamp gap of more than 2^20 periods is refused (see
+ * gyrf_push_sample). Everything else (settings, pushing, estimates) is as for
+ * gyrf_create; gyrf_shape reports n as the order.
+ * Errors: GYRF_E_INVALID_ARG (any argument out of range: the status only, *out
+ * NULL), GYRF_E_NO_MEMORY. Since 0.6. */
+GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gyrf_method method, size_t axes, size_t n,
+                                             const double *F, const double *Q, const double *P0,
+                                             const double *var_v, double rate_hz);
+
+/* The drift model of one axis from its IEEE Std 952 noise terms (see
+ * gyrf_model_from_noise). State x = [drift, Gauss-Markov part]; the drift is a
+ * random walk (from K) plus a first-order Gauss-Markov process standing in for
+ * flicker noise (from B), measured in white noise (from N and Q). Size-versioned
+ * as gyrf_state: set struct_size = sizeof(gyrf_noise_model) first. */
+typedef struct gyrf_noise_model {
+    size_t struct_size;
+    double F[4];      /* 2 x 2, row-major: [[1, phi - 1], [0, phi]] */
+    double Q[4];      /* process noise covariance: [[rw + gm, gm], [gm, gm]] */
+    double P0[4];     /* prior covariance: [[bias_sd^2 + s^2, s^2], [s^2, s^2]] */
+    double var_v;     /* white measurement noise per sample, N^2 rate + 2 Q^2 rate^2 [U^2] */
+    double rw_var;    /* random-walk increment per sample, K^2 / rate [U^2] */
+    double gm_sigma;  /* stationary standard deviation s of the Gauss-Markov part [U] */
+    double gm_tau_s;  /* its correlation time T [s] */
+    double gm_phi;    /* exp(-1 / (rate T)) */
+    double gm_var;    /* its increment variance per sample, s^2 (1 - phi^2) [U^2] */
+} gyrf_noise_model;
+
+/* From Allan terms to a filter model. terms[5]: Q, N, B, K, R in the base units
+ * of gyrf_allan_noise for a rate input in U/s (Q [U], N [U/sqrt(s)], B [U/s],
+ * K [U/s/sqrt(s)]; R is not modelled: remove a ramp before filtering), each
+ * finite and >= 0 (pass 0, or an upper bound, for a term the record does not
+ * resolve). floor_tau_s: the tau of the Allan floor (GYRF_FIT_BIAS_INSTABILITY_TAU);
+ * the Gauss-Markov part has T = floor_tau_s / 1.8926 and s = 0.664 B / 0.6174,
+ * so that its Allan deviation peaks where and as high as the floor (IEEE 952
+ * Annex C: the ADEV of a Gauss-Markov process peaks at 1.8926 T at 0.6174 s;
+ * flicker noise's floor is 0.664 B). NaN or <= 0: no floor, no Gauss-Markov
+ * part (its rows are then zero). bias_sd: prior standard deviation of the bias
+ * at the first sample [U/s], >= 0; NaN for the default sqrt(var_v + s^2)
+ * (after removing the record's mean, the bias is known to about one sample's
+ * noise). rate_hz > 0. Pass out->F, Q, P0, var_v to gyrf_create_state_space
+ * with n = 2. Errors: GYRF_E_INVALID_ARG (terms NULL, a term negative or not
+ * finite, all of Q, N, B, K zero, rate_hz out of range, out NULL or its
+ * struct_size smaller than its first member). Thread-safe. Since 0.6. */
+GYRF_API gyrf_status gyrf_model_from_noise(const double *terms, double floor_tau_s, double bias_sd, double rate_hz,
+                                           gyrf_noise_model *out);
+
 /* Free an estimator. NULL is a no-op. Since 0.1. */
 GYRF_API void gyrf_destroy(gyrf_estimator *g);
 

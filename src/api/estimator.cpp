@@ -7,7 +7,10 @@
 #include "filter/estimator.hpp"
 #include "filter/kalman_ar.hpp"
 #include "filter/methods.hpp"
+#include "filter/noise_model.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -73,6 +76,104 @@ extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method me
         auto g = std::make_unique<gyrf_estimator>();
         g->est = std::make_unique<core::Estimator>(*info, std::move(models), 1.0 / rate_hz);
         *out = g.release();
+    });
+}
+
+namespace {
+// A symmetric positive semi-definite matrix, to rounding: symmetric to 1e-9 of
+// its largest entry, no eigenvalue below -1e-9 of the largest.
+bool symmetric_psd(const Eigen::MatrixXd &S)
+{
+    const double scale = std::max(S.cwiseAbs().maxCoeff(), 1e-300);
+    if ((S - S.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+        return false;
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
+    return ev.minCoeff() >= -1e-9 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
+}
+} // namespace
+
+extern "C" GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gyrf_method method, size_t n_axes,
+                                                        size_t n, const double *F, const double *Q, const double *P0,
+                                                        const double *var_v, double rate_hz)
+{
+    if (out == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *out = nullptr;
+    return guard_stateless([&] {
+        const core::FilterMethodInfo *info = core::find_filter_method(raw_enum(method));
+        if (info == nullptr)
+            invalid("unknown method " + std::to_string(raw_enum(method)));
+        if (n_axes < 1 || n_axes > kMaxAxes)
+            invalid("axes must be 1..16");
+        if (n < 1 || n > 64)
+            invalid("state dimension n must be 1..64");
+        require_nonnull(F, "F");
+        require_nonnull(Q, "Q");
+        require_nonnull(P0, "P0");
+        require_nonnull(var_v, "var_v");
+        if (!std::isfinite(rate_hz) || !(rate_hz > 0.0))
+            invalid("rate_hz must be > 0");
+        using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+        const auto dim = static_cast<Eigen::Index>(n);
+        std::vector<core::DriftModel> models;
+        for (size_t a = 0; a < n_axes; ++a) {
+            const std::string axis = " of axis " + std::to_string(a);
+            core::DriftModel model;
+            model.F = Eigen::Map<const RowMajor>(F + a * n * n, dim, dim);
+            model.Q = Eigen::Map<const RowMajor>(Q + a * n * n, dim, dim);
+            model.P0 = Eigen::Map<const RowMajor>(P0 + a * n * n, dim, dim);
+            if (!model.F.allFinite() || !model.Q.allFinite() || !model.P0.allFinite())
+                invalid("F, Q or P0" + axis + " is not finite");
+            if (!symmetric_psd(model.Q))
+                invalid("Q" + axis + " is not symmetric positive semi-definite");
+            if (!symmetric_psd(model.P0))
+                invalid("P0" + axis + " is not symmetric positive semi-definite");
+            if (!std::isfinite(var_v[a]) || var_v[a] < 0.0)
+                invalid("var_v" + axis + " must be >= 0");
+            if (info->is_particle && !(var_v[a] > 0.0))
+                invalid("particle filters need var_v > 0 (axis " + std::to_string(a) + ")");
+            if (!(model.Q(0, 0) + var_v[a] > 0.0))
+                invalid("Q[0][0] + var_v" + axis + " must be > 0");
+            model.Q = 0.5 * (model.Q + model.Q.transpose());
+            model.P0 = 0.5 * (model.P0 + model.P0.transpose());
+            model.var_v = var_v[a];
+            model.var_w = model.Q(0, 0);
+            model.force_nonstationary = true;
+            models.push_back(std::move(model));
+        }
+        auto g = std::make_unique<gyrf_estimator>();
+        g->est = std::make_unique<core::Estimator>(*info, std::move(models), 1.0 / rate_hz);
+        *out = g.release();
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_model_from_noise(const double *terms, double floor_tau_s, double bias_sd,
+                                                      double rate_hz, gyrf_noise_model *out)
+{
+    if (out == nullptr || out->struct_size < sizeof out->struct_size)
+        return GYRF_E_INVALID_ARG;
+    return guard_stateless([&] {
+        require_nonnull(terms, "terms");
+        const std::array<double, 5> t{terms[0], terms[1], terms[2], terms[3], terms[4]};
+        const core::NoiseModelParts parts = core::noise_model_parts(t, floor_tau_s, bias_sd, rate_hz);
+        const core::DriftModel m = core::drift_model_from_noise(parts);
+        gyrf_noise_model full{};
+        full.struct_size = sizeof full;
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j) {
+                full.F[2 * i + j] = m.F(i, j);
+                full.Q[2 * i + j] = m.Q(i, j);
+                full.P0[2 * i + j] = m.P0(i, j);
+            }
+        full.var_v = parts.var_v;
+        full.rw_var = parts.rw_var;
+        full.gm_sigma = parts.gm_sigma;
+        full.gm_tau_s = parts.gm_tau_s;
+        full.gm_phi = parts.gm_phi;
+        full.gm_var = parts.gm_var;
+        const size_t size = std::min(out->struct_size, sizeof full);
+        std::memcpy(reinterpret_cast<char *>(out) + sizeof full.struct_size,
+                    reinterpret_cast<const char *>(&full) + sizeof full.struct_size, size - sizeof full.struct_size);
     });
 }
 

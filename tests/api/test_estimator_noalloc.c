@@ -58,10 +58,26 @@ static void test_no_allocation_per_sample(void **state)
     }
     const double a[3] = {0.5235, -0.2411, 0.05}, q[3] = {45, 1, 2}, r[3] = {0.3, 1, 0.5};
     const double coef[9] = {a[0], a[1], a[2], 0.9, 0, 0, 0.2, 0.1, 0};
-    for (int m = 0; m <= 4; ++m) {
+    /* The general state-space form too (gyrf_create_state_space): a random
+     * walk plus a Gauss-Markov state per axis, from gyrf_model_from_noise. */
+    const double terms[5] = {1e-4, 0.01, 0.004, 2e-4, 0};
+    gyrf_noise_model nm;
+    nm.struct_size = sizeof nm;
+    assert_int_equal(gyrf_model_from_noise(terms, 30.0, NAN, 100.0, &nm), GYRF_OK);
+    double F[12], Q[12], P0[12], rv[3];
+    for (int a = 0; a < 3; ++a) {
+        memcpy(F + 4 * a, nm.F, sizeof nm.F);
+        memcpy(Q + 4 * a, nm.Q, sizeof nm.Q);
+        memcpy(P0 + 4 * a, nm.P0, sizeof nm.P0);
+        rv[a] = nm.var_v;
+    }
+    for (int m = 0; m <= 9; ++m) {
         gyrf_estimator *g = NULL;
-        assert_int_equal(gyrf_create(&g, (gyrf_method)m, 3, coef, 3, q, r, 100.0, 0), GYRF_OK);
-        if (m >= GYRF_METHOD_PF) {
+        if (m <= 4)
+            assert_int_equal(gyrf_create(&g, (gyrf_method)m, 3, coef, 3, q, r, 100.0, 0), GYRF_OK);
+        else
+            assert_int_equal(gyrf_create_state_space(&g, (gyrf_method)(m - 5), 3, 2, F, Q, P0, rv, 100.0), GYRF_OK);
+        if (m % 5 >= GYRF_METHOD_PF) {
             assert_int_equal(gyrf_set_param(g, GYRF_PARAM_PARTICLES, 500), GYRF_OK);
             assert_int_equal(gyrf_set_param(g, GYRF_PARAM_ESS_THRESHOLD, 1.0), GYRF_OK); /* resample every step */
         }
@@ -84,7 +100,8 @@ static void test_no_allocation_per_sample(void **state)
         }
         gyrf_push_block(g, block, 100, out);
         counting = 0;
-        printf("# %s: %ld allocations in 300 samples\n", gyrf_method_name((gyrf_method)m), allocations);
+        printf("# %s%s: %ld allocations in 300 samples\n", gyrf_method_name((gyrf_method)(m % 5)),
+               m >= 5 ? " (state space)" : "", allocations);
         assert_int_equal(allocations, 0);
         assert_true(s.samples == 200 && s.gap_steps == 3);
         gyrf_destroy(g);

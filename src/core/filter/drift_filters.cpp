@@ -10,8 +10,19 @@
 
 namespace gyrf::core {
 
+Eigen::MatrixXd psd_square_root(const Eigen::MatrixXd &S)
+{
+    Eigen::LLT<Eigen::MatrixXd> llt(S);
+    if (llt.info() == Eigen::Success)
+        return llt.matrixL();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+    return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
 Eigen::MatrixXd prior_covariance(const DriftModel &m)
 {
+    if (m.general())
+        return m.P0;
     const Eigen::Index p = m.a.size();
     if (m.force_nonstationary && !ar_has_stationary_variance(m.a))
         return Eigen::MatrixXd::Identity(p, p) * (1e6 * m.var_w);
@@ -20,9 +31,9 @@ Eigen::MatrixXd prior_covariance(const DriftModel &m)
 
 std::uint64_t prior_horizon(const DriftModel &m)
 {
-    if (!ar_is_stationary(m.a))
+    if (m.general() ? m.F.eigenvalues().cwiseAbs().maxCoeff() >= 1.0 : !ar_is_stationary(m.a))
         return kNoPriorHorizon;
-    Eigen::MatrixXd power = companion_matrix(m.a); // F^(2^j)
+    Eigen::MatrixXd power = m.general() ? m.F : companion_matrix(m.a); // F^(2^j)
     double growth = 1.0;                            // bound on ||F^k|| for every k < 2^j
     for (std::uint64_t h = 1; h <= kMaxPredictionSteps; h *= 2) {
         const double norm = power.norm();
@@ -77,12 +88,13 @@ namespace {
 // ---- exact Kalman filter, companion structure: O(p^2) per step ----
 class Kalman final : public DriftFilter {
 public:
-    explicit Kalman(const DriftModel &m) : m_(m), p_(m.a.size())
+    explicit Kalman(const DriftModel &m) : m_(m), p_(m.dim())
     {
         P0_ = prior_covariance(m);
         x_.resize(p_);
         P_.resize(p_, p_);
         Pp_.resize(p_, p_);
+        FP_.resize(p_, p_);
         aP_.resize(p_);
         K_.resize(p_);
         reset();
@@ -94,6 +106,14 @@ public:
     }
     void predict() override
     {
+        if (m_.general()) {
+            aP_.noalias() = m_.F * x_;
+            x_ = aP_;
+            FP_.noalias() = m_.F * P_; // two products: a triple one would allocate a temporary
+            Pp_.noalias() = FP_ * m_.F.transpose();
+            P_ = Pp_ + m_.Q;
+            return;
+        }
         predict_state(m_.a, x_);
         predict_covariance(m_.a, m_.var_w, P_, Pp_, aP_);
         P_ = Pp_;
@@ -115,7 +135,7 @@ private:
     DriftModel m_;
     Eigen::Index p_;
     Eigen::VectorXd x_, aP_, K_;
-    Eigen::MatrixXd P_, Pp_, P0_;
+    Eigen::MatrixXd P_, Pp_, P0_, FP_;
 };
 
 // ---- unscented Kalman filter, scaled sigma points (Julier 2002; Wan & van der Merwe 2000) ----
@@ -123,7 +143,7 @@ private:
 // machinery costs more than the arithmetic (measured: 2x per sample).
 class Unscented final : public DriftFilter {
 public:
-    Unscented(const DriftModel &m, const UkfSettings &s) : m_(m), n_(static_cast<std::size_t>(m.a.size()))
+    Unscented(const DriftModel &m, const UkfSettings &s) : m_(m), n_(static_cast<std::size_t>(m.dim()))
     {
         const double n = static_cast<double>(n_);
         const double lambda = s.alpha * s.alpha * (n + s.kappa) - n;
@@ -137,6 +157,16 @@ public:
         L_.assign(n_ * n_, 0.0);
         X_.assign(n_ * (2 * n_ + 1), 0.0);
         pxy_.assign(n_, 0.0);
+        tmp_.assign(n_, 0.0);
+        if (m.general()) {
+            Fr_.resize(n_ * n_);
+            Qc_.resize(n_ * n_);
+            for (std::size_t i = 0; i < n_; ++i)
+                for (std::size_t j = 0; j < n_; ++j) {
+                    Fr_[i * n_ + j] = m.F(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+                    Qc_[i + j * n_] = m.Q(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+                }
+        }
         reset();
     }
     void reset() override
@@ -148,7 +178,17 @@ public:
     {
         sigma_points();
         const std::size_t n = n_, cols = 2 * n_ + 1;
-        for (std::size_t k = 0; k < cols; ++k) { // propagate through the (linear) state model
+        for (std::size_t k = 0; k < cols && m_.general(); ++k) { // x -> F x, F row-major in Fr_
+            double *c = &X_[k * n];
+            for (std::size_t i = 0; i < n; ++i) {
+                double z = 0.0;
+                for (std::size_t j = 0; j < n; ++j)
+                    z += Fr_[i * n + j] * c[j];
+                tmp_[i] = z;
+            }
+            std::copy(tmp_.begin(), tmp_.end(), c);
+        }
+        for (std::size_t k = 0; k < cols && !m_.general(); ++k) { // propagate through the (linear) state model
             double *c = &X_[k * n];
             double z = 0.0;
             for (std::size_t i = 0; i < n; ++i)
@@ -175,7 +215,11 @@ public:
                     P_[a + b * n] += da * (c[b] - x_[b]);
             }
         }
-        P_[0] += m_.var_w;
+        if (m_.general())
+            for (std::size_t i = 0; i < n * n; ++i)
+                P_[i] += Qc_[i];
+        else
+            P_[0] += m_.var_w;
     }
     void step(double y) override
     {
@@ -246,7 +290,8 @@ private:
     DriftModel m_;
     std::size_t n_;
     double c_ = 0, wc0_ = 0, wi_ = 0;
-    std::vector<double> x_, P_, P0_, L_, X_, pxy_;
+    std::vector<double> x_, P_, P0_, L_, X_, pxy_, tmp_;
+    std::vector<double> Fr_, Qc_; // general model: F row-major, Q column-major
 };
 
 // ---- particle filters: SIR with the prior proposal (PF), regularized (RPF),
@@ -281,7 +326,7 @@ WeightSums weight_pass(double *logw, double *w, const double *X, std::size_t p, 
 class Particles final : public DriftFilter {
 public:
     Particles(ParticleScheme scheme, const DriftModel &m, const ParticleSettings &s, Rng &rng)
-        : scheme_(scheme), m_(m), s_(s), rng_(rng), p_(m.a.size()), N_(s.particles), llt_(m.a.size())
+        : scheme_(scheme), m_(m), s_(s), rng_(rng), p_(m.dim()), N_(s.particles), llt_(m.dim())
     {
         X_.resize(p_, static_cast<Eigen::Index>(N_));
         Xn_.resize(p_, static_cast<Eigen::Index>(N_));
@@ -296,17 +341,28 @@ public:
         eps_.resize(static_cast<std::size_t>(p_));
         gauss_.resize(static_cast<std::size_t>(p_) + 2);
         const Eigen::MatrixXd P0 = prior_covariance(m);
-        L0_ = P0.llt().matrixL();
+        L0_ = psd_square_root(P0);
         h_ = epanechnikov_bandwidth(static_cast<int>(p_), N_);
-        sq_w_ = std::sqrt(m.var_w);
+        const double q = m.drift_noise_var();
+        sq_w_ = std::sqrt(q);
+        if (m.general()) {
+            // Prior proposal x = F x + G e, G G' = Q; the locally optimal one
+            // draws x = F x + k (y - (F x)[0]) + Gs e, k = Q[:,0] / (Q00 + r),
+            // Gs Gs' = Q - Q[:,0] Q[0,:] / (Q00 + r) (the Kalman update of
+            // N(F x, Q) by y; for the AR form this is the scalar rule of step()).
+            G_ = psd_square_root(m.Q);
+            gain_ = m.Q.col(0) / (q + m.var_v);
+            Gs_ = psd_square_root(m.Q - gain_ * m.Q.row(0));
+            fx_.resize(p_);
+        }
         // No posterior of z_k can be narrower than z_k's given x_{k-1} exactly
         // and y_k: var = q r / (q + r) (law of total variance). A cloud below it
         // has collapsed.
-        floor_sd_ = std::sqrt(m.var_w * m.var_v / (m.var_w + m.var_v));
+        floor_sd_ = q + m.var_v > 0.0 ? std::sqrt(q * m.var_v / (q + m.var_v)) : 0.0;
         // The RPF's posterior is the kernel-smoothed cloud: its variance adds
         // the kernel's, h^2 S / (n + 4) (Epanechnikov on the unit ball).
         kernel_factor_ = scheme.kernel_jitter ? std::sqrt(1.0 + h_ * h_ / (static_cast<double>(p_) + 4.0)) : 1.0;
-        optimal_ = scheme.optimal_proposal || (s.collapse_guard && m.var_v < m.var_w);
+        optimal_ = scheme.optimal_proposal || (s.collapse_guard && m.var_v < q);
         reset();
     }
     void reset() override
@@ -324,7 +380,9 @@ public:
     }
     void predict() override
     {
-        for (std::size_t j = 0; j < N_; ++j) {
+        for (std::size_t j = 0; j < N_ && m_.general(); ++j)
+            draw_general(X_.col(static_cast<Eigen::Index>(j)).data(), false, 0.0);
+        for (std::size_t j = 0; j < N_ && !m_.general(); ++j) {
             double *x = X_.col(static_cast<Eigen::Index>(j)).data();
             const double z = dot(x) + sq_w_ * rng_.normal();
             shift_in(x, z);
@@ -334,9 +392,21 @@ public:
     }
     void step(double y) override
     {
-        const double r = m_.var_v, q = m_.var_w;
+        const double r = m_.var_v, q = m_.drift_noise_var();
         double mx = -std::numeric_limits<double>::infinity();
-        if (optimal_) {
+        if (m_.general()) {
+            if (optimal_ && !scheme_.optimal_proposal)
+                ++guarded_;
+            const double inv2 = 0.5 / (optimal_ ? q + r : r);
+            for (std::size_t j = 0; j < N_; ++j) {
+                double *x = X_.col(static_cast<Eigen::Index>(j)).data();
+                // Optimal: weight by p(y | x_{k-1}) = N(y; (F x)[0], Q00 + r), then draw; prior: draw, then
+                // weight by p(y | x_k) = N(y; x_k[0], r).
+                const double e = optimal_ ? draw_general(x, true, y) : (draw_general(x, false, 0.0), y - x[0]);
+                logw_[j] -= e * e * inv2;
+                mx = std::max(mx, logw_[j]);
+            }
+        } else if (optimal_) {
             if (!scheme_.optimal_proposal)
                 ++guarded_;
             // Locally optimal proposal p(x_k | x_{k-1}, y_k): z ~ N((mu r + y q)/(q + r), q r/(q + r)),
@@ -379,6 +449,23 @@ private:
     {
         if (sd_ * kernel_factor_ < 0.5 * floor_sd_)
             ++collapsed_;
+    }
+    // General model: x <- F x + G e (e standard normal, G G' = Q), or with the
+    // optimal proposal x <- F x + k (y - (F x)[0]) + Gs e. Returns the
+    // innovation y - (F x)[0].
+    double draw_general(double *x, bool optimal, double y)
+    {
+        Eigen::Map<Eigen::VectorXd> xv(x, p_);
+        fx_.noalias() = m_.F * xv;
+        const double innovation = y - fx_[0];
+        if (optimal)
+            fx_ += gain_ * innovation;
+        const Eigen::MatrixXd &G = optimal ? Gs_ : G_;
+        for (Eigen::Index i = 0; i < p_; ++i)
+            eps_[static_cast<std::size_t>(i)] = rng_.normal();
+        xv = fx_;
+        xv.noalias() += G * Eigen::Map<const Eigen::VectorXd>(eps_.data(), p_);
+        return innovation;
     }
     double dot(const double *x) const
     {
@@ -528,7 +615,8 @@ private:
     Eigen::Index p_;
     std::size_t N_;
     Eigen::MatrixXd X_, Xn_, S_, D_, L0_;
-    Eigen::VectorXd mean_x_, dv_;
+    Eigen::MatrixXd G_, Gs_; // general model: square roots of Q and of the optimal proposal's covariance
+    Eigen::VectorXd mean_x_, dv_, gain_, fx_;
     std::vector<double> logw_, w_, scratch_, eps_, gauss_;
     std::vector<std::size_t> anc_;
     Eigen::LLT<Eigen::MatrixXd> llt_;

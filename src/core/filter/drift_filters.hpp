@@ -15,11 +15,28 @@
 
 namespace gyrf::core {
 
+// The drift of one axis. The AR form (the default): z_k = a_1 z_{k-1} + ...
+// + a_p z_{k-p} + w_k in companion form, w_k ~ N(0, var_w). The general
+// linear-Gaussian form (F not empty): x_k = F x_{k-1} + w_k, w_k ~ N(0, Q),
+// x_0 ~ N(0, P0), the drift is x_k[0] (any model whose drift is a linear
+// function of its state can be put in this basis); a and var_w are unused.
+// Both: y_k = drift_k + v_k, v_k ~ N(0, var_v).
 struct DriftModel {
     Eigen::VectorXd a; // a_1..a_p
     double var_w = 1.0, var_v = 1.0;
     bool force_nonstationary = false;
+    Eigen::MatrixXd F, Q, P0; // general form (n x n each)
+
+    bool general() const { return F.size() != 0; }
+    Eigen::Index dim() const { return general() ? F.rows() : a.size(); }
+    // Variance of the process noise on the drift component (var_w, or Q[0][0]).
+    double drift_noise_var() const { return general() ? Q(0, 0) : var_w; }
 };
+
+// A square root G of a symmetric positive semi-definite matrix, G G^T = S
+// (Cholesky when S is definite, else from its eigen decomposition with the
+// negative rounding-level eigenvalues clipped to 0).
+Eigen::MatrixXd psd_square_root(const Eigen::MatrixXd &S);
 
 struct ParticleSettings {
     std::size_t particles = 200;
@@ -70,7 +87,7 @@ protected:
 };
 
 // Stationary prior covariance (Toeplitz of the autocovariances), or 1e6 var_w I
-// for a forced non-stationary model.
+// for a forced non-stationary model; P0 for a general model.
 Eigen::MatrixXd prior_covariance(const DriftModel &m);
 
 // Prediction-only steps after which the prediction of the model has forgotten
@@ -79,7 +96,9 @@ Eigen::MatrixXd prior_covariance(const DriftModel &m);
 // companion matrix; the product bounds the transient growth of a non-normal
 // F). The k-step prediction is N(F^k m, Sigma + F^k (P - Sigma) F^k'), so past
 // h it equals the stationary prior N(0, Sigma) to 1e-9 of the state's scale.
-// kNoPriorHorizon for a non-stationary model or when h would exceed
+// For a general model F itself (its prediction mean is F^k m, its covariance
+// converges as F^k P F^k'). kNoPriorHorizon for a non-stationary model
+// (spectral radius of F >= 1) or when h would exceed
 // kMaxPredictionSteps.
 constexpr std::uint64_t kMaxPredictionSteps = std::uint64_t(1) << 20;
 constexpr std::uint64_t kNoPriorHorizon = ~std::uint64_t(0);

@@ -46,7 +46,7 @@ public:
 
     const FilterMethodInfo &method() const { return *method_; }
     std::size_t axes() const { return axes_.size(); }
-    std::size_t order() const { return models_.empty() ? 0 : static_cast<std::size_t>(models_.front().a.size()); }
+    std::size_t order() const { return models_.empty() ? 0 : static_cast<std::size_t>(models_.front().dim()); }
     const ParticleSettings &particles() const { return particles_; }
     const UkfSettings &ukf() const { return ukf_; }
     std::uint64_t seed() const { return seed_; }
