@@ -41,3 +41,6 @@ if any_bag
     args: [files('test-bags.py'), gyrf_exe, meson.project_source_root(), meson.project_build_root()],
     protocol: 'tap', suite: 'cli', timeout: 300)
 endif
+test('cli-imu', python3,
+  args: [files('test-imu.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
+  protocol: 'tap', suite: 'cli', timeout: 600)

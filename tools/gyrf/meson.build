@@ -14,7 +14,7 @@ tool_args += ['-DGYRF_DATA_INSTALL_DIR="@0@"'.format(get_option('prefix') / get_
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found()
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp',
+    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp', 'imu.cpp', 'imu_sim.cpp',
     cpp_args: tool_args,
     dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, plplot_dep, dependency('threads')],
     install: true)

@@ -276,6 +276,16 @@ void write_allan_plot(const std::string &file, const AllanPlot &p)
             line(log10_of(c.tau), log10_of(c.model), colour, 6, 2.5);
             entries.push_back({c.label + " fitted model", colour, 6});
         }
+        std::vector<double> st, sd; // the closed-loop simulation where it has a value
+        for (std::size_t i = 0; i < c.simulated.size() && i < c.tau.size(); ++i)
+            if (c.simulated[i] > 0.0) {
+                st.push_back(c.tau[i]);
+                sd.push_back(c.simulated[i]);
+            }
+        if (st.size() >= 2) {
+            line(log10_of(st), log10_of(sd), strong(ci), 3, 1.5);
+            entries.push_back({c.label + " simulated", strong(ci), 3});
+        }
         if (!values.empty()) {
             plcol0(strong(ci));
             plschr(0.0, 0.7);

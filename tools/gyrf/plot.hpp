@@ -15,6 +15,7 @@ struct AllanCurve {
     std::string label;                        // axis name
     std::vector<double> tau, dev, lo, hi;     // s, unit/s
     std::vector<double> model;                // the fitted noise model at each tau (empty: none)
+    std::vector<double> simulated;            // a record simulated from the fitted terms (gyrf imu; empty: none)
     std::array<double, 5> terms{};            // Q, N, B, K, R in base units (0 = absent)
     std::array<std::string, 5> term_labels{}; // e.g. "N = 0.0812 deg/sqrt(h)"
     double floor_tau = 0.0, floor_dev = 0.0;  // the datasheet floor (0: none)
