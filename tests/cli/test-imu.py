@@ -46,6 +46,7 @@ def check(ok, what):
     count += 1
     if not ok:
         failed += 1
+    what = " | ".join(str(what).splitlines())  # one TAP line
     print(("ok" if ok else "not ok") + f" {count} - {what}")
 
 
@@ -151,6 +152,55 @@ with tempfile.TemporaryDirectory() as tmp:
     kb = yaml.safe_load(open(f"{out4}/imu.yaml")) if r.returncode == 0 else {}
     check(r.returncode == 0 and set(kb) == KALIBR_KEYS and kb["rostopic"].startswith("/"),
           f"MCAP bag: Kalibr file with the bag's topic {kb.get('rostopic')} ({r.stderr.strip()[:200]})")
+
+    # gyrf filter --model-from allan: every estimator runs on the random walk +
+    # Gauss-Markov model of the Allan terms; the KF equals an exact Kalman
+    # filter of that model written here (state [bias_rw, gm], H = [1, 1]).
+    short = f"{tmp}/short.csv"
+    np.savetxt(short, data[:20000, :2], fmt="%.10g", delimiter=",", header="t,gx", comments="")
+    results = {}
+    for method in ("kf", "ukf", "pf", "rpf", "opf"):
+        r = subprocess.run([GYRF, "filter", short, "--time-column", "t", "--column", "gx", "--units", "rad/s",
+                            "--model-from", "allan", "--method", method, "--json", "--quiet"],
+                           capture_output=True, text=True)
+        ok = r.returncode == 0
+        results[method] = json.loads(r.stdout)["axes"][0] if ok else None
+        check(ok and results[method]["model"]["from"] == "allan", f"filter --model-from allan --method {method} runs")
+    kf = results["kf"]
+    if kf:
+        mdl = kf["model"]
+        y = np.array(kf["measurement"]) - kf["mean_removed"]
+        phi = math.exp(-1 / (RATE * mdl["gm_tau_s"])) if mdl["gm_tau_s"] > 0 else 0.0
+        s2 = mdl["gm_sigma"] ** 2
+        q_gm = s2 * (1 - phi * phi)
+        x = np.zeros(2)
+        P = np.diag([mdl["var_v"] + s2, s2])  # the documented default prior: bias sd^2 = var_v + s^2
+        F = np.diag([1.0, phi])
+        Q = np.diag([mdl["rw_var"], q_gm])
+        H = np.array([1.0, 1.0])
+        z = np.empty(len(y))
+        for i, yk in enumerate(y):
+            x = F @ x
+            P = F @ P @ F.T + Q
+            S = H @ P @ H + mdl["var_v"]
+            K = P @ H / S
+            x = x + K * (yk - H @ x)
+            P = P - np.outer(K, H @ P)
+            z[i] = H @ x
+        est = np.array(kf["estimate"]) - kf["mean_removed"]
+        err = np.max(np.abs(est - z)) / np.std(y)
+        check(err < 1e-9, f"filter --model-from allan --method kf equals an exact 2-state KF ({err:.2g} of the sd)")
+        check(abs(mdl["var_v"] / (axes["gx"]["noise_density"]["value"] ** 2 * RATE) - 1) < 0.05,
+              f"the model's white noise is N^2 rate: {mdl['var_v']:.4g}")
+        for method in ("ukf", "pf", "rpf", "opf"):
+            if results[method]:
+                d = np.array(results[method]["estimate"]) - np.array(kf["estimate"])
+                sd = np.median(kf["std"])
+                check(np.sqrt(np.mean(d[1000:] ** 2)) < 0.5 * sd,
+                      f"{method} follows the KF on the Allan model (rms {np.sqrt(np.mean(d[1000:] ** 2)) / sd:.3f} posterior sd)")
+    r = subprocess.run([GYRF, "filter", short, "--column", "gx", "--rate", "100", "--model-from", "allan", "--ar", "0.5",
+                        "--q", "1", "--r", "1"], capture_output=True, text=True)
+    check(r.returncode == 2 and "exclude" in r.stderr, "--model-from allan with --ar refused")
 
     # Bad input: a clear message, exit 2, nothing written.
     r = run(path, "--time-column", "t", "--column", "gx", "--out", out)

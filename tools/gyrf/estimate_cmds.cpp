@@ -21,6 +21,8 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
+#include <array>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -74,6 +76,7 @@ int run_simulate(const SimulateOptions &o)
 struct FilterOptions {
     InputOptions in;
     std::string method = "rpf", ar, resampler = "systematic", detrend = "mean", plot;
+    std::string model_from = "ar"; // ar: AR(p) by ML (or --ar); allan: gyrf_model_from_noise on the Allan terms
     double q = 0.0, r = -1.0, ess = 0.5;
     std::size_t particles = 200;
     std::size_t identify_samples = kIdentifySamples;
@@ -140,9 +143,55 @@ Model identify_filter_model(const std::string &file, const std::vector<double> &
 
 namespace {
 
+// The random-walk + Gauss-Markov model of one axis from its Allan analysis
+// (OADEV, octave taus, the weighted IEEE 952 fit): N and Q as fitted, B with
+// the tau of the floor when the curve has one, K as fitted when resolved, else
+// its upper bound (a filter told the bias never wanders would lock onto its
+// first estimate).
+struct AllanModel {
+    gyrf_noise_model model{};
+    std::array<double, 5> terms{};
+    double floor_tau = NAN;
+    bool k_resolved = false;
+};
+
+AllanModel allan_filter_model(const std::string &file, const Series &series, const std::vector<double> &y, double rate)
+{
+    AllanHandle a;
+    a.set(GYRF_ALLAN_PARAM_STAT, GYRF_ALLAN_OADEV);
+    a.set(GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_OCTAVE);
+    const gyrf_status st = gyrf_allan_compute(a.h, y.data(), y.size(), rate);
+    if (st != GYRF_OK)
+        throw CommandError{exit_status_of(st), file + ": " + series.column + ": Allan analysis for --model-from allan: " +
+                                                   status_message(st, gyrf_allan_last_error(a.h))};
+    AllanModel m;
+    for (int k = 0; k < 4; ++k) {
+        double v = 0.0, sd = 0.0, upper = NAN;
+        int resolved = 0;
+        if (gyrf_allan_noise(a.h, GYRF_NOISE_FIT, static_cast<gyrf_noise_term>(k), &v, &sd) != GYRF_OK)
+            v = 0.0;
+        gyrf_allan_noise_bound(a.h, static_cast<gyrf_noise_term>(k), &resolved, &upper);
+        if (k == GYRF_NOISE_K) {
+            m.k_resolved = resolved != 0;
+            if (!resolved && std::isfinite(upper))
+                v = upper;
+        }
+        m.terms[static_cast<std::size_t>(k)] = std::isfinite(v) && v > 0.0 ? v : 0.0;
+    }
+    if (a.fit(GYRF_FIT_BIAS_INSTABILITY_RESOLVED) == 1.0)
+        m.floor_tau = a.fit(GYRF_FIT_BIAS_INSTABILITY_TAU);
+    m.model.struct_size = sizeof m.model;
+    const gyrf_status ms = gyrf_model_from_noise(m.terms.data(), m.floor_tau, NAN, rate, &m.model);
+    if (ms != GYRF_OK)
+        throw CommandError{exit_status_of(ms), file + ": " + series.column +
+                                                   ": no filter model from the Allan terms: " + gyrf_strerror(ms)};
+    return m;
+}
+
 struct FilteredAxis {
     std::string column;
     Model model;
+    std::optional<AllanModel> allan;
     double mean = 0.0;
     std::vector<double> t, y, estimate, sd;
     std::uint64_t collapsed = 0, guarded = 0;
@@ -157,6 +206,8 @@ int run_filter(const FilterOptions &o)
     const double rate = resolve_rate(o.in.rate, rec);
     report_gaps(rec, false);
     const gyrf_method method = method_of(o.method);
+    if (o.model_from == "allan" && !o.ar.empty())
+        throw CommandError{2, "--model-from allan and --ar exclude each other (the model comes from the Allan terms)"};
     if (!o.ar.empty() && (!(o.q > 0.0) || !(o.r >= 0.0)))
         throw CommandError{2, "--ar needs --q > 0 and --r >= 0"};
     const std::size_t n = rec.axes.front().values.size();
@@ -175,7 +226,19 @@ int run_filter(const FilterOptions &o)
             for (double &v : y)
                 v -= fa.mean;
         }
-        if (!o.ar.empty()) {
+        if (o.model_from == "allan") {
+            fa.allan = allan_filter_model(o.in.file, series, y, rate);
+            if (!o.quiet) {
+                const gyrf_noise_model &nm = fa.allan->model;
+                std::cerr << "gyrf: " << series.column << ": model from the Allan terms: white var(v) = " << nm.var_v
+                          << ", random walk var = " << nm.rw_var << " per sample"
+                          << (fa.allan->k_resolved ? "" : " (K unresolved: its upper bound)") << ", Gauss-Markov ";
+                if (nm.gm_sigma > 0.0)
+                    std::cerr << "sd " << nm.gm_sigma << " with T = " << nm.gm_tau_s << " s\n";
+                else
+                    std::cerr << "none (no Allan floor in this record)\n";
+            }
+        } else if (!o.ar.empty()) {
             fa.model = Model{parse_list(o.ar, "--ar"), o.q, o.r};
         } else {
             fa.model = identify_filter_model(o.in.file, y, rate, is_particle(method), o.quiet, o.identify_samples);
@@ -183,7 +246,11 @@ int run_filter(const FilterOptions &o)
                 std::cerr << "gyrf: " << series.column << ": model by ML: AR(" << fa.model.a.size()
                           << ") var(w) = " << fa.model.q << ", var(v) = " << fa.model.r << "\n";
         }
-        Estimator est(method, fa.model, rate, o.particles, o.seed, family_value(gyrf_resampler_from_name, o.resampler), o.ess, !o.no_guard);
+        const int resampler = family_value(gyrf_resampler_from_name, o.resampler);
+        std::unique_ptr<Estimator> est_owner =
+            fa.allan ? std::make_unique<Estimator>(method, fa.allan->model, rate, o.particles, o.seed, resampler, o.ess, !o.no_guard)
+                     : std::make_unique<Estimator>(method, fa.model, rate, o.particles, o.seed, resampler, o.ess, !o.no_guard);
+        Estimator &est = *est_owner;
         gyrf_state s;
         s.struct_size = sizeof s;
         fa.t.resize(n);
@@ -223,7 +290,16 @@ int run_filter(const FilterOptions &o)
         nlohmann::json axes = nlohmann::json::array();
         for (const auto &fa : out)
             axes.push_back({{"column", fa.column},
-                            {"model", {{"ar", fa.model.a}, {"q", fa.model.q}, {"r", fa.model.r}}},
+                            {"model", fa.allan ? nlohmann::json{{"from", "allan"},
+                                                                {"terms", {{"Q", fa.allan->terms[0]}, {"N", fa.allan->terms[1]},
+                                                                           {"B", fa.allan->terms[2]}, {"K", fa.allan->terms[3]}}},
+                                                                {"k_resolved", fa.allan->k_resolved},
+                                                                {"floor_tau", std::isfinite(fa.allan->floor_tau) ? nlohmann::json(fa.allan->floor_tau) : nlohmann::json(nullptr)},
+                                                                {"var_v", fa.allan->model.var_v},
+                                                                {"rw_var", fa.allan->model.rw_var},
+                                                                {"gm_sigma", fa.allan->model.gm_sigma},
+                                                                {"gm_tau_s", fa.allan->model.gm_tau_s}}
+                                               : nlohmann::json{{"from", "ar"}, {"ar", fa.model.a}, {"q", fa.model.q}, {"r", fa.model.r}}},
                             {"mean_removed", fa.mean},
                             {"t", fa.t},
                             {"measurement", fa.y},
@@ -380,6 +456,10 @@ void add_estimator_commands(CLI::App &app, int *exit_status)
         CLI::App *cmd = app.add_subcommand("filter", "Estimate the drift of a recording (CSV t,measurement,estimate,std)");
         add_input_options(cmd, o->in, "gaps filled by prediction steps", "for the plot");
         add_choice_option(cmd, "--method", o->method, gyrf_method_name);
+        cmd->add_option("--model-from", o->model_from,
+                        "ar (default: AR(p) by exact ML, or --ar) or allan (random walk from K + Gauss-Markov from the "
+                        "Allan floor, white noise from N: gyrf_model_from_noise)")
+            ->check(CLI::IsMember({"ar", "allan"}));
         cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified from FILE by ML)");
         cmd->add_option("--q", o->q, "var(w) with --ar");
         cmd->add_option("--r", o->r, "var(v) with --ar");

@@ -125,6 +125,20 @@ struct Estimator {
         const gyrf_status st = gyrf_create(&g, method, 1, m.a.data(), m.a.size(), &m.q, &m.r, rate, 0);
         if (st != GYRF_OK)
             throw CommandError{exit_status_of(st), std::string("cannot create the estimator: ") + gyrf_strerror(st)};
+        settings(method, particles, seed, resampler, ess, collapse_guard);
+    }
+    // The random-walk + Gauss-Markov model of gyrf_model_from_noise (filter --model-from allan).
+    Estimator(gyrf_method method, const gyrf_noise_model &m, double rate, std::size_t particles, std::uint64_t seed,
+              int resampler, double ess, bool collapse_guard = true)
+    {
+        const gyrf_status st = gyrf_create_state_space(&g, method, 1, 2, m.F, m.Q, m.P0, &m.var_v, rate);
+        if (st != GYRF_OK)
+            throw CommandError{exit_status_of(st), std::string("cannot create the estimator: ") + gyrf_strerror(st)};
+        settings(method, particles, seed, resampler, ess, collapse_guard);
+    }
+    void settings(gyrf_method method, std::size_t particles, std::uint64_t seed, int resampler, double ess,
+                  bool collapse_guard)
+    {
         // A setting refused: the handle goes with the exception (the
         // destructor does not run for a constructor that throws).
         try {
