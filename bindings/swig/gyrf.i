@@ -231,6 +231,11 @@ static size_t gyrf_swig_axes(const gyrf_estimator *g)
 %ignore gyrf_last_error;
 %ignore gyrf_shape;
 %ignore gyrf_state::struct_size;
+/* The state-space estimator and the model from Allan terms (0.6) take raw
+ * matrices: C and C++ only for now (Python: gyrf.imu_params for the terms). */
+%ignore gyrf_create_state_space;
+%ignore gyrf_model_from_noise;
+%ignore gyrf_noise_model;
 %ignore gyrf_method_from_name; /* names are the Python layer's business */
 %ignore gyrf_resampler_from_name;
 

@@ -242,5 +242,38 @@ raises("Filter: a bad noise_var is named", ValueError,
 raises("Filter: a non-stationary model is named as coef", ValueError,
        lambda: gyrf.Filter(coef=[1.5], noise_var=1.0, measurement_var=0.0, rate=100.0, method="kf"), "coef: not a finite, stationary")
 
+# imu_params: a six-axis record from Kalibr's continuous model (white density N
+# discretised as N / sqrt(dt), random-walk density K as steps K sqrt(dt)), the
+# values back within 3 sigma and the densities within 5 %; the files' keys.
+rng6 = np.random.default_rng(7)
+n6, dt6 = 400_000, 0.01
+gN, gK, aN, aK = [1e-3, 1.4e-3, 0.9e-3], [6e-5, 5e-5, 8e-5], [2e-3, 2.5e-3, 1.5e-3], [2e-4, 1.5e-4, 3e-4]
+g6 = np.column_stack([n / np.sqrt(dt6) * rng6.standard_normal(n6) + np.cumsum(k * np.sqrt(dt6) * rng6.standard_normal(n6))
+                      for n, k in zip(gN, gK)])
+a6 = np.column_stack([n / np.sqrt(dt6) * rng6.standard_normal(n6) + np.cumsum(k * np.sqrt(dt6) * rng6.standard_normal(n6))
+                      for n, k in zip(aN, aK)])
+p6 = gyrf.imu_params(np.arange(n6) * dt6, g6, a6)
+ok6 = abs(p6.rate - 100.0) < 1e-9
+for ax, truth_n, truth_k in zip(p6.gyro + p6.accel, gN + aN, gK + aK):
+    ok6 = ok6 and abs(ax.noise_density / truth_n - 1) < 0.05 and abs(ax.noise_density - truth_n) < 3 * ax.noise_density_sigma
+    ok6 = ok6 and (not ax.random_walk_resolved or abs(ax.random_walk - truth_k) < 3 * ax.random_walk_sigma)
+check("imu_params: every axis's N within 5 % and 3 sigma, K within 3 sigma", ok6,
+      [(a.name, a.noise_density, a.random_walk, a.random_walk_sigma) for a in p6.gyro + p6.accel])
+check("imu_params: the worst axis in the single fields", abs(p6.gyroscope_noise_density - p6.gyro[1].noise_density) < 1e-15
+      and abs(p6.accelerometer_noise_density - p6.accel[1].noise_density) < 1e-15)
+try:
+    import yaml
+    k6 = yaml.safe_load(p6.to_kalibr())
+    check("imu_params.to_kalibr(): Kalibr's keys exactly", set(k6) == {"accelerometer_noise_density", "accelerometer_random_walk",
+          "gyroscope_noise_density", "gyroscope_random_walk", "rostopic", "update_rate"}, sorted(k6))
+    v6 = yaml.safe_load(p6.to_vins().split("\n", 1)[1])
+    check("imu_params.to_vins(): density x sqrt(rate)", abs(v6["gyr_n"] / (p6.gyroscope_noise_density * 10) - 1) < 1e-6, v6)
+except ImportError:
+    pass
+check("imu_params.to_openvins() / to_matlab()", p6.to_openvins().startswith("%YAML:1.0\n")
+      and "gyroparams('NoiseDensity', [" in p6.to_matlab())
+raises("imu_params: neither t nor rate", ValueError, lambda: gyrf.imu_params(None, g6), "give t")
+raises("imu_params: inflate < 1", ValueError, lambda: gyrf.imu_params(None, g6, rate=100, inflate=0.5), "inflate")
+
 print(f"1..{len(results)}")
 sys.exit(0 if all(results) else 1)

@@ -25,8 +25,8 @@ from . import capi
 from ._capi import DataError, Error  # created by the C module at import
 
 __version__ = capi.gyrf_version_string()
-__all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "read", "BagRecording", "Error", "DataError", "capi",
-           "__version__"]
+__all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "read", "BagRecording", "imu_params", "ImuParams",
+           "AxisParams", "Error", "DataError", "capi", "__version__"]
 
 _AR_METHODS = {"yw": capi.GYRF_AR_YULE_WALKER, "burg": capi.GYRF_AR_BURG,
                "ls": capi.GYRF_AR_LEAST_SQUARES, "ml": capi.GYRF_AR_MAX_LIKELIHOOD}
@@ -437,3 +437,6 @@ def read(path, topic=None, field=None) -> BagRecording:
         options.append("field=" + field)
     uri = "bag:" + path + ("?" + "&".join(options) if options else "")
     return BagRecording(*capi.read_source(uri))
+
+
+from .imu import AxisParams, ImuParams, imu_params  # noqa: E402 (uses allan above)
