@@ -196,7 +196,43 @@ how many the collapse guard drew from the locally optimal proposal (while var(v)
 var(w)); *--no-collapse-guard* runs the textbook SIR proposal instead. The JSON
 carries both counters per axis.
 
+*--model-from allan* runs the estimator on the model of the Allan terms instead
+(gyrf_model_from_noise: white measurement noise from N, the bias a random walk
+from K, its upper bound when the record does not resolve K, plus a first-order
+Gauss-Markov state for the flicker part from B with its time constant from the
+tau of the Allan floor); *--model-from ar* (default) is the AR model above. The
+JSON's *model* says which (*from*: *ar* or *allan*) with its parameters.
+
 Example: *gyrf filter data.csv --column gx --method rpf --particles 500 --plot f.svg*
+
+## imu
+
+The noise parameters an estimator asks for, from a static recording of all six
+axes (a bag: gyro and accelerometer of its IMU topic; a text file: *--column*
+gyro axes in *--units deg/s|rad/s*, *--accel-column* accelerometer axes in
+m/s^2 after *--accel-scale*), or of the gyro axes alone. Per axis: the
+overlapping Allan deviation at octave taus, the weighted IEEE 952 fit, the noise
+density N and random walk K in SI with their 68 % intervals (a term the record
+does not resolve: its upper bound, said so), the bias instability (Allan floor /
+0.664; reported, never written into a random-walk field), a verdict on the
+record (long enough, or how many hours would bring K's interval under +-20 %),
+and a closed-loop check: a record simulated from the fitted terms at the data's
+rate and length, its deviation compared with the measured one (median relative
+difference and worst ratio; a poor agreement is a warning, exit status 0).
+Files in *--out* _DIR_ (default .), *--format kalibr* (imu.yaml), *openvins*
+(kalibr_imu_chain.yaml), *vins* (vins_imu.yaml: per-sample values), *matlab*
+(imu_params.m: gyroparams, accelparams, imuSensor), *json* (imu_params.json) or
+*all* (default). Single-valued fields take the worst axis or the mean
+(*--choose worst|mean*, default worst); *--inflate* _X_ multiplies every written
+value, both recorded as comments in each file. With time stamps and *--rate* _HZ_
+(the sensor's output rate), a record whose stamps show a lower rate is warned
+about as decimated, with the factor its noise densities are inflated by; gaps
+and stamps that went back are warned about too. *--plot* draws each axis's
+curve with its band, the fitted model and the simulated curve. *--json* prints
+the summary on stdout; *--seed* _S_ seeds the simulation; *--quiet*.
+Conventions, sources and worked examples: docs/imu-params.md.
+
+Example: *gyrf imu run1.mcap --out calib/ --plot calib/allan.png*
 
 ## simulate
 
@@ -297,4 +333,4 @@ _<prefix>_/share/gyrf/mpu6050-imucal-7min.csv.gz
 # SEE ALSO
 
 libgyrf's guides in _<prefix>_/share/doc/libgyrf: method.md, identify.md,
-allan.md, estimators.md, cli.md, paper.md, bindings.md.
+allan.md, estimators.md, cli.md, paper.md, bindings.md, imu-params.md.
