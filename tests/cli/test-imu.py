@@ -145,6 +145,27 @@ with tempfile.TemporaryDirectory() as tmp:
     ratio = jd["axes"][0]["noise_density"]["value"] / GYRO_N[0]
     check(1.9 < ratio < 2.1 and abs(jd["rate_hz"] - 25) < 1e-6, f"decimated: density {ratio:.3f}x the truth at 25 Hz (sqrt 4 = 2)")
 
+    # Gaps in the stamps: warned, in the files too.
+    gap = f"{tmp}/gap.csv"
+    np.savetxt(gap, np.delete(data[:200000], np.s_[50000:50300], axis=0), fmt="%.10g", delimiter=",",
+               header="t,gx,gy,gz,ax,ay,az", comments="")
+    out5 = f"{tmp}/gap"
+    os.mkdir(out5)
+    r = run(gap, *COLUMNS, "--out", out5, "--format", "kalibr")
+    check(r.returncode == 0 and "gap" in r.stderr and "300 sample(s) missing" in open(f"{out5}/imu.yaml").read(),
+          "a gap of 300 samples: warned and written into the file")
+
+    # The plot: the measured curves, the fitted model and the closed-loop simulation.
+    if subprocess.run([GYRF, "--version"], capture_output=True, text=True).returncode == 0:
+        r = run(gap, *COLUMNS, "--out", out5, "--format", "json", "--plot", f"{out5}/allan.svg")
+        if r.returncode == 0:
+            jg = json.load(open(f"{out5}/imu_params.json"))
+            sim = [v for v in jg["axes"][0]["allan"]["simulated_dev"] if v is not None]
+            check(os.path.getsize(f"{out5}/allan.svg") > 10000 and len(sim) >= 10,
+                  f"--plot written; the simulated curve it overlays is in the JSON ({len(sim)} taus)")
+        else:
+            check("PLplot" in r.stderr or "plot" in r.stderr, f"--plot without PLplot: said so ({r.stderr.strip()[:100]})")
+
     # A bag: the topic goes into rostopic; six axes found.
     out4 = f"{tmp}/bag"
     os.mkdir(out4)
@@ -201,6 +222,13 @@ with tempfile.TemporaryDirectory() as tmp:
     r = subprocess.run([GYRF, "filter", short, "--column", "gx", "--rate", "100", "--model-from", "allan", "--ar", "0.5",
                         "--q", "1", "--r", "1"], capture_output=True, text=True)
     check(r.returncode == 2 and "exclude" in r.stderr, "--model-from allan with --ar refused")
+
+    # A gyro-only topic (geometry_msgs/Vector3Stamped): the gyro fields alone, said so.
+    r = run(os.path.join(FIXTURES, "bags", "ros1_custom.bag"), "--topic", "/gyro", "--out", out4, "--format", "kalibr")
+    text = open(f"{out4}/imu.yaml").read() if r.returncode == 0 else ""
+    kg = yaml.safe_load(text) if text else {}
+    check(set(kg) == {"gyroscope_noise_density", "gyroscope_random_walk", "rostopic", "update_rate"}
+          and kg["rostopic"] == "/gyro" and "no accelerometer" in text, f"gyro-only bag topic: {sorted(kg)}")
 
     # Bad input: a clear message, exit 2, nothing written.
     r = run(path, "--time-column", "t", "--column", "gx", "--out", out)
