@@ -121,4 +121,5 @@ done
 say "each package installs alone and purges leaving no file"
 
 autopkgtest "$out"/*.deb "$work/a/libgyrf-$version" -- null
+as_root apt-get purge -y -qq "${pkgs[@]}" >/dev/null # leave the machine as it was
 say "autopkgtest passed; $(($(date +%s) - start)) s in all"
