@@ -8,7 +8,7 @@
 #   OUTDIR     where the .deb, .changes and source package go (default build-deb/)
 #   --nocheck  skip the test suite during the package build (DEB_BUILD_OPTIONS=nocheck)
 #   --twice    build a second time with the same SOURCE_DATE_EPOCH and compare the
-#              .deb checksums (reproducibility), then stop
+#              .deb checksums (reproducibility) before going on
 #
 # Needs: debhelper dh-python devscripts lintian autopkgtest fakeroot, and the
 # Build-Depends of packaging/debian/control (apt-get build-dep cannot read them
@@ -107,13 +107,14 @@ say "lintian: no error, no warning"
 export DEBIAN_FRONTEND=noninteractive
 pkgs=(libgyrf0 libgyrf-dev gyrf python3-gyrf)
 for p in "${pkgs[@]}"; do
-    deb=$(ls "$out/${p}_"*.deb)
-    as_root apt-get install -y -qq --no-install-recommends "$deb" >/dev/null
-    if [ "$p" = libgyrf0 ] && dpkg -l | grep -q '^ii  libgyrf-dev'; then
-        say "libgyrf0 pulled libgyrf-dev"; exit 1
-    fi
+    debs=("$out/${p}_"*.deb)
+    [ "$p" = libgyrf0 ] || debs+=("$out/libgyrf0_"*.deb) # its one dependency from this set
+    as_root apt-get install -y -qq --no-install-recommends "${debs[@]}" >/dev/null
+    installed=$({ dpkg-query -W -f '${db:Status-Abbrev} ${Package}\n' "${pkgs[@]}" 2>/dev/null || true; } | awk '/^ii/ {print $2}' | sort | tr '\n' ' ')
+    expected=$(printf '%s\n' "$p" libgyrf0 | sort -u | tr '\n' ' ')
+    if [ "$installed" != "$expected" ]; then say "installing $p gave: $installed"; exit 1; fi
     files=$(dpkg -L "$p" | grep -v '^/\.$')
-    as_root apt-get purge -y -qq "${pkgs[@]}" >/dev/null 2>&1 || true
+    as_root dpkg --purge "${pkgs[@]}" >/dev/null 2>&1
     for f in $files; do
         if [ -f "$f" ] || [ -L "$f" ]; then say "$p: $f left behind after purge"; exit 1; fi
     done
@@ -121,5 +122,5 @@ done
 say "each package installs alone and purges leaving no file"
 
 autopkgtest "$out"/*.deb "$work/a/libgyrf-$version" -- null
-as_root apt-get purge -y -qq "${pkgs[@]}" >/dev/null # leave the machine as it was
+as_root dpkg --purge "${pkgs[@]}" >/dev/null 2>&1 # leave the machine as it was
 say "autopkgtest passed; $(($(date +%s) - start)) s in all"
