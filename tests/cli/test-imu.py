@@ -145,6 +145,19 @@ with tempfile.TemporaryDirectory() as tmp:
     ratio = jd["axes"][0]["noise_density"]["value"] / GYRO_N[0]
     check(1.9 < ratio < 2.1 and abs(jd["rate_hz"] - 25) < 1e-6, f"decimated: density {ratio:.3f}x the truth at 25 Hz (sqrt 4 = 2)")
 
+    # The closed loop on a record with all five terms (the noise-term tests'
+    # generator: flicker by Kasdin's fractional integration in numpy, not the
+    # pole sum the closed loop simulates with): the simulated curve must follow
+    # the measured one, flicker floor included.
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from noise_generator import gyro as five_term_gyro  # noqa: E402
+    five = f"{tmp}/five.csv"
+    np.savetxt(five, five_term_gyro(20261216), fmt="%.10g", header="Fs,100\ngz", comments="")
+    r = run(five, "--column", "gz", "--units", "deg/s", "--out", out, "--format", "json", "--json")
+    cl = json.loads(r.stdout)["axes"][0]["closed_loop"] if r.returncode == 0 else {}
+    check(r.returncode == 0 and cl["median_rel_error"] < 0.05 and cl["worst_ratio"] < 1.3,
+          f"closed loop on a five-term gyro with flicker: {cl}")
+
     # Gaps in the stamps: warned, in the files too.
     gap = f"{tmp}/gap.csv"
     np.savetxt(gap, np.delete(data[:200000], np.s_[50000:50300], axis=0), fmt="%.10g", delimiter=",",

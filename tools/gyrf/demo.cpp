@@ -61,7 +61,9 @@ std::string bundled_recording()
         candidates.push_back(dir + "/../share/gyrf/" + kBundled);
     }
     candidates.push_back(std::string(GYRF_DATA_INSTALL_DIR) + "/" + kBundled);
+#ifdef GYRF_DATA_SOURCE_DIR
     candidates.push_back(std::string(GYRF_DATA_SOURCE_DIR) + "/" + kBundled);
+#endif
     for (const auto &c : candidates)
         if (exists(c))
             return c;
