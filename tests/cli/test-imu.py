@@ -104,6 +104,9 @@ with tempfile.TemporaryDirectory() as tmp:
         worst = max(range(3), key=lambda i: axes[sensor + "xyz"[i]]["random_walk"]["value"])
         sigma = axes[sensor + "xyz"[worst]]["random_walk"]["sigma"]
         check(abs(k[key] - values[worst]) < 3 * sigma, f"{key} {k[key]:.4g} within 3 sigma of {values[worst]}")
+    wm = j["worst_and_mean"]["gyroscope"]["noise_density"]
+    check(wm["worst"]["from"] == "gy" and abs(wm["mean"]["value"] - sum(axes[a]["noise_density"]["value"]
+          for a in ("gx", "gy", "gz")) / 3) < 1e-15, "the worst axis and the mean are both reported")
     check(j["choice"] == "worst" and j["gyroscope_noise_density"]["from"] == "gy",
           f"the choice is recorded: {j['choice']} from {j['gyroscope_noise_density']['from']}")
 

@@ -512,6 +512,19 @@ nlohmann::json summary_json(const Summary &s)
     for (const AxisResult &a : s.accel)
         axes.push_back(axis_json(a, s.rate));
     j["axes"] = axes;
+    // Both readings of each single-valued field, whichever --choose wrote.
+    auto both = [&](const std::vector<AxisResult> &axes, Estimate AxisResult::*field) {
+        auto one = [&](const char *how) {
+            const Chosen c = choose(pointers(axes), field, how);
+            return json{{"value", num(c.value)}, {"sigma", num(c.sigma)}, {"from", c.from}, {"resolved", c.resolved}};
+        };
+        return json{{"worst", one("worst")}, {"mean", one("mean")}};
+    };
+    j["worst_and_mean"]["gyroscope"] = {{"noise_density", both(s.gyro, &AxisResult::N)},
+                                        {"random_walk", both(s.gyro, &AxisResult::K)}};
+    if (has_accel(s))
+        j["worst_and_mean"]["accelerometer"] = {{"noise_density", both(s.accel, &AxisResult::N)},
+                                                {"random_walk", both(s.accel, &AxisResult::K)}};
     j["gyroscope_noise_density"] = chosen(s.gN);
     j["gyroscope_random_walk"] = chosen(s.gK);
     if (has_accel(s)) {
@@ -620,6 +633,18 @@ void print_table(const Summary &s)
         std::printf("%-28s %s %s  (%s%s)\n", key, sci(c.value * s.inflate).c_str(), unit, c.from.c_str(),
                     c.resolved ? "" : ", upper bound");
     };
+    auto worst_mean = [&](const char *what, const std::vector<AxisResult> &axes, Estimate AxisResult::*field,
+                          const char *unit) {
+        if (axes.empty())
+            return;
+        const Chosen w = choose(pointers(axes), field, "worst"), m = choose(pointers(axes), field, "mean");
+        std::printf("  %-26s worst %s (%s), mean %s %s\n", what, sci(w.value).c_str(), w.from.c_str(), sci(m.value).c_str(),
+                    unit);
+    };
+    worst_mean("gyro noise density", s.gyro, &AxisResult::N, "rad/s/sqrt(Hz)");
+    worst_mean("gyro random walk", s.gyro, &AxisResult::K, "rad/s^2/sqrt(Hz)");
+    worst_mean("accel noise density", s.accel, &AxisResult::N, "m/s^2/sqrt(Hz)");
+    worst_mean("accel random walk", s.accel, &AxisResult::K, "m/s^3/sqrt(Hz)");
     std::printf("written (--choose %s%s):\n", s.choose.c_str(),
                 s.inflate != 1.0 ? (", --inflate " + fmt(s.inflate, "%g")).c_str() : "");
     line("gyroscope_noise_density", s.gN, "rad/s/sqrt(Hz)");
