@@ -55,15 +55,24 @@ std::string bundled_recording()
     std::vector<std::string> candidates;
     char exe[4096];
     const ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    std::string exe_dir;
     if (len > 0) {
-        std::string dir(exe, static_cast<std::size_t>(len));
-        dir = dir.substr(0, dir.find_last_of('/'));
-        candidates.push_back(dir + "/../share/gyrf/" + kBundled);
+        exe_dir.assign(exe, static_cast<std::size_t>(len));
+        exe_dir = exe_dir.substr(0, exe_dir.find_last_of('/'));
+        candidates.push_back(exe_dir + "/../share/gyrf/" + kBundled);
     }
     candidates.push_back(std::string(GYRF_DATA_INSTALL_DIR) + "/" + kBundled);
-#ifdef GYRF_DATA_SOURCE_DIR
-    candidates.push_back(std::string(GYRF_DATA_SOURCE_DIR) + "/" + kBundled);
-#endif
+    // An uninstalled build: the source tree's data/. This file's path as the
+    // compiler saw it is relative to the build directory (Meson passes sources
+    // so), and the tool sits in <build>/tools/gyrf: together they find the
+    // source tree without compiling its absolute path in (a package built in
+    // two folders stays bit-identical).
+    const std::string file = __FILE__, tail = "tools/gyrf/demo.cpp";
+    if (!exe_dir.empty() && file.size() >= tail.size() &&
+        file.compare(file.size() - tail.size(), tail.size(), tail) == 0) {
+        const std::string root = file.substr(0, file.size() - tail.size());
+        candidates.push_back((!root.empty() && root[0] == '/' ? root : exe_dir + "/../../" + root) + "data/" + kBundled);
+    }
     for (const auto &c : candidates)
         if (exists(c))
             return c;

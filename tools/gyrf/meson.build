@@ -9,13 +9,9 @@ tool_args = plplot_dep.found() ? ['-DGYRF_HAVE_PLPLOT'] : []
 fast_float_args = cxx.has_header('fast_float/fast_float.h') ? ['-DGYRF_HAVE_FAST_FLOAT'] : []
 tool_args += fast_float_args
 # Where `gyrf demo` finds the bundled recording (installed, or the source tree).
-# The source-tree fallback puts this checkout's absolute path into the binary:
-# distribution builds turn it off (-Dsource_data=false) so that the tool does
-# not depend on where it was built (reproducible packages).
+# (An uninstalled build finds the source tree's data/ from the executable's
+# place, demo.cpp: no absolute build path is compiled in.)
 tool_args += ['-DGYRF_DATA_INSTALL_DIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'gyrf')]
-if get_option('source_data')
-  tool_args += ['-DGYRF_DATA_SOURCE_DIR="@0@"'.format(meson.project_source_root() / 'data')]
-endif
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found()
   gyrf_exe = executable('gyrf',
