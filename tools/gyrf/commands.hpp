@@ -19,10 +19,11 @@ void add_demo_command(CLI::App &app, int *exit_status);       // demo.cpp
 void add_live_commands(CLI::App &app, int *exit_status);      // live_cmds.cpp: devices, record, live
 void add_info_command(CLI::App &app, int *exit_status);       // info.cpp
 void add_imu_command(CLI::App &app, int *exit_status);        // imu.cpp
+void add_batch_command(CLI::App &app, int *exit_status);      // batch.cpp
 
 inline constexpr AddCommands kCommands[] = {
     add_identify_command, add_allan_command, add_estimator_commands,
-    add_imu_command,      add_paper_command, add_demo_command,  add_live_commands, add_info_command,
+    add_imu_command,      add_batch_command,    add_paper_command, add_demo_command,  add_live_commands, add_info_command,
 };
 
 } // namespace gyrf_tool

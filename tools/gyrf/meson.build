@@ -1,6 +1,8 @@
 cli11_dep = dependency('CLI11', required: get_option('tool'))
 json_dep = dependency('nlohmann_json', version: '>= 3.9', required: get_option('tool'))
 zlib_dep = dependency('zlib', required: get_option('tool'))
+# yaml-cpp reads gyrf batch's limits files.
+yaml_dep = dependency('yaml-cpp', required: get_option('tool'))
 # Plots are the tool's alone (the library never links PLplot).
 plplot_dep = dependency('plplot', required: get_option('plots'))
 tool_args = plplot_dep.found() ? ['-DGYRF_HAVE_PLPLOT'] : []
@@ -13,11 +15,11 @@ tool_args += fast_float_args
 # place, demo.cpp: no absolute build path is compiled in.)
 tool_args += ['-DGYRF_DATA_INSTALL_DIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'gyrf')]
 
-if cli11_dep.found() and json_dep.found() and zlib_dep.found()
+if cli11_dep.found() and json_dep.found() and zlib_dep.found() and yaml_dep.found()
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp', 'imu.cpp', 'imu_sim.cpp',
+    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp', 'imu.cpp', 'imu_sim.cpp', 'axis_analysis.cpp', 'batch.cpp', 'batch_lot.cpp',
     cpp_args: tool_args,
-    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, plplot_dep, dependency('threads')],
+    dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, yaml_dep, plplot_dep, dependency('threads')],
     install: true)
 endif
 

@@ -44,6 +44,7 @@ static void no_plplot() { throw CommandError{1, "--plot: this gyrf was built wit
 void write_allan_plot(const std::string &, const AllanPlot &) { no_plplot(); }
 void write_filter_plot(const std::string &, const FilterPlot &) { no_plplot(); }
 void write_identify_plot(const std::string &, const std::string &, const std::vector<IdentifyPlot> &) { no_plplot(); }
+void write_lot_plot(const std::string &, const LotPlot &) { no_plplot(); }
 
 #else
 
@@ -520,6 +521,66 @@ void write_identify_plot(const std::string &file, const std::string &source, con
                PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE);
     }
     (void)source;
+    page.finish();
+}
+
+void write_lot_plot(const std::string &file, const LotPlot &p)
+{
+    if (p.panels.empty())
+        throw CommandError{1, "--plot: nothing to plot (no unit was characterised)"};
+    Page page(file, 1, static_cast<int>(p.panels.size()), 1400, 650 * static_cast<int>(p.panels.size()));
+    for (const LotPanel &panel : p.panels) {
+        double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
+        for (const LotCurve &c : panel.curves)
+            for (std::size_t i = 0; i < c.tau.size() && i < c.dev.size(); ++i)
+                if (c.tau[i] > 0.0 && c.dev[i] > 0.0 && std::isfinite(c.dev[i])) {
+                    tmin = std::min(tmin, c.tau[i]);
+                    tmax = std::max(tmax, c.tau[i]);
+                    dmin = std::min(dmin, c.dev[i]);
+                    dmax = std::max(dmax, c.dev[i]);
+                }
+        pladv(0);
+        if (!(tmax > tmin) || !(dmax > dmin))
+            continue;
+        const double x0 = std::floor(std::log10(tmin) * 4.0) / 4.0, x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0;
+        const double y0 = std::floor(std::log10(dmin) * 4.0) / 4.0 - 0.25, y1 = std::ceil(std::log10(dmax) * 4.0) / 4.0 + 0.25;
+        plvpor(0.1, 0.74, 0.12, 0.9);
+        plwind(x0, x1, y0, y1);
+        plcol0(kGrey);
+        plbox("ghl", 0.0, 0, "ghl", 0.0, 0);
+        plcol0(kInk);
+        plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+        std::size_t outliers = 0;
+        for (const LotCurve &c : panel.curves)
+            outliers += c.outlier;
+        pllab("averaging time #gt (s)", ("oadev #gs(#gt) (" + panel.unit + ")").c_str(),
+              (p.title + ", " + panel.sensor + " (" + std::to_string(panel.curves.size()) + " axes, " +
+               std::to_string(outliers) + " outliers)")
+                  .c_str());
+        // The good axes thin and pale under the outliers, so a lot of
+        // hundreds reads as a band with the odd ones standing out.
+        for (int pass = 0; pass < 2; ++pass)
+            for (const LotCurve &c : panel.curves)
+                if (c.outlier == (pass == 1))
+                    line(log10_of(c.tau), log10_of(c.dev), c.outlier ? strong(1) : pale(0), 1, c.outlier ? 1.6 : 0.6);
+        std::vector<LegendEntry> entries{{"units within the lot", pale(0), 1}, {"outliers of the lot", strong(1), 1}};
+        // Each maximum as the asymptote it bounds (IEEE 952): N/sqrt(tau),
+        // the bias instability's floor 0.664 B, K sqrt(tau/3).
+        int style = 2;
+        for (const auto &[term, max] : panel.limits) {
+            const int k = term == "noise_density" ? 1 : term == "bias_instability" ? 2 : 3;
+            std::vector<double> x, y;
+            for (int s = 0; s <= 60; ++s) {
+                const double lx = x0 + (x1 - x0) * s / 60.0;
+                x.push_back(lx);
+                y.push_back(std::log10(asymptote(k, max, std::pow(10.0, lx))));
+            }
+            line(x, y, kInk, style, 1.2);
+            entries.push_back({"limit: " + term, kInk, style});
+            style = style == 2 ? 3 : style + 2;
+        }
+        legend(entries, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE);
+    }
     page.finish();
 }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gyrf_tool {
@@ -46,6 +47,25 @@ struct IdentifyPlot {
     double lb_p = 0.0;
 };
 
+// A lot of units (gyrf batch): every unit's Allan curve over each other, one
+// panel per sensor, outliers drawn apart, each limit's asymptote dashed.
+struct LotCurve {
+    std::string label;             // "unit axis"
+    std::vector<double> tau, dev;  // s, SI unit
+    bool outlier = false;
+};
+
+struct LotPanel {
+    std::string sensor, unit;                             // "gyroscope", "rad/s"
+    std::vector<LotCurve> curves;
+    std::vector<std::pair<std::string, double>> limits;   // term name, maximum (SI)
+};
+
+struct LotPlot {
+    std::string title;
+    std::vector<LotPanel> panels;
+};
+
 // True when the tool was built with PLplot.
 bool plots_available();
 
@@ -56,5 +76,6 @@ void check_plot_target(const std::string &file);
 void write_allan_plot(const std::string &file, const AllanPlot &plot);
 void write_filter_plot(const std::string &file, const FilterPlot &plot);
 void write_identify_plot(const std::string &file, const std::string &source, const std::vector<IdentifyPlot> &axes);
+void write_lot_plot(const std::string &file, const LotPlot &plot);
 
 } // namespace gyrf_tool

@@ -1,0 +1,759 @@
+// gyrf batch: one characterisation per recording of a lot (a directory or a
+// list of paths), several at a time, into one table: per unit and axis the
+// noise terms with their intervals, the fit's goodness, the record length,
+// the verdict against limits and the lot's outliers; with a lot summary and
+// a plot of every unit's Allan curve. Format and rules: docs/fleet.md.
+//
+// Each unit runs in a child process (fork): a recording that crashes its
+// reader or runs out of memory ends as that unit's failed row, not as the
+// batch's end. Each finished unit is appended to a journal beside the
+// output (one JSON line, written in one write and synced), so a batch that
+// is killed or interrupted goes on where it stopped when run again.
+#include "commands.hpp"
+
+#include "axis_analysis.hpp"
+#include "bag_input.hpp"
+#include "batch_lot.hpp"
+#include "common.hpp"
+#include "input.hpp"
+#include "plot.hpp"
+
+#include <gyrf/gyrf.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <dirent.h>
+#include <fcntl.h>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <poll.h>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+namespace gyrf_tool {
+
+namespace {
+
+using nlohmann::json;
+
+struct BatchOptions {
+    std::vector<std::string> inputs;
+    std::string out, limits, summary, plot, journal;
+    InputOptions in; // in.file unused: each unit's path
+    unsigned jobs = 0;
+    double k = 4.0;
+    bool quiet = false, retry_failed = false;
+};
+
+struct Unit {
+    std::string path, name;
+};
+
+bool ends_with(const std::string &s, const std::string &tail)
+{
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// A unit's name: its path below the directory it was found in (or as the
+// list gives it) without the recording's extensions.
+std::string unit_name(std::string rel)
+{
+    if (ends_with(rel, ".gz"))
+        rel.resize(rel.size() - 3);
+    const std::size_t slash = rel.find_last_of('/'), dot = rel.find_last_of('.');
+    if (dot != std::string::npos && dot != 0 && (slash == std::string::npos || dot > slash + 1))
+        rel.resize(dot);
+    return rel;
+}
+
+bool is_dir(const std::string &p)
+{
+    struct stat st{};
+    return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+// Every recording below dir, in name order: each regular file, and each
+// ROS 2 bag folder (a directory holding metadata.yaml) as one. Hidden entries
+// and the batch's own outputs are left out.
+void walk(const std::string &dir, const std::string &rel, const std::set<std::string> &own, std::vector<Unit> &units)
+{
+    DIR *d = ::opendir(dir.c_str());
+    if (!d)
+        throw CommandError{2, dir + ": cannot read the directory: " + std::strerror(errno)};
+    std::vector<std::string> names;
+    while (const dirent *e = ::readdir(d))
+        if (e->d_name[0] != '.')
+            names.emplace_back(e->d_name);
+    ::closedir(d);
+    std::sort(names.begin(), names.end());
+    for (const std::string &n : names) {
+        const std::string path = dir + "/" + n, r = rel.empty() ? n : rel + "/" + n;
+        char real[PATH_MAX];
+        if (::realpath(path.c_str(), real) && own.count(real))
+            continue;
+        if (is_dir(path)) {
+            if (::access((path + "/metadata.yaml").c_str(), F_OK) == 0)
+                units.push_back({path, r});
+            else
+                walk(path, r, own, units);
+        } else {
+            units.push_back({path, unit_name(r)});
+        }
+    }
+}
+
+// A list: one path per line ('#' comments and blank lines skipped), relative
+// paths taken from the list's directory.
+void read_list(const std::string &list, std::vector<Unit> &units)
+{
+    std::ifstream f(list);
+    if (!f)
+        throw CommandError{2, list + ": cannot read: " + std::strerror(errno)};
+    const std::string base = list.find('/') == std::string::npos ? "" : list.substr(0, list.find_last_of('/') + 1);
+    std::string line;
+    std::size_t existing = 0, listed = 0;
+    while (std::getline(f, line)) {
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+            line.pop_back();
+        const std::size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos || line[start] == '#')
+            continue;
+        line = line.substr(start);
+        const std::string path = line[0] == '/' ? line : base + line;
+        existing += ::access(path.c_str(), F_OK) == 0;
+        ++listed;
+        units.push_back({path, unit_name(line)});
+    }
+    if (listed > 0 && existing == 0)
+        throw CommandError{2, list + ": none of its " + std::to_string(listed) +
+                                  " lines names an existing file: give a directory, or a list of recordings' paths "
+                                  "one per line (a recording itself is not a list)"};
+}
+
+// A fingerprint of what decides a unit's result besides its file: the
+// library's version and every input option. A journal entry made with
+// other options is not reused.
+std::string fingerprint(const BatchOptions &o)
+{
+    const InputOptions &i = o.in;
+    return std::string(gyrf_version_string()) + "|" + i.column + "|" + i.time_column + "|" + i.scale + "|" + i.units +
+           "|" + i.topic + "|" + i.field + "|" + i.accel_column + "|" + i.accel_scale + "|" + shortest(i.rate);
+}
+
+json file_identity(const std::string &path)
+{
+    struct stat st{};
+    if (::stat(path.c_str(), &st) != 0)
+        return {{"size", nullptr}, {"mtime_ns", nullptr}};
+    return {{"size", static_cast<long long>(st.st_size)},
+            {"mtime_ns", static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec}};
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// The rows of one unit (run in the child). Throws on failure.
+json characterise(const Unit &u, const BatchOptions &o)
+{
+    InputOptions in = o.in;
+    in.file = u.path;
+    const bool bag = is_bag_path(u.path);
+    if (bag && in.column.empty() && in.accel_column.empty()) {
+        in.column = "gyro_x,gyro_y,gyro_z";
+        in.accel_column = "accel_x,accel_y,accel_z";
+    }
+    struct stat st{};
+    if (::stat(u.path.c_str(), &st) != 0)
+        throw CommandError{2, u.path + ": " + std::strerror(errno)};
+    if (S_ISREG(st.st_mode) && st.st_size == 0)
+        throw CommandError{2, u.path + ": the file is empty"};
+    Recording rec;
+    try {
+        rec = read_input(in, parse_scale(in.scale));
+    } catch (const InputError &e) {
+        // A bag type without an accelerometer: the gyro axes alone.
+        if (!(bag && o.in.accel_column.empty() && std::string(e.what()).find("no accelerometer") != std::string::npos))
+            throw;
+        in.accel_column.clear();
+        rec = read_input(in, parse_scale(in.scale));
+    }
+    const double rate = rec.time_rate_hz ? *rec.time_rate_hz : resolve_rate(o.in.rate, rec);
+    const std::size_t n = rec.axes.front().values.size();
+    const bool units_given = !o.in.units.empty() && o.in.units != "none";
+    json rows = json::array(), curves = json::array();
+    for (std::size_t i = 0; i < rec.axes.size(); ++i) {
+        const Series &series = rec.axes[i];
+        const std::string unit =
+            series.unit == "m/s^2" ? series.unit : units_given || series.unit.empty() ? o.in.units : series.unit;
+        if (unit != "deg/s" && unit != "rad/s" && unit != "m/s^2")
+            throw CommandError{2, u.path + ": " + series.column +
+                                      ": unit unknown: give --units deg/s or rad/s for the gyro columns"};
+        const AxisResult a = analyse_axis(series, unit, rate, u.path, 0, i, false);
+        json r;
+        r["unit"] = u.name;
+        r["file"] = u.path;
+        r["status"] = "ok";
+        r["reason"] = "";
+        r["axis"] = a.name;
+        r["sensor"] = a.accel ? "accelerometer" : "gyroscope";
+        r["si_unit"] = a.accel ? "m/s^2" : "rad/s";
+        r["samples"] = n;
+        r["rate_hz"] = rate;
+        r["hours"] = static_cast<double>(n) / rate / 3600.0;
+        r["gaps"] = rec.gaps;
+        r["noise_density"] = num(a.N.value);
+        r["noise_density_sigma"] = num(a.N.resolved ? a.N.sigma : NAN);
+        r["noise_density_resolved"] = a.N.resolved;
+        r["noise_density_upper"] = num(a.N.resolved ? NAN : a.N.upper);
+        r["bias_instability"] = num(a.bias_instability);
+        r["bias_instability_low"] = num(a.bi_low);
+        r["bias_instability_high"] = num(a.bi_high);
+        r["bias_instability_tau"] = num(a.bi_tau);
+        r["bias_instability_resolved"] = a.bi_resolved;
+        r["b_coefficient"] = num(a.B_fit.value);
+        r["b_coefficient_sigma"] = num(a.B_fit.resolved ? a.B_fit.sigma : NAN);
+        r["b_coefficient_resolved"] = a.B_fit.resolved;
+        r["random_walk"] = num(a.K.value);
+        r["random_walk_sigma"] = num(a.K.resolved ? a.K.sigma : NAN);
+        r["random_walk_resolved"] = a.K.resolved;
+        r["random_walk_upper"] = num(a.K.resolved ? NAN : a.K.upper);
+        r["fit_median_rel_error"] = num(a.median_rel_error);
+        r["fit_worst_ratio"] = num(a.worst_ratio);
+        r["fit_chi2_per_dof"] = num(a.chi2);
+        r["fit_tau_min"] = num(a.fit_tau_min);
+        r["fit_tau_max"] = num(a.fit_tau_max);
+        r["record_long_enough"] = !std::isfinite(a.hours_needed) && !a.hours_lower_bound;
+        r["hours_for_random_walk_20pct"] = num(a.hours_needed);
+        rows.push_back(r);
+        json dev = json::array();
+        for (double d : a.dev)
+            dev.push_back(num(d * a.to_si));
+        curves.push_back({{"axis", a.name}, {"sensor", r["sensor"]}, {"tau", a.tau}, {"dev", dev}});
+    }
+    return {{"rows", rows}, {"curves", curves}};
+}
+
+// One failed row standing for the whole unit.
+json failed_rows(const Unit &u, const std::string &reason)
+{
+    json r;
+    for (const std::string &c : row_columns())
+        r[c] = nullptr;
+    r["unit"] = u.name;
+    r["file"] = u.path;
+    r["status"] = "failed";
+    r["reason"] = reason;
+    r["axis"] = "";
+    r["sensor"] = "";
+    return json::array({r});
+}
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_interrupt(int) { g_interrupted = 1; }
+
+struct Child {
+    pid_t pid = -1;
+    int out = -1, err = -1;
+    std::string out_text, err_text;
+    std::size_t unit = 0;
+    std::chrono::steady_clock::time_point start;
+};
+
+void write_all(int fd, const std::string &text)
+{
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return;
+        done += static_cast<std::size_t>(w);
+    }
+}
+
+Child start_child(const Unit &u, std::size_t index, const BatchOptions &o)
+{
+    int out[2], err[2];
+    if (::pipe(out) != 0 || ::pipe(err) != 0)
+        throw CommandError{1, std::string("cannot create a pipe: ") + std::strerror(errno)};
+    std::cout.flush();
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0)
+        throw CommandError{1, std::string("cannot start a worker: ") + std::strerror(errno)};
+    if (pid == 0) {
+        // The child: its stderr (the reader's warnings) and its result go to
+        // the parent; it ends with _exit, leaving the parent's buffers alone.
+        std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
+        ::close(out[0]);
+        ::close(err[0]);
+        ::dup2(err[1], STDERR_FILENO);
+        json result;
+        try {
+            result = characterise(u, o);
+            result["status"] = "ok";
+        } catch (const CommandError &e) {
+            result = {{"status", "failed"}, {"reason", e.message}};
+        } catch (const InputError &e) {
+            result = {{"status", "failed"}, {"reason", e.what()}};
+        } catch (const std::bad_alloc &) {
+            result = {{"status", "failed"}, {"reason", "out of memory"}};
+        } catch (const std::exception &e) {
+            result = {{"status", "failed"}, {"reason", std::string("internal error: ") + e.what()}};
+        }
+        std::cerr.flush();
+        write_all(out[1], result.dump(-1, ' ', false, json::error_handler_t::replace));
+        ::_exit(0);
+    }
+    ::close(out[1]);
+    ::close(err[1]);
+    Child c;
+    c.pid = pid;
+    c.out = out[0];
+    c.err = err[0];
+    c.unit = index;
+    c.start = std::chrono::steady_clock::now();
+    return c;
+}
+
+// The stderr lines of a child, minus the "gyrf: warning: " prefix.
+std::string warnings_of(const std::string &text)
+{
+    std::string w, line;
+    std::istringstream in(text);
+    while (std::getline(in, line)) {
+        for (const char *prefix : {"gyrf: warning: ", "gyrf: "})
+            if (line.rfind(prefix, 0) == 0) {
+                line = line.substr(std::strlen(prefix));
+                break;
+            }
+        if (!line.empty())
+            w += (w.empty() ? "" : "; ") + line;
+    }
+    return w;
+}
+
+// The journal entry of a finished child (nullopt-like empty json when it was
+// stopped by the interrupt and must run again).
+json finish_child(Child &c, const Unit &u, const BatchOptions &o, const std::string &print)
+{
+    int status = 0;
+    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    ::close(c.out);
+    ::close(c.err);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
+    if (WIFSIGNALED(status) && g_interrupted && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM))
+        return json();
+    json result;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        result = json::parse(c.out_text, nullptr, false);
+    json entry = {{"file", u.path}, {"unit", u.name}, {"options", print}, {"seconds", seconds}};
+    entry.update(file_identity(u.path));
+    const std::string warnings = warnings_of(c.err_text);
+    if (result.is_object() && result.value("status", "") == "ok") {
+        entry["status"] = "ok";
+        entry["rows"] = result["rows"];
+        for (json &r : entry["rows"])
+            r["warnings"] = warnings;
+        entry["curves"] = result["curves"];
+        return entry;
+    }
+    std::string reason;
+    if (result.is_object())
+        reason = result.value("reason", "failed");
+    else if (WIFSIGNALED(status))
+        reason = std::string("the analysis crashed: ") + strsignal(WTERMSIG(status)) +
+                 (WTERMSIG(status) == SIGKILL ? " (out of memory?)" : "");
+    else
+        reason = "the analysis ended without a result (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+    (void)o;
+    entry["status"] = "failed";
+    entry["rows"] = failed_rows(u, reason);
+    entry["rows"][0]["warnings"] = warnings;
+    entry["curves"] = json::array();
+    return entry;
+}
+
+// The journal's entries by file (the last one of each file wins); a last
+// line cut short by a kill is dropped with a note.
+std::map<std::string, json> read_journal(const std::string &path, bool quiet)
+{
+    std::map<std::string, json> entries;
+    std::ifstream f(path);
+    std::string line;
+    std::size_t n = 0;
+    while (std::getline(f, line)) {
+        ++n;
+        json e = json::parse(line, nullptr, false);
+        if (e.is_discarded() || !e.is_object() || !e.contains("file")) {
+            if (!quiet)
+                std::cerr << "gyrf: " << path << ":" << n << ": an unfinished journal line (the batch was killed "
+                          << "while writing it): that unit runs again\n";
+            continue;
+        }
+        entries[e["file"].get<std::string>()] = std::move(e);
+    }
+    return entries;
+}
+
+std::string csv_cell(const json &v)
+{
+    if (v.is_null())
+        return "";
+    if (v.is_boolean())
+        return v.get<bool>() ? "true" : "false";
+    if (v.is_number_float())
+        return shortest(v.get<double>());
+    if (v.is_number())
+        return v.dump();
+    std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+    if (s.find_first_of(",\"\n\r") == std::string::npos)
+        return s;
+    std::string q = "\"";
+    for (char ch : s)
+        q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+}
+
+void write_text(const std::string &path, const std::string &text)
+{
+    // Written beside and renamed over: a reader never sees half a table.
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f << text;
+        f.close();
+        if (!f)
+            throw CommandError{1, path + ": cannot write: " + std::strerror(errno)};
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        throw CommandError{1, path + ": cannot write: " + std::strerror(errno)};
+}
+
+std::string stem_of(const std::string &out)
+{
+    const std::size_t dot = out.find_last_of('.'), slash = out.find_last_of('/');
+    return dot != std::string::npos && (slash == std::string::npos || dot > slash) ? out.substr(0, dot) : out;
+}
+
+void print_summary(const json &lot, const std::vector<json> &rows, std::size_t units, std::size_t failed,
+                   std::size_t reused, const BatchOptions &o)
+{
+    std::size_t pass = 0, marginal = 0, fail = 0;
+    std::set<std::string> outlier_units;
+    for (const json &r : rows) {
+        if (r["status"] != "ok")
+            continue;
+        pass += r["verdict"] == "pass";
+        marginal += r["verdict"] == "marginal";
+        fail += r["verdict"] == "fail";
+        if (r["outlier"] == true)
+            outlier_units.insert(r["unit"].get<std::string>());
+    }
+    std::printf("gyrf batch: %zu units (%zu from the journal), %zu failed; rows in %s\n", units, reused, failed,
+                o.out.c_str());
+    if (!o.limits.empty())
+        std::printf("limits %s: %zu axis rows pass, %zu marginal, %zu fail\n", o.limits.c_str(), pass, marginal, fail);
+    std::printf("%-14s %-8s %-17s %5s %12s %8s\n", "sensor", "axis", "term", "n", "median", "spread");
+    for (const json &g : lot["groups"])
+        std::printf("%-14s %-8s %-17s %5zu %12.4e %7.1f%%\n", g["sensor"].get<std::string>().c_str(),
+                    g["axis"].get<std::string>().c_str(), g["term"].get<std::string>().c_str(),
+                    g["count"].get<std::size_t>(), g["median"].get<double>(),
+                    100.0 * (g["spread_factor"].get<double>() - 1.0));
+    std::printf("outliers (beyond %g spreads): %zu units\n", lot["k_sigma"].get<double>(), outlier_units.size());
+    for (const json &x : lot["outliers"])
+        std::printf("  %-24s %-8s %-17s %.4e  z = %+.1f\n", x["unit"].get<std::string>().c_str(),
+                    x["axis"].get<std::string>().c_str(), x["term"].get<std::string>().c_str(), x["value"].get<double>(),
+                    x["z"].get<double>());
+}
+
+void lot_plot(const std::string &file, const std::vector<json> &entries, const std::vector<json> &rows,
+              const Limits &limits, const json &lot)
+{
+    std::set<std::pair<std::string, std::string>> outlier_axes;
+    for (const json &r : rows)
+        if (r["outlier"] == true)
+            outlier_axes.insert({r["unit"].get<std::string>(), r["axis"].get<std::string>()});
+    LotPlot p;
+    p.title = "lot of " + std::to_string(entries.size()) + " units: overlapping Allan deviation";
+    for (const char *sensor : {"gyroscope", "accelerometer"}) {
+        LotPanel panel;
+        panel.sensor = sensor;
+        panel.unit = std::string(sensor) == "gyroscope" ? "rad/s" : "m/s^2";
+        for (const json &e : entries)
+            for (const json &c : e["curves"]) {
+                if (c["sensor"] != sensor)
+                    continue;
+                LotCurve curve;
+                curve.tau = c["tau"].get<std::vector<double>>();
+                for (const json &d : c["dev"])
+                    curve.dev.push_back(d.is_number() ? d.get<double>() : NAN);
+                curve.outlier = outlier_axes.count({e["unit"].get<std::string>(), c["axis"].get<std::string>()}) > 0;
+                curve.label = e["unit"].get<std::string>() + " " + c["axis"].get<std::string>();
+                panel.curves.push_back(std::move(curve));
+            }
+        if (panel.curves.empty())
+            continue;
+        const auto l = limits.terms.find(sensor);
+        if (l != limits.terms.end())
+            for (const auto &[term, tl] : l->second)
+                if (std::isfinite(tl.max))
+                    panel.limits.push_back({term, tl.max});
+        (void)lot;
+        p.panels.push_back(std::move(panel));
+    }
+    if (p.panels.empty())
+        return;
+    write_lot_plot(file, p);
+}
+
+int run_batch(BatchOptions &o)
+{
+    if (!ends_with(o.out, ".csv") && !ends_with(o.out, ".json"))
+        throw CommandError{2, "--out " + o.out + ": the table's name must end in .csv or .json"};
+    const std::string stem = stem_of(o.out);
+    if (o.summary.empty())
+        o.summary = stem + ".lot.json";
+    if (o.plot.empty())
+        o.plot = plots_available() ? stem + ".lot.png" : "none";
+    if (o.plot != "none")
+        check_plot_target(o.plot);
+    o.journal = o.out + ".journal";
+    const Limits limits = read_limits(o.limits);
+    const double k = limits.k_sigma > 0.0 && o.k == 4.0 ? limits.k_sigma : o.k;
+    if (o.jobs == 0)
+        o.jobs = static_cast<unsigned>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
+
+    // The units, in the order given; each file once.
+    std::set<std::string> own;
+    for (const std::string &p : {o.out, o.journal, o.summary, o.plot}) {
+        char real[PATH_MAX];
+        // The outputs need not exist yet: their directory's real path and name.
+        const std::string dir = p.find('/') == std::string::npos ? "." : p.substr(0, p.find_last_of('/'));
+        if (::realpath(dir.c_str(), real))
+            own.insert(std::string(real) + "/" + p.substr(p.find_last_of('/') + 1));
+    }
+    std::vector<Unit> units;
+    for (const std::string &input : o.inputs) {
+        if (is_dir(input) && ::access((input + "/metadata.yaml").c_str(), F_OK) != 0)
+            walk(input, "", own, units);
+        else if (::access(input.c_str(), R_OK) == 0 || input == "-")
+            read_list(input == "-" ? "/dev/stdin" : input, units);
+        else
+            throw CommandError{2, input + ": no such directory or list file"};
+    }
+    {
+        std::set<std::string> seen;
+        std::vector<Unit> unique;
+        for (const Unit &u : units)
+            if (seen.insert(u.path).second)
+                unique.push_back(u);
+        units.swap(unique);
+    }
+    if (units.empty())
+        throw CommandError{2, "no recordings in " + o.inputs.front()};
+
+    const std::string print = fingerprint(o);
+    std::map<std::string, json> journal = read_journal(o.journal, o.quiet);
+    std::vector<json> entries(units.size());
+    std::vector<std::size_t> todo;
+    std::size_t reused = 0;
+    for (std::size_t i = 0; i < units.size(); ++i) {
+        const auto it = journal.find(units[i].path);
+        if (it != journal.end() && it->second.value("options", "") == print) {
+            json id = file_identity(units[i].path);
+            if (it->second["size"] == id["size"] && it->second["mtime_ns"] == id["mtime_ns"] &&
+                !(o.retry_failed && it->second["status"] != "ok")) {
+                entries[i] = it->second;
+                entries[i]["rows"][0]["unit"] = units[i].name;
+                for (json &r : entries[i]["rows"])
+                    r["unit"] = units[i].name;
+                entries[i]["unit"] = units[i].name;
+                ++reused;
+                continue;
+            }
+        }
+        todo.push_back(i);
+    }
+    if (!o.quiet && reused > 0)
+        std::cerr << "gyrf: batch: " << reused << " of " << units.size() << " units already in " << o.journal
+                  << ", " << todo.size() << " to characterise\n";
+
+    const int journal_fd = ::open(o.journal.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (journal_fd < 0)
+        throw CommandError{1, o.journal + ": cannot write the journal: " + std::strerror(errno)};
+    struct sigaction sa{};
+    sa.sa_handler = on_interrupt;
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    std::vector<Child> running;
+    std::size_t next = 0, done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while ((next < todo.size() && !g_interrupted) || !running.empty()) {
+        while (!g_interrupted && next < todo.size() && running.size() < o.jobs) {
+            running.push_back(start_child(units[todo[next]], todo[next], o));
+            ++next;
+        }
+        std::vector<pollfd> fds;
+        for (const Child &c : running) {
+            fds.push_back({c.out, POLLIN, 0});
+            fds.push_back({c.err, POLLIN, 0});
+        }
+        if (::poll(fds.data(), fds.size(), 500) < 0 && errno != EINTR)
+            throw CommandError{1, std::string("poll: ") + std::strerror(errno)};
+        if (g_interrupted)
+            for (const Child &c : running)
+                ::kill(c.pid, SIGTERM);
+        for (std::size_t ci = 0; ci < running.size();) {
+            Child &c = running[ci];
+            bool eof = false;
+            for (int which = 0; which < 2; ++which) {
+                const pollfd &p = fds[2 * ci + static_cast<std::size_t>(which)];
+                if (!(p.revents & (POLLIN | POLLHUP | POLLERR)))
+                    continue;
+                char buf[65536];
+                const ssize_t r = ::read(p.fd, buf, sizeof buf);
+                if (r > 0)
+                    (which == 0 ? c.out_text : c.err_text).append(buf, static_cast<std::size_t>(r));
+                else if (which == 0 && r == 0)
+                    eof = true;
+            }
+            if (!eof) {
+                ++ci;
+                continue;
+            }
+            // Drain what is left of stderr (the child has ended its output).
+            char buf[65536];
+            ssize_t r;
+            const int flags = ::fcntl(c.err, F_GETFL);
+            ::fcntl(c.err, F_SETFL, flags | O_NONBLOCK);
+            while ((r = ::read(c.err, buf, sizeof buf)) > 0)
+                c.err_text.append(buf, static_cast<std::size_t>(r));
+            json entry = finish_child(c, units[c.unit], o, print);
+            if (!entry.is_null()) {
+                const std::string line = entry.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+                write_all(journal_fd, line);
+                ::fdatasync(journal_fd);
+                entries[c.unit] = std::move(entry);
+                ++done;
+                if (!o.quiet) {
+                    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                    std::cerr << "gyrf: batch: " << done << "/" << todo.size() << " " << units[c.unit].name << " "
+                              << entries[c.unit]["status"].get<std::string>() << " (" << fmt(el, "%.1f") << " s)\n";
+                }
+            }
+            running.erase(running.begin() + static_cast<std::ptrdiff_t>(ci));
+        }
+    }
+    ::close(journal_fd);
+    if (g_interrupted) {
+        std::cerr << "gyrf: batch interrupted: " << reused + done << " of " << units.size()
+                  << " units are finished and kept in " << o.journal
+                  << "; run the same command again to go on from there\n";
+        return 130;
+    }
+
+    std::vector<json> rows;
+    std::size_t failed = 0;
+    for (const json &e : entries) {
+        failed += e["status"] != "ok";
+        for (const json &r : e["rows"])
+            rows.push_back(r);
+    }
+    apply_limits(rows, limits);
+    json lot = analyse_lot(rows, k);
+    lot["units"] = units.size();
+    lot["failed"] = failed;
+    lot["limits"] = o.limits.empty() ? json(nullptr) : json(o.limits);
+    lot["failures"] = json::array();
+    for (const json &r : rows)
+        if (r["status"] != "ok")
+            lot["failures"].push_back({{"unit", r["unit"]}, {"file", r["file"]}, {"reason", r["reason"]}});
+    if (ends_with(o.out, ".csv")) {
+        std::string text;
+        for (const std::string &c : row_columns())
+            text += (text.empty() ? "" : ",") + c;
+        text += "\n";
+        for (const json &r : rows) {
+            std::string line;
+            bool first = true;
+            for (const std::string &c : row_columns()) {
+                line += (first ? "" : ",") + csv_cell(r.contains(c) ? r[c] : json(nullptr));
+                first = false;
+            }
+            text += line + "\n";
+        }
+        write_text(o.out, text);
+    } else {
+        json table = {{"rows", rows}, {"lot", lot}};
+        write_text(o.out, table.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+    }
+    write_text(o.summary, lot.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+    if (o.plot != "none")
+        lot_plot(o.plot, entries, rows, limits, lot);
+    print_summary(lot, rows, units.size(), failed, reused, o);
+    if (failed > 0)
+        std::cerr << "gyrf: batch: " << failed << " of " << units.size() << " units failed (their reasons in "
+                  << o.out << ")\n";
+    // The exit status is the number of failed units (100 for 100 or more).
+    return static_cast<int>(std::min<std::size_t>(failed, 100));
+}
+
+} // namespace
+
+void add_batch_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<BatchOptions>();
+    CLI::App *cmd = app.add_subcommand(
+        "batch", "Characterise a lot of recordings in parallel: one row per unit and axis, limits, outliers, resumable");
+    cmd->add_option("INPUT", o->inputs,
+                    "A directory (every recording below it; a ROS 2 bag folder counts as one) or a list file (one path "
+                    "per line; - for stdin)")
+        ->required();
+    cmd->add_option("--out", o->out, "The table: FILE.csv or FILE.json (the journal FILE.journal beside it)")->required();
+    cmd->add_option("--jobs", o->jobs, "Units characterised at once (default: the online cores)")
+        ->check(CLI::Range(1u, 1024u));
+    cmd->add_option("--limits", o->limits, "Limits to judge each axis against: a YAML file (docs/fleet.md)");
+    cmd->add_option("--k", o->k, "Outlier rule: beyond k robust spreads of the lot's median (default 4)")
+        ->check(kPositiveFinite);
+    cmd->add_option("--summary", o->summary, "The lot summary (JSON; default FILE.lot.json beside --out)");
+    cmd->add_option("--plot", o->plot,
+                    "The lot plot, every unit's Allan curve with the limits: FILE.png|.svg|.pdf (default FILE.lot.png "
+                    "beside --out), or none");
+    cmd->add_flag("--retry-failed", o->retry_failed, "Characterise again the units the journal holds as failed");
+    cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
+    InputOptions &in = o->in;
+    cmd->add_option("--column", in.column,
+                    "Gyro column(s) of text recordings, comma-separated (default: first numeric; a bag: its gyro, and "
+                    "its accelerometer unless --column is given)");
+    cmd->add_option("--accel-column", in.accel_column, "Accelerometer column(s), m/s^2 after --accel-scale");
+    cmd->add_option("--accel-scale", in.accel_scale, "Multiply the accelerometer columns, e.g. 9.80665 (g to m/s^2)");
+    cmd->add_option("--time-column", in.time_column, "Time column in seconds: the rate and the gaps from the stamps");
+    cmd->add_option("--scale", in.scale, "Multiply the gyro columns, e.g. 1/131 or 0.0175");
+    cmd->add_option("--units", in.units, "Unit of the (scaled) gyro columns: deg/s or rad/s (a bag's carry theirs)")
+        ->check(CLI::IsMember({"deg/s", "rad/s", "none"}));
+    cmd->add_option("--rate", in.rate, "Sample rate in Hz when a recording has neither stamps nor an Fs preamble")
+        ->check(kPositiveFinite);
+    cmd->add_option("--topic", in.topic, "Bag topic (default: the only sensor_msgs/Imu topic)");
+    cmd->add_option("--field", in.field, "Bag: the gyro vector's field in a vendor message type");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_batch(*o); }); });
+}
+
+} // namespace gyrf_tool
