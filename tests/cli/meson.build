@@ -41,6 +41,10 @@ if any_bag
     args: [files('test-bags.py'), gyrf_exe, meson.project_source_root(), meson.project_build_root()],
     protocol: 'tap', suite: 'cli', timeout: 300)
 endif
+# 203 units of a synthetic lot (about 15 s to write, 3 s per batch run).
+test('cli-batch', python3,
+  args: [files('test-batch.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
+  protocol: 'tap', suite: 'cli', timeout: 600)
 test('cli-imu', python3,
   args: [files('test-imu.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
   protocol: 'tap', suite: 'cli', timeout: 600)

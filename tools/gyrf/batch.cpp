@@ -164,27 +164,58 @@ json file_identity(const std::string &path)
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// The offset of the first byte no text recording holds (a control character
+// other than tab, newline, carriage return, form feed) in the first 64 KiB,
+// or -1: a file that is neither a bag nor gzip and has one is of an unknown
+// format, which the text reader would otherwise report as a missing column.
+long binary_offset(const std::string &path)
+{
+    std::ifstream f(path, std::ios::binary);
+    std::vector<char> head(65536);
+    f.read(head.data(), static_cast<std::streamsize>(head.size()));
+    const auto n = static_cast<std::size_t>(f.gcount());
+    if (n >= 2 && static_cast<unsigned char>(head[0]) == 0x1f && static_cast<unsigned char>(head[1]) == 0x8b)
+        return -1; // gzip: the text reader inflates it
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto c = static_cast<unsigned char>(head[i]);
+        if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f') || c == 0x7f)
+            return static_cast<long>(i);
+    }
+    return -1;
+}
+
 // The rows of one unit (run in the child). Throws on failure.
 json characterise(const Unit &u, const BatchOptions &o)
 {
     InputOptions in = o.in;
     in.file = u.path;
     const bool bag = is_bag_path(u.path);
-    if (bag && in.column.empty() && in.accel_column.empty()) {
+    if (bag) {
+        // --column and --accel-column name a text recording's columns; a bag
+        // always gives its gyro, and its accelerometer when its type has one.
         in.column = "gyro_x,gyro_y,gyro_z";
         in.accel_column = "accel_x,accel_y,accel_z";
+        in.time_column.clear();
+        in.scale = in.accel_scale = "1";
+        in.units = "none";
     }
     struct stat st{};
     if (::stat(u.path.c_str(), &st) != 0)
         throw CommandError{2, u.path + ": " + std::strerror(errno)};
     if (S_ISREG(st.st_mode) && st.st_size == 0)
         throw CommandError{2, u.path + ": the file is empty"};
+    if (!bag && S_ISREG(st.st_mode)) {
+        const long at = binary_offset(u.path);
+        if (at >= 0)
+            throw CommandError{2, u.path + ": unknown format: not a text recording (a binary byte at offset " +
+                                      std::to_string(at) + ") nor a bag (MCAP, ROS 1 .bag, ROS 2 .db3 or folder)"};
+    }
     Recording rec;
     try {
         rec = read_input(in, parse_scale(in.scale));
     } catch (const InputError &e) {
         // A bag type without an accelerometer: the gyro axes alone.
-        if (!(bag && o.in.accel_column.empty() && std::string(e.what()).find("no accelerometer") != std::string::npos))
+        if (!(bag && std::string(e.what()).find("no accelerometer") != std::string::npos))
             throw;
         in.accel_column.clear();
         rec = read_input(in, parse_scale(in.scale));
@@ -400,13 +431,14 @@ std::map<std::string, json> read_journal(const std::string &path, bool quiet)
     while (std::getline(f, line)) {
         ++n;
         json e = json::parse(line, nullptr, false);
-        if (e.is_discarded() || !e.is_object() || !e.contains("file")) {
+        if (e.is_discarded() || !e.is_object() || !e.contains("file") || !e["file"].is_string() || !e.contains("rows")) {
             if (!quiet)
                 std::cerr << "gyrf: " << path << ":" << n << ": an unfinished journal line (the batch was killed "
                           << "while writing it): that unit runs again\n";
             continue;
         }
-        entries[e["file"].get<std::string>()] = std::move(e);
+        const std::string file = e["file"].is_string() ? e["file"].get<std::string>() : "";
+        entries[file] = std::move(e);
     }
     return entries;
 }
@@ -580,7 +612,6 @@ int run_batch(BatchOptions &o)
             if (it->second["size"] == id["size"] && it->second["mtime_ns"] == id["mtime_ns"] &&
                 !(o.retry_failed && it->second["status"] != "ok")) {
                 entries[i] = it->second;
-                entries[i]["rows"][0]["unit"] = units[i].name;
                 for (json &r : entries[i]["rows"])
                     r["unit"] = units[i].name;
                 entries[i]["unit"] = units[i].name;
@@ -741,9 +772,9 @@ void add_batch_command(CLI::App &app, int *exit_status)
     cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
     InputOptions &in = o->in;
     cmd->add_option("--column", in.column,
-                    "Gyro column(s) of text recordings, comma-separated (default: first numeric; a bag: its gyro, and "
-                    "its accelerometer unless --column is given)");
-    cmd->add_option("--accel-column", in.accel_column, "Accelerometer column(s), m/s^2 after --accel-scale");
+                    "Gyro column(s) of text recordings, comma-separated (default: first numeric). A bag always gives "
+                    "its gyro and, when its type has one, its accelerometer");
+    cmd->add_option("--accel-column", in.accel_column, "Accelerometer column(s) of text recordings, m/s^2 after --accel-scale");
     cmd->add_option("--accel-scale", in.accel_scale, "Multiply the accelerometer columns, e.g. 9.80665 (g to m/s^2)");
     cmd->add_option("--time-column", in.time_column, "Time column in seconds: the rate and the gaps from the stamps");
     cmd->add_option("--scale", in.scale, "Multiply the gyro columns, e.g. 1/131 or 0.0175");

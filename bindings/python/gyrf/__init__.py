@@ -26,7 +26,7 @@ from ._capi import DataError, Error  # created by the C module at import
 
 __version__ = capi.gyrf_version_string()
 __all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "read", "BagRecording", "imu_params", "ImuParams",
-           "AxisParams", "Error", "DataError", "capi", "__version__"]
+           "AxisParams", "batch", "Error", "DataError", "capi", "__version__"]
 
 _AR_METHODS = {"yw": capi.GYRF_AR_YULE_WALKER, "burg": capi.GYRF_AR_BURG,
                "ls": capi.GYRF_AR_LEAST_SQUARES, "ml": capi.GYRF_AR_MAX_LIKELIHOOD}
@@ -440,3 +440,4 @@ def read(path, topic=None, field=None) -> BagRecording:
 
 
 from .imu import AxisParams, ImuParams, imu_params  # noqa: E402 (uses allan above)
+from . import batch  # noqa: E402 (gyrf.batch.characterize; pandas imported when used)

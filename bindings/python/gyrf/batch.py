@@ -1,0 +1,496 @@
+"""gyrf.batch: a lot of recordings characterised into one table.
+
+``characterize(paths, client=None, limits=None)`` gives the table of the
+``gyrf batch`` command as a pandas DataFrame: one row per unit and axis with
+the noise density N, the bias instability, the random walk K (SI units, each
+with its 68 % interval), the fit's goodness, the record's length, the verdict
+against the limits and the lot's outliers. Column meanings, the limits file
+and the outlier rule: docs/fleet.md of libgyrf.
+
+Each unit is one task, :func:`characterize_unit`, which reads its own file
+where it runs and returns only its rows: with ``client=None`` the tasks run on
+a local thread pool (the reading and the Allan analysis run in C with the GIL
+released), with a ``dask.distributed.Client`` on the cluster's workers (the
+files must be readable there under the same paths). Limits and lot
+statistics are applied afterwards, in the caller, the same way for both.
+"""
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from . import capi
+
+_TERMS = ("noise_density", "bias_instability", "random_walk")
+_DEG = math.pi / 180.0
+
+#: The table's columns, in order (those of ``gyrf batch --out FILE.csv``).
+COLUMNS = [
+    "unit", "file", "status", "reason", "axis", "sensor", "si_unit", "samples", "rate_hz", "hours", "gaps",
+    "noise_density", "noise_density_sigma", "noise_density_resolved", "noise_density_upper",
+    "bias_instability", "bias_instability_low", "bias_instability_high", "bias_instability_tau",
+    "bias_instability_resolved", "b_coefficient", "b_coefficient_sigma", "b_coefficient_resolved", "random_walk",
+    "random_walk_sigma", "random_walk_resolved", "random_walk_upper", "fit_median_rel_error", "fit_worst_ratio",
+    "fit_chi2_per_dof", "fit_tau_min", "fit_tau_max", "record_long_enough", "hours_for_random_walk_20pct",
+    "verdict", "verdict_reason", "outlier", "outlier_terms", "warnings"]
+
+
+@dataclass
+class Options:
+    """How each recording is read (the input options of ``gyrf batch``).
+
+    columns: the gyro columns of a text recording (names or 0-based indices;
+    default the first numeric one); units: "rad/s" or "deg/s" of those columns
+    after ``scale``; accel_columns: accelerometer columns (m/s^2 after
+    accel_scale); time_column: seconds, the rate then from the stamps; rate:
+    Hz for a recording with neither stamps nor an Fs preamble; topic: a bag's
+    IMU topic; field: the gyro vector's field in a vendor message type. A bag gives its gyro (rad/s) and accelerometer (m/s^2)."""
+    columns: Optional[List[str]] = None
+    units: Optional[str] = None
+    scale: float = 1.0
+    accel_columns: Optional[List[str]] = None
+    accel_scale: float = 1.0
+    time_column: Optional[str] = None
+    rate: Optional[float] = None
+    topic: Optional[str] = None
+    field: Optional[str] = None
+
+
+class UnitError(Exception):
+    """A recording that cannot be characterised; the message says why."""
+
+
+def _strip_ext(rel):
+    if rel.endswith(".gz"):
+        rel = rel[:-3]
+    base = rel.rsplit("/", 1)[-1]
+    dot = base.rfind(".")
+    return rel[: len(rel) - len(base) + dot] if dot > 0 else rel
+
+
+def _walk(root, rel, out):
+    for name in sorted(os.listdir(root)):
+        if name.startswith("."):
+            continue
+        path = os.path.join(root, name)
+        r = name if not rel else rel + "/" + name
+        if os.path.isdir(path):
+            if os.path.exists(os.path.join(path, "metadata.yaml")):
+                out.append((path, r))
+            else:
+                _walk(path, r, out)
+        else:
+            out.append((path, _strip_ext(r)))
+
+
+def units_of(paths) -> List[tuple]:
+    """The (path, unit name) pairs of a lot, as ``gyrf batch`` finds them: a
+    directory gives every recording below it (a ROS 2 bag folder counts as
+    one; hidden entries left out), a list file one path per line ('#'
+    comments; relative to the list's folder), an iterable of paths each of
+    them. Each file once, in that order."""
+    items = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
+    found = []
+    for item in items:
+        p = os.fspath(item)
+        if os.path.isdir(p) and not os.path.exists(os.path.join(p, "metadata.yaml")):
+            _walk(p, "", found)
+        elif isinstance(paths, (str, os.PathLike)) and os.path.isfile(p):
+            base = os.path.dirname(p)
+            with open(p) as f:
+                for line in f:
+                    line = line.strip()
+                    if line and not line.startswith("#"):
+                        found.append((line if line.startswith("/") else os.path.join(base, line), _strip_ext(line)))
+        else:
+            found.append((p, _strip_ext(os.path.basename(p))))
+    seen, unique = set(), []
+    for path, name in found:
+        if path not in seen:
+            seen.add(path)
+            unique.append((path, name))
+    return unique
+
+
+def _is_bag(path):
+    if os.path.isdir(path):
+        return os.path.exists(os.path.join(path, "metadata.yaml"))
+    try:
+        with open(path, "rb") as f:
+            head = f.read(16)
+    except OSError:
+        return False
+    if not head:
+        return path.endswith((".mcap", ".bag", ".db3"))
+    return head.startswith(b"\x89MCAP") or head.startswith(b"#ROSBAG V2.0") or head.startswith(b"SQLite format 3")
+
+
+def _binary_offset(path):
+    """The first byte no text recording holds (a control character other than
+    tab, newline, carriage return, form feed) in the first 64 KiB, or -1."""
+    with open(path, "rb") as f:
+        head = f.read(65536)
+    if head[:2] == b"\x1f\x8b":
+        return -1  # gzip
+    for i, c in enumerate(head):
+        if (c < 0x20 and c not in (9, 10, 13, 12)) or c == 0x7F:
+            return i
+    return -1
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def _read_text(path, o: Options):
+    """A text recording as the tool reads it: '#' comments, a key,value
+    preamble (Fs/rate/sample_rate give the rate), one optional header row,
+    comma, tab, semicolon or whitespace separated, .gz read directly. The
+    numbers are parsed by pandas' C reader (the GIL released)."""
+    import gzip
+
+    import pandas as pd
+    opener = gzip.open if path.endswith(".gz") else open
+    preamble, header, sep, skip = {}, None, None, 0
+    with opener(path, "rt", errors="replace") as f:
+        for line in f:
+            text = line.strip()
+            if not text or text.startswith("#"):
+                skip += 1
+                continue
+            sep = next((s for s in (",", "\t", ";") if s in text), None)
+            cells = [c.strip() for c in (text.split(sep) if sep else text.split())]
+            if all(_is_number(c) for c in cells if c != ""):
+                break
+            if len(cells) == 2 and _is_number(cells[1]) and header is None:
+                preamble[cells[0].lower()] = float(cells[1])
+            elif header is None:
+                header = cells
+            else:
+                raise UnitError(f"{path}:{skip + 1}: not a number: {text[:40]!r}")
+            skip += 1
+        else:
+            raise UnitError(f"{path}: no samples")
+    try:
+        frame = pd.read_csv(path, sep=sep if sep else r"\s+", header=None, skiprows=skip, comment="#",
+                            dtype=np.float64, engine="c", skip_blank_lines=True)
+    except (ValueError, pd.errors.ParserError) as e:
+        raise UnitError(f"{path}: {e}") from None
+
+    def index_of(name):
+        if isinstance(name, int) or (isinstance(name, str) and name.isdigit()):
+            return int(name)
+        if header and name in header:
+            return header.index(name)
+        raise UnitError(f"{path}: no column {name!r}" + (f" (the header has {', '.join(header)})" if header else ""))
+
+    data = frame.to_numpy()
+    if o.columns:
+        gyro = [index_of(c) for c in o.columns]
+    else:
+        t = index_of(o.time_column) if o.time_column is not None else -1
+        gyro = [next(i for i in range(data.shape[1]) if i != t)]
+    names = [header[i] if header and i < len(header) else f"column {i}" for i in gyro]
+    series = [(names[j], data[:, i] * o.scale, None) for j, i in enumerate(gyro)]
+    for c in o.accel_columns or []:
+        i = index_of(c)
+        series.append((header[i] if header and i < len(header) else f"column {i}", data[:, i] * o.accel_scale, "m/s^2"))
+    for name, x, _ in series:
+        bad = np.flatnonzero(~np.isfinite(x))
+        if bad.size:
+            raise UnitError(f"{path}: {name}: not a number at sample {bad[0]}")
+    rate = o.rate
+    if o.time_column is not None:
+        t = data[:, index_of(o.time_column)]
+        k = np.arange(t.size, dtype=np.float64)
+        rate = 1.0 / np.polyfit(k, t, 1)[0]  # the least-squares sample period
+    if rate is None:
+        rate = next((preamble[k] for k in ("fs", "rate", "sample_rate") if k in preamble), None)
+    if rate is None:
+        raise UnitError(f"{path}: no sample rate: give rate= (the file has no Fs preamble)")
+    return series, rate, 0
+
+
+def _read_bag(path, o: Options):
+    from . import read
+    rec = read(path, topic=o.topic, field=o.field)
+    rate = 1.0 / np.polyfit(np.arange(len(rec), dtype=np.float64), rec.t_ns.astype(np.float64) * 1e-9, 1)[0]
+    series = [(rec.channels[i], np.ascontiguousarray(rec.gyro[:, i]), rec.units[i]) for i in range(3)]
+    if rec.accel is not None:
+        series += [(rec.channels[3 + i], np.ascontiguousarray(rec.accel[:, i]), "m/s^2") for i in range(3)]
+    return series, rate, int(rec.gaps)
+
+
+def _hours_needed(K, K_sigma, K_resolved, K_upper, N, B, rate, n, to_si):
+    """The record length K's +-20 % needs, as ``gyrf imu`` reports it: (hours
+    or NaN when long enough, whether it is a lower bound)."""
+    T_h = n / rate / 3600.0
+    if K_resolved and K > 0:
+        rel = K_sigma / K
+        return (T_h * (rel / 0.2) * (rel / 0.2) if rel > 0.2 else float("nan")), False
+    Kb = K_upper / to_si if math.isfinite(K_upper) else K / to_si
+    if not Kb > 0:
+        return float("nan"), False
+    qa, qb, qc = Kb * Kb / 3.0, -(2.0 * math.log(2.0) / math.pi) * B * B, -N * N
+    tau_k = (-qb + math.sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa)
+    m = int(max(1.0, math.floor(tau_k * rate + 0.5)))  # std::round, as the tool
+    hours = T_h
+    while hours < 1e6:
+        samples = int(hours * 3600.0 * rate)
+        if samples > 10 * m:
+            try:
+                edf = capi.gyrf_allan_edf(capi.GYRF_ALLAN_OADEV, -2, m, samples + 1)
+            except Exception:  # noqa: BLE001 (no EDF there: try longer)
+                edf = 0.0
+            if edf >= 12.5:
+                return (hours if hours > T_h * 1.0001 else float("nan")), True
+        hours *= 1.1
+    return float("inf"), True
+
+
+def _nan_none(v):
+    return None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
+
+
+def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dict:
+    """One unit: {"status": "ok"|"failed", "rows": [row dict per axis],
+    "curves": [{"axis", "sensor", "tau", "dev"}]}. Never raises for a bad
+    recording: its failure is one row with the reason. Runs where it is
+    called (a thread, or a Dask worker)."""
+    from . import Error, allan
+    o = options or Options()
+    name = name if name is not None else _strip_ext(os.path.basename(os.fspath(path)))
+    path = os.fspath(path)
+    try:
+        if not os.path.exists(path):
+            raise UnitError(f"{path}: No such file or directory")
+        if os.path.isfile(path) and os.path.getsize(path) == 0:
+            raise UnitError(f"{path}: the file is empty")
+        bag = _is_bag(path)
+        if not bag and os.path.isfile(path) and _binary_offset(path) >= 0:
+            raise UnitError(f"{path}: unknown format: not a text recording (a binary byte at offset "
+                            f"{_binary_offset(path)}) nor a bag (MCAP, ROS 1 .bag, ROS 2 .db3 or folder)")
+        series, rate, gaps = _read_bag(path, o) if bag else _read_text(path, o)
+        rows, curves = [], []
+        for axis_name, x, unit in series:
+            unit = unit if unit in ("m/s^2", "rad/s") else (o.units or unit)
+            if unit not in ("rad/s", "deg/s", "m/s^2"):
+                raise UnitError(f"{path}: {axis_name}: unit unknown: give units='deg/s' or 'rad/s'")
+            to_si = _DEG if unit == "deg/s" else 1.0
+            r = allan(np.ascontiguousarray(x, dtype=np.float64), rate, ci=0.683)
+            (Nv, Ns), (Bv, Bs), (Kv, Ks) = r.noise["N"], r.noise["B"], r.noise["K"]
+            (Nr, Nu), (Br, _), (Kr, Ku) = r.noise_bounds["N"], r.noise_bounds["B"], r.noise_bounds["K"]
+            bi = r.bias_instability
+            hours_needed, lower = _hours_needed(Kv * to_si, Ks * to_si, Kr, Ku * to_si, Nv, Bv, rate, x.size, to_si)
+            accel = unit == "m/s^2"
+            rows.append({
+                "unit": name, "file": path, "status": "ok", "reason": "", "axis": axis_name,
+                "sensor": "accelerometer" if accel else "gyroscope", "si_unit": "m/s^2" if accel else "rad/s",
+                "samples": int(x.size), "rate_hz": float(rate), "hours": x.size / rate / 3600.0, "gaps": gaps,
+                "noise_density": _nan_none(Nv * to_si), "noise_density_sigma": _nan_none(Ns * to_si if Nr else None),
+                "noise_density_resolved": bool(Nr), "noise_density_upper": _nan_none(None if Nr else Nu * to_si),
+                "bias_instability": _nan_none(bi["value"] * to_si),
+                "bias_instability_low": _nan_none(bi["ci_low"] * to_si),
+                "bias_instability_high": _nan_none(bi["ci_high"] * to_si),
+                "bias_instability_tau": _nan_none(bi["tau"]), "bias_instability_resolved": bool(bi["resolved"]),
+                "b_coefficient": _nan_none(Bv * to_si), "b_coefficient_sigma": _nan_none(Bs * to_si if Br else None),
+                "b_coefficient_resolved": bool(Br),
+                "random_walk": _nan_none(Kv * to_si), "random_walk_sigma": _nan_none(Ks * to_si if Kr else None),
+                "random_walk_resolved": bool(Kr), "random_walk_upper": _nan_none(None if Kr else Ku * to_si),
+                "fit_median_rel_error": _nan_none(r.fit["median_rel_error"]),
+                "fit_worst_ratio": _nan_none(r.fit["worst_ratio"]), "fit_chi2_per_dof": _nan_none(r.fit["chi2_per_dof"]),
+                "fit_tau_min": _nan_none(r.fit["tau_min"]), "fit_tau_max": _nan_none(r.fit["tau_max"]),
+                "record_long_enough": not math.isfinite(hours_needed) and not lower,
+                "hours_for_random_walk_20pct": _nan_none(hours_needed), "warnings": ""})
+            curves.append({"axis": axis_name, "sensor": rows[-1]["sensor"], "tau": r.tau.tolist(),
+                           "dev": (r.dev * to_si).tolist()})
+        return {"status": "ok", "rows": rows, "curves": curves}
+    except (UnitError, Error, ValueError, OSError, MemoryError) as e:
+        row = {c: None for c in COLUMNS}
+        row.update(unit=name, file=path, status="failed", reason=str(e), axis="", sensor="", warnings="")
+        return {"status": "failed", "rows": [row], "curves": []}
+
+
+# --- limits and the lot (the rules of docs/fleet.md, as gyrf batch applies them)
+
+def read_limits(limits) -> Dict:
+    """A limits file (YAML path) or mapping, checked: {"gyroscope": {term:
+    {"min", "max"}}, "accelerometer": ..., "min_hours", "k_sigma"}. Raises
+    ValueError naming the key at fault."""
+    if limits is None:
+        return {}
+    if isinstance(limits, (str, os.PathLike)):
+        import yaml
+        with open(limits) as f:
+            limits = yaml.safe_load(f)
+    if not isinstance(limits, dict):
+        raise ValueError("limits: a mapping (gyroscope:, accelerometer:, min_hours:, k_sigma:)")
+    out = {"terms": {}}
+    for key, value in limits.items():
+        if key in ("min_hours", "k_sigma"):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"limits: {key}: must be a finite number >= 0")
+            out[key] = float(value)
+        elif key in ("gyroscope", "accelerometer"):
+            if not isinstance(value, dict):
+                raise ValueError(f"limits: {key}: a mapping of noise_density, bias_instability, random_walk")
+            for term, bound in value.items():
+                if term not in _TERMS:
+                    raise ValueError(f"limits: {key}.{term}: unknown term (noise_density, bias_instability, random_walk)")
+                b = {"max": bound} if isinstance(bound, (int, float)) else bound
+                if not isinstance(b, dict) or set(b) - {"min", "max"}:
+                    raise ValueError(f"limits: {key}.{term}: a number (the maximum) or {{min:, max:}}")
+                for which, v in b.items():
+                    if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                        raise ValueError(f"limits: {key}.{term}.{which}: must be a finite number >= 0")
+                out["terms"].setdefault(key, {})[term] = {k: float(v) for k, v in b.items()}
+        else:
+            raise ValueError(f"limits: unknown key {key} (gyroscope, accelerometer, min_hours, k_sigma)")
+    return out
+
+
+def _g4(v):
+    return "%.4g" % v
+
+
+def _term_value(row, term):
+    v = row.get(term)
+    v = float("nan") if v is None else v
+    resolved = bool(row.get(term + "_resolved"))
+    if term == "bias_instability":
+        lo, hi = row.get("bias_instability_low"), row.get("bias_instability_high")
+    elif resolved:
+        s = row.get(term + "_sigma") or float("nan")
+        lo, hi = max(0.0, v - s), v + s
+    else:
+        lo, hi = 0.0, row.get(term + "_upper")
+    lo = float("nan") if lo is None else lo
+    hi = float("nan") if hi is None else hi
+    return v, lo, hi, resolved
+
+
+def apply_limits(rows, limits):
+    """Sets each row's verdict (pass, marginal, fail; "no limits"; "error" for
+    a failed unit) and verdict_reason."""
+    for row in rows:
+        if row["status"] != "ok":
+            row["verdict"], row["verdict_reason"] = "error", row["reason"]
+            continue
+        if not limits:
+            row["verdict"], row["verdict_reason"] = "no limits", ""
+            continue
+        worst, reasons = 0, []
+
+        def note(level, text):
+            nonlocal worst
+            worst = max(worst, level)
+            reasons.append(text)
+        if "min_hours" in limits and not row["hours"] >= limits["min_hours"]:
+            note(2, "record %s h < min_hours %g" % ("%.3g" % row["hours"], limits["min_hours"]))
+        for term, b in sorted(limits["terms"].get(row["sensor"], {}).items()):
+            v, lo, hi, resolved = _term_value(row, term)
+            if not math.isfinite(v):
+                note(2, term + " not measured")
+                continue
+            if "max" in b:
+                if v > b["max"]:
+                    note(2, f"{term} {_g4(v)} > max {_g4(b['max'])}")
+                elif not hi <= b["max"]:
+                    what = " interval" if resolved or term == "bias_instability" else " upper bound"
+                    note(1, f"{term}{what} {_g4(hi)} > max {_g4(b['max'])}")
+            if "min" in b:
+                if v < b["min"]:
+                    note(2, f"{term} {_g4(v)} < min {_g4(b['min'])}")
+                elif not lo >= b["min"]:
+                    note(1, f"{term} interval {_g4(lo)} < min {_g4(b['min'])}")
+        row["verdict"] = ("pass", "marginal", "fail")[worst]
+        row["verdict_reason"] = "; ".join(reasons)
+
+
+def analyse_lot(rows, k=4.0) -> Dict:
+    """Lot statistics per (sensor, axis, term) on log10 of the resolved values:
+    median, robust spread (1.4826 MAD); a value beyond k spreads (or k of its
+    own half-interval, where wider) is an outlier. Sets each row's outlier and
+    outlier_terms; returns the summary (as gyrf batch's FILE.lot.json)."""
+    groups = {}
+    for i, row in enumerate(rows):
+        row["outlier"], row["outlier_terms"] = False, ""
+        if row["status"] != "ok":
+            continue
+        for term in _TERMS:
+            v, lo, hi, resolved = _term_value(row, term)
+            if resolved and math.isfinite(v) and v > 0:
+                half = 0.5 * (hi - lo) / v / math.log(10.0)
+                groups.setdefault((row["sensor"], row["axis"], term), []).append(
+                    (i, math.log10(v), half if math.isfinite(half) else 0.0))
+    summary = {"k_sigma": k, "groups": [], "outliers": []}
+    for (sensor, axis, term) in sorted(groups):
+        members = groups[(sensor, axis, term)]
+        logs = np.array([m[1] for m in members])
+        med = float(np.median(logs))
+        spread = 1.4826 * float(np.median(np.abs(logs - med)))
+        tested = len(members) >= 8 and spread > 0
+        summary["groups"].append({
+            "sensor": sensor, "axis": axis, "term": term, "count": len(members), "median": 10 ** med,
+            "spread_log10": spread, "spread_factor": 10 ** spread, "min": 10 ** float(logs.min()),
+            "max": 10 ** float(logs.max()), "outlier_test": tested,
+            "low_limit": 10 ** (med - k * spread) if tested else None,
+            "high_limit": 10 ** (med + k * spread) if tested else None})
+        if not tested:
+            continue
+        for i, lv, ls in members:
+            z = (lv - med) / max(spread, ls)
+            if abs(z) <= k:
+                continue
+            row = rows[i]
+            row["outlier"] = True
+            row["outlier_terms"] += (" " if row["outlier_terms"] else "") + f"{term}(z={z:.1f})"
+            summary["outliers"].append({"unit": row["unit"], "axis": axis, "sensor": sensor, "term": term,
+                                        "value": 10 ** lv, "z": z})
+    return summary
+
+
+def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Optional[Options] = None,
+                 **option_fields):
+    """The lot table as a pandas DataFrame (columns :data:`COLUMNS`, one row per
+    unit and axis, a failed unit one row with its reason), in the order of
+    :func:`units_of`. Its ``attrs["lot"]`` holds the lot summary and
+    ``attrs["curves"]`` each unit's Allan curves (for a lot plot).
+
+    paths: a directory, a list file or an iterable of paths; client: None (a
+    thread pool of ``jobs`` threads, default the machine's cores) or a
+    dask.distributed.Client; limits: a YAML file or a mapping (docs/fleet.md);
+    k: the outlier rule's threshold (the limits' k_sigma when given and k is
+    left at 4); options or option_fields: how to read each file (:class:`Options`).
+    """
+    import pandas as pd
+    o = options or Options(**option_fields)
+    units = units_of(paths)
+    lim = read_limits(limits)
+    if lim.get("k_sigma") and k == 4.0:
+        k = lim["k_sigma"]
+    if client is None:
+        with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
+            results = list(pool.map(lambda u: characterize_unit(u[0], u[1], o), units))
+    else:
+        futures = client.map(characterize_unit, [u[0] for u in units], [u[1] for u in units],
+                             [o] * len(units), pure=False)
+        results = client.gather(futures)
+    rows = [r for res in results for r in res["rows"]]
+    apply_limits(rows, lim)
+    lot = analyse_lot(rows, k)
+    lot["units"] = len(units)
+    lot["failed"] = sum(res["status"] != "ok" for res in results)
+    lot["failures"] = [{"unit": r["unit"], "file": r["file"], "reason": r["reason"]} for r in rows
+                       if r["status"] != "ok"]
+    frame = pd.DataFrame(rows, columns=COLUMNS)
+    frame.attrs["lot"] = lot
+    frame.attrs["curves"] = {u[1]: res["curves"] for u, res in zip(units, results)}
+    return frame
