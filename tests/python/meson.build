@@ -4,3 +4,11 @@ test('python-bindings', python_binding_py,
   env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
   depends: [c_reference] + python_binding_targets,
   protocol: 'tap', suite: 'bindings', timeout: 600)
+# The lot table three ways: thread pool, a Dask LocalCluster of two workers, gyrf batch.
+if get_option('tool').allowed()
+  test('python-batch', python_binding_py,
+    args: [files('test_batch.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
+    env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+    depends: python_binding_targets,
+    protocol: 'tap', suite: 'bindings', timeout: 600)
+endif

@@ -221,7 +221,9 @@ def _read_text(path, o: Options):
 def _read_bag(path, o: Options):
     from . import read
     rec = read(path, topic=o.topic, field=o.field)
-    rate = 1.0 / np.polyfit(np.arange(len(rec), dtype=np.float64), rec.t_ns.astype(np.float64) * 1e-9, 1)[0]
+    # Stamps from the first one, in exact integer ns before the float seconds.
+    t = (rec.t_ns - rec.t_ns[0]).astype(np.float64) * 1e-9
+    rate = 1.0 / np.polyfit(np.arange(len(rec), dtype=np.float64), t, 1)[0]  # the least-squares period
     series = [(rec.channels[i], np.ascontiguousarray(rec.gyro[:, i]), rec.units[i]) for i in range(3)]
     if rec.accel is not None:
         series += [(rec.channels[3 + i], np.ascontiguousarray(rec.accel[:, i]), "m/s^2") for i in range(3)]
