@@ -73,7 +73,10 @@ def main():
         check(list(bag.sensor) == ["gyroscope"] * 3 + ["accelerometer"] * 3 and abs(bag.rate_hz.iloc[0] - 200) < 1e-3,
               f"the bag: six axes at {bag.rate_hz.iloc[0]:.9g} Hz")
 
-        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+        # Workers without MALLOC_TRIM_THRESHOLD_ (docs/fleet.md): Dask's default sets it.
+        import dask
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1}}):
+            cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
         try:
             with Client(cluster) as client:
                 workers = len(client.scheduler_info()["workers"])

@@ -16,6 +16,7 @@ statistics are applied afterwards, in the caller, the same way for both.
 """
 import math
 import os
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Dict, List, Optional
@@ -459,6 +460,10 @@ def analyse_lot(rows, k=4.0) -> Dict:
     return summary
 
 
+def _malloc_trim_threshold():
+    return os.environ.get("MALLOC_TRIM_THRESHOLD_")
+
+
 def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Optional[Options] = None,
                  **option_fields):
     """The lot table as a pandas DataFrame (columns :data:`COLUMNS`, one row per
@@ -482,6 +487,16 @@ def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Opt
         with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
             results = list(pool.map(lambda u: characterize_unit(u[0], u[1], o), units))
     else:
+        # Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536,
+        # which turns glibc's dynamic mmap threshold off: every large buffer
+        # is then mapped and unmapped, and parsing a text recording takes
+        # about 3x as long (measured; docs/fleet.md says how to start
+        # workers without it).
+        trimmed = [w for w, v in client.run(_malloc_trim_threshold).items() if v]
+        if trimmed:
+            warnings.warn(f"{len(trimmed)} Dask worker(s) run with MALLOC_TRIM_THRESHOLD_ set (Dask's default), "
+                          "which makes reading text recordings about 3x slower; see docs/fleet.md", RuntimeWarning,
+                          stacklevel=2)
         futures = client.map(characterize_unit, [u[0] for u in units], [u[1] for u in units],
                              [o] * len(units), pure=False)
         results = client.gather(futures)
