@@ -18,6 +18,10 @@ gyrf - model, filter and characterise the random drift of MEMS gyroscopes
 
 *gyrf filter* _FILE_ [_OPTIONS_]
 
+*gyrf imu* _FILE_|_BAG_ [_OPTIONS_]
+
+*gyrf batch* _DIR_|_LIST_... *--out* _FILE_ [_OPTIONS_]
+
 *gyrf simulate* [_OPTIONS_]
 
 *gyrf mc* [_OPTIONS_]
@@ -233,6 +237,32 @@ the summary on stdout; *--seed* _S_ seeds the simulation; *--quiet*.
 Conventions, sources and worked examples: docs/imu-params.md.
 
 Example: *gyrf imu run1.mcap --out calib/ --plot calib/allan.png*
+
+## batch
+
+A lot of recordings characterised in one table: *gyrf batch* _DIR_|_LIST_...
+*--out* _FILE_.csv|_FILE_.json. A directory gives every recording below it (a
+ROS 2 bag folder counts as one), a list file one path per line (- for stdin).
+Per unit and axis, the analysis of *imu* without its closed loop: N, the bias
+instability, the B coefficient and K in SI units with their 68 % intervals
+or upper bounds, the fit's goodness, the record's length and the hours K's
++-20 % needs. *--jobs* _N_ units at a time (default: the cores), each in a
+child process of its own: a recording that crashes its reader is that unit's
+failed row. Every finished unit goes to _FILE_.journal at once; after a kill,
+a crash or Ctrl-C (exit status 130) the same command goes on where it stopped
+and recomputes none of them (*--retry-failed* runs the failed ones again).
+*--limits* _limits.yaml_ judges each axis (pass, marginal, fail, with the
+reason); the lot summary (_FILE_.lot.json, or *--summary*) gives per axis and
+term the median and the robust spread of log10 values, and the outliers beyond
+*--k* _K_ spreads (default 4); the lot plot (_FILE_.lot.png, or *--plot*
+_FILE_|none) draws every unit's Allan curve with the limits. The input options
+(*--column*, *--units*, *--scale*, *--accel-column*, *--accel-scale*,
+*--time-column*, *--rate*, *--topic*, *--field*) apply to every unit; a bag
+always gives its IMU. Exit status: the number of failed units (100 for 100 or
+more); a usage error stops before any unit runs (status 2, with a message).
+Columns, the limits file and the outlier rule: docs/fleet.md.
+
+Example: *gyrf batch lot/ --out lot.csv --units rad/s --column gx,gy,gz --limits limits.yaml --jobs 8*
 
 ## simulate
 
