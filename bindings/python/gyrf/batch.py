@@ -461,7 +461,8 @@ def analyse_lot(rows, k=4.0) -> Dict:
 
 
 def _malloc_trim_threshold():
-    return os.environ.get("MALLOC_TRIM_THRESHOLD_")
+    # Set without MALLOC_MMAP_THRESHOLD_ (which keeps large buffers on the heap again).
+    return bool(os.environ.get("MALLOC_TRIM_THRESHOLD_")) and not os.environ.get("MALLOC_MMAP_THRESHOLD_")
 
 
 def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Optional[Options] = None,
@@ -494,7 +495,8 @@ def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Opt
         # workers without it).
         trimmed = [w for w, v in client.run(_malloc_trim_threshold).items() if v]
         if trimmed:
-            warnings.warn(f"{len(trimmed)} Dask worker(s) run with MALLOC_TRIM_THRESHOLD_ set (Dask's default), "
+            warnings.warn(f"{len(trimmed)} Dask worker(s) run with MALLOC_TRIM_THRESHOLD_ set (Dask's default) "
+                          "and no MALLOC_MMAP_THRESHOLD_, "
                           "which makes reading text recordings about 3x slower; see docs/fleet.md", RuntimeWarning,
                           stacklevel=2)
         futures = client.map(characterize_unit, [u[0] for u in units], [u[1] for u in units],
