@@ -528,7 +528,7 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
 {
     if (p.panels.empty())
         throw CommandError{1, "--plot: nothing to plot (no unit was characterised)"};
-    Page page(file, 1, static_cast<int>(p.panels.size()), 1400, 650 * static_cast<int>(p.panels.size()));
+    Page page(file, 1, static_cast<int>(p.panels.size()), 1400, 700 * static_cast<int>(p.panels.size()));
     for (const LotPanel &panel : p.panels) {
         double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
         for (const LotCurve &c : panel.curves)
@@ -544,7 +544,7 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
             continue;
         const double x0 = std::floor(std::log10(tmin) * 4.0) / 4.0, x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0;
         const double y0 = std::floor(std::log10(dmin) * 4.0) / 4.0 - 0.25, y1 = std::ceil(std::log10(dmax) * 4.0) / 4.0 + 0.25;
-        plvpor(0.1, 0.74, 0.12, 0.9);
+        plvpor(0.1, 0.74, 0.16, 0.9);
         plwind(x0, x1, y0, y1);
         plcol0(kGrey);
         plbox("ghl", 0.0, 0, "ghl", 0.0, 0);
@@ -563,7 +563,27 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
             for (const LotCurve &c : panel.curves)
                 if (c.outlier == (pass == 1))
                     line(log10_of(c.tau), log10_of(c.dev), c.outlier ? strong(1) : pale(0), 1, c.outlier ? 1.6 : 0.6);
-        std::vector<LegendEntry> entries{{"units within the lot", pale(0), 1}, {"outliers of the lot", strong(1), 1}};
+        // The lot's median curve, at each tau the curves share.
+        std::vector<double> mt, md;
+        for (std::size_t i = 0;; ++i) {
+            std::vector<double> at;
+            double tau = NAN;
+            for (const LotCurve &c : panel.curves)
+                if (i < c.tau.size() && i < c.dev.size() && std::isfinite(c.dev[i]) &&
+                    (std::isnan(tau) || std::abs(c.tau[i] - tau) <= 1e-9 * tau)) {
+                    tau = c.tau[i];
+                    at.push_back(c.dev[i]);
+                }
+            if (at.size() * 2 < panel.curves.size())
+                break;
+            std::sort(at.begin(), at.end());
+            mt.push_back(tau);
+            md.push_back(at.size() % 2 ? at[at.size() / 2] : 0.5 * (at[at.size() / 2 - 1] + at[at.size() / 2]));
+        }
+        line(log10_of(mt), log10_of(md), kInk, 1, 2.2);
+        std::vector<LegendEntry> entries{{"units within the lot", pale(0), 1},
+                                         {"outliers of the lot", strong(1), 1},
+                                         {"lot median", kInk, 1}};
         // Each maximum as the asymptote it bounds (IEEE 952): N/sqrt(tau),
         // the bias instability's floor 0.664 B, K sqrt(tau/3).
         int style = 2;
