@@ -43,7 +43,7 @@ if any_bag
 endif
 # 203 units of a synthetic lot (about 15 s to write, 3 s per batch run).
 test('cli-batch', python3,
-  args: [files('test-batch.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
+  args: [files('test-batch.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures', meson.project_source_root()],
   protocol: 'tap', suite: 'cli', timeout: 600)
 test('cli-imu', python3,
   args: [files('test-imu.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],

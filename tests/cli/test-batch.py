@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """gyrf batch: a synthetic production lot characterised, judged and resumed.
 
-Usage: test-batch.py GYRF FIXTURES. TAP on stdout. Needs numpy.
+Usage: test-batch.py GYRF FIXTURES [SOURCE_ROOT]. TAP on stdout. Needs numpy.
 
 The lot (lot_generator.py, closed forms independent of libgyrf): 200 units of
 three gyro axes, each with the five IEEE 952 terms at known values; ten of
@@ -17,6 +17,11 @@ an empty file, a file of an unknown format). Checked:
 - the verdicts against a limits file;
 - a batch killed halfway (SIGKILL, then SIGINT) and run again gives the same
   table byte for byte, recomputing none of the finished units.
+Real recordings: the bundled MPU6050 one gives the numbers `gyrf imu` gives;
+with $GYRF_EXTRA_DATA (the non-free ADIS16405 runs; skipped without it), the
+six runs as a lot: each axis's N the same as `gyrf imu`'s and, for run 1,
+within 3 % of N read off the Allan deviation the SMAC-Group published for it
+(ADEV x sqrt(tau) over the white-noise stretch 0.16-0.64 s).
 """
 import csv
 import json
@@ -38,6 +43,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lot_generator as lot  # noqa: E402
 
 GYRF, FIXTURES = sys.argv[1], sys.argv[2]
+SOURCE_ROOT = sys.argv[3] if len(sys.argv) > 3 else os.path.join(FIXTURES, "..", "..")
 count = failed = 0
 
 
@@ -218,6 +224,60 @@ try:
     a_csv = os.path.join(lot_dir, "unit_000.csv")
     r = run([a_csv, "--out", os.path.join(out_dir, "z.csv")])
     check(r.returncode == 2 and "not a list" in r.stderr, f"a recording given as the list: {r.stderr.strip()[:160]}")
+
+    # Real recordings: the batch's numbers are those of gyrf imu.
+    def imu_axes(path, extra):
+        out = subprocess.run([GYRF, "imu", path, "--format", "json", "--json", "--quiet"] + extra,
+                             capture_output=True, text=True, check=True)
+        return {a["axis"]: a for a in json.loads(out.stdout)["axes"]}
+
+    def same_as_imu(rows_of_unit, imu):
+        for row in rows_of_unit:
+            a = imu[row["axis"]]
+            pairs = [(row["noise_density"], a["noise_density"]["value"]),
+                     (row["random_walk"], a["random_walk"]["value"]),
+                     (row["bias_instability"], a["bias_instability"]["value"])]
+            if any(num(x) != y for x, y in pairs):
+                return f"{row['axis']}: {pairs}"
+        return ""
+
+    mpu = os.path.join(SOURCE_ROOT, "data", "mpu6050-imucal-7min.csv.gz")
+    mpu_opts = ["--column", "gx,gy,gz", "--scale", "1/131", "--units", "deg/s"]
+    listed = os.path.join(tmp, "real.list")
+    with open(listed, "w") as f:
+        f.write("# the bundled recording\n" + os.path.abspath(mpu) + "\n")
+    r = run([listed, "--out", os.path.join(out_dir, "mpu.csv"), "--plot", "none", "--quiet"] + mpu_opts)
+    mrows = read_rows(os.path.join(out_dir, "mpu.csv"))
+    diff = same_as_imu(mrows, imu_axes(mpu, mpu_opts)) if r.returncode == 0 and len(mrows) == 3 else r.stderr
+    check(not diff, f"the bundled MPU6050 recording: N, K and the bias instability as gyrf imu gives them {diff}")
+
+    extra = os.environ.get("GYRF_EXTRA_DATA", "")
+    adis = os.path.join(extra, "adis16405-calgary")
+    if not extra or not os.path.isdir(adis):
+        print("ok - # SKIP the ADIS16405 lot needs GYRF_EXTRA_DATA set to the folder holding adis16405-calgary/")
+        count += 1
+    else:
+        runs = [os.path.join(adis, f"adis16405_rep{k}_gyro_counts.csv.gz") for k in range(1, 7)]
+        with open(listed, "w") as f:
+            f.write("\n".join(runs) + "\n")
+        adis_opts = ["--column", "gx_count,gy_count,gz_count", "--scale", "0.05", "--units", "deg/s", "--rate", "100"]
+        out = os.path.join(out_dir, "adis.csv")
+        r = run([listed, "--out", out, "--jobs", "2", "--plot", "none", "--quiet"] + adis_opts)
+        arows = read_rows(out)
+        check(r.returncode == 0 and len(arows) == 18, f"ADIS16405: 6 runs x 3 axes characterised ({r.stderr.strip()[-120:]})")
+        for k, path in enumerate(runs):
+            unit_rows = [row for row in arows if row["file"] == path]
+            diff = same_as_imu(unit_rows, imu_axes(path, adis_opts))
+            check(not diff, f"ADIS16405 run {k + 1}: N, K, bias instability as gyrf imu gives them {diff}")
+        published = [line for line in open(os.path.join(adis, "published_adev_rep1_avar.csv")) if not line.startswith("#")]
+        pub = list(csv.DictReader(published))
+        for axis, col in (("gx_count", "adev_x_dps"), ("gy_count", "adev_y_dps"), ("gz_count", "adev_z_dps")):
+            white = float(np.median([float(p[col]) * np.sqrt(float(p["tau_s"])) for p in pub
+                                     if float(p["tau_s"]) in (0.16, 0.32, 0.64)])) * np.pi / 180.0
+            row = next(row for row in arows if row["file"] == runs[0] and row["axis"] == axis)
+            rel = num(row["noise_density"]) / white - 1.0
+            check(abs(rel) <= 0.03, f"ADIS16405 run 1 {axis}: N {num(row['noise_density']):.4e} rad/s/sqrt(Hz), "
+                                    f"published ADEV x sqrt(tau) {white:.4e}: {100 * rel:+.1f} % (<= 3 %)")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 print(f"1..{count}")
