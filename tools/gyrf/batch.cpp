@@ -380,7 +380,7 @@ std::string warnings_of(const std::string &text)
 
 // The journal entry of a finished child (nullopt-like empty json when it was
 // stopped by the interrupt and must run again).
-json finish_child(Child &c, const Unit &u, const BatchOptions &o, const std::string &print)
+json finish_child(Child &c, const Unit &u, const std::string &print)
 {
     int status = 0;
     while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
@@ -412,7 +412,6 @@ json finish_child(Child &c, const Unit &u, const BatchOptions &o, const std::str
                  (WTERMSIG(status) == SIGKILL ? " (out of memory?)" : "");
     else
         reason = "the analysis ended without a result (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
-    (void)o;
     entry["status"] = "failed";
     entry["rows"] = failed_rows(u, reason);
     entry["rows"][0]["warnings"] = warnings;
@@ -515,7 +514,7 @@ void print_summary(const json &lot, const std::vector<json> &rows, std::size_t u
 }
 
 void lot_plot(const std::string &file, const std::vector<json> &entries, const std::vector<json> &rows,
-              const Limits &limits, const json &lot)
+              const Limits &limits)
 {
     std::set<std::pair<std::string, std::string>> outlier_axes;
     for (const json &r : rows)
@@ -546,7 +545,6 @@ void lot_plot(const std::string &file, const std::vector<json> &entries, const s
             for (const auto &[term, tl] : l->second)
                 if (std::isfinite(tl.max))
                     panel.limits.push_back({term, tl.max});
-        (void)lot;
         p.panels.push_back(std::move(panel));
     }
     if (p.panels.empty())
@@ -677,7 +675,7 @@ int run_batch(BatchOptions &o)
             ::fcntl(c.err, F_SETFL, flags | O_NONBLOCK);
             while ((r = ::read(c.err, buf, sizeof buf)) > 0)
                 c.err_text.append(buf, static_cast<std::size_t>(r));
-            json entry = finish_child(c, units[c.unit], o, print);
+            json entry = finish_child(c, units[c.unit], print);
             if (!entry.is_null()) {
                 const std::string line = entry.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
                 write_all(journal_fd, line);
@@ -738,7 +736,7 @@ int run_batch(BatchOptions &o)
     }
     write_text(o.summary, lot.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
     if (o.plot != "none")
-        lot_plot(o.plot, entries, rows, limits, lot);
+        lot_plot(o.plot, entries, rows, limits);
     print_summary(lot, rows, units.size(), failed, reused, o);
     if (failed > 0)
         std::cerr << "gyrf: batch: " << failed << " of " << units.size() << " units failed (their reasons in "

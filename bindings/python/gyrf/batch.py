@@ -315,9 +315,11 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
             curves.append({"axis": axis_name, "sensor": rows[-1]["sensor"], "tau": r.tau.tolist(),
                            "dev": (r.dev * to_si).tolist()})
         return {"status": "ok", "rows": rows, "curves": curves}
-    except (UnitError, Error, ValueError, OSError, MemoryError) as e:
+    except Exception as e:  # noqa: BLE001 (any failure of one unit is its row, never the lot's end)
+        known = isinstance(e, (UnitError, Error, ValueError, OSError, MemoryError))
+        reason = str(e) if known else f"internal error: {type(e).__name__}: {e}"
         row = {c: None for c in COLUMNS}
-        row.update(unit=name, file=path, status="failed", reason=str(e), axis="", sensor="", warnings="")
+        row.update(unit=name, file=path, status="failed", reason=reason, axis="", sensor="", warnings="")
         return {"status": "failed", "rows": [row], "curves": []}
 
 
