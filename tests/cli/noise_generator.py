@@ -16,13 +16,17 @@ def flicker(n, sd, rng):
     return np.fft.irfft(np.fft.rfft(h, m) * np.fft.rfft(sd * rng.standard_normal(n), m), m)[:n]
 
 
-def gyro(seed):
-    rng = np.random.default_rng(seed)
-    tau0 = 1.0 / RATE
-    n = N_SAMPLES
-    y = np.diff(TRUTH["Q"] * rng.standard_normal(n + 1)) / tau0
-    y += TRUTH["N"] / np.sqrt(tau0) * rng.standard_normal(n)
-    y += flicker(n, TRUTH["B"], rng)
-    y += np.cumsum(TRUTH["K"] * np.sqrt(tau0) * rng.standard_normal(n))
-    y += TRUTH["R"] * tau0 * np.arange(n)
+def five_terms(terms, rng, n, rate):
+    """n samples of a gyro with the IEEE 952 terms {"Q", "N", "B", "K", "R"}
+    (base units of the rate's unit) at rate Hz, drawn from rng."""
+    tau0 = 1.0 / rate
+    y = np.diff(terms["Q"] * rng.standard_normal(n + 1)) / tau0
+    y += terms["N"] / np.sqrt(tau0) * rng.standard_normal(n)
+    y += flicker(n, terms["B"], rng)
+    y += np.cumsum(terms["K"] * np.sqrt(tau0) * rng.standard_normal(n))
+    y += terms["R"] * tau0 * np.arange(n)
     return y
+
+
+def gyro(seed):
+    return five_terms(TRUTH, np.random.default_rng(seed), N_SAMPLES, RATE)
