@@ -54,7 +54,7 @@ struct BatchOptions {
     std::string out, limits, summary, plot, journal;
     InputOptions in; // in.file unused: each unit's path
     unsigned jobs = 0;
-    double k = 4.0;
+    double k = 0.0; // 0: not given (the limits' k_sigma, else 4)
     bool quiet = false, retry_failed = false;
 };
 
@@ -244,22 +244,22 @@ json characterise(const Unit &u, const BatchOptions &o)
         r["rate_hz"] = rate;
         r["hours"] = static_cast<double>(n) / rate / 3600.0;
         r["gaps"] = rec.gaps;
-        r["noise_density"] = num(a.N.value);
-        r["noise_density_sigma"] = num(a.N.resolved ? a.N.sigma : NAN);
-        r["noise_density_resolved"] = a.N.resolved;
-        r["noise_density_upper"] = num(a.N.resolved ? NAN : a.N.upper);
+        // A fitted term: its value, and its sigma when resolved, else its upper bound.
+        auto put = [&r](const std::string &key, const Estimate &e, bool with_upper) {
+            r[key] = num(e.value);
+            r[key + "_sigma"] = num(e.resolved ? e.sigma : NAN);
+            r[key + "_resolved"] = e.resolved;
+            if (with_upper)
+                r[key + "_upper"] = num(e.resolved ? NAN : e.upper);
+        };
+        put("noise_density", a.N, true);
         r["bias_instability"] = num(a.bias_instability);
         r["bias_instability_low"] = num(a.bi_low);
         r["bias_instability_high"] = num(a.bi_high);
         r["bias_instability_tau"] = num(a.bi_tau);
         r["bias_instability_resolved"] = a.bi_resolved;
-        r["b_coefficient"] = num(a.B_fit.value);
-        r["b_coefficient_sigma"] = num(a.B_fit.resolved ? a.B_fit.sigma : NAN);
-        r["b_coefficient_resolved"] = a.B_fit.resolved;
-        r["random_walk"] = num(a.K.value);
-        r["random_walk_sigma"] = num(a.K.resolved ? a.K.sigma : NAN);
-        r["random_walk_resolved"] = a.K.resolved;
-        r["random_walk_upper"] = num(a.K.resolved ? NAN : a.K.upper);
+        put("b_coefficient", a.B_fit, false);
+        put("random_walk", a.K, true);
         r["fit_median_rel_error"] = num(a.median_rel_error);
         r["fit_worst_ratio"] = num(a.worst_ratio);
         r["fit_chi2_per_dof"] = num(a.chi2);
@@ -565,7 +565,7 @@ int run_batch(BatchOptions &o)
         check_plot_target(o.plot);
     o.journal = o.out + ".journal";
     const Limits limits = read_limits(o.limits);
-    const double k = limits.k_sigma > 0.0 && o.k == 4.0 ? limits.k_sigma : o.k;
+    const double k = o.k > 0.0 ? o.k : limits.k_sigma > 0.0 ? limits.k_sigma : 4.0;
     if (o.jobs == 0)
         o.jobs = static_cast<unsigned>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
 
@@ -760,7 +760,7 @@ void add_batch_command(CLI::App &app, int *exit_status)
     cmd->add_option("--jobs", o->jobs, "Units characterised at once (default: the online cores)")
         ->check(CLI::Range(1u, 1024u));
     cmd->add_option("--limits", o->limits, "Limits to judge each axis against: a YAML file (docs/fleet.md)");
-    cmd->add_option("--k", o->k, "Outlier rule: beyond k robust spreads of the lot's median (default 4)")
+    cmd->add_option("--k", o->k, "Outlier rule: beyond k robust spreads of the lot's median (default: the limits' k_sigma, else 4)")
         ->check(kPositiveFinite);
     cmd->add_option("--summary", o->summary, "The lot summary (JSON; default FILE.lot.json beside --out)");
     cmd->add_option("--plot", o->plot,
