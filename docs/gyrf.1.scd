@@ -254,7 +254,7 @@ and recomputes none of them (*--retry-failed* runs the failed ones again).
 *--limits* _limits.yaml_ judges each axis (pass, marginal, fail, with the
 reason); the lot summary (_FILE_.lot.json, or *--summary*) gives per axis and
 term the median and the robust spread of log10 values, and the outliers beyond
-*--k* _K_ spreads (default 4); the lot plot (_FILE_.lot.png, or *--plot*
+*--k* _K_ spreads (default: the limits' k_sigma, else 4); the lot plot (_FILE_.lot.png, or *--plot*
 _FILE_|none) draws every unit's Allan curve with the limits. The input options
 (*--column*, *--units*, *--scale*, *--accel-column*, *--accel-scale*,
 *--time-column*, *--rate*, *--topic*, *--field*) apply to every unit; a bag

@@ -467,7 +467,7 @@ def _malloc_trim_threshold():
     return bool(os.environ.get("MALLOC_TRIM_THRESHOLD_")) and not os.environ.get("MALLOC_MMAP_THRESHOLD_")
 
 
-def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Optional[Options] = None,
+def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Optional[Options] = None,
                  **option_fields):
     """The lot table as a pandas DataFrame (columns :data:`COLUMNS`, one row per
     unit and axis, a failed unit one row with its reason), in the order of
@@ -477,15 +477,14 @@ def characterize(paths, client=None, limits=None, k=4.0, jobs=None, options: Opt
     paths: a directory, a list file or an iterable of paths; client: None (a
     thread pool of ``jobs`` threads, default the machine's cores) or a
     dask.distributed.Client; limits: a YAML file or a mapping (docs/fleet.md);
-    k: the outlier rule's threshold (the limits' k_sigma when given and k is
-    left at 4); options or option_fields: how to read each file (:class:`Options`).
+    k: the outlier rule's threshold (None: the limits' k_sigma, else 4); options or option_fields: how to read each file (:class:`Options`).
     """
     import pandas as pd
     o = options or Options(**option_fields)
     units = units_of(paths)
     lim = read_limits(limits)
-    if lim.get("k_sigma") and k == 4.0:
-        k = lim["k_sigma"]
+    if k is None:
+        k = lim.get("k_sigma") or 4.0
     if client is None:
         with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
             results = list(pool.map(lambda u: characterize_unit(u[0], u[1], o), units))
