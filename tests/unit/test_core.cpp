@@ -4,6 +4,7 @@
 #include "ar/estimators.hpp"
 #include "ar/pretreat.hpp"
 #include "filter/kalman_ar.hpp"
+#include "allan/confidence.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -243,6 +244,45 @@ static void test_kalman_gradient_matches_differences(void **)
     }
 }
 
+static void test_kernel_correlation_closed_forms(void **)
+{
+    using gyrf::core::AllanStat;
+    using gyrf::core::kernel_correlation;
+    // The autocorrelations of the overlapping second differences at lag u*m
+    // (textbook forms, from the phase structure functions |l| and |l|^3):
+    // white FM 1 - 3u/2 (u <= 1), u/2 - 1 (1..2); random-walk FM
+    // 1 - 3u^2/2 + 3u^3/4 (u <= 1), (2 - u)^3 / 4 (1..2). Their correlation as
+    // functions, by Simpson on a fine grid here: about 0.5896.
+    auto wfm = [](double u) { return u <= 1 ? 1 - 1.5 * u : u / 2 - 1; };
+    auto rwfm = [](double u) { return u <= 1 ? 1 - 1.5 * u * u + 0.75 * u * u * u : std::pow(2 - u, 3) / 4; };
+    double ab = 0, aa = 0, bb = 0;
+    const int n = 20000;
+    for (int i = 0; i <= n; ++i) {
+        const double u = 2.0 * i / n, w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+        ab += w * wfm(u) * rwfm(u);
+        aa += w * wfm(u) * wfm(u);
+        bb += w * rwfm(u) * rwfm(u);
+    }
+    const double expected = ab / std::sqrt(aa * bb);
+    const std::size_t N = std::size_t{1} << 24;
+    assert_true(std::abs(kernel_correlation(AllanStat::oadev, 0, -2, 4096, N) - expected) < 2e-3);
+    assert_true(std::abs(kernel_correlation(AllanStat::oadev, -2, 0, 4096, N) - expected) < 2e-3);
+    // White PM lives on the lattice u = 0, 1, 2 (autocorrelations 1, -2/3,
+    // 1/6): against white FM (1, -1/2, 0 there; sum of squares 2m/3 over the
+    // lags) kappa = (5/3) / sqrt((35/18)(2 m / 3)).
+    for (std::size_t m : {256u, 4096u}) {
+        const double md = static_cast<double>(m);
+        const double wp = (5.0 / 3.0) / std::sqrt(35.0 / 18.0 * 2.0 * md / 3.0);
+        assert_true(std::abs(kernel_correlation(AllanStat::oadev, 2, 0, m, N) / wp - 1.0) < 0.01);
+    }
+    // One type with itself: 1. The exact sum (m <= 33) and the integral
+    // (beyond) meet.
+    assert_true(kernel_correlation(AllanStat::mdev, -1, -1, 100, N) == 1.0);
+    const double small = kernel_correlation(AllanStat::oadev, 0, -1, 32, N);
+    const double large = kernel_correlation(AllanStat::oadev, 0, -1, 64, N);
+    assert_true(small > 0.9 && std::abs(small - large) < 2e-3);
+}
+
 int main()
 {
     const struct CMUnitTest tests[] = {
@@ -255,6 +295,7 @@ int main()
         cmocka_unit_test(test_kalman_gradient_matches_differences),
         cmocka_unit_test(test_mackinnon_branches),
         cmocka_unit_test(test_ljung_box_white_noise_closed_form),
+        cmocka_unit_test(test_kernel_correlation_closed_forms),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -152,9 +152,12 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
         fit_alpha.push_back(alpha);
     }
     const EdfOf edf_of = [&](int alpha, std::size_t i) { return equivalent_dof(stat, alpha, factors[i], N); };
+    const CorrelationOf correlation_of = [&](int a, int b, std::size_t i) {
+        return kernel_correlation(stat, a, b, factors[i], N);
+    };
     const TermResponse response = term_response(stat, tau0, static_cast<double>(N - 1) * tau0);
     r->fit = fit_noise_model(r->tau, r->dev, fit_edf, fit_alpha, r->lo, r->hi, static_cast<double>(N - 1) * tau0,
-                                   response, edf_of);
+                                   response, edf_of, correlation_of);
     r->slopes = slope_noise_terms(r->tau, r->dev, r->edf, r->lo, r->hi, response);
     return r;
 }
@@ -207,8 +210,11 @@ std::unique_ptr<AllanResult> analyze_stream(const AllanStream &stream, double le
     };
     const TermResponse response =
         term_response(AllanStat::oadev, tau0, static_cast<double>(N - 1) * tau0);
+    const CorrelationOf correlation_of = [&](int a, int b, std::size_t i) {
+        return kernel_correlation(AllanStat::oadev, a, b, static_cast<std::size_t>(r->af[i]), N);
+    };
     r->fit = fit_noise_model(r->tau, r->dev, r->edf, fit_alpha, r->lo, r->hi,
-                                   static_cast<double>(N - 1) * tau0, response, edf_of);
+                                   static_cast<double>(N - 1) * tau0, response, edf_of, correlation_of);
     r->slopes = slope_noise_terms(r->tau, r->dev, r->edf, r->lo, r->hi, response);
     return r;
 }

@@ -198,6 +198,103 @@ double equivalent_dof(AllanStat stat, int alpha, std::size_t m_, std::size_t N_)
     return simple_edf(alpha, m, N);
 }
 
+// The correlation of the estimation errors that two independent power-law
+// components of one series put into the same variance estimate: with the
+// generalised autocovariance of each component's d-th differences, z_a(t) and
+// z_b(t) (Greenhall & Riley 2004, eqs. 7-9, as equivalent_dof evaluates them),
+// the variance of the estimate of a mixture is
+//   sum_a sum_b s_a s_b kappa_ab * 2 / sqrt(edf_a edf_b),
+// s the shares of the variance and kappa_ab = sum_j w_j z_a z_b / sqrt(sum_j
+// w_j z_a^2 sum_j w_j z_b^2), w_j the weights of eq. (10). Where eq. (10) is
+// summed exactly (J <= 100) so is this; beyond, the sums over j become S times
+// integrals over t in [-(d+1), d+1] (Simpson on 32 panels per unit, the kernels
+// being smooth between the integers), except for white PM in an unmodified
+// variance, whose kernel lives on the lattice t = 0, +-1, .., +-d only. The
+// flicker-PM kernel of an unmodified variance has no such form: kappa = 1
+// there, the upper bound (Cauchy-Schwarz), which is what taking the sd of the
+// mixture as the share-weighted sum of the components' sds assumes.
+double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t m_, std::size_t N_)
+{
+    for (int a : {alpha_a, alpha_b})
+        if (a < -2 || a > 2)
+            fail(ErrorKind::invalid_argument, "noise exponent alpha must be in -2..2, got " + std::to_string(a));
+    if (alpha_a == alpha_b)
+        return 1.0;
+    const AllanStatInfo &info = allan_stat_info(stat);
+    // TOTDEV's EDF comes from SP 1065's lines, not from these kernels: its
+    // components are taken to decorrelate as in the overlapping Allan
+    // variance it extends.
+    const bool greenhall = info.edf.greenhall;
+    const int d = greenhall ? info.difference_order : 2;
+    const bool modified = greenhall && info.edf.modified;
+    const bool overlapping = !greenhall || info.edf.overlapping;
+    const double m = static_cast<double>(m_), N = static_cast<double>(N_);
+    const double F = modified ? 1.0 : m;
+    const double S = overlapping ? m : 1.0;
+    const double L = m / F + m * d;
+    if (N < L)
+        fail(ErrorKind::invalid_argument, "averaging factor too large for the series");
+    const double M = 1.0 + std::floor(S * (N - L) / m);
+    const double J = std::min(M, (d + 1) * S);
+    const double J_max = 100.0;
+    if (J <= J_max) {
+        // Eq. (10)'s own sum, each component with the F its EDF uses.
+        auto F_of = [&](int alpha) { return modified || alpha >= 1 || m * (d + 1) <= J_max ? F : kInf; };
+        // Each kernel over its value at 0 (the kernels' signs differ by type).
+        auto sum = [&](int a, int b) {
+            const double Fa = F_of(a), Fb = F_of(b);
+            const double za = sz(0.0, Fa, a, d), zb = sz(0.0, Fb, b, d);
+            auto term = [&](double t) { return sz(t, Fa, a, d) / za * (sz(t, Fb, b, d) / zb); };
+            double s = term(0.0) + (1.0 - J / M) * term(J / S);
+            for (int j = 1; j < static_cast<int>(J); ++j)
+                s += 2.0 * (1.0 - j / M) * term(j / S);
+            return s;
+        };
+        const double saa = sum(alpha_a, alpha_a), sbb = sum(alpha_b, alpha_b);
+        return saa > 0 && sbb > 0 ? std::clamp(sum(alpha_a, alpha_b) / std::sqrt(saa * sbb), -1.0, 1.0) : 1.0;
+    }
+    const bool lattice_a = !modified && alpha_a == 2, lattice_b = !modified && alpha_b == 2;
+    if ((!modified && (alpha_a == 1 || alpha_b == 1)))
+        return 1.0;
+    const double r = M / S;
+    const double T = std::min(r, static_cast<double>(d + 1));
+    const double Fs = modified ? 1.0 : kInf;
+    // Integral over [-T, T] of (1 - |t|/r) f(t) for an even f.
+    auto integral = [&](auto f) {
+        const int panels = 32 * (d + 1); // even
+        const double h = T / panels;
+        double s = f(0.0) + (1.0 - T / r) * f(T);
+        for (int i = 1; i < panels; ++i) {
+            const double t = i * h;
+            s += (i % 2 ? 4.0 : 2.0) * (1.0 - t / r) * f(t);
+        }
+        return 2.0 * s * h / 3.0;
+    };
+    if (lattice_a || lattice_b) {
+        // White PM on its lattice against a smooth kernel (the pair of two
+        // lattice kernels is one type: kappa = 1 above).
+        const int lat = lattice_a ? alpha_a : alpha_b, smooth = lattice_a ? alpha_b : alpha_a;
+        const double zl0 = sz(0.0, m, lat, d), zs0 = sz(0.0, Fs, smooth, d);
+        double cross = 0.0, self_lat = 0.0;
+        for (int k = -d; k <= d; ++k) {
+            const double w = 1.0 - std::abs(k) / r;
+            if (w <= 0)
+                continue;
+            const double zl = sz(k, m, lat, d) / zl0;
+            cross += w * zl * sz(k, Fs, smooth, d) / zs0;
+            self_lat += w * zl * zl;
+        }
+        const double self_smooth = S * integral([&](double t) { return std::pow(sz(t, Fs, smooth, d) / zs0, 2); });
+        return self_lat > 0 && self_smooth > 0 ? std::clamp(cross / std::sqrt(self_lat * self_smooth), -1.0, 1.0)
+                                                : 1.0;
+    }
+    const double sign = sz(0.0, Fs, alpha_a, d) * sz(0.0, Fs, alpha_b, d) > 0 ? 1.0 : -1.0;
+    const double ab = sign * integral([&](double t) { return sz(t, Fs, alpha_a, d) * sz(t, Fs, alpha_b, d); });
+    const double aa = integral([&](double t) { return std::pow(sz(t, Fs, alpha_a, d), 2); });
+    const double bb = integral([&](double t) { return std::pow(sz(t, Fs, alpha_b, d), 2); });
+    return aa > 0 && bb > 0 ? std::clamp(ab / std::sqrt(aa * bb), -1.0, 1.0) : 1.0;
+}
+
 void chi2_interval(double dev, double edf, double level, double &low, double &high)
 {
     const boost::math::chi_squared_distribution<double> chi2(edf);

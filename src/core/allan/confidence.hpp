@@ -14,6 +14,15 @@ namespace gyrf::core {
 // alpha -2..0). N angle samples. Throws invalid_argument for unsupported alpha.
 double equivalent_dof(AllanStat stat, int alpha, std::size_t m, std::size_t N);
 
+// Correlation (-1..1) of the errors that two independent power-law components,
+// alpha_a and alpha_b (-2..2), put into one estimate of the statistic at
+// averaging factor m on N angle samples: the variance of the estimate of their
+// mixture is sum_ab s_a s_b kappa_ab 2 / sqrt(edf_a edf_b), s the shares of the
+// variance. 1 for alpha_a == alpha_b. From the Greenhall & Riley (2004)
+// kernels that equivalent_dof uses (TOTDEV: those of the overlapping Allan
+// variance). Throws invalid_argument as equivalent_dof does. Pure, thread-safe.
+double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t m, std::size_t N);
+
 // Chi-squared interval of dev at confidence level (two-sided).
 void chi2_interval(double dev, double edf, double level, double &low, double &high);
 

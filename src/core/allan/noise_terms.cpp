@@ -428,7 +428,8 @@ BiasInstability bias_instability_from_floor(const std::vector<double> &tau, cons
 NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<double> &dev,
                          const std::vector<double> &edf, const std::vector<double> &alpha,
                          const std::vector<double> &ci_low, const std::vector<double> &ci_high,
-                         double record_s, const TermResponse &response, const EdfOf &edf_of)
+                         double record_s, const TermResponse &response, const EdfOf &edf_of,
+                         const CorrelationOf &correlation_of)
 {
     NoiseFit out;
     out.terms.sigma.fill(kNaN);
@@ -587,22 +588,40 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
                 return kNaN;
             }
         };
+        auto kappa = [&](Eigen::Index r, int k, int l) {
+            if (term_alpha[k] == term_alpha[l] || !correlation_of)
+                return 1.0;
+            try {
+                const double c = correlation_of(term_alpha[k], term_alpha[l], use[rows_of[static_cast<std::size_t>(r)]]);
+                return std::isfinite(c) ? c : 1.0;
+            } catch (const std::exception &) {
+                return 1.0;
+            }
+        };
         for (int pass = 0; pass < 1; ++pass) {
             for (Eigen::Index r = 0; r < rows; ++r) {
-                double total = 0.0, acc = 0.0;
+                double total = 0.0;
                 bool ok = true;
                 for (int k = 0; k < kTerms; ++k)
                     total += wf.coef[k] * X(r, k);
+                // share_k / sqrt(edf_k) of each term present at this point
+                std::array<double, kTerms> part{};
                 for (int k = 0; k < kTerms && ok; ++k) {
                     const double share = total > 0 ? wf.coef[k] * X(r, k) / total : 0.0;
                     if (share <= 0.0)
                         continue;
                     const double d = edf_k(r, k);
                     ok = std::isfinite(d) && d > 0;
-                    acc += share / std::sqrt(d);
+                    part[static_cast<std::size_t>(k)] = share / std::sqrt(d);
                 }
-                if (ok && acc > 0)
-                    e[r] = 1.0 / (acc * acc);
+                double inv_edf = 0.0;
+                for (int k = 0; k < kTerms && ok; ++k)
+                    for (int l = 0; l < kTerms; ++l)
+                        if (part[static_cast<std::size_t>(k)] > 0 && part[static_cast<std::size_t>(l)] > 0)
+                            inv_edf += part[static_cast<std::size_t>(k)] * part[static_cast<std::size_t>(l)] *
+                                       (k == l ? 1.0 : kappa(r, k, l));
+                if (ok && inv_edf > 0)
+                    e[r] = 1.0 / inv_edf;
             }
             const WeightedFit next = fit_terms(allowed, eps);
             if (next.fit.set == 0)
@@ -634,6 +653,21 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
                     drop = 1 << k;
                 }
             }
+        }
+        // K and R share the last taus, where a record cannot tell a rate
+        // ramp from the trend its own rate random walk takes (see R's sd
+        // below); an NNLS that put the whole rise into R and none into K
+        // would report the walk as a ramp. When K dominates no tau but the
+        // fit with K free and R held at zero is as good (chi^2 up by less
+        // than 4, the test for dropping any term), R is the term that goes:
+        // over 400 synthetic seeds with both terms (R below its detection
+        // level) K had been dropped 66 times.
+        constexpr int kK = 1 << 3, kR = 1 << 4;
+        if ((drop & kK) && !(drop & kR) && (allowed & kR)) {
+            const int swapped = (drop & ~kK) | kR;
+            const WeightedFit alt = fit_diagonal(X, v, e, eps, allowed & ~swapped);
+            if (alt.fit.set != 0 && (alt.fit.set & kK) && alt.chi2 - wf.chi2 < 4.0)
+                drop = swapped;
         }
         if (drop == 0 || drop == allowed)
             break;

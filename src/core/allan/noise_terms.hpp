@@ -116,15 +116,22 @@ struct NoiseFit {
 // of the fit. Inputs in increasing or any order; ci_low/ci_high may be NaN.
 // edf_of(alpha, i), when given, is the EDF of input point i for power-law noise
 // alpha: the fit then takes each point's variance from the noise mixture its own
-// model puts there (1/sqrt(edf) = sum_k f_k / sqrt(edf_k), f_k the share of term k
-// in the variance), not from the one integer noise type identified at that tau,
+// model puts there, not from the one integer noise type identified at that tau,
 // which at a tau shared by two terms understates the EDF (measured: N's 1-sigma
-// intervals covered the truth 81 % of the time instead of 68 %).
+// intervals covered the truth 81 % of the time instead of 68 %). The mixture's
+// 1/edf = sum_kl f_k f_l kappa_kl / sqrt(edf_k edf_l), f_k the share of term k
+// in the variance and kappa_kl = correlation_of(alpha_k, alpha_l, i)
+// (kernel_correlation in confidence.hpp); without correlation_of, kappa = 1,
+// the upper bound (white PM and white FM, Q and N, decorrelate as 1.47 / sqrt(m):
+// with kappa = 1 N's intervals covered the truth 70.5 % of the time on 400
+// five-term records, z sd 0.89, and 72 % on 300 short ones).
 using EdfOf = std::function<double(int alpha, std::size_t index)>;
+using CorrelationOf = std::function<double(int alpha_a, int alpha_b, std::size_t index)>;
 NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<double> &dev,
                          const std::vector<double> &edf, const std::vector<double> &alpha,
                          const std::vector<double> &ci_low, const std::vector<double> &ci_high,
-                         double record_s, const TermResponse &response, const EdfOf &edf_of = {});
+                         double record_s, const TermResponse &response, const EdfOf &edf_of = {},
+                         const CorrelationOf &correlation_of = {});
 
 BiasInstability bias_instability_from_floor(const std::vector<double> &tau, const std::vector<double> &dev,
                                             const std::vector<double> &edf, const std::vector<double> &ci_low,
