@@ -12,3 +12,9 @@ if get_option('tool').allowed()
     depends: python_binding_targets,
     protocol: 'tap', suite: 'bindings', timeout: 600)
 endif
+# Coverage of the noise terms' 68 % intervals over 300 synthetic seeds.
+test('python-noise-coverage', python_binding_py,
+  args: [files('test_noise_coverage.py')],
+  env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+  depends: python_binding_targets,
+  protocol: 'tap', suite: 'bindings', timeout: 300)
