@@ -16,9 +16,9 @@ endforeach
 if is_variable('gyrf_exe')
   text_replay = executable('fuzz-replay-text_reader', 'fuzz_text_reader.cpp', 'replay.cpp', 'bag_input_stub.cpp',
     meson.project_source_root() / 'tools/gyrf/input.cpp', meson.project_source_root() / 'tools/gyrf/time_grid.cpp',
-    include_directories: include_directories('../../tools/gyrf'),
+    include_directories: include_directories('../../tools/gyrf', '../../src/core'),
     cpp_args: fast_float_args,
-    dependencies: [zlib_dep])
+    dependencies: [zlib_dep, dependency('threads')])
   test('fuzz-corpus-text_reader', text_replay, args: [meson.current_source_dir() / 'corpus' / 'text_reader'],
     suite: 'unit', timeout: 120)
 endif

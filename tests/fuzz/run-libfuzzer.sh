@@ -11,7 +11,7 @@ out=$(mktemp -d)
 max_len=4096
 if [ "$target" = text_reader ]; then
     ff=""; [ -f /usr/include/fast_float/fast_float.h ] && ff=-DGYRF_HAVE_FAST_FLOAT
-    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf $ff \
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf -Isrc/core $ff -pthread \
         tests/fuzz/fuzz_text_reader.cpp tests/fuzz/bag_input_stub.cpp tools/gyrf/input.cpp tools/gyrf/time_grid.cpp \
         -lz -o "$out/fuzz"
 elif [ "$target" = mcap ] || [ "$target" = rosbag1 ] || [ "$target" = msg_decode ]; then

@@ -1,6 +1,7 @@
 #include "input.hpp"
 #include "bag_input.hpp"
 #include "time_grid.hpp"
+#include "util/huge_pages.hpp"
 
 #include <sys/stat.h>
 #include <zlib.h>
@@ -11,11 +12,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <string_view>
 #include <system_error>
+#include <thread>
 #include <unistd.h>
 
 #ifdef GYRF_HAVE_FAST_FLOAT
@@ -136,7 +141,74 @@ public:
     }
     double value(std::size_t k) const { return values_[k]; }
 
+    // The same rows, scanned in place: each field up to the last one needed is
+    // skipped or, where wanted, parsed by fast_float where it starts, and must
+    // then end (after spaces) at the separator or the end of the row. False on
+    // anything else (a quote, a '+', a column asked for twice): parse() and
+    // the general path take those. Splitting every row into views first was
+    // a third of the parsing time.
+    bool parse_direct(std::string_view line, Delim d, const std::vector<std::size_t> &wanted_index, std::size_t needed)
+    {
+#ifdef GYRF_HAVE_FAST_FLOAT
+        if (slot_of_.size() != needed || slot_index_ != wanted_index) {
+            slot_index_ = wanted_index;
+            slot_of_.assign(needed, -1);
+            direct_ = true;
+            for (std::size_t k = 0; k < wanted_index.size(); ++k) {
+                direct_ = direct_ && slot_of_[wanted_index[k]] < 0;
+                slot_of_[wanted_index[k]] = static_cast<int>(k);
+            }
+        }
+        if (!direct_)
+            return false;
+        values_.resize(wanted_index.size());
+        const char *p = line.data(), *const end = p + line.size();
+        const char sep = d == Delim::comma ? ',' : d == Delim::tab ? '\t' : d == Delim::semicolon ? ';' : ' ';
+        const bool by_space = d == Delim::whitespace;
+        for (std::size_t i = 0; i < needed; ++i) {
+            while (p < end && is_space(*p) && (by_space || *p != sep))
+                ++p;
+            const int slot = slot_of_[i];
+            if (slot >= 0) {
+                if (p == end)
+                    return false;
+                double v = 0.0;
+                const auto r = fast_float::from_chars(p, end, v);
+                if (r.ec != std::errc() || !std::isfinite(v))
+                    return false;
+                values_[static_cast<std::size_t>(slot)] = v;
+                p = r.ptr;
+                while (p < end && is_space(*p) && !(*p == sep && !by_space))
+                    ++p;
+                if (by_space ? (p < end && p == r.ptr) : (p < end && *p != sep))
+                    return false;
+            } else if (by_space) {
+                if (p == end)
+                    return false;
+                while (p < end && !is_space(*p))
+                    ++p;
+            } else {
+                const void *next = std::memchr(p, sep, static_cast<std::size_t>(end - p));
+                p = next ? static_cast<const char *>(next) : end;
+            }
+            if (!by_space && i + 1 < needed) {
+                if (p == end)
+                    return false; // too few fields
+                ++p;               // past the separator
+            }
+        }
+        return true;
+#else
+        (void)line, (void)d, (void)wanted_index, (void)needed;
+        return false;
+#endif
+    }
+
 private:
+    std::vector<int> slot_of_;          // field -> its place in values_, -1 unwanted
+    std::vector<std::size_t> slot_index_;
+    bool direct_ = false;
+
     // A whole cell as a finite double, correctly rounded as strtod would
     // (fast_float where it is available: a Debian header-only library, several
     // times strtod's speed); anything else (hex, a leading '+', inf, nan,
@@ -265,6 +337,61 @@ public:
         return isize >= size ? isize : 0; // smaller than the compressed file: wrapped past 4 GiB
     }
 
+    // Whether the file is a regular one (not stdin, a pipe or a device): only
+    // then is it read by the block pipeline below, whose reading thread must
+    // never wait on a writer after a fault has ended the reading.
+    bool regular_file() const
+    {
+        struct stat st {};
+        return path_ != "-" && stat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+    }
+
+    // Bulk reading, after the line-by-line start: the bytes still buffered
+    // (handed over once), then raw reads of the (inflated) file.
+    std::string take_buffered()
+    {
+        std::string rest(buf_.data() + pos_, len_ - pos_);
+        pos_ = len_;
+        return rest;
+    }
+    // How a bulk read ended.
+    struct BulkEnd {
+        bool eof = false;       // the file ended (cleanly, or cut short)
+        bool truncated = false; // a gzip stream cut short: drop a partial last row, warn
+        std::string error;      // a read failure, as "corrupt gzip data (...)"; ends the file
+    };
+    // Reads up to `want` bytes into dst (fewer only at the end of the file
+    // or a fault, which `end` then describes); returns the count.
+    std::size_t read_bulk(char *dst, std::size_t want, BulkEnd &end)
+    {
+        if (eof_) {
+            end.eof = true;
+            end.truncated = truncated_;
+            return 0;
+        }
+        std::size_t got = 0;
+        while (got < want) {
+            const auto chunk = static_cast<unsigned>(std::min<std::size_t>(want - got, 1u << 30));
+            const int n = gzread(file_, dst + got, chunk);
+            if (n > 0) {
+                got += static_cast<std::size_t>(n);
+                continue;
+            }
+            eof_ = end.eof = true;
+            int err = 0;
+            const char *msg = gzerror(file_, &err);
+            if (n < 0 || (err != Z_OK && err != Z_STREAM_END)) {
+                if (err == Z_BUF_ERROR)
+                    truncated_ = end.truncated = true;
+                else
+                    end.error = err == Z_ERRNO ? std::string(std::strerror(errno))
+                                               : "corrupt gzip data (" + std::string(msg) + ")";
+            }
+            break;
+        }
+        return got;
+    }
+
 private:
     // More bytes into the buffer; false at the end. On a truncated gzip
     // stream the bytes after the last newline are dropped (a partial row).
@@ -300,6 +427,348 @@ private:
     std::vector<char> buf_;
     std::size_t pos_ = 0, len_ = 0, number_ = 0;
     bool eof_ = false, truncated_ = false;
+};
+
+// ---- The block pipeline: every row after the first data row of a regular file.
+//
+// One thread reads the file (inflating a gzip one) in blocks of whole lines,
+// the other cores parse blocks into values, and the calling thread appends
+// them in file order: reading at several times one core's parsing speed, and
+// a .gz file at the speed of zlib's inflation. Every row is parsed as the
+// line-by-line reader parses it (the same fast path, the same general path
+// and messages); a fault ends the reading at the first faulty line in file
+// order, named by its number.
+
+// What each data row holds once the header and the first data row fixed the
+// layout: the columns to read (the axes', then the time column's), their names
+// for messages, the separator, and the scale of the axes.
+struct RowLayout {
+    Delim delim = Delim::comma;
+    std::vector<std::size_t> index;
+    std::vector<std::string> names;
+    std::size_t needed = 0; // fields a row must have for the fast path
+    std::size_t axes = 0;   // index[0 .. axes) are scaled
+    double scale = 1.0;
+};
+
+// A row's fault, without its place: the thread that knows the line numbers adds it.
+struct RowFault {
+    std::string what;
+};
+
+// One cell of the general path as a finite value times factor.
+double general_cell(const std::vector<std::string> &cells, std::size_t i, const std::string &name, double factor)
+{
+    if (i >= cells.size())
+        throw RowFault{"missing column " + std::to_string(i) + " (the row has " + std::to_string(cells.size()) + " field" +
+                       (cells.size() == 1 ? "" : "s") + ")"};
+    const std::string &cell = cells[i];
+    double v = 0.0;
+    if (cell.empty())
+        throw RowFault{"empty cell in column " + name};
+    if (!parse_number(cell, v))
+        throw RowFault{"not a number: " + quoted(cell)};
+    if (!std::isfinite(v))
+        throw RowFault{"not a finite number: " + quoted(cell)};
+    const double scaled = v * factor;
+    if (!std::isfinite(scaled))
+        throw RowFault{"value overflows after --scale: " + quoted(cell)};
+    return scaled;
+}
+
+// The values of one row (trimmed, neither blank nor a comment) into
+// out[0 .. index.size()). Throws RowFault.
+void parse_row(std::string_view row, const RowLayout &layout, FastRow &fast, double *out)
+{
+    if (fast.parse_direct(row, layout.delim, layout.index, layout.needed) ||
+        fast.parse(row, layout.delim, layout.index, layout.needed)) {
+        bool finite = true;
+        for (std::size_t k = 0; k < layout.axes; ++k) {
+            out[k] = fast.value(k) * layout.scale;
+            finite = finite && std::isfinite(out[k]);
+        }
+        if (finite) {
+            for (std::size_t k = layout.axes; k < layout.index.size(); ++k)
+                out[k] = fast.value(k);
+            return;
+        }
+    }
+    const std::vector<std::string> cells = split(std::string(row), layout.delim);
+    for (std::size_t k = 0; k < layout.index.size(); ++k)
+        out[k] = general_cell(cells, layout.index[k], layout.names[k], k < layout.axes ? layout.scale : 1.0);
+}
+
+// A byte buffer that grows without zero-filling (std::string::resize writes
+// every byte it adds: a tenth of the reading time).
+struct ByteBuffer {
+    std::unique_ptr<char[]> bytes;
+    std::size_t size = 0, capacity = 0;
+    char *data() { return bytes.get(); }
+    const char *data() const { return bytes.get(); }
+    void reserve(std::size_t n)
+    {
+        if (n <= capacity)
+            return;
+        std::unique_ptr<char[]> grown(new char[n]);
+        if (size)
+            std::memcpy(grown.get(), bytes.get(), size);
+        bytes = std::move(grown);
+        capacity = n;
+    }
+};
+
+struct TextBlock {
+    ByteBuffer text;        // whole lines; at the end of the file the last may lack its newline
+    std::string read_fault; // a read failure right after text ("" none)
+    bool last = false;      // the file's last block
+    bool truncated = false; // a gzip stream cut short after text
+    // Filled by the parser:
+    bool parsed = false;
+    std::size_t lines = 0, rows = 0;
+    std::vector<double> values; // column k at values[k * stride], layout.index order
+    std::size_t stride = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> runs; // (first row, its line from 0) of rows on consecutive lines
+    bool faulty = false;
+    std::size_t fault_line = 0; // from 0 within the block
+    std::string fault;
+};
+
+void parse_block(TextBlock &b, const RowLayout &layout, FastRow &fast)
+{
+    const std::size_t width = layout.index.size();
+    const char *p = b.text.data(), *const end = p + b.text.size;
+    const void *nul = std::memchr(p, '\0', b.text.size);
+    b.stride = static_cast<std::size_t>(std::count(p, end, '\n')) + 1;
+    if (b.values.size() < b.stride * width) // a recycled block keeps its values' memory
+        b.values.resize(b.stride * width);
+    b.runs.clear();
+    b.faulty = false;
+    double row_values[64];
+    std::vector<double> wide_row(width > 64 ? width : 0);
+    double *one = width > 64 ? wide_row.data() : row_values;
+    std::size_t line = 0, row = 0;
+    bool in_run = false;
+    auto fail_at = [&](std::string what) {
+        b.faulty = true;
+        b.fault_line = line;
+        b.fault = std::move(what);
+        b.lines = line;
+        b.rows = row;
+    };
+    while (p < end) {
+        const char *nl = static_cast<const char *>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+        const char *line_end = nl ? nl : end;
+        if (nul && static_cast<const char *>(nul) < line_end)
+            return fail_at("a NUL byte in the line (binary data?)");
+        if (static_cast<std::size_t>(line_end - p) > kMaxLine)
+            return fail_at("line longer than 1 MiB (not a text recording?)");
+        const std::string_view row_text = trim_view(std::string_view(p, static_cast<std::size_t>(line_end - p)));
+        if (!row_text.empty() && row_text[0] != '#') {
+            try {
+                parse_row(row_text, layout, fast, one);
+            } catch (const RowFault &f) {
+                return fail_at(f.what);
+            }
+            for (std::size_t k = 0; k < width; ++k)
+                b.values[k * b.stride + row] = one[k];
+            if (!in_run)
+                b.runs.emplace_back(row, line);
+            in_run = true;
+            ++row;
+        } else {
+            in_run = false;
+        }
+        ++line;
+        p = nl ? nl + 1 : end;
+    }
+    b.lines = line;
+    b.rows = row;
+    if (!b.read_fault.empty())
+        fail_at(b.read_fault);
+}
+
+// The threads of one reading, and the blocks between them (in file order; the
+// front is the next to append). Bounded: the reader waits while `capacity`
+// blocks are in flight.
+class BlockPipeline {
+public:
+    BlockPipeline(LineReader &reader, std::string buffered, const RowLayout &layout)
+        : reader_(reader), layout_(layout)
+    {
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const unsigned parsers = std::min(4u, cores);
+        capacity_ = 2 * parsers + 2;
+        threads_.emplace_back([this, first = std::move(buffered)] { read_loop(first); });
+        for (unsigned i = 0; i < parsers; ++i)
+            threads_.emplace_back([this] { parse_loop(); });
+    }
+    ~BlockPipeline()
+    {
+        {
+            std::lock_guard<std::mutex> lock(mu_);
+            stop_ = true;
+        }
+        changed_.notify_all();
+        for (auto &t : threads_)
+            t.join();
+    }
+    BlockPipeline(const BlockPipeline &) = delete;
+    BlockPipeline &operator=(const BlockPipeline &) = delete;
+
+    // A block whose rows have been taken, for the reader to fill again.
+    void recycle(std::unique_ptr<TextBlock> b)
+    {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (free_.size() < capacity_)
+            free_.push_back(std::move(b));
+    }
+
+    // The next block in file order once parsed; nullptr after the last.
+    std::unique_ptr<TextBlock> next()
+    {
+        std::unique_lock<std::mutex> lock(mu_);
+        changed_.wait(lock, [&] { return (!blocks_.empty() && blocks_.front()->parsed) || (blocks_.empty() && read_done_); });
+        if (blocks_.empty())
+            return nullptr;
+        std::unique_ptr<TextBlock> b = std::move(blocks_.front());
+        blocks_.pop_front();
+        --parse_cursor_;
+        lock.unlock();
+        changed_.notify_all();
+        return b;
+    }
+
+private:
+    static constexpr std::size_t kBlockBytes = std::size_t{4} << 20;
+
+    void push(std::unique_ptr<TextBlock> b)
+    {
+        std::unique_lock<std::mutex> lock(mu_);
+        changed_.wait(lock, [&] { return stop_ || blocks_.size() < capacity_; });
+        if (stop_)
+            return;
+        blocks_.push_back(std::move(b));
+        lock.unlock();
+        changed_.notify_all();
+    }
+    bool stopping()
+    {
+        std::lock_guard<std::mutex> lock(mu_);
+        return stop_;
+    }
+
+    // A block to fill: a recycled one (its buffers keep their memory: no
+    // fresh pages to fault in per block) or a new one.
+    std::unique_ptr<TextBlock> take_free()
+    {
+        std::unique_ptr<TextBlock> b;
+        {
+            std::lock_guard<std::mutex> lock(mu_);
+            if (!free_.empty()) {
+                b = std::move(free_.back());
+                free_.pop_back();
+            }
+        }
+        if (!b)
+            b = std::make_unique<TextBlock>();
+        b->text.size = 0;
+        b->read_fault.clear();
+        b->fault.clear();
+        b->last = b->truncated = b->parsed = b->faulty = false;
+        b->lines = b->rows = b->fault_line = 0;
+        b->text.reserve(kBlockBytes);
+        return b;
+    }
+
+    void read_loop(const std::string &buffered)
+    {
+        try {
+            ByteBuffer carry; // the partial line after a block's last newline
+            carry.reserve(std::max(kBlockBytes, buffered.size()));
+            std::memcpy(carry.data(), buffered.data(), buffered.size());
+            carry.size = buffered.size();
+            for (bool last = false; !last && !stopping();) {
+                std::unique_ptr<TextBlock> b = take_free();
+                b->text.reserve(carry.size + kBlockBytes);
+                std::memcpy(b->text.data(), carry.data(), carry.size);
+                b->text.size = carry.size;
+                carry.size = 0;
+                LineReader::BulkEnd end;
+                if (b->text.size < kBlockBytes)
+                    b->text.size += reader_.read_bulk(b->text.data() + b->text.size, kBlockBytes - b->text.size, end);
+                const char *d = b->text.data();
+                const auto *nl = static_cast<const char *>(b->text.size ? memrchr(d, '\n', b->text.size) : nullptr);
+                const std::size_t whole = nl ? static_cast<std::size_t>(nl - d) + 1 : 0; // bytes of whole lines
+                if (end.eof) {
+                    last = true;
+                    // A stream cut short or a failed read: its partial last row goes.
+                    if (end.truncated || !end.error.empty())
+                        b->text.size = whole;
+                    b->truncated = end.truncated;
+                    b->read_fault = end.error;
+                } else if (whole == 0) {
+                    // No newline in a whole block: a line over the limit.
+                    b->read_fault = "line longer than 1 MiB (not a text recording?)";
+                    b->text.size = 0;
+                    last = true;
+                } else {
+                    std::memcpy(carry.data(), d + whole, b->text.size - whole);
+                    carry.size = b->text.size - whole;
+                    b->text.size = whole;
+                }
+                b->last = last;
+                push(std::move(b));
+            }
+        } catch (const std::exception &e) { // out of memory: the reading ends with it
+            auto b = std::make_unique<TextBlock>();
+            b->read_fault = std::string("cannot read on: ") + e.what();
+            b->last = true;
+            push(std::move(b));
+        }
+        {
+            std::lock_guard<std::mutex> lock(mu_);
+            read_done_ = true;
+        }
+        changed_.notify_all();
+    }
+
+    void parse_loop()
+    {
+        FastRow fast;
+        for (;;) {
+            TextBlock *b = nullptr;
+            {
+                std::unique_lock<std::mutex> lock(mu_);
+                changed_.wait(lock, [&] { return stop_ || parse_cursor_ < blocks_.size() || read_done_; });
+                if (stop_ || parse_cursor_ >= blocks_.size())
+                    return;
+                b = blocks_[parse_cursor_++].get();
+            }
+            try {
+                parse_block(*b, layout_, fast);
+            } catch (const std::exception &e) {
+                b->faulty = true;
+                b->fault_line = b->lines;
+                b->fault = std::string("cannot read on: ") + e.what();
+            }
+            {
+                std::lock_guard<std::mutex> lock(mu_);
+                b->parsed = true;
+            }
+            changed_.notify_all();
+        }
+    }
+
+    LineReader &reader_;
+    const RowLayout &layout_;
+    std::mutex mu_;
+    std::condition_variable changed_;
+    std::deque<std::unique_ptr<TextBlock>> blocks_;
+    std::vector<std::unique_ptr<TextBlock>> free_;
+    std::size_t parse_cursor_ = 0; // blocks_[parse_cursor_] is the next to parse
+    std::size_t capacity_ = 4;
+    bool read_done_ = false, stop_ = false;
+    std::vector<std::thread> threads_;
 };
 
 bool is_all_digits(const std::string &s)
@@ -378,6 +847,63 @@ void analyse_time(Recording &r)
     }
 }
 
+
+namespace {
+// The rows after the first data row, through the block pipeline, appended to
+// rec in file order (file_bytes: the whole file's size estimate, 0 unknown).
+void read_rest_in_blocks(LineReader &reader, const RowLayout &layout, Recording &rec, std::size_t file_bytes)
+{
+    const std::size_t width = layout.index.size();
+    const bool timed = width > layout.axes;
+    std::size_t lines_before = reader.number(); // lines before the next block
+    BlockPipeline pipeline(reader, reader.take_buffered(), layout);
+    bool reserved = false;
+    while (std::unique_ptr<TextBlock> b = pipeline.next()) {
+        if (!reserved && file_bytes > 0 && b->rows > 0) {
+            // Sized once for the whole file from this block's bytes per row
+            // (plus 2 %): no doubling, whose copies and page faults were a
+            // third of the reading time.
+            const double rows = static_cast<double>(file_bytes) / (static_cast<double>(b->text.size) /
+                                                                     static_cast<double>(b->rows)) * 1.02 + 64.0;
+            if (rows < 4e9) {
+                // Backed by huge pages where the kernel offers them: the first
+                // touch of 80 MB of 4 KiB pages costs 0.2 s here, in this
+                // thread, the one that cannot run in parallel.
+                auto reserve = [&](std::vector<double> &v) {
+                    const std::vector<double> kept = v; // the first data row
+                    gyrf::core::reserve_huge(v, static_cast<std::size_t>(rows));
+                    v.assign(kept.begin(), kept.end());
+                };
+                for (Series &s : rec.axes)
+                    reserve(s.values);
+                if (timed)
+                    reserve(rec.time_s);
+            }
+            reserved = true;
+        }
+        // Rows up to a fault are kept as the line reader would have kept them
+        // before throwing; the fault then ends the reading.
+        for (std::size_t k = 0; k < width; ++k) {
+            std::vector<double> &out = k < layout.axes ? rec.axes[k].values : rec.time_s;
+            const double *column = b->values.data() + k * b->stride;
+            out.insert(out.end(), column, column + b->rows);
+        }
+        for (std::size_t i = 0; i < b->runs.size(); ++i) {
+            const std::size_t first = b->runs[i].first;
+            const std::size_t count = (i + 1 < b->runs.size() ? b->runs[i + 1].first : b->rows) - first;
+            for (Series &s : rec.axes)
+                s.lines.push_run(lines_before + b->runs[i].second + 1, count);
+        }
+        if (b->faulty)
+            throw InputError(rec.file + ":" + std::to_string(lines_before + b->fault_line + 1) + ": " + b->fault);
+        lines_before += b->lines;
+        if (b->truncated)
+            std::cerr << "gyrf: warning: " << rec.file << ": the gzip data end early after line " << lines_before
+                      << " (a recording cut short?); read up to the last complete line\n";
+        pipeline.recycle(std::move(b));
+    }
+}
+} // namespace
 
 Recording read_recording(const std::string &path, const std::string &columns, const std::string &time_column,
                          double scale, const BagChoice &bag)
@@ -555,6 +1081,20 @@ Recording read_recording(const std::string &path, const std::string &columns, co
             for (std::size_t i : fast_index)
                 fast_needed = std::max(fast_needed, i + 1);
             take_row(cells, line_no);
+            if (reader.regular_file()) {
+                RowLayout layout;
+                layout.delim = delim;
+                layout.index = fast_index;
+                layout.needed = fast_needed;
+                layout.axes = rec.axes.size();
+                layout.scale = scale;
+                for (const Series &s : rec.axes)
+                    layout.names.push_back(s.column);
+                if (time_index != SIZE_MAX)
+                    layout.names.push_back(time_column);
+                read_rest_in_blocks(reader, layout, rec, file_bytes);
+                break;
+            }
             continue;
         }
         take_row(split(t, delim), line_no);

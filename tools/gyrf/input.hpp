@@ -32,6 +32,16 @@ public:
         last_ = line;
         ++count_;
     }
+    // count samples on the consecutive lines first_line, first_line + 1, ...
+    void push_run(std::size_t first_line, std::size_t count)
+    {
+        if (count == 0)
+            return;
+        if (runs_.empty() || first_line != last_ + 1)
+            runs_.push_back({count_, first_line});
+        last_ = first_line + count - 1;
+        count_ += count;
+    }
     std::size_t operator[](std::size_t sample) const
     {
         std::size_t lo = 0, hi = runs_.size(); // last run starting at or before sample
