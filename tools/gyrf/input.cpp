@@ -150,7 +150,8 @@ public:
     bool parse_direct(std::string_view line, Delim d, const std::vector<std::size_t> &wanted_index, std::size_t needed)
     {
 #ifdef GYRF_HAVE_FAST_FLOAT
-        if (slot_of_.size() != needed || slot_index_ != wanted_index) {
+        if (slot_of_.size() != needed || slot_index_.size() != wanted_index.size() ||
+            !std::equal(slot_index_.begin(), slot_index_.end(), wanted_index.begin())) {
             slot_index_ = wanted_index;
             slot_of_.assign(needed, -1);
             direct_ = true;
@@ -639,7 +640,10 @@ public:
     }
 
 private:
-    static constexpr std::size_t kBlockBytes = std::size_t{4} << 20;
+    // Twice the longest line: a block without a newline holds an over-long
+    // one. Small enough that the blocks in flight stay in the caches' reach
+    // and few fresh pages are touched.
+    static constexpr std::size_t kBlockBytes = 2 * kMaxLine;
 
     void push(std::unique_ptr<TextBlock> b)
     {
