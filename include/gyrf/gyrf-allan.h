@@ -263,8 +263,8 @@ GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level,
 
 /* Create a streaming accumulator of octave-tau overlapping ADEV for a rate
  * input at rate_hz, for m = 1, 2, 4, ..., 2^(max_octave) (max_octave 0..40).
- * Memory: one ring buffer of 2^(max_octave+1) + 1 angle values shared by every
- * tau (8 bytes each) plus O(1) per tau: 16 MiB for max_octave = 20. Results
+ * Memory: one ring buffer of 2^(max_octave+1) angle values shared by every
+ * tau (8 bytes each), a block of 4096 and O(1) per tau: 16 MiB for max_octave = 20. Results
  * equal the batch OADEV of the same samples to about 1e-12 relative.
  * Errors: GYRF_E_INVALID_ARG, GYRF_E_NO_MEMORY. Since 0.1. */
 GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave);

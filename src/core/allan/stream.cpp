@@ -1,5 +1,6 @@
 #include "allan/stream.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gyrf::core {
@@ -12,10 +13,9 @@ AllanStream::AllanStream(double rate_hz, unsigned max_octave) : tau0_(1.0 / rate
     mask_ = size - 1;
     for (unsigned k = 0; k <= max_octave; ++k)
         m_.push_back(std::size_t{1} << k);
-    a_.assign(m_.size(), 0.0);
-    b_.assign(m_.size(), 0.0);
     block_.assign(m_.size(), 0.0);
     sq_.assign(m_.size(), Sum{});
+    fresh_.assign(std::min<std::size_t>(kFlushEvery, m_.back()), 0.0);
 }
 
 void AllanStream::flush()
@@ -24,48 +24,98 @@ void AllanStream::flush()
         sq_[k].add(block_[k]);
         block_[k] = 0.0;
     }
-    unflushed_ = 0;
 }
 
+namespace {
+// sum over t of (p[i] - 2 p[i - m] + p[i - 2m])^2 for i = i0 .. i0 + len - 1 of
+// a ring of angles (indices taken mod the ring's size mask + 1), in runs
+// where none of the three indices wraps: straight loops the compiler
+// vectorises, three sequential streams per octave for the prefetcher.
+double second_difference_sq(const double *ring, std::size_t mask, std::size_t m, std::size_t i0, std::size_t len)
+{
+    double acc = 0.0;
+    const std::size_t size = mask + 1;
+    while (len > 0) {
+        const std::size_t a = i0 & mask, b = (i0 - m) & mask, c = (i0 - 2 * m) & mask;
+        const std::size_t run = std::min({len, size - a, size - b, size - c});
+        const double *pa = ring + a, *pb = ring + b, *pc = ring + c;
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        std::size_t i = 0;
+        for (; i + 4 <= run; i += 4) {
+            const double d0 = pa[i] - 2.0 * pb[i] + pc[i], d1 = pa[i + 1] - 2.0 * pb[i + 1] + pc[i + 1];
+            const double d2 = pa[i + 2] - 2.0 * pb[i + 2] + pc[i + 2], d3 = pa[i + 3] - 2.0 * pb[i + 3] + pc[i + 3];
+            s0 += d0 * d0;
+            s1 += d1 * d1;
+            s2 += d2 * d2;
+            s3 += d3 * d3;
+        }
+        for (; i < run; ++i) {
+            const double d = pa[i] - 2.0 * pb[i] + pc[i];
+            s0 += d * d;
+        }
+        acc += (s0 + s1) + (s2 + s3);
+        i0 += run;
+        len -= run;
+    }
+    return acc;
+}
+} // namespace
+
+// The ring holds the angle P(s) = sum_{i < s} (y_i - ref) at slot s & mask
+// (P(0) = 0), and the term of octave m at sample t is
+// P(t+1) - 2 P(t+1-m) + P(t+1-2m) = B - A, the two window sums, counted from
+// t + 1 = 2m on. Blocks of samples are taken octave by octave (instead of
+// sample by sample with 25 octaves' reads interleaved, twice the time): the
+// largest octave first, whose P(t+1-2m) shares its slot with P(t+1), then
+// the block's angles are stored and every other octave reads the ring.
 void AllanStream::push(const double *y, std::size_t n)
 {
     const std::size_t K = m_.size();
-    const std::size_t *m = m_.data();
-    double *a = a_.data(), *b = b_.data(), *block = block_.data();
-    const double *ring = ring_.data();
-    for (std::size_t j = 0; j < n; ++j) {
-        if (count_ == 0)
-            ref_ = y[j];
-        const double v = y[j] - ref_;
-        const std::size_t t = count_; // index of this sample
-        ++count_;
-        while (steady_ < K && 2 * m[steady_] <= t)
-            ++steady_;
-        // Window B gains y[t] and passes y[t-m] to window A, which drops y[t-2m].
-        for (std::size_t k = 0; k < steady_; ++k) {
-            const double to_a = ring[(t - m[k]) & mask_];
-            const double dropped = ring[(t - 2 * m[k]) & mask_];
-            b[k] += v - to_a;
-            a[k] += to_a - dropped;
-            const double d = b[k] - a[k];
-            block[k] += d * d;
+    const std::size_t top = m_[K - 1];
+    // At most the largest m per block: its P(t+1-m) must be older than the block.
+    const std::size_t B = std::min<std::size_t>(kFlushEvery, top);
+    double *ring = ring_.data();
+    if (count_ == 0 && n > 0)
+        ref_ = y[0];
+    for (std::size_t done = 0; done < n;) {
+        const std::size_t len = std::min(B, n - done);
+        const std::size_t t0 = count_; // first sample of the block
+        // The block's angles P(t0+1 .. t0+len), from the compensated P(t0).
+        double *fresh = fresh_.data();
+        const double start = angle_ + angle_comp_;
+        double local = 0.0;
+        for (std::size_t i = 0; i < len; ++i) {
+            local += y[done + i] - ref_;
+            fresh[i] = start + local;
         }
-        for (std::size_t k = steady_; k < K; ++k) { // still filling (t < 2m)
-            const double to_a = t >= m[k] ? ring[(t - m[k]) & mask_] : 0.0;
-            b[k] += v - to_a;
-            a[k] += to_a;
-            if (t + 1 == 2 * m[k]) { // both windows just became full
-                const double d = b[k] - a[k];
-                block[k] += d * d;
+        // The largest octave: P(t+1) from the block, the others from the ring.
+        if (t0 + len >= 2 * top) {
+            const std::size_t first = t0 + 1 >= 2 * top ? 0 : 2 * top - 1 - t0; // t + 1 >= 2m
+            double acc = 0.0;
+            for (std::size_t i = first; i < len; ++i) {
+                const std::size_t s = t0 + 1 + i;
+                const double d = fresh[i] - 2.0 * ring[(s - top) & mask_] + ring[(s - 2 * top) & mask_];
+                acc += d * d;
             }
+            block_[K - 1] += acc;
         }
-        // Written after the reads: slot t & mask_ held y[t - 2^(max_octave+1)],
-        // which the largest octave has just dropped.
-        ring_[t & mask_] = v;
-        if (++unflushed_ == kFlushEvery)
-            flush();
+        for (std::size_t i = 0; i < len; ++i)
+            ring[(t0 + 1 + i) & mask_] = fresh[i];
+        for (std::size_t k = 0; k + 1 < K; ++k) {
+            const std::size_t m = m_[k];
+            if (t0 + len < 2 * m)
+                break; // no term yet here, nor at any larger octave
+            const std::size_t first = t0 + 1 >= 2 * m ? 0 : 2 * m - 1 - t0;
+            block_[k] += second_difference_sq(ring, mask_, m, t0 + 1 + first, len - first);
+        }
+        // P(t0 + len) kept as a compensated sum: its rounding does not grow with the count.
+        const double t = angle_ + local;
+        angle_comp_ += std::abs(angle_) >= std::abs(local) ? (angle_ - t) + local : (local - t) + angle_;
+        angle_ = t;
+        count_ += len;
+        done += len;
+        flush();
     }
-    flush();
 }
 
 std::vector<AllanStream::Point> AllanStream::result() const
