@@ -73,10 +73,12 @@ summary({'MCAP': have_mcap, 'ROS 1 bags': have_rosbag1, 'ROS 2 SQLite bags': hav
 # -fno-trapping-math: FP traps are never enabled here; without it GCC will not
 # if-convert the compares in those loops (the particle weight pass stayed scalar).
 core_args = cxx.get_supported_arguments('-fopenmp-simd', '-fno-trapping-math') + bag_args
+# The exact likelihood runs a long record's steady filter as two halves in two threads.
+threads_dep = dependency('threads')
 gyrf_core = static_library('gyrf-core', core_sources,
   include_directories: [inc, core_inc],
   cpp_args: core_args,
-  dependencies: [eigen_dep, boost_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps,
   pic: true,
   gnu_symbol_visibility: 'hidden',
   install: false)
@@ -84,7 +86,7 @@ gyrf_core_dep = declare_dependency(
   link_with: gyrf_core,
   include_directories: [inc, core_inc],
   compile_args: bag_args,
-  dependencies: [eigen_dep, boost_dep] + bag_deps)
+  dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps)
 
 api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
@@ -92,7 +94,7 @@ map_file = meson.current_source_dir() / 'libgyrf.map'
 libgyrf = both_libraries('gyrf', api_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: ['-DGYRF_BUILDING_LIBRARY'] + bag_args,
-  dependencies: [eigen_dep, boost_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps,
   link_whole: gyrf_core,
   gnu_symbol_visibility: 'hidden',
   link_args: cxx.get_supported_link_arguments('-Wl,--version-script=' + map_file, '-Wl,--no-undefined'),

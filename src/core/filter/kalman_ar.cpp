@@ -2,8 +2,12 @@
 
 #include "util/error.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -123,8 +127,9 @@ constexpr std::size_t kWindow = 4096;
 template <std::size_t P>
 void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, double f, const Eigen::VectorXd &x_start,
                     const double *y, std::size_t begin, std::size_t n, double z_sd_value, double *z, double *z_sd,
-                    double *std_innovation, KalmanSums &sums)
+                    double *std_innovation, KalmanSums &sums, std::size_t count_from = 0)
 {
+    count_from = std::max(count_from, begin); // steps before it only carry the state (a warm-up)
     const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size());
     std::vector<double> buf(kWindow + p);
     std::size_t h = kWindow; // state x[i] = buf[h + i]
@@ -150,7 +155,8 @@ void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, doubl
         const double e = y[k] - pred;
         for (std::size_t i = 0; i < p; ++i)
             xn[i] += kd[i] * e;
-        sum_e2_over_f += e * e * inv_f;
+        if (k >= count_from)
+            sum_e2_over_f += e * e * inv_f;
         if (z)
             z[k] = xn[0];
         if (z_sd)
@@ -159,8 +165,73 @@ void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, doubl
             std_innovation[k] = e * inv_sqrt_f;
     }
     sums.sum_e2_over_f = sum_e2_over_f;
-    sums.sum_log_f += static_cast<double>(n - begin) * std::log(f);
+    sums.sum_log_f += static_cast<double>(n - count_from) * std::log(f);
 }
+// A long steady stretch runs as two halves in two threads. The second half
+// starts from a zero state `warm` steps before its first counted step: the
+// steady filter's state error then shrinks by the closed-loop matrix
+// (I - K e0') A at every step, and `warm` is set so that it (and the
+// derivative states' error, which carries one more factor of the step count)
+// falls below e^-60 of where it began, far under the doubles' rounding: the
+// sums are those of one pass to rounding. The split depends on the record and
+// the model only, never on the machine's cores (with one core the halves run
+// one after the other), so that the result does not either.
+struct SteadySplit {
+    bool split = false;
+    std::size_t mid = 0, warm = 0;
+};
+
+SteadySplit plan_split(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, std::size_t begin, std::size_t n)
+{
+    constexpr std::size_t kSplitFrom = std::size_t{1} << 17;
+    SteadySplit s;
+    if (n <= begin || n - begin < kSplitFrom)
+        return s;
+    const Eigen::MatrixXd A = companion_matrix(a);
+    const Eigen::MatrixXd M = A - gain * A.row(0);
+    const double rho = M.eigenvalues().cwiseAbs().maxCoeff();
+    if (!(rho < 1.0))
+        return s;
+    const std::size_t half = (n - begin) / 2;
+    const double warm = rho > 0.0 ? 60.0 / -std::log(rho) + 64.0 : 64.0;
+    if (!(warm < static_cast<double>(half) / 4.0))
+        return s;
+    s.split = true;
+    s.mid = begin + half;
+    s.warm = static_cast<std::size_t>(std::ceil(warm)) + static_cast<std::size_t>(a.size());
+    return s;
+}
+
+// first() and second() together, the first in a thread of its own where the
+// machine has a second core; an exception of either is rethrown here.
+template <typename First, typename Second>
+void run_halves(First &&first, Second &&second)
+{
+    static const bool parallel = std::thread::hardware_concurrency() > 1;
+    if (!parallel) {
+        first();
+        second();
+        return;
+    }
+    std::exception_ptr failed;
+    std::thread worker([&] {
+        try {
+            first();
+        } catch (...) {
+            failed = std::current_exception();
+        }
+    });
+    try {
+        second();
+    } catch (...) {
+        worker.join();
+        throw;
+    }
+    worker.join();
+    if (failed)
+        std::rethrow_exception(failed);
+}
+
 // Dispatch on the order: 1..4 compiled with fixed loops.
 template <typename F>
 void with_order(std::size_t p, F &&body)
@@ -211,9 +282,26 @@ KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const
             const double f_steady = Pp(0, 0) + var_v;
             const Eigen::VectorXd gain = Pp.col(0) / f_steady;
             const double sd = std::sqrt(std::max(P(0, 0), 0.0));
+            const SteadySplit split = z || z_sd || std_innovation ? SteadySplit{} : plan_split(a, gain, k + 1, n);
             with_order(static_cast<std::size_t>(p), [&](auto order) {
-                steady_stretch<decltype(order)::value>(a, gain, f_steady, x, y, k + 1, n, sd, z, z_sd,
-                                                      std_innovation, sums);
+                constexpr std::size_t P = decltype(order)::value;
+                if (!split.split) {
+                    steady_stretch<P>(a, gain, f_steady, x, y, k + 1, n, sd, z, z_sd, std_innovation, sums);
+                    return;
+                }
+                KalmanSums later;
+                const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
+                run_halves(
+                    [&] {
+                        steady_stretch<P>(a, gain, f_steady, x, y, k + 1, split.mid, sd, nullptr, nullptr, nullptr,
+                                          sums);
+                    },
+                    [&] {
+                        steady_stretch<P>(a, gain, f_steady, zero, y, split.mid - split.warm, n, sd, nullptr, nullptr,
+                                          nullptr, later, split.mid);
+                    });
+                sums.sum_e2_over_f += later.sum_e2_over_f;
+                sums.sum_log_f += later.sum_log_f;
             });
             break;
         }
@@ -248,8 +336,9 @@ template <std::size_t P>
 void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K, const Eigen::MatrixXd &gain_rows,
                              double f, const Eigen::VectorXd &df, const Eigen::VectorXd &x_start,
                              const Eigen::MatrixXd &dx_start, const double *y, std::size_t begin, std::size_t n,
-                             KalmanSumsGradient &out)
+                             KalmanSumsGradient &out, std::size_t count_from = 0)
 {
+    count_from = std::max(count_from, begin);
     const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size()), q = p + 1, W = 1 + q;
     std::vector<double> buf((kWindow + p) * W);
     std::size_t h = kWindow;
@@ -301,11 +390,13 @@ void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K,
             for (std::size_t c = 0; c < W; ++c)
                 row[c] += e * g[c] + ki * tt[c];
         }
-        sum_e2 += e * e;
-        for (std::size_t m = 0; m < q; ++m)
-            sum_e_de[m] += e * t[1 + m];
+        if (k >= count_from) {
+            sum_e2 += e * e;
+            for (std::size_t m = 0; m < q; ++m)
+                sum_e_de[m] += e * t[1 + m];
+        }
     }
-    const double count = static_cast<double>(n - begin);
+    const double count = static_cast<double>(n - count_from);
     out.sums.sum_e2_over_f += sum_e2 / f;
     out.sums.sum_log_f += count * std::log(f);
     for (std::size_t m = 0; m < q; ++m) {
@@ -405,8 +496,28 @@ KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, co
             Eigen::MatrixXd rows(p, 1 + q);
             rows.col(0) = K;
             rows.rightCols(q) = dK;
+            const SteadySplit split = plan_split(a, K, k + 1, n);
             with_order(static_cast<std::size_t>(p), [&](auto order) {
-                steady_stretch_gradient<decltype(order)::value>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
+                constexpr std::size_t P = decltype(order)::value;
+                if (!split.split) {
+                    steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
+                    return;
+                }
+                KalmanSumsGradient later;
+                later.d_e2_over_f = Eigen::VectorXd::Zero(q);
+                later.d_log_f = Eigen::VectorXd::Zero(q);
+                const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
+                const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(p, q);
+                run_halves(
+                    [&] { steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, split.mid, out); },
+                    [&] {
+                        steady_stretch_gradient<P>(a, K, rows, f_steady, df, zero, zeros, y, split.mid - split.warm, n,
+                                                   later, split.mid);
+                    });
+                out.sums.sum_e2_over_f += later.sums.sum_e2_over_f;
+                out.sums.sum_log_f += later.sums.sum_log_f;
+                out.d_e2_over_f += later.d_e2_over_f;
+                out.d_log_f += later.d_log_f;
             });
             break;
         }
