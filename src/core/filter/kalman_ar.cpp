@@ -232,7 +232,9 @@ void run_halves(First &&first, Second &&second)
         std::rethrow_exception(failed);
 }
 
-// Dispatch on the order: 1..4 compiled with fixed loops.
+// Dispatch on the order: 1..10 (the orders selection searches by default)
+// compiled with fixed loops, which the compiler unrolls; the generic loop
+// took a third more time at orders 5..10.
 template <typename F>
 void with_order(std::size_t p, F &&body)
 {
@@ -241,6 +243,12 @@ void with_order(std::size_t p, F &&body)
     case 2: body(std::integral_constant<std::size_t, 2>{}); break;
     case 3: body(std::integral_constant<std::size_t, 3>{}); break;
     case 4: body(std::integral_constant<std::size_t, 4>{}); break;
+    case 5: body(std::integral_constant<std::size_t, 5>{}); break;
+    case 6: body(std::integral_constant<std::size_t, 6>{}); break;
+    case 7: body(std::integral_constant<std::size_t, 7>{}); break;
+    case 8: body(std::integral_constant<std::size_t, 8>{}); break;
+    case 9: body(std::integral_constant<std::size_t, 9>{}); break;
+    case 10: body(std::integral_constant<std::size_t, 10>{}); break;
     default: body(std::integral_constant<std::size_t, 0>{}); break;
     }
 }
