@@ -980,23 +980,14 @@ Recording read_recording(const std::string &path, const std::string &columns, co
             rec.axes.push_back(std::move(s));
         }
     };
+    // One cell of the line-by-line path: general_cell's checks, placed at the line.
     auto cell_value = [&](const std::vector<std::string> &cells, std::size_t i, const std::string &name,
                           std::size_t line_no, double factor) {
-        if (i >= cells.size())
-            throw InputError(where + std::to_string(line_no) + ": missing column " + std::to_string(i) + " (the row has " +
-                             std::to_string(cells.size()) + " field" + (cells.size() == 1 ? "" : "s") + ")");
-        const std::string &cell = cells[i];
-        double v = 0.0;
-        if (cell.empty())
-            throw InputError(where + std::to_string(line_no) + ": empty cell in column " + name);
-        if (!parse_number(cell, v))
-            throw InputError(where + std::to_string(line_no) + ": not a number: " + quoted(cell));
-        if (!std::isfinite(v))
-            throw InputError(where + std::to_string(line_no) + ": not a finite number: " + quoted(cell));
-        const double scaled = v * factor;
-        if (!std::isfinite(scaled))
-            throw InputError(where + std::to_string(line_no) + ": value overflows after --scale: " + quoted(cell));
-        return scaled;
+        try {
+            return general_cell(cells, i, name, factor);
+        } catch (const RowFault &f) {
+            throw InputError(where + std::to_string(line_no) + ": " + f.what);
+        }
     };
     auto take_row = [&](const std::vector<std::string> &cells, std::size_t line_no) {
         for (auto &s : rec.axes) {

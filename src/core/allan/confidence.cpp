@@ -96,20 +96,35 @@ double inverse_edf_from_sum(double J, double M, double S, double F, int alpha, i
     return basic_sum(J, M, S, F, alpha, d) / (std::pow(sz(0.0, F, alpha, d), 2) * M);
 }
 
+// The sizes of Greenhall & Riley's (2004) section 4 for a variance of
+// difference order d at averaging factor m on N angle samples: the filter
+// factor F, the lag step S, the number of terms M, the exact-sum length J.
+struct GreenhallSizes {
+    double F, S, M, J;
+    static constexpr double J_max = 100.0;
+};
+
+GreenhallSizes greenhall_sizes(int d, double m, double N, bool overlapping, bool modified)
+{
+    GreenhallSizes g{};
+    g.F = modified ? 1.0 : m;
+    g.S = overlapping ? m : 1.0;
+    const double L = m / g.F + m * d;
+    if (N < L)
+        fail(ErrorKind::invalid_argument, "averaging factor too large for the series");
+    g.M = 1.0 + std::floor(g.S * (N - L) / m);
+    g.J = std::min(g.M, (d + 1) * g.S);
+    return g;
+}
+
 // Greenhall & Riley (2004), section 4 ("the algorithm"): cases by variance
 // type and alpha, with the J <= J_max exact sum and the large-r tables.
 double greenhall_edf(int alpha, int d, double m, double N, bool overlapping, bool modified)
 {
-    const double F = modified ? 1.0 : m;
-    const double S = overlapping ? m : 1.0;
     if (!(alpha + 2 * d > 1))
         fail(ErrorKind::invalid_argument, "EDF undefined for alpha + 2d <= 1");
-    const double L = m / F + m * d;
-    if (N < L)
-        fail(ErrorKind::invalid_argument, "averaging factor too large for the series");
-    const double M = 1.0 + std::floor(S * (N - L) / m);
-    const double J = std::min(M, (d + 1) * S);
-    const double J_max = 100.0;
+    const GreenhallSizes g = greenhall_sizes(d, m, N, overlapping, modified);
+    const double S = g.S, M = g.M, J = g.J, J_max = GreenhallSizes::J_max;
     const double r = M / S;
     const int row = 2 - alpha;
     double inv = 0.0;
@@ -229,14 +244,8 @@ double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t 
     const bool modified = greenhall && info.edf.modified;
     const bool overlapping = !greenhall || info.edf.overlapping;
     const double m = static_cast<double>(m_), N = static_cast<double>(N_);
-    const double F = modified ? 1.0 : m;
-    const double S = overlapping ? m : 1.0;
-    const double L = m / F + m * d;
-    if (N < L)
-        fail(ErrorKind::invalid_argument, "averaging factor too large for the series");
-    const double M = 1.0 + std::floor(S * (N - L) / m);
-    const double J = std::min(M, (d + 1) * S);
-    const double J_max = 100.0;
+    const GreenhallSizes g = greenhall_sizes(d, m, N, overlapping, modified);
+    const double F = g.F, S = g.S, M = g.M, J = g.J, J_max = GreenhallSizes::J_max;
     if (J <= J_max) {
         // Eq. (10)'s own sum, each component with the F its EDF uses.
         auto F_of = [&](int alpha) { return modified || alpha >= 1 || m * (d + 1) <= J_max ? F : kInf; };
