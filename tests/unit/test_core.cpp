@@ -202,46 +202,58 @@ static void test_kalman_gradient_matches_differences(void **)
 {
     // On AR(2) and AR(3) + noise records long enough to reach the steady gain,
     // the sums equal kalman_ar's and the derivatives equal central differences
-    // of kalman_ar (steps 1e-6: truncation error about 1e-12 relative).
+    // of kalman_ar (truncation error about 1e-12 relative). 2e4 samples run
+    // the steady stretch as one ARMA recursion, 3e5 as two halves in two
+    // threads. The differences are taken of the filter run in state form (an
+    // output requested keeps kalman_ar on the state recursion), and the
+    // likelihood without outputs (the ARMA recursion) equals it.
     std::mt19937_64 gen(7);
     std::normal_distribution<double> normal(0.0, 1.0);
     const std::vector<std::vector<double>> models = {{1.2, -0.3}, {0.5, 0.2, -0.25}};
-    for (const auto &coef : models) {
-        Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(coef.data(), static_cast<Eigen::Index>(coef.size()));
-        const Eigen::Index p = a.size();
-        const double lambda = 0.8;
-        std::vector<double> y(20000), z(coef.size(), 0.0);
-        for (double &v : y) {
-            double next = normal(gen);
-            for (std::size_t i = 0; i < z.size(); ++i)
-                next += coef[i] * z[i];
-            std::rotate(z.rbegin(), z.rbegin() + 1, z.rend());
-            z[0] = next;
-            v = next + std::sqrt(lambda) * normal(gen);
-        }
-        const KalmanSumsGradient g = kalman_ar_gradient(a, lambda, y.data(), y.size());
-        const KalmanSums s = kalman_ar(a, 1.0, lambda, y.data(), y.size(), nullptr, nullptr, nullptr);
-        assert_true(std::abs(g.sums.sum_e2_over_f / s.sum_e2_over_f - 1.0) < 1e-12);
-        assert_true(std::abs(g.sums.sum_log_f / s.sum_log_f - 1.0) < 1e-12);
-        for (Eigen::Index m = 0; m <= p; ++m) {
-            const double h = 1e-6;
-            Eigen::VectorXd ap = a, am = a;
-            double lp = lambda, lm = lambda;
-            if (m < p) {
-                ap[m] += h;
-                am[m] -= h;
-            } else {
-                lp += h;
-                lm -= h;
+    for (const std::size_t length : {std::size_t{20000}, std::size_t{300000}})
+        for (const auto &coef : models) {
+            Eigen::VectorXd a =
+                Eigen::Map<const Eigen::VectorXd>(coef.data(), static_cast<Eigen::Index>(coef.size()));
+            const Eigen::Index p = a.size();
+            const double lambda = 0.8;
+            std::vector<double> y(length), z(coef.size(), 0.0), innovation(length);
+            for (double &v : y) {
+                double next = normal(gen);
+                for (std::size_t i = 0; i < z.size(); ++i)
+                    next += coef[i] * z[i];
+                std::rotate(z.rbegin(), z.rbegin() + 1, z.rend());
+                z[0] = next;
+                v = next + std::sqrt(lambda) * normal(gen);
             }
-            const KalmanSums sp = kalman_ar(ap, 1.0, lp, y.data(), y.size(), nullptr, nullptr, nullptr);
-            const KalmanSums sm = kalman_ar(am, 1.0, lm, y.data(), y.size(), nullptr, nullptr, nullptr);
-            const double de2 = (sp.sum_e2_over_f - sm.sum_e2_over_f) / (2 * h);
-            const double dlf = (sp.sum_log_f - sm.sum_log_f) / (2 * h);
-            assert_true(std::abs(g.d_e2_over_f[m] - de2) <= 1e-6 * (std::abs(de2) + 1.0));
-            assert_true(std::abs(g.d_log_f[m] - dlf) <= 1e-6 * (std::abs(dlf) + 1.0));
+            auto state_form = [&](const Eigen::VectorXd &coefs, double ratio) {
+                return kalman_ar(coefs, 1.0, ratio, y.data(), y.size(), nullptr, nullptr, innovation.data());
+            };
+            const KalmanSumsGradient g = kalman_ar_gradient(a, lambda, y.data(), y.size());
+            const KalmanSums s = state_form(a, lambda);
+            const KalmanSums arma = kalman_ar(a, 1.0, lambda, y.data(), y.size(), nullptr, nullptr, nullptr);
+            assert_true(std::abs(arma.sum_e2_over_f / s.sum_e2_over_f - 1.0) < 1e-12);
+            assert_true(std::abs(arma.loglik / s.loglik - 1.0) < 1e-12);
+            assert_true(std::abs(g.sums.sum_e2_over_f / s.sum_e2_over_f - 1.0) < 1e-12);
+            assert_true(std::abs(g.sums.sum_log_f / s.sum_log_f - 1.0) < 1e-12);
+            const double h = length > 100000 ? 1e-5 : 1e-6;
+            for (Eigen::Index m = 0; m <= p; ++m) {
+                Eigen::VectorXd ap = a, am = a;
+                double lp = lambda, lm = lambda;
+                if (m < p) {
+                    ap[m] += h;
+                    am[m] -= h;
+                } else {
+                    lp += h;
+                    lm -= h;
+                }
+                const KalmanSums sp = state_form(ap, lp);
+                const KalmanSums sm = state_form(am, lm);
+                const double de2 = (sp.sum_e2_over_f - sm.sum_e2_over_f) / (2 * h);
+                const double dlf = (sp.sum_log_f - sm.sum_log_f) / (2 * h);
+                assert_true(std::abs(g.d_e2_over_f[m] - de2) <= 1e-6 * (std::abs(de2) + 1.0));
+                assert_true(std::abs(g.d_log_f[m] - dlf) <= 1e-6 * (std::abs(dlf) + 1.0));
+            }
         }
-    }
 }
 
 static void test_kernel_correlation_closed_forms(void **)

@@ -181,24 +181,35 @@ struct SteadySplit {
     std::size_t mid = 0, warm = 0;
 };
 
-SteadySplit plan_split(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, std::size_t begin, std::size_t n)
+// Steps after which a start error of the steady filter has shrunk below
+// e^-60 of where it began (with 64 + p more for the factor of the step count
+// the derivative states carry): 60 / -ln rho, rho the spectral radius of the
+// closed loop (I - K e0') A. 0 when the loop is not stable.
+std::size_t warm_up_steps(const Eigen::VectorXd &a, const Eigen::VectorXd &gain)
 {
-    constexpr std::size_t kSplitFrom = std::size_t{1} << 17;
-    SteadySplit s;
-    if (n <= begin || n - begin < kSplitFrom)
-        return s;
     const Eigen::MatrixXd A = companion_matrix(a);
     const Eigen::MatrixXd M = A - gain * A.row(0);
     const double rho = M.eigenvalues().cwiseAbs().maxCoeff();
     if (!(rho < 1.0))
+        return 0;
+    const double warm = rho > 0.0 ? 60.0 / -std::log(rho) + 64.0 : 64.0;
+    if (!(warm < 1e12))
+        return 0;
+    return static_cast<std::size_t>(std::ceil(warm)) + static_cast<std::size_t>(a.size());
+}
+
+SteadySplit plan_split(std::size_t warm, std::size_t begin, std::size_t n)
+{
+    constexpr std::size_t kSplitFrom = std::size_t{1} << 17;
+    SteadySplit s;
+    if (warm == 0 || n <= begin || n - begin < kSplitFrom)
         return s;
     const std::size_t half = (n - begin) / 2;
-    const double warm = rho > 0.0 ? 60.0 / -std::log(rho) + 64.0 : 64.0;
-    if (!(warm < static_cast<double>(half) / 4.0))
+    if (!(warm < half / 4))
         return s;
     s.split = true;
     s.mid = begin + half;
-    s.warm = static_cast<std::size_t>(std::ceil(warm)) + static_cast<std::size_t>(a.size());
+    s.warm = warm;
     return s;
 }
 
@@ -252,6 +263,223 @@ void with_order(std::size_t p, F &&body)
     default: body(std::integral_constant<std::size_t, 0>{}); break;
     }
 }
+
+// The steady filter as an ARMA recursion. With the gain fixed, the map from
+// y to the innovations is a fixed rational filter of the AR + noise model's
+// innovations form: theta(B) e = phi(B) y with phi(B) = 1 - sum a_i B^i and
+// theta(B) = 1 + sum theta_j B^j = det(I - B M), M the closed loop
+// (I - K e0') A (Harvey 1989, section 3.4: AR(p) + white noise is an
+// ARMA(p, p)). From any state at step k0 the filter's innovations satisfy it
+// exactly from k0 + p on (Cayley-Hamilton on M), so after p steps of the
+// state recursion the hot loop needs two short dot products per sample, whose
+// terms are independent of the previous innovation but one: its chain of
+// dependent operations is one multiply-add long, where the state recursion's
+// is the p-term dot product's. The gradient then costs O(p) per sample too:
+// differentiating theta(B) e = phi(B) y gives
+//   d e / d a_i = -u_{k-i} - sum_j (d theta_j / d a_i) w_{k-j},
+//   d e / d var_v = - sum_j (d theta_j / d var_v) w_{k-j},
+// with u = y / theta(B) and w = e / theta(B), so sum e de needs only the
+// lagged cross products of e with u and with w (where the forward-mode
+// recursion carries p + 1 derivative states of p entries each). u and w start
+// from zero, which adds a solution of theta(B) g = 0: it decays as the
+// closed loop's eigenvalues, and the sums are counted only after a warm-up
+// that leaves it below e^-60 of its start (steps before are the forward-mode
+// recursion's).
+struct SteadyArma {
+    Eigen::VectorXd theta;   // theta_1..theta_p
+    Eigen::MatrixXd d_theta; // d theta_j / d psi_m, p x (p + 1); empty without derivatives
+};
+
+// theta (and, with dK, its derivatives) from the steady filter's impulse
+// response h_0..h_p (with its derivatives by the same forward-mode step as
+// the stretch): phi = theta * h up to degree p, so
+// theta_j = phi_j - sum_{i<j} theta_i h_{j-i}.
+SteadyArma steady_arma(const Eigen::VectorXd &a, const Eigen::VectorXd &K, const Eigen::MatrixXd *dK)
+{
+    const Eigen::Index p = a.size(), q = p + 1;
+    const bool grad = dK != nullptr;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(p), h(p + 1);
+    Eigen::MatrixXd dx = Eigen::MatrixXd::Zero(p, q), dh = Eigen::MatrixXd::Zero(p + 1, q);
+    for (Eigen::Index j = 0; j <= p; ++j) {
+        const double pred = a.dot(x);
+        Eigen::RowVectorXd dpred(q);
+        if (grad) {
+            dpred = a.transpose() * dx;
+            dpred.head(p) += x.transpose(); // d(a'x)/d a_m = x_m
+        }
+        const double e = (j == 0 ? 1.0 : 0.0) - pred;
+        h[j] = e;
+        for (Eigen::Index i = p - 1; i >= 1; --i)
+            x[i] = x[i - 1];
+        x[0] = pred;
+        x += K * e;
+        if (grad) {
+            dh.row(j) = -dpred;
+            for (Eigen::Index i = p - 1; i >= 1; --i)
+                dx.row(i) = dx.row(i - 1);
+            dx.row(0) = dpred;
+            dx += *dK * e - K * dpred; // d(K e) = dK e + K de, de = -dpred
+        }
+    }
+    SteadyArma s;
+    Eigen::VectorXd th(p + 1);
+    Eigen::MatrixXd dth = Eigen::MatrixXd::Zero(p + 1, q);
+    th[0] = 1.0;
+    for (Eigen::Index j = 1; j <= p; ++j) {
+        double v = -a[j - 1];
+        for (Eigen::Index i = 0; i < j; ++i)
+            v -= th[i] * h[j - i];
+        th[j] = v;
+        if (grad) {
+            Eigen::RowVectorXd dv = Eigen::RowVectorXd::Zero(q);
+            dv[j - 1] = -1.0; // d phi_j / d a_j
+            for (Eigen::Index i = 0; i < j; ++i)
+                dv -= dth.row(i) * h[j - i] + th[i] * dh.row(j - i);
+            dth.row(j) = dv;
+        }
+    }
+    s.theta = th.tail(p);
+    if (grad)
+        s.d_theta = dth.bottomRows(p);
+    return s;
+}
+
+// Sums of the ARMA stretch: sum e^2 and, with derivatives, sum e de / d psi_m.
+struct ArmaSums {
+    double sum_e2 = 0.0;
+    std::vector<double> sum_e_de;
+};
+
+// The steady stretch from state x_start at `begin` by the ARMA recursion (the
+// state recursion for its first p steps), summing from count_from on. With
+// Grad, u and w are run too and the lagged cross products give sum e de.
+// Blocks of kBlock samples: phi(B) y and the cross products are vector loops
+// over a block, the three recursions share one scalar loop.
+template <std::size_t P, bool Grad>
+void steady_stretch_arma(const Eigen::VectorXd &a, const Eigen::VectorXd &K, const SteadyArma &arma,
+                         const Eigen::VectorXd &x_start, const double *y, std::size_t begin, std::size_t n,
+                         std::size_t count_from, ArmaSums &out)
+{
+    constexpr std::size_t kBlock = 2048;
+    const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size());
+    count_from = std::max(count_from, begin);
+    const double *ad = a.data();
+    const double *th = arma.theta.data();
+    // e, u, w of a block at [p, p + len), the last p of the block before at [0, p)
+    std::vector<double> eb(p + kBlock, 0.0), ub, wb, v(kBlock);
+    if (Grad) {
+        ub.assign(p + kBlock, 0.0);
+        wb.assign(p + kBlock, 0.0);
+    }
+    std::vector<double> cu(p + 1, 0.0), cw(p + 1, 0.0); // cu[i] = sum e_k u_{k-i}
+    double sum_e2 = 0.0;
+    // The state recursion's first p steps.
+    std::vector<double> x(x_start.data(), x_start.data() + p);
+    const std::size_t head_end = std::min(n, begin + p);
+    for (std::size_t k = begin; k < n;) {
+        const std::size_t len = std::min(kBlock, n - k);
+        double *E = eb.data() + p;
+        std::size_t t0 = 0;
+        for (; t0 < len && k + t0 < head_end; ++t0) {
+            double pred = 0.0;
+            for (std::size_t i = 0; i < p; ++i)
+                pred += ad[i] * x[i];
+            const double e = y[k + t0] - pred;
+            for (std::size_t i = p; i > 1; --i)
+                x[i - 1] = x[i - 2];
+            x[0] = pred;
+            for (std::size_t i = 0; i < p; ++i)
+                x[i] += K[static_cast<Eigen::Index>(i)] * e;
+            E[t0] = e;
+        }
+        // phi(B) y over the rest of the block (every y_{k-i} is at or after begin)
+        for (std::size_t t = t0; t < len; ++t)
+            v[t] = y[k + t];
+        for (std::size_t i = 0; i < p; ++i) {
+            const double ai = ad[i];
+            const double *yi = y + k - 1 - i;
+#pragma omp simd
+            for (std::size_t t = t0; t < len; ++t)
+                v[t] -= ai * yi[t];
+        }
+        if (!Grad) {
+            for (std::size_t t = t0; t < len; ++t) {
+                double s = v[t];
+                for (std::size_t j = p; j >= 2; --j) // the term in the latest e last
+                    s -= th[j - 1] * E[t - j];
+                E[t] = s - th[0] * E[t - 1];
+            }
+        } else {
+            double *U = ub.data() + p, *Wv = wb.data() + p;
+            for (std::size_t t = 0; t < t0; ++t) { // u and w beside the state steps
+                double su = y[k + t], sw = E[t];
+                for (std::size_t j = p; j >= 1; --j) {
+                    su -= th[j - 1] * U[t - j];
+                    sw -= th[j - 1] * Wv[t - j];
+                }
+                U[t] = su;
+                Wv[t] = sw;
+            }
+            for (std::size_t t = t0; t < len; ++t) {
+                double s = v[t], su = y[k + t], sw = 0.0;
+                for (std::size_t j = p; j >= 2; --j) {
+                    s -= th[j - 1] * E[t - j];
+                    su -= th[j - 1] * U[t - j];
+                    sw -= th[j - 1] * Wv[t - j];
+                }
+                const double e = s - th[0] * E[t - 1];
+                E[t] = e;
+                U[t] = su - th[0] * U[t - 1];
+                Wv[t] = e + sw - th[0] * Wv[t - 1];
+            }
+        }
+        // The sums over the block's counted part.
+        const std::size_t c0 = count_from > k ? std::min(len, count_from - k) : 0;
+        double s2 = 0.0;
+#pragma omp simd reduction(+ : s2)
+        for (std::size_t t = c0; t < len; ++t)
+            s2 += E[t] * E[t];
+        sum_e2 += s2;
+        if (Grad) {
+            const double *U = ub.data() + p, *Wv = wb.data() + p;
+            for (std::size_t i = 1; i <= p; ++i) {
+                double su = 0.0, sw = 0.0;
+#pragma omp simd reduction(+ : su, sw)
+                for (std::size_t t = c0; t < len; ++t) {
+                    su += E[t] * U[t - i];
+                    sw += E[t] * Wv[t - i];
+                }
+                cu[i] += su;
+                cw[i] += sw;
+            }
+        }
+        // Keep the block's last p values as the next block's history (a block
+        // shorter than p only occurs at the record's end).
+        if (len >= p) {
+            std::copy(eb.begin() + static_cast<std::ptrdiff_t>(len), eb.begin() + static_cast<std::ptrdiff_t>(len + p),
+                      eb.begin());
+            if (Grad) {
+                std::copy(ub.begin() + static_cast<std::ptrdiff_t>(len),
+                          ub.begin() + static_cast<std::ptrdiff_t>(len + p), ub.begin());
+                std::copy(wb.begin() + static_cast<std::ptrdiff_t>(len),
+                          wb.begin() + static_cast<std::ptrdiff_t>(len + p), wb.begin());
+            }
+        }
+        k += len;
+    }
+    out.sum_e2 += sum_e2;
+    if (Grad) {
+        const std::size_t q = p + 1;
+        out.sum_e_de.resize(q, 0.0);
+        for (std::size_t m = 0; m < q; ++m) {
+            double s = m < p ? -cu[m + 1] : 0.0;
+            for (std::size_t j = 1; j <= p; ++j)
+                s -= arma.d_theta(static_cast<Eigen::Index>(j - 1), static_cast<Eigen::Index>(m)) * cw[j];
+            out.sum_e_de[m] += s;
+        }
+    }
+}
+
 } // namespace
 
 KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
@@ -290,26 +518,30 @@ KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const
             const double f_steady = Pp(0, 0) + var_v;
             const Eigen::VectorXd gain = Pp.col(0) / f_steady;
             const double sd = std::sqrt(std::max(P(0, 0), 0.0));
-            const SteadySplit split = z || z_sd || std_innovation ? SteadySplit{} : plan_split(a, gain, k + 1, n);
+            if (!z && !z_sd && !std_innovation) { // the likelihood alone: the ARMA recursion
+                const SteadySplit split = plan_split(warm_up_steps(a, gain), k + 1, n);
+                const SteadyArma arma = steady_arma(a, gain, nullptr);
+                ArmaSums first, later;
+                with_order(static_cast<std::size_t>(p), [&](auto order) {
+                    constexpr std::size_t P = decltype(order)::value;
+                    if (!split.split) {
+                        steady_stretch_arma<P, false>(a, gain, arma, x, y, k + 1, n, k + 1, first);
+                        return;
+                    }
+                    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
+                    run_halves([&] { steady_stretch_arma<P, false>(a, gain, arma, x, y, k + 1, split.mid, k + 1, first); },
+                               [&] {
+                                   steady_stretch_arma<P, false>(a, gain, arma, zero, y, split.mid - split.warm, n,
+                                                                 split.mid, later);
+                               });
+                });
+                sums.sum_e2_over_f += (first.sum_e2 + later.sum_e2) / f_steady;
+                sums.sum_log_f += static_cast<double>(n - k - 1) * std::log(f_steady);
+                break;
+            }
             with_order(static_cast<std::size_t>(p), [&](auto order) {
                 constexpr std::size_t P = decltype(order)::value;
-                if (!split.split) {
-                    steady_stretch<P>(a, gain, f_steady, x, y, k + 1, n, sd, z, z_sd, std_innovation, sums);
-                    return;
-                }
-                KalmanSums later;
-                const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
-                run_halves(
-                    [&] {
-                        steady_stretch<P>(a, gain, f_steady, x, y, k + 1, split.mid, sd, nullptr, nullptr, nullptr,
-                                          sums);
-                    },
-                    [&] {
-                        steady_stretch<P>(a, gain, f_steady, zero, y, split.mid - split.warm, n, sd, nullptr, nullptr,
-                                          nullptr, later, split.mid);
-                    });
-                sums.sum_e2_over_f += later.sum_e2_over_f;
-                sums.sum_log_f += later.sum_log_f;
+                steady_stretch<P>(a, gain, f_steady, x, y, k + 1, n, sd, z, z_sd, std_innovation, sums);
             });
             break;
         }
@@ -504,29 +736,68 @@ KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, co
             Eigen::MatrixXd rows(p, 1 + q);
             rows.col(0) = K;
             rows.rightCols(q) = dK;
-            const SteadySplit split = plan_split(a, K, k + 1, n);
-            with_order(static_cast<std::size_t>(p), [&](auto order) {
-                constexpr std::size_t P = decltype(order)::value;
-                if (!split.split) {
-                    steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
-                    return;
+            const std::size_t warm = warm_up_steps(a, K), begin = k + 1;
+            // The ARMA recursion's u and w start from zero: counted after the
+            // warm-up and 2p steps more (the recursion's own reach back), the
+            // steps before by the forward-mode recursion.
+            const std::size_t arma_warm = warm == 0 ? 0 : warm + 2 * static_cast<std::size_t>(p);
+            constexpr std::size_t kArmaFrom = 8192;
+            if (arma_warm > 0 && n > begin && n - begin >= std::max(kArmaFrom, 4 * arma_warm)) {
+                const std::size_t counted_from = begin + arma_warm;
+                const SteadyArma arma = steady_arma(a, K, &dK);
+                const SteadySplit split = plan_split(arma_warm, begin, n);
+                ArmaSums first, later;
+                with_order(static_cast<std::size_t>(p), [&](auto order) {
+                    constexpr std::size_t P = decltype(order)::value;
+                    steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, begin, counted_from, out);
+                    if (!split.split) {
+                        steady_stretch_arma<P, true>(a, K, arma, x, y, begin, n, counted_from, first);
+                        return;
+                    }
+                    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
+                    run_halves(
+                        [&] { steady_stretch_arma<P, true>(a, K, arma, x, y, begin, split.mid, counted_from, first); },
+                        [&] {
+                            steady_stretch_arma<P, true>(a, K, arma, zero, y, split.mid - split.warm, n, split.mid,
+                                                         later);
+                        });
+                });
+                const double s2 = first.sum_e2 + later.sum_e2, count = static_cast<double>(n - counted_from);
+                out.sums.sum_e2_over_f += s2 / f_steady;
+                out.sums.sum_log_f += count * std::log(f_steady);
+                for (Eigen::Index m = 0; m < q; ++m) {
+                    const auto mm = static_cast<std::size_t>(m);
+                    const double s_e_de = first.sum_e_de[mm] + (later.sum_e_de.empty() ? 0.0 : later.sum_e_de[mm]);
+                    out.d_e2_over_f[m] += 2.0 * s_e_de / f_steady - s2 * df[m] / (f_steady * f_steady);
+                    out.d_log_f[m] += count * df[m] / f_steady;
                 }
-                KalmanSumsGradient later;
-                later.d_e2_over_f = Eigen::VectorXd::Zero(q);
-                later.d_log_f = Eigen::VectorXd::Zero(q);
-                const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
-                const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(p, q);
-                run_halves(
-                    [&] { steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, split.mid, out); },
-                    [&] {
-                        steady_stretch_gradient<P>(a, K, rows, f_steady, df, zero, zeros, y, split.mid - split.warm, n,
-                                                   later, split.mid);
-                    });
-                out.sums.sum_e2_over_f += later.sums.sum_e2_over_f;
-                out.sums.sum_log_f += later.sums.sum_log_f;
-                out.d_e2_over_f += later.d_e2_over_f;
-                out.d_log_f += later.d_log_f;
-            });
+                break;
+            }
+            {
+                const SteadySplit split = plan_split(warm, k + 1, n);
+                with_order(static_cast<std::size_t>(p), [&](auto order) {
+                    constexpr std::size_t P = decltype(order)::value;
+                    if (!split.split) {
+                        steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
+                        return;
+                    }
+                    KalmanSumsGradient later;
+                    later.d_e2_over_f = Eigen::VectorXd::Zero(q);
+                    later.d_log_f = Eigen::VectorXd::Zero(q);
+                    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
+                    const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(p, q);
+                    run_halves(
+                        [&] { steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, split.mid, out); },
+                        [&] {
+                            steady_stretch_gradient<P>(a, K, rows, f_steady, df, zero, zeros, y, split.mid - split.warm, n,
+                                                       later, split.mid);
+                        });
+                    out.sums.sum_e2_over_f += later.sums.sum_e2_over_f;
+                    out.sums.sum_log_f += later.sums.sum_log_f;
+                    out.d_e2_over_f += later.d_e2_over_f;
+                    out.d_log_f += later.d_log_f;
+                });
+            }
             break;
         }
     }

@@ -52,7 +52,12 @@ struct KalmanSums {
 // e/sqrt(f). The model must be stationary (checked by the caller).
 // Once the error covariance has converged to its steady state (relative change
 // below 1e-15 in every entry), the remaining steps reuse the steady gain: the
-// Riccati recursion would reproduce the same numbers to rounding.
+// Riccati recursion would reproduce the same numbers to rounding. Without
+// outputs (the likelihood alone) that steady stretch runs as the equivalent
+// ARMA(p, p) recursion of the innovations, equal to the state recursion's to
+// rounding and about twice as fast at the higher orders. Thread-safe (a long
+// steady stretch runs in two threads of its own); throws Error(numerical)
+// when the model has no stationary covariance.
 KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const double *y,
                      std::size_t n, double *z, double *z_sd, double *std_innovation);
 
@@ -60,11 +65,14 @@ KalmanSums kalman_ar(const Eigen::VectorXd &a, double var_w, double var_v, const
 // two sums with respect to psi = (a_1..a_p, var_v): the analytic gradient of
 // the exact likelihood, by forward-mode differentiation of the Riccati and
 // state recursions (the stationary prior's derivative from the
-// autocovariance equations). One pass over y costs about (p + 2) times the
-// function alone and replaces the 2 (p + 1) passes of a central-difference
-// gradient, without its truncation error. The derivatives are exact for the
-// recursion as run; once P and every dP have converged the steady gain and
-// its derivatives are reused, as in kalman_ar.
+// autocovariance equations). The derivatives are exact for the recursion as
+// run; once P and every dP have converged the steady gain and its derivatives
+// are reused, as in kalman_ar, and on a steady stretch of more than 8192
+// samples the derivatives come from the ARMA form's lagged cross products
+// (O(p) per sample, where forward mode costs O(p^2); equal to it to about
+// 1e-14 relative). One pass then costs about twice the function alone and
+// replaces the 2 (p + 1) passes of a central-difference gradient, without
+// its truncation error.
 struct KalmanSumsGradient {
     KalmanSums sums;             // as kalman_ar(a, 1, var_v, ...)
     Eigen::VectorXd d_e2_over_f; // d sum e^2/f / d psi, p + 1 entries
