@@ -2,6 +2,7 @@
 
 #include "util/distributions.hpp"
 #include "util/error.hpp"
+#include "util/two_halves.hpp"
 
 #include <Eigen/Dense>
 
@@ -93,37 +94,48 @@ OutlierScan hampel_outliers(const std::vector<double> &x, std::size_t half_windo
     // median is read off directly and the MAD as an order statistic of the two
     // sorted runs of deviations below and above the median (kth_of_two). Much
     // faster than two nth_element calls per sample for w = 101, with identical
-    // results.
-    std::vector<double> window;
-    window.reserve(2 * half_window + 2);
-    std::size_t lo = 0, hi = 0; // window = x[lo, hi)
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t want_lo = i >= half_window ? i - half_window : 0;
-        const std::size_t want_hi = std::min(n, i + half_window + 1);
-        for (; hi < want_hi; ++hi)
-            window.insert(std::upper_bound(window.begin(), window.end(), x[hi]), x[hi]);
-        for (; lo < want_lo; ++lo)
-            window.erase(std::lower_bound(window.begin(), window.end(), x[lo]));
-        const std::size_t w = window.size();
-        const double med = (w % 2 == 1) ? window[w / 2] : 0.5 * (window[w / 2 - 1] + window[w / 2]);
-        // Deviations: below the median, med - window[j] for j = b-1, b-2, ... (ascending);
-        // from the median up, window[j] - med for j = b, b+1, ... (ascending).
-        const std::size_t b = static_cast<std::size_t>(
-            std::lower_bound(window.begin(), window.end(), med) - window.begin());
-        auto below = [&](std::size_t j) { return med - window[b - 1 - j]; };
-        auto above = [&](std::size_t j) { return window[b + j] - med; };
-        const double dev = kth_of_two(below, b, above, w - b, w / 2);
-        const double dev_prev = w % 2 == 1 ? 0.0 : kth_of_two(below, b, above, w - b, w / 2 - 1);
-        double mad = (w % 2 == 1) ? dev : 0.5 * (dev_prev + dev);
-        if (mad == 0.0)
-            mad = global_mad;
-        if (mad == 0.0)
-            continue;
-        if (std::abs(x[i] - med) > threshold * kMadToSigma * mad) {
-            scan.indices.push_back(i);
-            scan.medians.push_back(med);
+    // results. Long records are scanned as two halves of centres on two
+    // threads, each with its own window: the same numbers, in the same order.
+    auto scan_centres = [&](std::size_t from, std::size_t to, OutlierScan &out) {
+        std::vector<double> window;
+        window.reserve(2 * half_window + 2);
+        std::size_t lo = from >= half_window ? from - half_window : 0, hi = lo; // window = x[lo, hi)
+        for (std::size_t i = from; i < to; ++i) {
+            const std::size_t want_lo = i >= half_window ? i - half_window : 0;
+            const std::size_t want_hi = std::min(n, i + half_window + 1);
+            for (; hi < want_hi; ++hi)
+                window.insert(std::upper_bound(window.begin(), window.end(), x[hi]), x[hi]);
+            for (; lo < want_lo; ++lo)
+                window.erase(std::lower_bound(window.begin(), window.end(), x[lo]));
+            const std::size_t w = window.size();
+            const double med = (w % 2 == 1) ? window[w / 2] : 0.5 * (window[w / 2 - 1] + window[w / 2]);
+            // Deviations: below the median, med - window[j] for j = b-1, b-2, ... (ascending);
+            // from the median up, window[j] - med for j = b, b+1, ... (ascending).
+            const std::size_t b = static_cast<std::size_t>(
+                std::lower_bound(window.begin(), window.end(), med) - window.begin());
+            auto below = [&](std::size_t j) { return med - window[b - 1 - j]; };
+            auto above = [&](std::size_t j) { return window[b + j] - med; };
+            const double dev = kth_of_two(below, b, above, w - b, w / 2);
+            const double dev_prev = w % 2 == 1 ? 0.0 : kth_of_two(below, b, above, w - b, w / 2 - 1);
+            double mad = (w % 2 == 1) ? dev : 0.5 * (dev_prev + dev);
+            if (mad == 0.0)
+                mad = global_mad;
+            if (mad == 0.0)
+                continue;
+            if (std::abs(x[i] - med) > threshold * kMadToSigma * mad) {
+                out.indices.push_back(i);
+                out.medians.push_back(med);
+            }
         }
+    };
+    if (n < (std::size_t{1} << 18)) {
+        scan_centres(0, n, scan);
+        return scan;
     }
+    OutlierScan later;
+    run_halves([&] { scan_centres(0, n / 2, scan); }, [&] { scan_centres(n / 2, n, later); });
+    scan.indices.insert(scan.indices.end(), later.indices.begin(), later.indices.end());
+    scan.medians.insert(scan.medians.end(), later.medians.begin(), later.medians.end());
     return scan;
 }
 
@@ -236,21 +248,63 @@ AdfGram adf_gram(const double *x, const std::vector<double> &d, std::size_t L, s
     const Eigen::Index q = static_cast<Eigen::Index>(L) + 2;
     g.G.setZero(q, q);
     g.Xy.setZero(q);
-    // S(0, k): target d_j against d_{j-k}, k = 0..L, computed directly.
-    std::vector<double> S0(L + 1, 0.0);
-    double sum_x = 0.0, sum_xx = 0.0;
-    std::vector<double> sum_d(L + 1, 0.0), sum_xd(L + 1, 0.0);
-    for (std::size_t j = first; j < nd; ++j) {
-        const double xj = x[j];
-        sum_x += xj;
-        sum_xx += xj * xj;
-        for (std::size_t k = 0; k <= L; ++k) {
-            const double dk = d[j - k];
-            S0[k] += d[j] * dk;
-            sum_d[k] += dk;
-            sum_xd[k] += xj * dk;
+    // S(0, k): target d_j against d_{j-k}, k = 0..L, computed directly, with
+    // the sums of x, x^2, d_{j-k} and x_j d_{j-k}: blocks of rows, each lag's
+    // sums one vector loop over the block (in cache), the rows in two halves
+    // on two threads for long records.
+    struct Sums {
+        std::vector<double> s0, d, xd;
+        double x = 0.0, xx = 0.0;
+    };
+    auto sums_over = [&](std::size_t from, std::size_t to, Sums &s) {
+        constexpr std::size_t kBlock = 2048;
+        s.s0.assign(L + 1, 0.0);
+        s.d.assign(L + 1, 0.0);
+        s.xd.assign(L + 1, 0.0);
+        for (std::size_t j0 = from; j0 < to; j0 += kBlock) {
+            const std::size_t len = std::min(kBlock, to - j0);
+            const double *xb = x + j0, *db = d.data() + j0;
+            double sx = 0.0, sxx = 0.0;
+#pragma omp simd reduction(+ : sx, sxx)
+            for (std::size_t t = 0; t < len; ++t) {
+                sx += xb[t];
+                sxx += xb[t] * xb[t];
+            }
+            s.x += sx;
+            s.xx += sxx;
+            for (std::size_t k = 0; k <= L; ++k) {
+                const double *dk = d.data() + (j0 - k); // j0 >= first >= L >= k
+                double a = 0.0, b = 0.0, c = 0.0;
+#pragma omp simd reduction(+ : a, b, c)
+                for (std::size_t t = 0; t < len; ++t) {
+                    a += db[t] * dk[t];
+                    b += dk[t];
+                    c += xb[t] * dk[t];
+                }
+                s.s0[k] += a;
+                s.d[k] += b;
+                s.xd[k] += c;
+            }
         }
+    };
+    Sums lo, hi;
+    const std::size_t rows = nd - first;
+    if (rows >= (std::size_t{1} << 18)) {
+        const std::size_t mid = first + rows / 2;
+        run_halves([&] { sums_over(first, mid, lo); }, [&] { sums_over(mid, nd, hi); });
+    } else {
+        sums_over(first, nd, lo);
+        hi.s0.assign(L + 1, 0.0);
+        hi.d.assign(L + 1, 0.0);
+        hi.xd.assign(L + 1, 0.0);
     }
+    std::vector<double> S0(L + 1), sum_d(L + 1), sum_xd(L + 1);
+    for (std::size_t k = 0; k <= L; ++k) {
+        S0[k] = lo.s0[k] + hi.s0[k];
+        sum_d[k] = lo.d[k] + hi.d[k];
+        sum_xd[k] = lo.xd[k] + hi.xd[k];
+    }
+    const double sum_x = lo.x + hi.x, sum_xx = lo.xx + hi.xx;
     // S(i, k) for i, k in 0..L by the edge recursion from S(0, k).
     Eigen::MatrixXd S(L + 1, L + 1);
     for (std::size_t k = 0; k <= L; ++k)

@@ -1,13 +1,12 @@
 #include "filter/kalman_ar.hpp"
 
 #include "util/error.hpp"
+#include "util/two_halves.hpp"
 
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -211,36 +210,6 @@ SteadySplit plan_split(std::size_t warm, std::size_t begin, std::size_t n)
     s.mid = begin + half;
     s.warm = warm;
     return s;
-}
-
-// first() and second() together, the first in a thread of its own where the
-// machine has a second core; an exception of either is rethrown here.
-template <typename First, typename Second>
-void run_halves(First &&first, Second &&second)
-{
-    static const bool parallel = std::thread::hardware_concurrency() > 1;
-    if (!parallel) {
-        first();
-        second();
-        return;
-    }
-    std::exception_ptr failed;
-    std::thread worker([&] {
-        try {
-            first();
-        } catch (...) {
-            failed = std::current_exception();
-        }
-    });
-    try {
-        second();
-    } catch (...) {
-        worker.join();
-        throw;
-    }
-    worker.join();
-    if (failed)
-        std::rethrow_exception(failed);
 }
 
 // Dispatch on the order: 1..10 (the orders selection searches by default)
