@@ -357,29 +357,32 @@ Eigen::MatrixXd reflection_to_ar_jacobian(const Eigen::VectorXd &r)
     return D;
 }
 
-// The gradient of concentrated_negloglik_per_sample in theta, from one pass
-// of the filter with derivatives: J = (ln 2 pi + 1 + ln(S/n) + L/n) / 2 with
+// concentrated_negloglik_per_sample and its gradient in theta (into g), from
+// one pass of the filter with derivatives: J = (ln 2 pi + 1 + ln(S/n) + L/n) / 2 with
 // S = sum e^2/f, L = sum ln f, so dJ = dS / (2 S) + dL / (2 n), chained through
-// a(r = tanh theta) and lambda = exp(theta_p). Empty where the objective is
-// not finite.
-Eigen::VectorXd concentrated_negloglik_gradient(const double *x, std::size_t n, const Eigen::VectorXd &theta,
-                                                Eigen::Index p)
+// a(r = tanh theta) and lambda = exp(theta_p). g is NaN where the objective is
+// not finite (the value then +inf).
+double concentrated_negloglik_and_gradient(const double *x, std::size_t n, const Eigen::VectorXd &theta,
+                                           Eigen::Index p, Eigen::VectorXd &g)
 {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
     Eigen::VectorXd a;
     double lambda = 0.0;
-    Eigen::VectorXd g = Eigen::VectorXd::Constant(p + 1, std::numeric_limits<double>::quiet_NaN());
+    g = Eigen::VectorXd::Constant(p + 1, std::numeric_limits<double>::quiet_NaN());
     if (!theta_to_model(theta, p, a, lambda))
-        return g;
+        return kInf;
     const KalmanSumsGradient kg = kalman_ar_gradient(a, lambda, x, n);
     const double S = kg.sums.sum_e2_over_f, dn = static_cast<double>(n);
-    if (!(S > 0.0))
-        return g;
+    if (!(S > 0.0) || !std::isfinite(kg.sums.sum_log_f))
+        return kInf;
     const Eigen::VectorXd dpsi = kg.d_e2_over_f / (2.0 * S) + kg.d_log_f / (2.0 * dn);
     const Eigen::VectorXd r = theta.head(p).array().tanh().matrix();
     const Eigen::MatrixXd D = reflection_to_ar_jacobian(r);
     g.head(p) = (D.transpose() * dpsi.head(p)).cwiseProduct((1.0 - r.array().square()).matrix());
     g[p] = dpsi[p] * lambda;
-    return g;
+    // As concentrated_negloglik_per_sample, from the same sums.
+    const double var_w = S / dn;
+    return 0.5 * (std::log(2.0 * M_PI) + 1.0 + std::log(var_w)) + 0.5 * kg.sums.sum_log_f / dn;
 }
 
 } // namespace
@@ -470,8 +473,11 @@ MinimizeResult minimize_ml(const double *x, std::size_t n, Eigen::Index p, const
                            MlTolerance tol = kFullTolerance)
 {
     auto objective = [&](const Eigen::VectorXd &theta) { return concentrated_negloglik_per_sample(x, n, theta, p); };
-    auto gradient = [&](const Eigen::VectorXd &theta) { return concentrated_negloglik_gradient(x, n, theta, p); };
-    return minimize_bfgs_with_gradient(objective, gradient, theta0, 400, tol.ftol, tol.gtol, inverse_hessian0);
+    auto value_and_gradient = [&](const Eigen::VectorXd &theta, Eigen::VectorXd &g) {
+        return concentrated_negloglik_and_gradient(x, n, theta, p, g);
+    };
+    return minimize_bfgs_with_value_gradient(objective, value_and_gradient, theta0, 400, tol.ftol, tol.gtol,
+                                             inverse_hessian0);
 }
 
 MlOptimum optimum_of(const double *x, std::size_t n, Eigen::Index ip, const MinimizeResult &best)
@@ -491,17 +497,23 @@ MlOptimum optimum_of(const double *x, std::size_t n, Eigen::Index ip, const Mini
 } // namespace
 
 MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower,
-                                 bool for_selection)
+                                 bool for_selection, MlStartData *start_data)
 {
     const MlTolerance tol = for_selection ? kSelectionTolerance : kFullTolerance;
     require_length(n, p + 1);
     const Eigen::Index ip = static_cast<Eigen::Index>(p);
+    MlStartData own;
+    MlStartData &data = start_data ? *start_data : own;
     // Starts: the Yule-Walker AR fit (always stationary) with several noise
     // ratios, and the lower order's optimum extended by r_p = 0 (the same
     // model, so the same likelihood) when given.
-    const ArFit yw = yule_walker(x, n, p);
+    if (data.autocovariance.size() < ip + 1)
+        data.autocovariance = autocovariance_biased(x, n, std::max<std::size_t>(p, 10));
+    if (!(data.autocovariance[0] > 0.0))
+        fail(ErrorKind::bad_data, "series has zero variance");
+    const Eigen::VectorXd yw_a = reflection_to_ar(levinson_durbin(data.autocovariance.head(ip + 1), p).reflection);
     Eigen::VectorXd r0;
-    if (!ar_to_reflection(yw.a, r0))
+    if (!ar_to_reflection(yw_a, r0))
         r0 = Eigen::VectorXd::Zero(ip);
     r0 = r0.cwiseMax(-0.99).cwiseMin(0.99);
     std::vector<Eigen::VectorXd> starts;
@@ -520,12 +532,12 @@ MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, 
         starts.push_back(theta0);
     }
     const bool whittle = n >= kWhittleFrom;
-    std::vector<double> power;
-    std::vector<std::complex<double>> phasors;
-    if (whittle) {
-        power = welch_spectrum(x, n, kWelchSegment);
-        phasors = welch_phasors(kWelchSegment);
+    if (whittle && data.power.empty()) {
+        data.power = welch_spectrum(x, n, kWelchSegment);
+        data.phasors = welch_phasors(kWelchSegment);
     }
+    const std::vector<double> &power = data.power;
+    const std::vector<std::complex<double>> &phasors = data.phasors;
     MinimizeResult best;
     best.value = std::numeric_limits<double>::infinity();
     for (const Eigen::VectorXd &theta0 : starts) {

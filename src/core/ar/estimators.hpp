@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+#include <complex>
+
 #include <cstddef>
 #include <vector>
 
@@ -55,11 +57,20 @@ struct MlOptimum {
     Eigen::VectorXd theta;
     Eigen::MatrixXd inverse_hessian; // the optimiser's, in theta, per sample
 };
+// What the starts of every order are computed from, kept across the orders of
+// one selection on the same series: its autocovariances and, for long
+// records, its Welch spectrum. Filled by the first call that needs them.
+struct MlStartData {
+    Eigen::VectorXd autocovariance; // lags 0..size-1
+    std::vector<double> power;      // Welch spectrum (long records only)
+    std::vector<std::complex<double>> phasors;
+};
 // for_selection: stop at the looser tolerance order selection needs (lnL to
 // about 3e-11 per sample); refine_max_likelihood then takes the chosen
-// order's optimum to full tolerance.
+// order's optimum to full tolerance. starts (may be null): as above, for
+// calls on the same x and n only; not to be shared between threads.
 MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower,
-                                 bool for_selection);
+                                 bool for_selection, MlStartData *starts = nullptr);
 MlOptimum refine_max_likelihood(const double *x, std::size_t n, const MlOptimum &opt);
 // The full fit at an optimum: standard errors from the observed information
 // and the standardised innovations.

@@ -108,6 +108,7 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
         // ML: each order's optimum starts (among others) from the order
         // below's; standard errors and residuals only for the chosen order.
         MlOptimum best_opt, lower;
+        MlStartData start_data;
         bool have_lower = false;
         for (std::size_t p = 1; p <= pmax; ++p) {
             double crit;
@@ -118,7 +119,7 @@ Identification identify(const double *x, std::size_t n, double rate_hz, const Id
                 // criterion_by_order) instead of failing the whole identification.
                 MlOptimum opt;
                 try {
-                    opt = max_likelihood_optimum(y.data(), n, p, have_lower ? &lower : nullptr, true);
+                    opt = max_likelihood_optimum(y.data(), n, p, have_lower ? &lower : nullptr, true, &start_data);
                 } catch (const Error &e) {
                     if (e.kind() != ErrorKind::numerical || (p == pmax && best == 0))
                         throw;

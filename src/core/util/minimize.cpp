@@ -60,21 +60,30 @@ MinimizeResult minimize_bfgs(const std::function<double(const Eigen::VectorXd &)
         f, [&](const Eigen::VectorXd &x) { return numerical_gradient(f, x); }, x0, max_iterations, ftol, gtol);
 }
 
-MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
-                                           const std::function<Eigen::VectorXd(const Eigen::VectorXd &)> &gradient,
-                                           const Eigen::VectorXd &x0, int max_iterations, double ftol, double gtol,
-                                           const Eigen::MatrixXd &inverse_hessian0)
+namespace {
+// The BFGS loop of both entry points below. With value_and_gradient (may be
+// empty) the first trial point of every line search, and the start, are
+// evaluated by it: when that trial is accepted, as it mostly is near the
+// optimum, its gradient is already at hand and the step costs one pass of
+// the objective instead of two.
+MinimizeResult bfgs(const std::function<double(const Eigen::VectorXd &)> &f,
+                    const std::function<Eigen::VectorXd(const Eigen::VectorXd &)> &gradient,
+                    const std::function<double(const Eigen::VectorXd &, Eigen::VectorXd &)> &value_and_gradient,
+                    const Eigen::VectorXd &x0, int max_iterations, double ftol, double gtol,
+                    const Eigen::MatrixXd &inverse_hessian0)
 {
     const Eigen::Index n = x0.size();
     MinimizeResult r;
     r.x = x0;
-    r.value = f(x0);
+    Eigen::VectorXd g;
+    r.value = value_and_gradient ? value_and_gradient(x0, g) : f(x0);
     if (!std::isfinite(r.value))
         return r;
     Eigen::MatrixXd Hinv = inverse_hessian0.rows() == n && inverse_hessian0.cols() == n
                                ? inverse_hessian0
                                : Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n));
-    Eigen::VectorXd g = gradient(r.x);
+    if (!value_and_gradient)
+        g = gradient(r.x);
     int small_steps = 0;
     for (int it = 0; it < max_iterations; ++it) {
         r.iterations = it + 1;
@@ -91,12 +100,13 @@ MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eige
         }
         // Backtracking line search (Armijo, c1 = 1e-4).
         double t = 1.0;
-        Eigen::VectorXd xn;
+        Eigen::VectorXd xn, gn;
         double fn = std::numeric_limits<double>::infinity();
-        bool accepted = false;
+        bool accepted = false, have_gradient = false;
         for (int ls = 0; ls < 60; ++ls) {
             xn = r.x + t * dir;
-            fn = f(xn);
+            have_gradient = ls == 0 && value_and_gradient;
+            fn = have_gradient ? value_and_gradient(xn, gn) : f(xn);
             if (std::isfinite(fn) && fn <= r.value + 1e-4 * t * slope) {
                 accepted = true;
                 break;
@@ -110,7 +120,8 @@ MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eige
             break;
         }
         const Eigen::VectorXd s = xn - r.x;
-        const Eigen::VectorXd gn = gradient(xn);
+        if (!have_gradient)
+            gn = gradient(xn);
         const Eigen::VectorXd y = gn - g;
         const double change = r.value - fn;
         r.x = xn;
@@ -134,6 +145,28 @@ MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eige
     }
     r.inverse_hessian = Hinv;
     return r;
+}
+} // namespace
+
+MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
+                                           const std::function<Eigen::VectorXd(const Eigen::VectorXd &)> &gradient,
+                                           const Eigen::VectorXd &x0, int max_iterations, double ftol, double gtol,
+                                           const Eigen::MatrixXd &inverse_hessian0)
+{
+    return bfgs(f, gradient, {}, x0, max_iterations, ftol, gtol, inverse_hessian0);
+}
+
+MinimizeResult minimize_bfgs_with_value_gradient(
+    const std::function<double(const Eigen::VectorXd &)> &f,
+    const std::function<double(const Eigen::VectorXd &, Eigen::VectorXd &)> &value_and_gradient,
+    const Eigen::VectorXd &x0, int max_iterations, double ftol, double gtol, const Eigen::MatrixXd &inverse_hessian0)
+{
+    auto gradient = [&](const Eigen::VectorXd &x) {
+        Eigen::VectorXd g;
+        value_and_gradient(x, g);
+        return g;
+    };
+    return bfgs(f, gradient, value_and_gradient, x0, max_iterations, ftol, gtol, inverse_hessian0);
 }
 
 } // namespace gyrf::core

@@ -40,6 +40,17 @@ MinimizeResult minimize_bfgs_with_gradient(const std::function<double(const Eige
                                            double ftol = 1e-13, double gtol = 1e-9,
                                            const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd());
 
+// The same where one pass gives the value and the gradient together
+// (value_and_gradient returns f(x) and writes the gradient; +inf or NaN
+// outside the domain, the gradient then unused): it evaluates the start and
+// the first trial point of every line search, f alone the line search's
+// shorter steps. The iterates are those of minimize_bfgs_with_gradient.
+MinimizeResult minimize_bfgs_with_value_gradient(
+    const std::function<double(const Eigen::VectorXd &)> &f,
+    const std::function<double(const Eigen::VectorXd &, Eigen::VectorXd &)> &value_and_gradient,
+    const Eigen::VectorXd &x0, int max_iterations = 500, double ftol = 1e-13, double gtol = 1e-9,
+    const Eigen::MatrixXd &inverse_hessian0 = Eigen::MatrixXd());
+
 // Central-difference gradient with steps h_i = step * max(1, |x_i|).
 Eigen::VectorXd numerical_gradient(const std::function<double(const Eigen::VectorXd &)> &f,
                                    const Eigen::VectorXd &x, double step = 1e-6);
