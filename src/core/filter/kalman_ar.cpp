@@ -112,9 +112,9 @@ void predict_covariance(const Eigen::VectorXd &a, double var_w, const Eigen::Mat
 }
 
 namespace {
-// The steady-state stretch of the filter, the hot loop of the exact
-// likelihood (every evaluation of the ML objective runs it over the whole
-// record). The state lives in a sliding window of one buffer: each step
+// The steady-state stretch of the filter in state form, for the runs that
+// output the filtered state or the innovations (the likelihood alone runs
+// the ARMA form, steady_stretch_arma, below). The state lives in a sliding window of one buffer: each step
 // writes the new predicted z in front of the previous state instead of
 // shifting p values, and the window moves back to the buffer's end once
 // every kWindow steps. Sums are accumulated in the same order as the
@@ -126,9 +126,8 @@ constexpr std::size_t kWindow = 4096;
 template <std::size_t P>
 void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, double f, const Eigen::VectorXd &x_start,
                     const double *y, std::size_t begin, std::size_t n, double z_sd_value, double *z, double *z_sd,
-                    double *std_innovation, KalmanSums &sums, std::size_t count_from = 0)
+                    double *std_innovation, KalmanSums &sums)
 {
-    count_from = std::max(count_from, begin); // steps before it only carry the state (a warm-up)
     const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size());
     std::vector<double> buf(kWindow + p);
     std::size_t h = kWindow; // state x[i] = buf[h + i]
@@ -154,8 +153,7 @@ void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, doubl
         const double e = y[k] - pred;
         for (std::size_t i = 0; i < p; ++i)
             xn[i] += kd[i] * e;
-        if (k >= count_from)
-            sum_e2_over_f += e * e * inv_f;
+        sum_e2_over_f += e * e * inv_f;
         if (z)
             z[k] = xn[0];
         if (z_sd)
@@ -164,7 +162,7 @@ void steady_stretch(const Eigen::VectorXd &a, const Eigen::VectorXd &gain, doubl
             std_innovation[k] = e * inv_sqrt_f;
     }
     sums.sum_e2_over_f = sum_e2_over_f;
-    sums.sum_log_f += static_cast<double>(n - count_from) * std::log(f);
+    sums.sum_log_f += static_cast<double>(n - begin) * std::log(f);
 }
 // A long steady stretch runs as two halves in two threads. The second half
 // starts from a zero state `warm` steps before its first counted step: the
