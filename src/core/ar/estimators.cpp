@@ -460,8 +460,10 @@ double whittle_objective(const std::vector<double> &power, const std::vector<std
 
 // Stopping rules of the exact maximisation (on -lnL / n): full, and the
 // looser one order selection compares orders at (a change below about
-// 3e-11 per sample, 3e-5 lnL units on 1e6 samples: far below any BIC
-// difference that decides an order).
+// 3e-11 per sample: at low orders the optimum's lnL is then within about
+// 3e-5 units of the full tolerance's on 1e6 samples; on the flat surfaces of
+// orders 8-9 it has been seen 0.1 units short, still far below the ln n,
+// about 14 units, a BIC step costs per parameter).
 struct MlTolerance {
     double ftol, gtol;
 };
