@@ -9,15 +9,8 @@
 # `gx,gy,gz,ax,ay,az` and numpy.savetxt of standard_normal((11_520_000, 6))
 # * 0.01, "%.6g", comma-separated, seed 8.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build}
-work=${2:-$(mktemp -d)}
-gyrf="$build/tools/gyrf/gyrf"
-python=$(cat "$build/python-with-numpy.txt")
-[ -n "$python" ] || { echo "bench_8h.sh: the build found no Python with numpy" >&2; exit 1; }
+source "$(dirname "$0")/cli_setup.sh"
 [ -x /usr/bin/time ] || { echo "bench_8h.sh: needs /usr/bin/time (Debian package time)" >&2; exit 1; }
-ninja -C "$build" tools/gyrf/gyrf >/dev/null
-mkdir -p "$work"
 file="$work/8h.csv"
 if [ ! -f "$file" ]; then
     "$python" -c "

@@ -9,14 +9,7 @@
 # `gyrf info FILE [--column ...]` reads every row and prints the count: the
 # reader alone.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build}
-work=${2:-$(mktemp -d)}
-gyrf="$build/tools/gyrf/gyrf"
-python=$(cat "$build/python-with-numpy.txt")
-[ -n "$python" ] || { echo "bench_reader.sh: the build found no Python with numpy" >&2; exit 1; }
-ninja -C "$build" tools/gyrf/gyrf >/dev/null
-mkdir -p "$work"
+source "$(dirname "$0")/cli_setup.sh"
 if [ ! -f "$work/one.txt" ]; then
     "$python" -c "
 import numpy as np

@@ -317,6 +317,18 @@ bool theta_to_model(const Eigen::VectorXd &theta, Eigen::Index p, Eigen::VectorX
     return true;
 }
 
+// -lnL / n with var_w concentrated out (its ML value sum(e^2/f) / n), from the
+// filter's sums at var_w = 1; +inf where that is not finite.
+double negloglik_per_sample_of(const KalmanSums &s, std::size_t n)
+{
+    const double dn = static_cast<double>(n);
+    const double var_w = s.sum_e2_over_f / dn;
+    if (!(var_w > 0.0) || !std::isfinite(s.sum_log_f))
+        return std::numeric_limits<double>::infinity();
+    const double loglik = -0.5 * dn * (std::log(2.0 * M_PI) + 1.0 + std::log(var_w)) - 0.5 * s.sum_log_f;
+    return -loglik / dn;
+}
+
 double concentrated_negloglik_per_sample(const double *x, std::size_t n, const Eigen::VectorXd &theta,
                                          Eigen::Index p, double *var_w_out = nullptr)
 {
@@ -325,14 +337,9 @@ double concentrated_negloglik_per_sample(const double *x, std::size_t n, const E
     if (!theta_to_model(theta, p, a, lambda))
         return std::numeric_limits<double>::infinity();
     const KalmanSums s = kalman_ar(a, 1.0, lambda, x, n, nullptr, nullptr, nullptr);
-    const double dn = static_cast<double>(n);
-    const double var_w = s.sum_e2_over_f / dn;
     if (var_w_out)
-        *var_w_out = var_w;
-    if (!(var_w > 0.0) || !std::isfinite(s.sum_log_f))
-        return std::numeric_limits<double>::infinity();
-    const double loglik = -0.5 * dn * (std::log(2.0 * M_PI) + 1.0 + std::log(var_w)) - 0.5 * s.sum_log_f;
-    return -loglik / dn;
+        *var_w_out = s.sum_e2_over_f / static_cast<double>(n);
+    return negloglik_per_sample_of(s, n);
 }
 
 // d a / d r of reflection_to_ar (column i: the derivative by r_i), by
@@ -365,24 +372,22 @@ Eigen::MatrixXd reflection_to_ar_jacobian(const Eigen::VectorXd &r)
 double concentrated_negloglik_and_gradient(const double *x, std::size_t n, const Eigen::VectorXd &theta,
                                            Eigen::Index p, Eigen::VectorXd &g)
 {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
     Eigen::VectorXd a;
     double lambda = 0.0;
     g = Eigen::VectorXd::Constant(p + 1, std::numeric_limits<double>::quiet_NaN());
     if (!theta_to_model(theta, p, a, lambda))
-        return kInf;
+        return std::numeric_limits<double>::infinity();
     const KalmanSumsGradient kg = kalman_ar_gradient(a, lambda, x, n);
+    const double value = negloglik_per_sample_of(kg.sums, n);
+    if (!std::isfinite(value))
+        return value;
     const double S = kg.sums.sum_e2_over_f, dn = static_cast<double>(n);
-    if (!(S > 0.0) || !std::isfinite(kg.sums.sum_log_f))
-        return kInf;
     const Eigen::VectorXd dpsi = kg.d_e2_over_f / (2.0 * S) + kg.d_log_f / (2.0 * dn);
     const Eigen::VectorXd r = theta.head(p).array().tanh().matrix();
     const Eigen::MatrixXd D = reflection_to_ar_jacobian(r);
     g.head(p) = (D.transpose() * dpsi.head(p)).cwiseProduct((1.0 - r.array().square()).matrix());
     g[p] = dpsi[p] * lambda;
-    // As concentrated_negloglik_per_sample, from the same sums.
-    const double var_w = S / dn;
-    return 0.5 * (std::log(2.0 * M_PI) + 1.0 + std::log(var_w)) + 0.5 * kg.sums.sum_log_f / dn;
+    return value;
 }
 
 } // namespace

@@ -67,10 +67,10 @@ struct MlStartData {
 };
 // for_selection: stop at the looser tolerance order selection needs (lnL to
 // about 3e-11 per sample); refine_max_likelihood then takes the chosen
-// order's optimum to full tolerance. starts (may be null): as above, for
+// order's optimum to full tolerance. start_data (may be null): as above, for
 // calls on the same x and n only; not to be shared between threads.
 MlOptimum max_likelihood_optimum(const double *x, std::size_t n, std::size_t p, const MlOptimum *lower,
-                                 bool for_selection, MlStartData *starts = nullptr);
+                                 bool for_selection, MlStartData *start_data = nullptr);
 MlOptimum refine_max_likelihood(const double *x, std::size_t n, const MlOptimum &opt);
 // The full fit at an optimum: standard errors from the observed information
 // and the standardised innovations.

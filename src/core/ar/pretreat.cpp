@@ -258,9 +258,6 @@ AdfGram adf_gram(const double *x, const std::vector<double> &d, std::size_t L, s
     };
     auto sums_over = [&](std::size_t from, std::size_t to, Sums &s) {
         constexpr std::size_t kBlock = 2048;
-        s.s0.assign(L + 1, 0.0);
-        s.d.assign(L + 1, 0.0);
-        s.xd.assign(L + 1, 0.0);
         for (std::size_t j0 = from; j0 < to; j0 += kBlock) {
             const std::size_t len = std::min(kBlock, to - j0);
             const double *xb = x + j0, *db = d.data() + j0;
@@ -287,16 +284,14 @@ AdfGram adf_gram(const double *x, const std::vector<double> &d, std::size_t L, s
             }
         }
     };
-    Sums lo, hi;
+    const std::vector<double> zeros(L + 1, 0.0);
+    Sums lo{zeros, zeros, zeros}, hi{zeros, zeros, zeros};
     const std::size_t rows = nd - first;
     if (rows >= (std::size_t{1} << 18)) {
         const std::size_t mid = first + rows / 2;
         run_halves([&] { sums_over(first, mid, lo); }, [&] { sums_over(mid, nd, hi); });
     } else {
         sums_over(first, nd, lo);
-        hi.s0.assign(L + 1, 0.0);
-        hi.d.assign(L + 1, 0.0);
-        hi.xd.assign(L + 1, 0.0);
     }
     std::vector<double> S0(L + 1), sum_d(L + 1), sum_xd(L + 1);
     for (std::size_t k = 0; k <= L; ++k) {

@@ -543,9 +543,8 @@ template <std::size_t P>
 void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K, const Eigen::MatrixXd &gain_rows,
                              double f, const Eigen::VectorXd &df, const Eigen::VectorXd &x_start,
                              const Eigen::MatrixXd &dx_start, const double *y, std::size_t begin, std::size_t n,
-                             KalmanSumsGradient &out, std::size_t count_from = 0)
+                             KalmanSumsGradient &out)
 {
-    count_from = std::max(count_from, begin);
     const std::size_t p = P > 0 ? P : static_cast<std::size_t>(a.size()), q = p + 1, W = 1 + q;
     std::vector<double> buf((kWindow + p) * W);
     std::size_t h = kWindow;
@@ -597,13 +596,11 @@ void steady_stretch_gradient(const Eigen::VectorXd &a, const Eigen::VectorXd &K,
             for (std::size_t c = 0; c < W; ++c)
                 row[c] += e * g[c] + ki * tt[c];
         }
-        if (k >= count_from) {
-            sum_e2 += e * e;
-            for (std::size_t m = 0; m < q; ++m)
-                sum_e_de[m] += e * t[1 + m];
-        }
+        sum_e2 += e * e;
+        for (std::size_t m = 0; m < q; ++m)
+            sum_e_de[m] += e * t[1 + m];
     }
-    const double count = static_cast<double>(n - count_from);
+    const double count = static_cast<double>(n - begin);
     out.sums.sum_e2_over_f += sum_e2 / f;
     out.sums.sum_log_f += count * std::log(f);
     for (std::size_t m = 0; m < q; ++m) {
@@ -740,31 +737,12 @@ KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, co
                 }
                 break;
             }
-            {
-                const SteadySplit split = plan_split(warm, k + 1, n);
-                with_order(static_cast<std::size_t>(p), [&](auto order) {
-                    constexpr std::size_t P = decltype(order)::value;
-                    if (!split.split) {
-                        steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
-                        return;
-                    }
-                    KalmanSumsGradient later;
-                    later.d_e2_over_f = Eigen::VectorXd::Zero(q);
-                    later.d_log_f = Eigen::VectorXd::Zero(q);
-                    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(p);
-                    const Eigen::MatrixXd zeros = Eigen::MatrixXd::Zero(p, q);
-                    run_halves(
-                        [&] { steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, split.mid, out); },
-                        [&] {
-                            steady_stretch_gradient<P>(a, K, rows, f_steady, df, zero, zeros, y, split.mid - split.warm, n,
-                                                       later, split.mid);
-                        });
-                    out.sums.sum_e2_over_f += later.sums.sum_e2_over_f;
-                    out.sums.sum_log_f += later.sums.sum_log_f;
-                    out.d_e2_over_f += later.d_e2_over_f;
-                    out.d_log_f += later.d_log_f;
-                });
-            }
+            // A stretch too short for the ARMA form's warm-up (never one long
+            // enough to split: that needs the warm-up under an eighth of it).
+            with_order(static_cast<std::size_t>(p), [&](auto order) {
+                constexpr std::size_t P = decltype(order)::value;
+                steady_stretch_gradient<P>(a, K, rows, f_steady, df, x, dx, y, k + 1, n, out);
+            });
             break;
         }
     }
