@@ -19,7 +19,7 @@ source_test = executable('test-source', 'api/test_source.c',
   c_args: ['-D_GNU_SOURCE'],
   dependencies: [gyrf_dep, cmocka_dep, cc.find_library('util'), dependency('threads'),
                  cc.find_library('m', required: false)])
-test('source', source_test, env: test_env, protocol: 'tap', suite: 'api', timeout: 120)
+test('source', source_test, env: test_env, protocol: 'tap', suite: ['api', 'threads'], timeout: 120)
 
 core_test = executable('test-core', 'unit/test_core.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
@@ -42,7 +42,7 @@ if any_bag
 endif
 iio_test = executable('test-iio-device', 'unit/test_iio_device.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep, dependency('threads')])
-test('iio-device', iio_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
+test('iio-device', iio_test, env: test_env, protocol: 'tap', suite: ['unit', 'threads'], timeout: 120)
 subdir('fuzz')
 
 # Tests against the Allan reference collection in tests/reference (sources and
@@ -61,6 +61,7 @@ endif
 
 threads_dep = dependency('threads')
 threads_test = executable('test-estimator-threads', 'api/test_estimator_threads.c',
+  c_args: ['-DGYRF_FIXTURE_DIR="' + fixture_dir + '"'],
   dependencies: [gyrf_dep, cmocka_dep, threads_dep, cc.find_library('m', required: false)])
 test('estimator-threads', threads_test, env: test_env, protocol: 'tap', suite: 'threads', timeout: 300)
 # Counting malloc interposition clashes with the sanitizers' own.

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Each public header compiles on its own as C99 (-pedantic -Werror) and as C++.
-# usage: check-headers.sh CC CXX SRC_INCLUDE BUILD_INCLUDE HEADER...
+# usage: check-headers.sh CC CXX (each a command line: a launcher such as ccache may lead) SRC_INCLUDE BUILD_INCLUDE HEADER...
 set -eu
 cc=$1; cxx=$2; srcinc=$3; buildinc=$4; shift 4
 status=0

@@ -6,7 +6,7 @@ test('symbols', sh,
   suite: 'abi')
 
 test('headers', sh,
-  args: [files('check-headers.sh'), cc.cmd_array()[0], cxx.cmd_array()[0],
+  args: [files('check-headers.sh'), ' '.join(cc.cmd_array()), ' '.join(cxx.cmd_array()),
          meson.project_source_root() / 'include', meson.project_build_root() / 'include',
          public_headers, version_h],
   suite: 'abi')
@@ -15,7 +15,7 @@ test('headers', sh,
 # check runs in the normal build only.
 if not sanitized
   test('install-pkgconfig', sh,
-    args: [files('check-install.sh'), meson.project_build_root(), cc.cmd_array()[0], files('consumer.c'),
+    args: [files('check-install.sh'), meson.project_build_root(), ' '.join(cc.cmd_array()), files('consumer.c'),
            meson.project_source_root() / 'README.md'],
     suite: 'abi',
     # `meson test` builds only what tests depend on; installing needs every

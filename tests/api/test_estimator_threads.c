@@ -1,6 +1,9 @@
 /* Handles are independent across threads: four threads filtering with their
  * own handles give bit-identical results to the same work done one after
- * another. Run under ThreadSanitizer in CI. */
+ * another, and the KF thread's output is statsmodels' filtered state (the
+ * fixture test_estimator.c checks sample by sample), so a handle that failed
+ * to start, or threads that corrupted each other identically, cannot pass.
+ * Run under ThreadSanitizer in CI. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,34 +12,43 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <gyrf/gyrf.h>
 
-#define N_SAMPLES 2000
-#define N_THREADS 4
+#include "fixture.h"
 
-static double data[N_SAMPLES];
+#define N_THREADS 4
+#define MAX_SAMPLES 4096
+
+static double data[MAX_SAMPLES];
+static size_t n_samples;
 
 struct job {
     int method;
     double seed;
-    double out[N_SAMPLES];
+    gyrf_status status; /* the first status that was not GYRF_OK, else GYRF_OK */
+    double out[MAX_SAMPLES];
 };
 
 static void *run(void *arg)
 {
     struct job *j = arg;
-    const double a[2] = {0.5235, -0.2411}, q = 45.0, r = 0.3;
+    /* The fixture's model (make_fixtures.py, noisy_fixture): the method
+     * paper's AR(2), q = 1, r = 0.5, 10 Hz. */
+    const double a[2] = {0.5235, -0.2411}, q = 1.0, r = 0.5;
     gyrf_estimator *g = NULL;
-    if (gyrf_create(&g, (gyrf_method)j->method, 1, a, 2, &q, &r, 10.0, 0) != GYRF_OK)
+    j->status = gyrf_create(&g, (gyrf_method)j->method, 1, a, 2, &q, &r, 10.0, 0);
+    if (j->status != GYRF_OK)
         return NULL;
     if (j->method >= GYRF_METHOD_PF) {
-        gyrf_set_param(g, GYRF_PARAM_PARTICLES, 300);
-        gyrf_set_param(g, GYRF_PARAM_SEED, j->seed);
+        if ((j->status = gyrf_set_param(g, GYRF_PARAM_PARTICLES, 300)) == GYRF_OK)
+            j->status = gyrf_set_param(g, GYRF_PARAM_SEED, j->seed);
     }
-    gyrf_push_block(g, data, N_SAMPLES, j->out);
+    if (j->status == GYRF_OK)
+        j->status = gyrf_push_block(g, data, n_samples, j->out);
     gyrf_destroy(g);
     return NULL;
 }
@@ -44,23 +56,53 @@ static void *run(void *arg)
 static void test_parallel_equals_sequential(void **state)
 {
     (void)state;
-    for (int i = 0; i < N_SAMPLES; ++i)
-        data[i] = 3.0 * sin(0.01 * i) + cos(0.37 * i);
+    size_t n = 0, nref = 0;
+    double *y = fixture_column("ar2_noise.csv", 0, &n);
+    double *zref = fixture_column("ar2_noise_kf.csv", 0, &nref);
+    assert_non_null(y);
+    assert_non_null(zref);
+    assert_true(n == nref && n > 100 && n <= MAX_SAMPLES);
+    memcpy(data, y, n * sizeof *y);
+    n_samples = n;
     static struct job par[N_THREADS], seq[N_THREADS];
     const int methods[N_THREADS] = {GYRF_METHOD_KF, GYRF_METHOD_PF, GYRF_METHOD_RPF, GYRF_METHOD_OPF};
     for (int t = 0; t < N_THREADS; ++t) {
         par[t].method = seq[t].method = methods[t];
         par[t].seed = seq[t].seed = 10 + t;
+        par[t].status = seq[t].status = GYRF_E_STATE; /* overwritten by run() */
     }
     pthread_t th[N_THREADS];
     for (int t = 0; t < N_THREADS; ++t)
         assert_int_equal(pthread_create(&th[t], NULL, run, &par[t]), 0);
     for (int t = 0; t < N_THREADS; ++t)
-        pthread_join(th[t], NULL);
+        assert_int_equal(pthread_join(th[t], NULL), 0);
     for (int t = 0; t < N_THREADS; ++t)
         run(&seq[t]);
-    for (int t = 0; t < N_THREADS; ++t)
-        assert_memory_equal(par[t].out, seq[t].out, sizeof par[t].out);
+    for (int t = 0; t < N_THREADS; ++t) {
+        assert_int_equal(par[t].status, GYRF_OK);
+        assert_int_equal(seq[t].status, GYRF_OK);
+        assert_memory_equal(par[t].out, seq[t].out, n * sizeof par[t].out[0]);
+    }
+    /* The KF thread against statsmodels; the particle filters within a
+     * loose band of it (300 particles: their RMS distance to the exact
+     * filter's mean is a fraction of the state's own spread). */
+    double worst = 0.0;
+    for (size_t k = 0; k < n; ++k)
+        worst = fmax(worst, fabs(par[0].out[k] - zref[k]));
+    printf("# KF thread vs statsmodels: max |dz| %.2e over %zu samples\n", worst, n);
+    assert_true(worst < 1e-10);
+    for (int t = 1; t < N_THREADS; ++t) {
+        double d2 = 0.0, z2 = 0.0;
+        for (size_t k = 0; k < n; ++k) {
+            d2 += (par[t].out[k] - zref[k]) * (par[t].out[k] - zref[k]);
+            z2 += zref[k] * zref[k];
+        }
+        printf("# method %d: RMS distance to the exact filter %.3f of its RMS %.3f\n", methods[t], sqrt(d2 / (double)n),
+               sqrt(z2 / (double)n));
+        assert_true(sqrt(d2 / (double)n) < 0.25 * sqrt(z2 / (double)n));
+    }
+    free(y);
+    free(zref);
 }
 
 int main(void)

@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <termios.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <setjmp.h>
@@ -203,17 +204,28 @@ static void test_ascii_over_pty(void **state)
 }
 
 /* Bursts: 10 ASCII lines every 100 ms (a sender that buffers). Each sample
- * gets its own stamp, increasing, and the stamps follow the sender's 100 Hz:
- * the least-squares slope of stamp against index is 10 ms within 10 %, with
- * and without rate= given. */
+ * gets its own stamp, increasing, and the stamps follow the sender's rate,
+ * with and without rate= given. The truth is what the sender itself
+ * recorded: its own send times on CLOCK_MONOTONIC (the clock behind
+ * std::chrono::steady_clock), not the nominal 100 ms of its sleeps, which
+ * overshoot on a loaded machine. */
+#define BURSTS 20
 struct burst_feed {
     int fd;
     int bursts;
+    double sent[BURSTS]; /* s on CLOCK_MONOTONIC, after each burst's write */
 };
+
+static double monotonic_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void *burst_writer(void *arg)
 {
-    const struct burst_feed *f = arg;
+    struct burst_feed *f = arg;
     char line[64];
     for (int b = 0; b < f->bursts; ++b) {
         char block[1024] = "";
@@ -223,9 +235,24 @@ static void *burst_writer(void *arg)
         }
         if (write(f->fd, block, strlen(block)) < 0)
             break;
+        f->sent[b] = monotonic_s();
         usleep(100000);
     }
     return NULL;
+}
+
+/* Least-squares slope of y[i] against x0 + i * dx, i in [0, n). */
+static double ls_slope(const double *y, size_t n, double x0, double dx)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const double x = x0 + dx * (double)i;
+        sx += x;
+        sy += y[i];
+        sxx += x * x;
+        sxy += x * y[i];
+    }
+    return ((double)n * sxy - sx * sy) / ((double)n * sxx - sx * sx);
 }
 
 static void test_serial_bursts_stamped_per_sample(void **state)
@@ -247,9 +274,12 @@ static void test_serial_bursts_stamped_per_sample(void **state)
         double rate_hz = -1;
         gyrf_source_info(s, NULL, &rate_hz, NULL);
         assert_true(rate_hz == (q == 0 ? 0.0 : 100.0));
-        struct burst_feed f = {master, 20};
+        static struct burst_feed f;
+        memset(&f, 0, sizeof f);
+        f.fd = master;
+        f.bursts = BURSTS;
         pthread_t th;
-        pthread_create(&th, NULL, burst_writer, &f);
+        assert_int_equal(pthread_create(&th, NULL, burst_writer, &f), 0);
         static double t[400], v[1200];
         size_t got = 0;
         for (int tries = 0; tries < 400 && got < 200; ++tries) {
@@ -265,19 +295,15 @@ static void test_serial_bursts_stamped_per_sample(void **state)
         assert_int_equal(increasing, got - 1);
         for (size_t k = 0; k < got; ++k)
             assert_true(v[3 * k] == (double)k); /* nothing lost, in order */
-        /* slope over the samples after the first burst (the rate is measured
-         * from the arrivals after it) */
-        double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
-        for (size_t k = 10; k < got; ++k) {
-            sx += (double)k;
-            sy += t[k];
-            sxx += (double)k * (double)k;
-            sxy += (double)k * t[k];
-            m += 1;
-        }
-        const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
-        printf("# %s: 200 samples, 200 distinct stamps, slope %.5f s per sample\n", queries[q], slope);
-        assert_true(fabs(slope - 0.01) < 0.001);
+        /* The sender's period per sample: the slope of its send times over
+         * bursts 1.. (the rate is measured from the arrivals after the
+         * first), a burst being 10 samples. */
+        const double sender = ls_slope(f.sent + 1, BURSTS - 1, 10.0, 10.0);
+        /* The source's: the slope of its stamps over the same samples. */
+        const double slope = ls_slope(t + 10, got - 10, 10.0, 1.0);
+        printf("# %s: 200 samples, 200 distinct stamps, slope %.5f s per sample, sender's %.5f\n", queries[q], slope,
+               sender);
+        assert_true(fabs(slope / sender - 1.0) < 0.1);
         gyrf_source_close(s);
         close(slave);
         close(master);

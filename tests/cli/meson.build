@@ -16,7 +16,8 @@ test('cli-noise-terms', python3,
 test('cli-product', find_program('bash'),
   args: [files('test-product.sh'), gyrf_exe, meson.project_source_root(),
          python3.full_path(),
-         meson.project_source_root() / 'docs' / 'gyrf.1.scd'],
+         meson.project_source_root() / 'docs' / 'gyrf.1.scd',
+         (is_variable('plplot_dep') and plplot_dep.found()) ? 'plots' : 'no-plots'],
   protocol: 'tap', suite: 'cli', timeout: 1500) # 7 min under AddressSanitizer on 2 cores
 test('cli-live', find_program('bash'),
   args: [files('test-live.sh'), gyrf_exe, python3.full_path()],
@@ -44,6 +45,7 @@ endif
 # 203 units of a synthetic lot (about 15 s to write, 3 s per batch run).
 test('cli-batch', python3,
   args: [files('test-batch.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures', meson.project_source_root()],
+  priority: 5, # among the longest: started early
   protocol: 'tap', suite: 'cli', timeout: 600)
 test('cli-imu', python3,
   args: [files('test-imu.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
@@ -51,4 +53,10 @@ test('cli-imu', python3,
 # The text reader's block pipeline: 3e6-row files, faults at known deep lines, .gz cut short.
 test('cli-reader', python3,
   args: [files('test-reader.py'), gyrf_exe],
-  protocol: 'tap', suite: 'cli', timeout: 900)
+  protocol: 'tap', suite: ['cli', 'threads'], timeout: 900)
+# Every threaded path (reader pipeline, two-halves pre-treatment and ML,
+# threaded OADEV, batch workers, the Monte Carlo pool) on inputs just above
+# its threshold: CI runs the suite `threads` under ThreadSanitizer.
+test('cli-threads', python3,
+  args: [files('test-threads.py'), gyrf_exe],
+  protocol: 'tap', suite: ['cli', 'threads'], timeout: 600)

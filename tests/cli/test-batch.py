@@ -164,16 +164,22 @@ try:
               f"{np.max(np.abs(zr)):.2f} (<= 5)")
         check(abs(np.median(zr)) < 0.5, f"{term}: median z {np.median(zr):+.2f} (no bias beyond half a sigma)")
 
-    # Limits: good units pass; each outlier axis above its limit fails.
+    # Limits: good units pass; each outlier axis fails on the term the lot
+    # generator raised above its limit. The truth decides, not the measured
+    # value: every raised term is 1.25x to 4x its limit (N 2.0-3.0e-3 against
+    # 1.5e-3, B 1.5-2.0e-2 against 1.2e-2, K 1.2-1.6e-2 against 8e-3), while
+    # the untouched terms sit at 0.5-0.67x theirs.
     verdicts = {r["verdict"] for r in good}
     check(verdicts == {"pass"}, f"good units: verdicts {verdicts}")
+    limit_of = {"N": 1.5e-3, "B": 1.2e-2, "K": 8.0e-3}
     for u, axes, term, f in OUTLIERS:
+        true_value = lot.TRUTH[term] * f
+        assert true_value > 1.2 * limit_of[term], "the lot must raise each outlier term clearly above its limit"
         for a in axes:
             row = next(r for r in by_unit["unit_%03d" % u] if r["axis"] == axis_names[a])
-            limit = {"N": 1.5e-3, "B": 1.2e-2, "K": 8.0e-3}[term]
-            above = num(row[term_col[term]]) > limit
-            check(row["verdict"] == ("fail" if above else row["verdict"]) and (not above or term_col[term] in row["verdict_reason"]),
-                  f"unit_{u:03d} {axis_names[a]}: {row[term_col[term]]} vs max {limit}: {row['verdict']} ({row['verdict_reason']})")
+            check(row["verdict"] == "fail" and term_col[term] in row["verdict_reason"],
+                  f"unit_{u:03d} {axis_names[a]}: {term} truly {true_value:g} (measured {row[term_col[term]]}) vs max "
+                  f"{limit_of[term]}: {row['verdict']} ({row['verdict_reason']})")
 
     # Resumable: killed halfway, run again: the same table, nothing recomputed.
     for how in (signal.SIGKILL, signal.SIGINT):

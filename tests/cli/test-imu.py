@@ -105,8 +105,11 @@ with tempfile.TemporaryDirectory() as tmp:
         sigma = axes[sensor + "xyz"[worst]]["random_walk"]["sigma"]
         check(abs(k[key] - values[worst]) < 3 * sigma, f"{key} {k[key]:.4g} within 3 sigma of {values[worst]}")
     wm = j["worst_and_mean"]["gyroscope"]["noise_density"]
-    check(wm["worst"]["from"] == "gy" and abs(wm["mean"]["value"] - sum(axes[a]["noise_density"]["value"]
-          for a in ("gx", "gy", "gz")) / 3) < 1e-15, "the worst axis and the mean are both reported")
+    true_mean_n = sum(GYRO_N) / 3
+    check(wm["worst"]["from"] == "gy" and abs(wm["worst"]["value"] / max(GYRO_N) - 1) < 0.05
+          and abs(wm["mean"]["value"] / true_mean_n - 1) < 0.05,
+          f"the worst axis (gy, truly {max(GYRO_N)}) and the mean ({wm['mean']['value']:.5g}, truly {true_mean_n:.5g}) "
+          "are both reported, each within 5 % of the truth")
     check(j["choice"] == "worst" and j["gyroscope_noise_density"]["from"] == "gy",
           f"the choice is recorded: {j['choice']} from {j['gyroscope_noise_density']['from']}")
 
@@ -118,8 +121,15 @@ with tempfile.TemporaryDirectory() as tmp:
           and len(ov["T_i_b"]) == 4, "OpenVINS imu0 block")
     # VINS: per-sample values, density x sqrt(rate), random walk x sqrt(rate).
     v = yaml.safe_load(open(f"{out}/vins_imu.yaml").read().split("\n", 1)[1])
-    check(abs(v["gyr_n"] / (k["gyroscope_noise_density"] * 10) - 1) < 1e-6
-          and abs(v["acc_w"] / (k["accelerometer_random_walk"] * 10) - 1) < 1e-6, f"VINS discrete values {v}")
+    # Checked against the generated truth: the worst axis's density x sqrt(100 Hz)
+    # within 5 %, its random walk x sqrt(100 Hz) within 3 of its stated sigmas.
+    sqrt_rate = math.sqrt(RATE)
+    k_sigma = {s: max((axes[s + c]["random_walk"] for c in "xyz"), key=lambda rw: rw["value"])["sigma"] for s in "ga"}
+    check(abs(v["gyr_n"] / (max(GYRO_N) * sqrt_rate) - 1) < 0.05 and abs(v["acc_n"] / (max(ACC_N) * sqrt_rate) - 1) < 0.05
+          and abs(v["gyr_w"] - max(GYRO_K) * sqrt_rate) < 3 * k_sigma["g"] * sqrt_rate
+          and abs(v["acc_w"] - max(ACC_K) * sqrt_rate) < 3 * k_sigma["a"] * sqrt_rate,
+          f"VINS discrete values {v} vs the truth x sqrt(rate): gyr_n {max(GYRO_N) * sqrt_rate:g}, "
+          f"acc_n {max(ACC_N) * sqrt_rate:g}, gyr_w {max(GYRO_K) * sqrt_rate:g}, acc_w {max(ACC_K) * sqrt_rate:g}")
     m = open(f"{out}/imu_params.m").read()
     check("gyroparams('NoiseDensity', [" in m and "accelparams(" in m and "'SampleRate', 100" in m,
           "MATLAB imuSensor script")
@@ -129,8 +139,7 @@ with tempfile.TemporaryDirectory() as tmp:
     os.mkdir(out2)
     r = run(path, *COLUMNS, "--out", out2, "--format", "kalibr", "--inflate", "3", "--choose", "mean")
     k2 = yaml.safe_load(open(f"{out2}/imu.yaml"))
-    mean_n = sum(axes[a]["noise_density"]["value"] for a in ("gx", "gy", "gz")) / 3
-    check(r.returncode == 0 and abs(k2["gyroscope_noise_density"] / (3 * mean_n) - 1) < 1e-6
+    check(r.returncode == 0 and abs(k2["gyroscope_noise_density"] / (3 * true_mean_n) - 1) < 0.05
           and "INFLATED" in open(f"{out2}/imu.yaml").read() and not os.path.exists(f"{out2}/vins_imu.yaml"),
           "--inflate 3 --choose mean --format kalibr: mean x 3, recorded, one file")
 

@@ -1,14 +1,23 @@
 #!/bin/bash
 # The gyrf tool as a product: demo, paper, plots, several axes, time stamps,
 # help/version/man page, and the bad-input paths of every subcommand. TAP.
-# usage: test-product.sh GYRF SOURCE_ROOT PYTHON MANPAGE
+# usage: test-product.sh GYRF SOURCE_ROOT PYTHON MANPAGE plots|no-plots
+# (the last: whether the tool was built with PLplot; a plotting tool that
+# cannot plot fails, one built without says so with TAP skips)
 set -u
-gyrf=$(readlink -f "$1"); root=$2; python=$3; manpage=$4
+gyrf=$(readlink -f "$1"); root=$2; python=$3; manpage=$4; built_with=${5:-plots}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/tap.sh"
 png() { "$python" "$(dirname "$0")/check_png.py" "$@"; }
 data="$root/data/mpu6050-imucal-7min.csv.gz"
 plots=0; "$gyrf" allan "$data" --column gx --scale 1/131 --plot "$tmp/probe.png" >/dev/null 2>"$tmp/err" && plots=1
+if [ "$built_with" = plots ]; then
+    [ "$plots" = 1 ] && ok "the tool plots (built with PLplot)" || not_ok "built with PLplot, but --plot fails" "$(cat "$tmp/err")"
+else
+    if [ "$plots" = 0 ] && grep -q "PLplot" "$tmp/err"; then
+        echo "ok $((n + 1)) # SKIP PNG, SVG and PDF checks: the tool was built without PLplot"; n=$((n + 1))
+    else not_ok "built without PLplot: --plot must fail naming PLplot" "$(cat "$tmp/err")"; fi
+fi
 
 # demo: the report, its JSON, and the three plots.
 if (cd "$tmp" && "$gyrf" demo --quiet > demo.txt 2> demo.err); then

@@ -24,6 +24,16 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from tap_report import finish, report  # noqa: E402
 
 GYRF = sys.argv[1]
+# GYRF_TEST_SCALE=small (CI's sanitizer stages): a fifth of every size and
+# line number; every file still spans several 2 MiB blocks, and the two faults
+# of "two-faults.csv" still lie in different ones.
+S = 0.2 if os.environ.get("GYRF_TEST_SCALE") == "small" else 1.0
+
+
+def sz(k):
+    return int(k * S)
+
+
 tmp = tempfile.mkdtemp(prefix="gyrf-reader.")
 rng = np.random.default_rng(11)
 
@@ -51,13 +61,13 @@ def path_of(name):
 # --- One column, 3e6 rows (about 12 blocks), with comments, blank lines, CRLF
 # rows, cells the fast path leaves to the general one ("+0.5", " 7 "), and a
 # last line without its newline.
-n = 3_000_000
+n = sz(3_000_000)
 y = rng.standard_normal(n)
 text = [f"{v!r}" for v in y]
 lines = ["# recorder v1", "Fs,100", "rate"]  # preamble and header
 special = {}
 for i, t in enumerate(text):
-    if i % 250_000 == 7:
+    if i % sz(250_000) == 7:
         lines.append("# a comment inside the data")
     if i % 400_003 == 11:
         lines.append("")
@@ -72,7 +82,7 @@ one = path_of("one.csv")
 with open(one, "w") as f:
     f.write(body)
 r, j = allan(one)
-report(j is not None and j["n"] == n, f"3e6 rows read from a regular file (got {j and j['n']})", r.stderr.decode()[-300:])
+report(j is not None and j["n"] == n, f"{n} rows read from a regular file (got {j and j['n']})", r.stderr.decode()[-300:])
 if j:
     for k, m in enumerate((1, 2)):
         want = adev_m(y, m)
@@ -117,7 +127,7 @@ def with_rows(name, rows, tail=b"\n"):
     return path
 
 
-base = [f"{v!r}".encode() for v in y[:1_500_000]]
+base = [f"{v!r}".encode() for v in y[:sz(1_500_000)]]
 
 
 def fault_case(name, changes, want_line, want_text):
@@ -131,19 +141,19 @@ def fault_case(name, changes, want_line, want_text):
            f"{name}: fails at line {want_line} with {want_text!r}", msg[-300:])
 
 
-fault_case("bad-number.csv", {1_234_566: b"1.2.3"}, 1_234_567, 'not a number: "1.2.3"')
+fault_case("bad-number.csv", {sz(1_234_566): b"1.2.3"}, sz(1_234_566) + 1, 'not a number: "1.2.3"')
 # Two faults in different blocks: the first in the file wins.
-fault_case("two-faults.csv", {1_400_000: b"x", 700_000: b"nan"}, 700_001, 'not a finite number: "nan"')
-fault_case("nul.csv", {999_999: b"0.5\x000"}, 1_000_000, "a NUL byte in the line")
-fault_case("long-line.csv", {800_000: b"1" + b" " * (2 << 20)}, 800_001, "line longer than 1 MiB")
+fault_case("two-faults.csv", {sz(1_400_000): b"x", sz(700_000): b"nan"}, sz(700_000) + 1, 'not a finite number: "nan"')
+fault_case("nul.csv", {sz(1_000_000) - 1: b"0.5\x000"}, sz(1_000_000), "a NUL byte in the line")
+fault_case("long-line.csv", {sz(800_000): b"1" + b" " * (2 << 20)}, sz(800_000) + 1, "line longer than 1 MiB")
 rows = list(base)
-rows[1_100_000] = b"   "
+rows[sz(1_100_000)] = b"   "
 path = with_rows("blank.csv", rows)
 r, jb = allan(path)
 report(jb is not None and jb["n"] == len(base) - 1, "a blank line deep in the file is skipped")
 
 # --- Several columns, some skipped, a time column ---------------------------
-m6 = 1_000_000
+m6 = sz(1_000_000)
 cols = rng.standard_normal((m6, 5))
 t = np.arange(m6) / 100.0
 six = path_of("six.csv")
@@ -161,9 +171,10 @@ if ok:
     ok = len(devs) == 2 and all(abs(d / w - 1) < 1e-12 for d, w in zip(devs, want))
 report(ok, "six columns: d and b (in that order) against numpy, with the time column read", r.stderr.decode()[-300:] + r.stdout.decode()[:300])
 rows6 = open(six, "rb").read().split(b"\n")
-rows6[654_321] = rows6[654_321].rsplit(b",", 2)[0]  # two fields short
+short = sz(654_321)
+rows6[short] = rows6[short].rsplit(b",", 2)[0]  # two fields short
 path = with_rows("short-row.csv", rows6[:-1])
 r = gyrf("allan", path, "--column", "e", "--json")
-report(r.returncode != 0 and f"{path}:654322: missing column 5 (the row has 4 fields)".encode() in r.stderr,
+report(r.returncode != 0 and f"{path}:{short + 1}: missing column 5 (the row has 4 fields)".encode() in r.stderr,
        "a row two fields short names its line and the column", r.stderr.decode()[-300:])
 finish()

@@ -19,6 +19,7 @@ if is_variable('gyrf_exe')
     include_directories: include_directories('../../tools/gyrf', '../../src/core'),
     cpp_args: fast_float_args,
     dependencies: [zlib_dep, dependency('threads')])
+  # (a regular file: every input goes through the reader's block pipeline, its threads)
   test('fuzz-corpus-text_reader', text_replay, args: [meson.current_source_dir() / 'corpus' / 'text_reader'],
-    suite: 'unit', timeout: 120)
+    suite: ['unit', 'threads'], timeout: 120)
 endif

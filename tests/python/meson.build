@@ -3,6 +3,9 @@ test('python-bindings', python_binding_py,
   args: [files('test_bindings.py'), c_reference],
   env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
   depends: [c_reference] + python_binding_targets,
+  # The longest test of the plain suite (about 3 min, one core): started
+  # first, so that the others run beside it.
+  priority: 10,
   protocol: 'tap', suite: 'bindings', timeout: 600)
 # The lot table three ways: thread pool, a Dask LocalCluster of two workers, gyrf batch.
 if get_option('tool').allowed()

@@ -335,7 +335,13 @@ public:
         const std::size_t isize = ok ? (std::size_t{trailer[0]} | std::size_t{trailer[1]} << 8 |
                                         std::size_t{trailer[2]} << 16 | std::size_t{trailer[3]} << 24)
                                      : 0;
-        return isize >= size ? isize : 0; // smaller than the compressed file: wrapped past 4 GiB
+        // Smaller than the compressed file: wrapped past 4 GiB. Larger than
+        // deflate can expand to (at most 1032:1, RFC 1951's longest match of
+        // 258 bytes per 2-bit code, zlib's technical notes): a trailer that
+        // is not one (a file cut short ends in deflate data), which would
+        // reserve gigabytes for a few bytes.
+        constexpr std::size_t kMaxDeflateRatio = 1032;
+        return isize >= size && isize / kMaxDeflateRatio <= size ? isize : 0;
     }
 
     // Whether the file is a regular one (not stdin, a pipe or a device): only
