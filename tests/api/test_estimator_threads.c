@@ -21,9 +21,9 @@
 #include "fixture.h"
 
 #define N_THREADS 4
-#define MAX_SAMPLES 4096
+#define MAX_SAMPLES 8192
 
-static double data[MAX_SAMPLES];
+static double data[MAX_SAMPLES], zref[MAX_SAMPLES]; /* measurements; statsmodels' filtered state */
 static size_t n_samples;
 
 struct job {
@@ -58,12 +58,16 @@ static void test_parallel_equals_sequential(void **state)
     (void)state;
     size_t n = 0, nref = 0;
     double *y = fixture_column("ar2_noise.csv", 0, &n);
-    double *zref = fixture_column("ar2_noise_kf.csv", 0, &nref);
-    assert_non_null(y);
-    assert_non_null(zref);
-    assert_true(n == nref && n > 100 && n <= MAX_SAMPLES);
-    memcpy(data, y, n * sizeof *y);
-    n_samples = n;
+    double *z = fixture_column("ar2_noise_kf.csv", 0, &nref);
+    const int read = y && z && n == nref && n > 100 && n <= MAX_SAMPLES;
+    if (read) {
+        memcpy(data, y, n * sizeof *y);
+        memcpy(zref, z, n * sizeof *z);
+        n_samples = n;
+    }
+    free(y); /* before any assertion: a failed one must not leak them */
+    free(z);
+    assert_true(read);
     static struct job par[N_THREADS], seq[N_THREADS];
     const int methods[N_THREADS] = {GYRF_METHOD_KF, GYRF_METHOD_PF, GYRF_METHOD_RPF, GYRF_METHOD_OPF};
     for (int t = 0; t < N_THREADS; ++t) {
@@ -101,8 +105,6 @@ static void test_parallel_equals_sequential(void **state)
                sqrt(z2 / (double)n));
         assert_true(sqrt(d2 / (double)n) < 0.25 * sqrt(z2 / (double)n));
     }
-    free(y);
-    free(zref);
 }
 
 int main(void)

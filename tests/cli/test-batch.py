@@ -60,6 +60,10 @@ OUTLIERS = [(7, [0], "N", 2.5), (23, [1], "N", 3.0), (41, [2], "N", 2.0), (58, [
             (172, [0, 1, 2], "N", 2.0)]
 BAD = {"unit_truncated.mcap": "truncated", "unit_empty.csv": "empty", "unit_notes.pdf": "unknown format"}
 UNITS = 200
+if os.environ.get("GYRF_TEST_SCALE") == "small":
+    # CI's sanitizer stages: 60 units, the same ten outliers at proportional places.
+    OUTLIERS = [(u * 60 // UNITS, axes, term, f) for u, axes, term, f in OUTLIERS]
+    UNITS = 60
 
 
 def make_lot(root):
