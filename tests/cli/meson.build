@@ -18,7 +18,8 @@ test('cli-product', find_program('bash'),
          python3.full_path(),
          meson.project_source_root() / 'docs' / 'gyrf.1.scd',
          (is_variable('plplot_dep') and plplot_dep.found()) ? 'plots' : 'no-plots'],
-  protocol: 'tap', suite: 'cli', timeout: 1500) # 7 min under AddressSanitizer on 2 cores
+  priority: 7, # about 2 min under AddressSanitizer at -O1: started early
+  protocol: 'tap', suite: 'cli', timeout: 1500)
 test('cli-live', find_program('bash'),
   args: [files('test-live.sh'), gyrf_exe, python3.full_path()],
   protocol: 'tap', suite: 'cli', timeout: 300)
@@ -33,6 +34,7 @@ test('cli-noise-real-adis16405', python3,
 # plot: about a minute here, several under AddressSanitizer.
 test('cli-user-path', python3,
   args: [files('test-user-path.py'), gyrf_exe, meson.project_source_root()],
+  priority: 8, # the longest under the sanitizers (about 3 min): started early
   protocol: 'tap', suite: 'cli', timeout: 1500)
 test('cli-faults', python3,
   args: [files('test-faults.py'), gyrf_exe],
