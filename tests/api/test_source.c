@@ -241,6 +241,12 @@ static void *burst_writer(void *arg)
     return NULL;
 }
 
+static int compare_doubles(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 /* Least-squares slope of y[i] against x0 + i * dx, i in [0, n). */
 static double ls_slope(const double *y, size_t n, double x0, double dx)
 {
@@ -304,6 +310,19 @@ static void test_serial_bursts_stamped_per_sample(void **state)
         printf("# %s: 200 samples, 200 distinct stamps, slope %.5f s per sample, sender's %.5f\n", queries[q], slope,
                sender);
         assert_true(fabs(slope / sender - 1.0) < 0.1);
+        if (q == 1) {
+            /* rate=100 given: inside a burst (one write, one read) the
+             * samples are a period apart, 10 ms to rounding; the median of
+             * those steps, so that a burst split across reads cannot sway it. */
+            static double steps[200];
+            size_t m = 0;
+            for (size_t k = 1; k < got; ++k)
+                if (k % 10 != 0)
+                    steps[m++] = t[k] - t[k - 1];
+            qsort(steps, m, sizeof steps[0], compare_doubles);
+            printf("# rate=100: median step inside a burst %.9f s\n", steps[m / 2]);
+            assert_true(fabs(steps[m / 2] - 0.01) < 1e-6);
+        }
         gyrf_source_close(s);
         close(slave);
         close(master);
