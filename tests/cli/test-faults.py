@@ -106,14 +106,23 @@ report(r.returncode == 0 and b"end early" in r.stderr and 0 < n < len(values),
 # kill -9 of a 100 Hz recording after 10 s: all but the last flush interval (1 s) readable by gyrf.
 src = write("src.csv", "Fs,100\nrate\n" + "".join(f"{random.gauss(0, 1)!r}\n" for _ in range(3000)))
 out = os.path.join(tmp, "killed.csv.gz")
+# The bound comes from what the test saw, not from a nominal start-up: the
+# first flush (the file's first bytes) marks 1 s of recording; killed 9 s
+# later, at least 100 rows per second recorded before the last flush.
 p = subprocess.Popen([GYRF, "record", src, "--out", out, "--quiet"])
-time.sleep(10)
+deadline = time.monotonic() + 60
+while time.monotonic() < deadline and not (os.path.exists(out) and os.path.getsize(out) > 0):
+    time.sleep(0.01)
+first_flush = time.monotonic()
+time.sleep(9)
+killed = time.monotonic()
 p.kill()
 p.wait()
 r = gyrf("allan", out, "--column", "rate", "--json")
 n = json.loads(r.stdout)["n"] if r.returncode == 0 else 0
-report(n >= 900, f"kill -9 after 10 s at 100 Hz: {n} rows readable by gyrf (>= 900: all but the last 1 s flush interval)",
-       r.stderr.decode())
+want = int(100 * (killed - first_flush))  # the seconds after the first flush, less the last interval, plus the first
+report(n >= want, f"kill -9 {killed - first_flush:.1f} s after the first flush at 100 Hz: {n} rows readable by gyrf "
+       f"(>= {want}: all but the last 1 s flush interval)", r.stderr.decode())
 
 # --- Live sources: signals, silence, deadlines ----------------------------
 import pty
@@ -215,10 +224,14 @@ tty.setraw(slave)
 stop = threading.Event()
 
 
+sent = []  # the sender's own send times (monotonic s): the rate the recording must show
+
+
 def bursts():
     k = 0
     while not stop.is_set():
         os.write(master, "".join(f"{(k + i) % 17},0.5,-0.5\n" for i in range(10)).encode())
+        sent.append(time.monotonic())
         k += 10
         time.sleep(0.1)
 
@@ -234,8 +247,11 @@ stamps = [float(l.split(",")[0]) for l in lines if l and l[0].isdigit()]
 distinct = len(set(stamps))
 a = gyrf("allan", rec, "--time-column", "t", "--column", "x", "--json")
 rate = json.loads(a.stdout)["rate_hz"] if a.returncode == 0 else 0
-report(r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate - 100) < 5,
-       f"serial bursts: {len(stamps)} samples, {distinct} distinct stamps, read back at {rate:.1f} Hz",
+# Not the nominal 100 Hz: the sleeps overshoot on a loaded machine.
+sender_rate = 10 * (len(sent) - 1) / (sent[-1] - sent[0]) if len(sent) > 1 else float("nan")
+report(r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate / sender_rate - 1) < 0.05,
+       f"serial bursts: {len(stamps)} samples, {distinct} distinct stamps, read back at {rate:.1f} Hz "
+       f"(the sender's own send times: {sender_rate:.1f} Hz)",
        (r.stderr + a.stderr).decode()[-300:])
 os.close(master)
 os.close(slave)

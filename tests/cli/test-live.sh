@@ -32,9 +32,12 @@ import random; random.seed(4)
 with open('$tmp/long.csv', 'w') as f:
     f.write('Fs,100\nrate\n')
     for _ in range(3000): f.write(repr(random.gauss(0, 1)) + '\n')"
+# SIGINT once the first flush is on disk (1 s of rows at the file's 100 Hz),
+# not after a nominal sleep: the file then holds at least those 100 rows.
 "$gyrf" record "$tmp/long.csv" --out "$tmp/cut.csv.gz" --quiet &
 pid=$!
-sleep 1.5
+for _ in $(seq 600); do [ -s "$tmp/cut.csv.gz" ] && break; sleep 0.1; done
+sleep 0.5
 kill -INT $pid
 wait $pid
 rc=$?
@@ -43,10 +46,10 @@ import gzip, sys
 a = [float(x) for x in open(sys.argv[1]).read().split()[2:]]
 rows = gzip.open(sys.argv[2], "rt").read().splitlines()[3:]
 b = [float(r.split(",")[1]) for r in rows]
-assert 50 < len(b) < len(a) and b == a[:len(b)], len(b)
-print(f"# SIGINT after 1.5 s: {len(b)} complete rows")
+assert 100 <= len(b) < len(a) and b == a[:len(b)], len(b)
+print(f"# SIGINT 0.5 s after the first flush: {len(b)} complete rows")
 PY
-then ok "SIGINT leaves a valid, complete compressed file"; else not_ok "SIGINT" "exit $rc"; fi
+then ok "SIGINT leaves a valid, complete compressed file (at least the first flush's 100 rows)"; else not_ok "SIGINT" "exit $rc"; fi
 "$gyrf" record "$tmp/rep.csv" --out "$tmp/short.csv" --duration 0.5s --quiet
 rows=$(($(wc -l < "$tmp/short.csv") - 3))
 [ "$rows" -eq 50 ] && ok "--duration 0.5s at 100 Hz: 50 rows" || not_ok "--duration" "$rows rows"
