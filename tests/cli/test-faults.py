@@ -9,6 +9,7 @@ import json
 import os
 import random
 import signal
+import statistics
 import subprocess
 import sys
 
@@ -247,8 +248,11 @@ stamps = [float(l.split(",")[0]) for l in lines if l and l[0].isdigit()]
 distinct = len(set(stamps))
 a = gyrf("allan", rec, "--time-column", "t", "--column", "x", "--json")
 rate = json.loads(a.stdout)["rate_hz"] if a.returncode == 0 else 0
-# Not the nominal 100 Hz: the sleeps overshoot on a loaded machine.
-sender_rate = 10 * (len(sent) - 1) / (sent[-1] - sent[0]) if len(sent) > 1 else float("nan")
+# Not the nominal 100 Hz: the sleeps overshoot on a loaded machine. The
+# sender's typical period (10 samples over its median burst interval), as the
+# tool reads a rate with any stall of the sender taken out as a gap (a 0.8 s
+# stall was seen in CI while packages were being installed beside the suite).
+sender_rate = 10 / statistics.median(b - a for a, b in zip(sent, sent[1:])) if len(sent) > 1 else float("nan")
 report(r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate / sender_rate - 1) < 0.05,
        f"serial bursts: {len(stamps)} samples, {distinct} distinct stamps, read back at {rate:.1f} Hz "
        f"(the sender's own send times: {sender_rate:.1f} Hz)",
