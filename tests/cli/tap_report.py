@@ -10,7 +10,11 @@ def report(ok, desc, detail=""):
     _count += 1
     if not ok:
         _failed += 1
-    print(f"{'ok' if ok else 'not ok'} {_count} - {desc}" + (f"\n# {detail}" if detail and not ok else ""))
+    print(f"{'ok' if ok else 'not ok'} {_count} - {desc}")
+    if detail and not ok:
+        # Every line of the detail as a TAP comment: a bare line breaks the TAP parse.
+        for line in str(detail).splitlines():
+            print(f"# {line}")
 
 
 def finish():

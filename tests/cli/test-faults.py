@@ -248,14 +248,24 @@ stamps = [float(l.split(",")[0]) for l in lines if l and l[0].isdigit()]
 distinct = len(set(stamps))
 a = gyrf("allan", rec, "--time-column", "t", "--column", "x", "--json")
 rate = json.loads(a.stdout)["rate_hz"] if a.returncode == 0 else 0
-# Not the nominal 100 Hz: the sleeps overshoot on a loaded machine. The
-# sender's typical period (10 samples over its median burst interval), as the
-# tool reads a rate with any stall of the sender taken out as a gap (a 0.8 s
-# stall was seen in CI while packages were being installed beside the suite).
-sender_rate = 10 / statistics.median(b - a for a, b in zip(sent, sent[1:])) if len(sent) > 1 else float("nan")
+# Not the nominal 100 Hz: the sender's sleeps overshoot on a loaded machine,
+# and then its samples are fewer. The truth is the sender's own time line:
+# the least-squares slope of its send times against the burst index, 10
+# samples a burst (its median interval is not: under load the sender falls
+# behind by tens of ms many times over, a slower rate and no gap). A stall of
+# the sender over 2.5 intervals (0.8 s was seen in CI while packages were
+# installed beside the suite) is a hole the tool takes out as a gap, so the
+# index skips the bursts that would have fit in it.
+index, k = [], 0
+for i, s_t in enumerate(sent):
+    if i:
+        step = s_t - sent[i - 1]
+        k += round(step / 0.1) if step > 0.25 else 1
+    index.append(k)
+sender_rate = 10 / statistics.linear_regression(index, sent).slope if len(sent) > 2 else float("nan")
 report(r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate / sender_rate - 1) < 0.05,
        f"serial bursts: {len(stamps)} samples, {distinct} distinct stamps, read back at {rate:.1f} Hz "
-       f"(the sender's own send times: {sender_rate:.1f} Hz)",
+       f"(the sender's send times: {sender_rate:.1f} Hz)",
        (r.stderr + a.stderr).decode()[-300:])
 os.close(master)
 os.close(slave)

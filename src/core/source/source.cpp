@@ -186,30 +186,58 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
 #endif
 }
 
-// One stamp per sample of a serial read that arrived at `arrival` s: the
-// last sample at the arrival, each one before it a period earlier (the
-// configured rate=, else the rate measured from the arrivals so far); where
-// that would reach back to the previous read's stamps (the rate is not known
-// yet, or the data came in a burst after a stall), spread evenly between the
-// previous stamp and the arrival. Stamps always increase.
+// One stamp per sample of a serial read of n samples that arrived at
+// `arrival` s. A serial sensor samples on an even grid but its samples reach
+// the host late by a latency that varies (bursts of a USB link, a host busy
+// elsewhere); the smallest latency seen is the best clue to the grid. So the
+// stamps lie on a line of slope one period (the configured rate=, else the
+// rate measured from the arrivals so far) through the lowest arrival seen,
+// its "floor": a read that comes late is stamped where its samples were
+// taken, not where they arrived. The floor is lowered by every read that
+// comes earlier than it, and raised where it would put a read's first sample
+// before the previous read by more than the largest read so far (a sample
+// not there at the previous read was taken after it, less one burst): there
+// the sensor paused, and the hole stays in the stamps. With no period yet
+// (the first read), or where the line would reach back to the previous
+// read's stamps, the read is spread evenly up to the last stamp the line
+// allows. Stamps always increase and never pass the arrival.
 void Source::stamp_serial(double arrival, std::size_t n)
 {
     if (n == 0)
         return;
     arrival = std::max(arrival, last_stamp_ + 1e-9 * static_cast<double>(n));
+    const double k_first = static_cast<double>(stamped_), k_last = static_cast<double>(stamped_ + n - 1);
     double period = rate_ > 0.0 ? 1.0 / rate_ : 0.0;
-    if (period == 0.0 && first_arrival_ >= 0.0 && since_first_ > 0 && arrival > first_arrival_)
-        period = (arrival - first_arrival_) / static_cast<double>(since_first_);
-    const double back = period * static_cast<double>(n - 1);
-    const bool spread = !(period > 0.0) || arrival - back <= last_stamp_;
+    if (period == 0.0 && first_arrival_ >= 0.0 && k_last > first_k_last_ && arrival > first_arrival_)
+        period = (arrival - first_arrival_) / (k_last - first_k_last_);
+    double end = arrival; // the last sample's stamp
+    if (period > 0.0) {
+        double floor = first_arrival_ < 0.0 ? arrival - period * k_last : floor_at_ - period * floor_k_;
+        if (first_arrival_ >= 0.0)
+            floor = std::max(floor, prev_arrival_ - period * (k_first + static_cast<double>(largest_read_)));
+        floor = std::min(floor, arrival - period * k_last);
+        floor_k_ = k_last;
+        floor_at_ = floor + period * k_last;
+        end = floor_at_;
+    }
+    const double step = period > 0.0 ? period : 0.0;
+    const double begin = end - step * static_cast<double>(n - 1);
+    const bool spread = !(period > 0.0) || begin <= last_stamp_;
     for (std::size_t i = 0; i < n; ++i)
-        pending_t_.push_back(spread ? last_stamp_ + (arrival - last_stamp_) * static_cast<double>(i + 1) / static_cast<double>(n)
-                                    : arrival - period * static_cast<double>(n - 1 - i));
+        pending_t_.push_back(spread ? last_stamp_ + (end - last_stamp_) * static_cast<double>(i + 1) / static_cast<double>(n)
+                                    : begin + step * static_cast<double>(i));
     last_stamp_ = pending_t_.back();
-    if (first_arrival_ < 0.0)
+    if (first_arrival_ < 0.0) {
         first_arrival_ = arrival;
-    else
-        since_first_ += n;
+        first_k_last_ = k_last;
+        if (period == 0.0) { // the floor starts at the first read's arrival
+            floor_k_ = k_last;
+            floor_at_ = arrival;
+        }
+    }
+    prev_arrival_ = arrival;
+    largest_read_ = std::max<std::uint64_t>(largest_read_, n);
+    stamped_ += n;
 }
 
 std::size_t Source::read(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms)

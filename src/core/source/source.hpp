@@ -89,10 +89,13 @@ private:
     std::vector<double> t_buf_, v_buf_;
     std::vector<RateSample> samples_;
     // Serial time stamps (see stamp_serial): the previous sample's stamp (0,
-    // the moment of opening, before the first), the first read's arrival and
-    // the samples since.
-    double last_stamp_ = 0.0, first_arrival_ = -1.0;
-    std::uint64_t since_first_ = 0;
+    // the moment of opening, before the first), the first and the previous
+    // read's arrivals, the index of the first read's last sample, the floor
+    // (its stamp floor_at_ at sample index floor_k_), the samples stamped and
+    // the largest read.
+    double last_stamp_ = 0.0, first_arrival_ = -1.0, prev_arrival_ = 0.0, first_k_last_ = 0.0;
+    double floor_at_ = 0.0, floor_k_ = 0.0;
+    std::uint64_t stamped_ = 0, largest_read_ = 0;
 };
 
 } // namespace gyrf::core
