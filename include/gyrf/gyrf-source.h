@@ -47,11 +47,14 @@
  * over 1.5 periods, the rate from the topic's count and span) counted as for
  * IIO. Time stamps: IIO's timestamp channel (s), else sample count /
  * rate; serial: seconds since open on the host's monotonic clock, one stamp per
- * sample: the last sample of a read at its arrival, each one before it a
- * period earlier (rate=, else the rate measured from the arrivals so far);
- * where that would reach back before the previous read's last stamp (rate not
- * known yet, a burst after a stall), spread evenly between that stamp and the
- * arrival. Stamps always increase. IIO devices open only as a character device
+ * sample, on a line of slope one period (rate=, else the rate measured from
+ * the arrivals so far) through the earliest arrival seen, so that a read that
+ * comes late (a busy host) is stamped where its samples were taken; the line
+ * is raised where a read's first sample would fall before the previous read
+ * by more than the largest read (the sensor paused: the hole stays), and a
+ * read is spread evenly up to the line where it would reach back before the
+ * previous read's stamps (rate not known yet). Stamps always increase and
+ * never pass their read's arrival (docs/sources.md). IIO devices open only as a character device
  * (or a FIFO, which tests and simulators use); a _scale or _offset attribute
  * that is not one finite number, a malformed _index, or buffer=0 is an error.
  *
