@@ -27,6 +27,7 @@ core_sources = files(
   'core/source/device/serial_port.cpp',
   'core/source/decode/source_uri.cpp',
   'core/source/source.cpp',
+  'core/time/stamp_grid.cpp',
 )
 
 # Bag readers, each behind its feature: a build without them has none of
@@ -88,7 +89,7 @@ gyrf_core_dep = declare_dependency(
   compile_args: bag_args,
   dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps)
 
-api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp')
+api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp', 'api/time.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,

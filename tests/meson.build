@@ -8,6 +8,7 @@ api_tests = {
   'allan': 'api/test_allan.c',
   'estimator': 'api/test_estimator.c',
   'state-space': 'api/test_state_space.c',
+  'stamp-grid': 'api/test_stamp_grid.c',
 }
 foreach name, src : api_tests
   exe = executable('test-' + name, src,

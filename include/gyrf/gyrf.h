@@ -9,5 +9,6 @@
 #include <gyrf/gyrf-allan.h>
 #include <gyrf/gyrf-estimator.h>
 #include <gyrf/gyrf-source.h>
+#include <gyrf/gyrf-time.h>
 
 #endif /* GYRF_H */
