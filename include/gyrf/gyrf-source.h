@@ -64,6 +64,7 @@
 #define GYRF_SOURCE_H
 
 #include <gyrf/gyrf-common.h>
+#include <gyrf/gyrf-time.h>
 
 #include <stddef.h>
 #include <stdint.h>
@@ -179,6 +180,17 @@ GYRF_API void gyrf_source_close(gyrf_source *s);
  * last. Thread-safe. Since 0.4. */
 GYRF_API const char *gyrf_protocol_name(int index);
 GYRF_API const char *gyrf_protocol_description(int index);
+
+/* The sample grid of the stamps handed out so far (gyrf-time.h; the first
+ * 2^23 of them): rate, jitter, late stamps, gaps and missing samples,
+ * stalls; the same figures gyrf_stamp_grid_fit gives for those stamps. A
+ * bag's gyrf_source_stats gaps and lost count from this grid too. Refits
+ * when samples came since the last call: O(n log n), so call it at the end
+ * or now and then, not per read. Errors: GYRF_E_INVALID_ARG (quality NULL or
+ * struct_size too small), GYRF_E_NOT_ENOUGH_DATA (fewer than two stamps),
+ * GYRF_E_BAD_DATA (stamps that go back, a rate change; detail in
+ * gyrf_source_last_error). Since 0.7. */
+GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality);
 
 #ifdef __cplusplus
 }

@@ -3,6 +3,7 @@
 #include "gyrf/gyrf-source.h"
 
 #include "api/guard.hpp"
+#include "api/stamp_quality.hpp"
 #include "source/decode/protocols.hpp"
 #include "source/device/iio_device.hpp"
 #include "source/source.hpp"
@@ -241,4 +242,16 @@ extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic
     } catch (...) {
         return gyrf::api::map_current_exception(g_open_error);
     }
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        if (!quality || quality->struct_size < sizeof(gyrf_stamp_quality))
+            core::fail(core::ErrorKind::invalid_argument,
+                       "quality must not be NULL, quality->struct_size = sizeof(gyrf_stamp_quality)");
+        const core::StampGrid &g = h->src->stamp_grid();
+        gyrf::api::to_quality(g, std::min(h->src->stamps_kept(), core::Source::kStampsKept), *quality);
+    });
 }

@@ -2,6 +2,7 @@
 #include "gyrf/gyrf-time.h"
 
 #include "guard.hpp"
+#include "stamp_quality.hpp"
 #include "time/stamp_grid.hpp"
 
 #include <algorithm>
@@ -12,26 +13,6 @@ using namespace gyrf;
 namespace {
 
 thread_local char g_grid_error[api::kMessageSize] = "";
-
-void to_quality(const core::StampGrid &g, std::size_t n, gyrf_stamp_quality &q)
-{
-    q.samples = n;
-    q.rate_hz = 1.0 / g.period_s;
-    q.jitter_rms = g.jitter_rms;
-    q.jitter_max_s = g.jitter_max_s;
-    q.late = g.late;
-    q.longest_step_s = g.longest_step_s;
-    q.gaps = g.gaps;
-    q.missing = g.missing;
-    q.largest_gap = g.largest_gap;
-    q.largest_gap_index = g.largest_gap_row;
-    q.stalls = g.stalls;
-    q.stall_periods = g.stall_periods;
-    q.longest_stall_s = g.longest_stall_s;
-    q.bursts = g.bursts ? 1 : 0;
-    q.sequence = g.sequence ? 1 : 0;
-    q.fault_index = 0;
-}
 
 template <class T, class Fit>
 gyrf_status fit_any(const T *t, const uint64_t *seq, size_t n, gyrf_stamp_quality *quality, gyrf_stamp_hole *holes,
@@ -49,7 +30,7 @@ gyrf_status fit_any(const T *t, const uint64_t *seq, size_t n, gyrf_stamp_qualit
     std::size_t fault = 0;
     try {
         const core::StampGrid g = fit(t, seq, n, &fault);
-        to_quality(g, n, *quality);
+        api::to_quality(g, n, *quality);
         for (std::size_t i = 0; holes && i < std::min(hole_capacity, g.holes.size()); ++i)
             holes[i] = gyrf_stamp_hole{g.holes[i].row, g.holes[i].periods, g.holes[i].lost};
         if (hole_count)

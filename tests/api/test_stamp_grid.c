@@ -260,7 +260,7 @@ static void test_errors(void **state)
     assert_int_equal(gyrf_stamp_grid_fit(t_ns, NULL, n, &q, NULL, 0, NULL), GYRF_E_BAD_DATA);
     printf("# rate change at stamp 2000: \"%s\" at stamp %llu\n", gyrf_stamp_grid_error(),
            (unsigned long long)q.fault_index);
-    assert_true(q.fault_index >= 1936 && q.fault_index <= 2000);
+    assert_true(q.fault_index >= 1997 && q.fault_index <= 2003);
     assert_non_null(strstr(gyrf_stamp_grid_error(), "rate changes"));
     for (size_t k = 0; k < n; ++k)
         t_ns[k] = ns(0.01 * (double)k);

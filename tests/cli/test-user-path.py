@@ -65,10 +65,12 @@ for hole, desc in ((200, "2 s hole"), (1, "one lost sample")):
            and abs(json.loads(r.stdout)["rate_hz"] - 100.0) < 1e-6,
            f"even stamps with a {desc}: exactly 1 gap of {hole} before line 20002 at 100 Hz", r.stderr)
 
-# Stamps that no single rate explains stop with the line at fault.
+# A change of rate stops with the line where it changes (data line 30000 is
+# file line 30002; the run median places it within a few steps).
 t = [k / 100.0 for k in range(30000)] + [300 + k / 50.0 for k in range(30000)]
 r = gyrf("allan", write("two-rates.csv", ["t,x"] + [f"{a:.4f},{k % 5}" for k, a in enumerate(t)]), "--time-column", "t")
-report(r.returncode == 2 and "do not follow one sample rate" in r.stderr and "two-rates.csv:" in r.stderr,
+at = re.search(r"two-rates\.csv:(\d+): t: the sample rate changes here", r.stderr)
+report(r.returncode == 2 and at is not None and abs(int(at.group(1)) - 30002) <= 3,
        "100 Hz then 50 Hz: an error naming file and line", r.stderr)
 t = even[:100] + [0.5] + even[101:1000]
 r = gyrf("allan", write("back.csv", ["t,x"] + [f"{a:.4f},{k % 5}" for k, a in enumerate(t)]), "--time-column", "t")

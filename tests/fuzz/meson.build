@@ -18,7 +18,7 @@ if is_variable('gyrf_exe')
     meson.project_source_root() / 'tools/gyrf/input.cpp', meson.project_source_root() / 'tools/gyrf/time_grid.cpp',
     include_directories: include_directories('../../tools/gyrf', '../../src/core'),
     cpp_args: fast_float_args,
-    dependencies: [zlib_dep, dependency('threads')])
+    dependencies: [gyrf_dep, zlib_dep, dependency('threads')])
   # (a regular file: every input goes through the reader's block pipeline, its threads)
   test('fuzz-corpus-text_reader', text_replay, args: [meson.current_source_dir() / 'corpus' / 'text_reader'],
     suite: ['unit', 'threads'], timeout: 120)

@@ -1,3 +1,4 @@
+#include "stamp_json.hpp"
 #include "commands.hpp"
 
 #include "choices.hpp"
@@ -429,7 +430,8 @@ int run_allan(const AllanOptions &o)
         all.push_back(allan_axis(o, rec.axes[i], rate, multi, i == 0, o.plot.empty() ? nullptr : &plot.curves[i]));
     }
     if (o.json)
-        std::cout << (multi ? nlohmann::json{{"file", o.in.file}, {"axes", all}} : all[0]).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        std::cout << (multi ? nlohmann::json{{"file", o.in.file}, {"stamps", stamp_json(rec)}, {"axes", all}}
+                            : with_stamps(all[0], rec)).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (!o.plot.empty())
         write_allan_plot(o.plot, plot);
     return 0;

@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <iostream>
 #include <string>
 
@@ -167,15 +168,30 @@ inline double resolve_rate(double option_rate, const Recording &rec)
     return resolve_rate(option_rate, rec.axes.front());
 }
 
-// Gaps found in the time stamps, on stderr; `uniform` says the command treats
-// the samples as evenly spaced (so the user knows what that means).
+// The time stamps' quality, once on stderr when they are not a clean grid
+// (gaps, stalls, late stamps, or jitter over a tenth of a period); `uniform`
+// says the command treats the samples as evenly spaced (so the user knows
+// what that means).
 inline void report_gaps(const Recording &rec, bool uniform)
 {
+    const gyrf_stamp_quality &q = rec.stamp_quality;
+    if (q.struct_size == 0 || (q.gaps == 0 && q.stalls == 0 && q.late == 0 && q.jitter_rms <= 0.1))
+        return;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "stamps at %.6g Hz: jitter %.3g periods rms, %llu late stamp%s, longest step %.3g s", q.rate_hz,
+                  q.jitter_rms, static_cast<unsigned long long>(q.late), q.late == 1 ? "" : "s", q.longest_step_s);
+    std::cerr << "gyrf: warning: " << rec.file << ": " << rec.time_column << ": " << line
+              << (q.bursts ? " (host stamps of buffered bursts)" : "");
+    if (q.stalls > 0)
+        std::cerr << "; " << q.stalls << " stall" << (q.stalls == 1 ? "" : "s") << " (" << q.stall_periods
+                  << " periods, longest " << q.longest_stall_s << " s; header.seq shows nothing lost)";
+    std::cerr << "\n";
     if (rec.gaps == 0)
         return;
     std::cerr << "gyrf: " << rec.file << ": " << rec.gaps << " gap" << (rec.gaps == 1 ? "" : "s") << " in "
               << rec.time_column << ", " << rec.missing_samples << " sample" << (rec.missing_samples == 1 ? "" : "s")
-              << " missing (largest " << rec.largest_gap << " before line " << rec.largest_gap_line << ")"
+              << " missing (largest " << rec.largest_gap << " before " << rec.row_name << " " << rec.largest_gap_line << ")"
               << (uniform ? "; analysed as evenly spaced" : "; bridged by prediction-only steps (a gap longer than the model's memory: a restart from its prior)") << "\n";
 }
 

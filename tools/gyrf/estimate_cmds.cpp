@@ -1,3 +1,4 @@
+#include "stamp_json.hpp"
 #include "commands.hpp"
 
 #include "choices.hpp"
@@ -309,7 +310,8 @@ int run_filter(const FilterOptions &o)
                             {"guarded_steps", is_particle(method) ? nlohmann::json(fa.guarded) : nlohmann::json(nullptr)}});
         nlohmann::json j = {{"file", o.in.file}, {"method", o.method}, {"rate_hz", rate}, {"n", n},
                             {"particles", is_particle(method) ? nlohmann::json(o.particles) : nlohmann::json(nullptr)},
-                            {"seed", o.seed}, {"collapse_guard", !o.no_guard}, {"gaps", rec.gaps}, {"missing_samples", rec.missing_samples}, {"axes", axes}};
+                            {"seed", o.seed}, {"collapse_guard", !o.no_guard}, {"gaps", rec.gaps}, {"missing_samples", rec.missing_samples},
+                            {"stamps", stamp_json(rec)}, {"axes", axes}};
         std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     } else {
         std::printf("t");

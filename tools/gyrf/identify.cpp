@@ -1,3 +1,4 @@
+#include "stamp_json.hpp"
 #include "commands.hpp"
 
 #include "common.hpp"
@@ -270,7 +271,8 @@ int run_identify(const IdentifyOptions &o)
         all.push_back(identify_axis(o, rec.axes[i], rate, scale, o.plot.empty() ? nullptr : &plots[i]));
     }
     if (o.json)
-        std::cout << (rec.axes.size() == 1 ? all[0] : nlohmann::json{{"file", o.in.file}, {"axes", all}}).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        std::cout << (rec.axes.size() == 1 ? with_stamps(all[0], rec)
+                                           : nlohmann::json{{"file", o.in.file}, {"stamps", stamp_json(rec)}, {"axes", all}}).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (!o.plot.empty())
         write_identify_plot(o.plot, o.in.file, plots);
     return 0;

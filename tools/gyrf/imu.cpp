@@ -2,6 +2,7 @@
 // (Kalibr, OpenVINS, VINS, MATLAB imuSensor, JSON), each with its interval,
 // a verdict on the record's length, warnings from the time stamps, and a
 // closed-loop check of the fitted terms. Conventions: docs/imu-params.md.
+#include "stamp_json.hpp"
 #include "commands.hpp"
 
 #include "axis_analysis.hpp"
@@ -92,6 +93,7 @@ struct Summary {
     std::vector<AxisResult> gyro, accel;
     Chosen gN, gK, aN, aK;
     double rate = 0.0, hours = 0.0;
+    nlohmann::json stamps; // stamp_json of the recording
     std::size_t samples = 0;
     std::string topic, file, choose;
     double inflate = 1.0;
@@ -339,6 +341,7 @@ nlohmann::json summary_json(const Summary &s)
     j["file"] = s.file;
     j["samples"] = s.samples;
     j["rate_hz"] = s.rate;
+    j["stamps"] = s.stamps;
     j["hours"] = s.hours;
     j["rostopic"] = s.topic.empty() ? json(nullptr) : json(s.topic);
     j["choice"] = s.choose;
@@ -525,6 +528,8 @@ int run_imu(const ImuOptions &o)
     // The stamps' rate is the data's: --rate, with stamps, is the sensor's rate to compare with.
     s.rate = rec.time_rate_hz ? *rec.time_rate_hz : resolve_rate(o.in.rate, rec);
     check_rates(rec, o.in.rate, s);
+    report_gaps(rec, true);
+    s.stamps = stamp_json(rec);
     s.samples = rec.axes.front().values.size();
     s.hours = static_cast<double>(s.samples) / s.rate / 3600.0;
     s.file = o.in.file;

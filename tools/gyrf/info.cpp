@@ -2,6 +2,7 @@
 // format and topics (type, message count, whether it holds an IMU reading),
 // and for each IMU topic the rate and span from its stamps, the gaps, and
 // the stamps that go back or repeat. A text file: its columns, rows, rate.
+#include "stamp_json.hpp"
 #include "bag_input.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -35,6 +36,7 @@ nlohmann::json stamp_summary(const Recording &r)
     j["missing_samples"] = r.missing_samples;
     j["largest_gap_samples"] = r.largest_gap;
     j["jitter_s"] = r.time_jitter_s;
+    j["stamps"] = stamp_json(r);
     return j;
 }
 

@@ -845,16 +845,13 @@ void analyse_time(Recording &r)
                          std::to_string(r.axes[0].lines[e.row]) + ": " + r.time_column + ": " + e.what());
     }
     r.time_rate_hz = 1.0 / grid.period_s;
-    r.time_jitter_s = grid.jitter_s;
-    r.gap_rows = grid.gaps;
-    for (const auto &g : grid.gaps) {
-        ++r.gaps;
-        r.missing_samples += g.second;
-        if (g.second > r.largest_gap) {
-            r.largest_gap = g.second;
-            r.largest_gap_line = r.axes[0].lines[g.first];
-        }
-    }
+    r.time_jitter_s = grid.quality.jitter_max_s;
+    r.stamp_quality = grid.quality;
+    r.gap_rows = grid.holes;
+    r.gaps = grid.quality.gaps;
+    r.missing_samples = grid.quality.missing;
+    r.largest_gap = grid.quality.largest_gap;
+    r.largest_gap_line = grid.quality.gaps > 0 ? r.axes[0].lines[grid.quality.largest_gap_index] : 0;
 }
 
 

@@ -4,6 +4,8 @@
 // (zlib); "-" for standard input. Every failure names the file and line.
 #pragma once
 
+#include <gyrf/gyrf.h>
+
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -84,9 +86,15 @@ struct Recording {
     std::string time_column;                     // "" without one
     std::vector<double> time_s;                  // one stamp per row (with a time column)
     std::optional<double> time_rate_hz;          // 1 / the grid's least-squares period
+    // Gaps: holes of the time line with samples lost (a bag's header.seq
+    // tells them from stalls of the sensor; without a counter every hole).
     std::size_t gaps = 0, missing_samples = 0, largest_gap = 0, largest_gap_line = 0;
-    std::vector<std::pair<std::size_t, std::uint64_t>> gap_rows; // (row, samples missing before it)
+    // Every hole of the time line, lost samples and stalls alike (the
+    // filters step through them): (row, grid periods before it).
+    std::vector<std::pair<std::size_t, std::uint64_t>> gap_rows;
     double time_jitter_s = 0.0;                  // largest stamp offset from the grid
+    // The stamp grid's figures (gyrf-time.h); struct_size 0 without stamps.
+    gyrf_stamp_quality stamp_quality{};
     std::string row_name = "line";               // what LineMap numbers: "line", or "message" for a bag
     // A bag's: stamps that went back or repeated the previous one, and every
     // channel its topic offers (name, unit), chosen or not.

@@ -1,7 +1,8 @@
-// The sample grid behind a column of time stamps: one sample period, and the
-// holes where samples are missing, told apart from the bursts in which a
-// computer's stamps arrive (see time_grid.cpp for the method).
+// The sample grid behind a column of time stamps, from the library's one
+// estimator (gyrf_stamp_grid_fit_s, gyrf-time.h): the tool's view of it.
 #pragma once
+
+#include <gyrf/gyrf.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -14,12 +15,10 @@ namespace gyrf_tool {
 
 struct TimeGrid {
     double period_s = 0.0; // least-squares sample period over the whole record
-    double origin_s = 0.0; // fitted stamp of grid index 0
-    // (row, n): n samples are missing just before row `row` (0-based rows of
-    // the stamp vector), ascending by row.
-    std::vector<std::pair<std::size_t, std::uint64_t>> gaps;
-    std::uint64_t missing = 0;     // sum of the gaps' n
-    double jitter_s = 0.0;         // largest |stamp - grid| after the fit
+    // (row, n): n grid periods without a stamp just before row `row` (0-based
+    // rows of the stamp vector), ascending by row: the time line's holes.
+    std::vector<std::pair<std::size_t, std::uint64_t>> holes;
+    gyrf_stamp_quality quality{}; // the library's figures (gaps, missing, jitter, late, stalls)
 };
 
 // A stamp series that no one-rate grid explains; row is the 0-based row at fault.
@@ -32,11 +31,9 @@ public:
     std::size_t row;
 };
 
-// Fits the grid to stamps in seconds (non-decreasing; equal stamps allowed,
-// as a coarse clock gives them). O(n) time, O(n / W) extra memory. Needs at
-// least two stamps spanning a positive time. Throws TimeStampError for a
-// stamp that goes back, for a series spanning no time, and for stamps off
-// every one-rate grid by more than max(2 % of the span, 4 burst windows).
-TimeGrid fit_time_grid(const std::vector<double> &t);
+// Fits the grid to stamps in seconds (non-decreasing; equal stamps allowed),
+// seq (may be empty) a message counter per stamp. Throws TimeStampError for
+// a stamp that goes back, a series spanning no time and a rate change.
+TimeGrid fit_time_grid(const std::vector<double> &t, const std::vector<std::uint64_t> &seq = {});
 
 } // namespace gyrf_tool

@@ -92,6 +92,55 @@ void Source::open_bag(const SourceUri &u)
 #endif
 }
 
+void Source::keep_stamps(const std::int64_t *t_ns, std::size_t n)
+{
+    const std::size_t room = kStampsKept - std::min(kStampsKept, kept_stamps_.size());
+    kept_stamps_.insert(kept_stamps_.end(), t_ns, t_ns + std::min(n, room));
+}
+
+const StampGrid &Source::stamp_grid() const
+{
+    if (kept_stamps_.size() < 2)
+        fail(ErrorKind::not_enough_data, "fewer than two time stamps read so far");
+    if (grid_stamps_ != kept_stamps_.size()) {
+        std::size_t row = 0;
+        grid_ = fit_stamp_grid_ns(kept_stamps_.data(), nullptr, kept_stamps_.size(), &row);
+        grid_stamps_ = kept_stamps_.size();
+    }
+    return grid_;
+}
+
+std::uint64_t Source::gaps() const
+{
+    if (iio_)
+        return iio_->gaps();
+#if GYRF_HAVE_BAGS
+    if (imu_ && kept_stamps_.size() >= 2 && out_of_order() == 0) {
+        try {
+            return stamp_grid().gaps;
+        } catch (const Error &) {
+            // no grid (a rate change): the step counts below
+        }
+    }
+#endif
+    return gaps_;
+}
+
+std::uint64_t Source::lost_samples() const
+{
+    if (iio_)
+        return iio_->lost_samples();
+#if GYRF_HAVE_BAGS
+    if (imu_ && kept_stamps_.size() >= 2 && out_of_order() == 0) {
+        try {
+            return stamp_grid().missing;
+        } catch (const Error &) {
+        }
+    }
+#endif
+    return lost_;
+}
+
 std::uint64_t Source::out_of_order() const
 {
 #if GYRF_HAVE_BAGS
@@ -110,8 +159,8 @@ std::uint64_t Source::duplicates() const
     return 0;
 }
 
-// Gaps as for IIO: a step of more than 1.5 periods between stamps (the
-// rate from the bag's count and span, else from the first second of stamps).
+// Step counts (a step of more than 1.5 periods, the rate from the bag's
+// count and span): the fallback of gaps() where no stamp grid fits.
 void Source::count_gaps(const std::int64_t *t_ns, std::size_t n)
 {
     for (std::size_t i = 0; i < n; ++i) {
@@ -161,6 +210,7 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
             values[a] = a < 3 ? bag_gyro_[a] : bag_accel_[a - 3];
         bag_t_.clear();
         count_gaps(t_ns, 1);
+        keep_stamps(t_ns, 1);
         return 1;
     }
     const std::size_t block = realtime_ ? 1 : capacity;
@@ -179,6 +229,7 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
     if (realtime_)
         opened_ = std::chrono::steady_clock::now(); // the clock starts at the first sample
     count_gaps(t_ns, n);
+    keep_stamps(t_ns, n);
     return n;
 #else
     (void)t_ns, (void)values, (void)capacity, (void)timeout_ms;
@@ -277,6 +328,7 @@ std::size_t Source::read(std::int64_t *t_ns, double *values, std::size_t capacit
         }
         ++count;
     }
+    keep_stamps(t_ns, count);
     return count;
 }
 

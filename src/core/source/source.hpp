@@ -6,6 +6,8 @@
 // caller's buffer for the next read. Not thread-safe.
 #pragma once
 
+#include "time/stamp_grid.hpp"
+
 #include "source/decode/protocols.hpp"
 #include "source/device/iio_device.hpp"
 #include "source/device/serial_port.hpp"
@@ -53,8 +55,17 @@ public:
     // True once a bag has handed out its last sample (never for devices).
     bool ended() const { return ended_; }
 
-    std::uint64_t gaps() const { return iio_ ? iio_->gaps() : gaps_; }
-    std::uint64_t lost_samples() const { return iio_ ? iio_->lost_samples() : lost_; }
+    // IIO: the driver's counters; a bag: the stamp grid's gaps and samples
+    // missing over the stamps handed out so far (stamp_grid()).
+    std::uint64_t gaps() const;
+    std::uint64_t lost_samples() const;
+    // The sample grid of the stamps handed out so far (the first
+    // kStampsKept of them), refitted when more came since the last call:
+    // O(n log n). Throws Error(bad_data) where no grid fits (a stamp that
+    // goes back, a rate change), Error(not_enough_data) before two stamps.
+    const StampGrid &stamp_grid() const;
+    static constexpr std::size_t kStampsKept = std::size_t{1} << 23; // 64 MiB of stamps
+    std::size_t stamps_kept() const { return kept_stamps_.size(); }
     std::uint64_t out_of_order() const;
     std::uint64_t duplicates() const;
     DecoderStats decoder_stats() const { return decoder_ ? decoder_->stats() : DecoderStats{}; }
@@ -64,6 +75,7 @@ private:
     void open_bag(const SourceUri &u);
     std::size_t read_bag(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms);
     void count_gaps(const std::int64_t *t_ns, std::size_t n);
+    void keep_stamps(const std::int64_t *t_ns, std::size_t n);
 
 #if GYRF_HAVE_BAGS
     std::unique_ptr<bag::Container> bag_;
@@ -75,6 +87,9 @@ private:
     std::int64_t first_stamp_ = 0, last_bag_stamp_ = 0;
     std::uint64_t gaps_ = 0, lost_ = 0, handed_ = 0;
     std::vector<std::string> channel_names_;
+    std::vector<std::int64_t> kept_stamps_; // handed out, up to kStampsKept
+    mutable StampGrid grid_;
+    mutable std::size_t grid_stamps_ = 0; // stamps grid_ was fitted to
     std::size_t gyro_axes_ = 3;
 
     std::unique_ptr<IioGyro> iio_;

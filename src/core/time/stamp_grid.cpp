@@ -323,13 +323,23 @@ StampGrid fit_stamp_grid(const double *t_in, const std::uint64_t *seq, std::size
             T = T_lag;
         // A change of rate: no one grid holds both parts.
         const std::size_t run = 64;
+        auto run_median = [&](std::size_t k) {
+            return median_of(std::vector<double>(steps.begin() + static_cast<std::ptrdiff_t>(k),
+                                                 steps.begin() + static_cast<std::ptrdiff_t>(k + run)));
+        };
+        auto off = [&](double m) { return m > 1.4 * T || m < T / 1.4; };
         for (std::size_t k = 0; k + run <= steps.size(); k += run / 2) {
-            const double m = median_of(std::vector<double>(steps.begin() + static_cast<std::ptrdiff_t>(k),
-                                                           steps.begin() + static_cast<std::ptrdiff_t>(k + run)));
-            if (m > 1.4 * T || m < T / 1.4)
-                fault(fault_row, k + 1,
-                      "the sample rate changes: about " + number_text(1.0 / m) + " Hz over the " + std::to_string(run) +
-                          " steps from here, " + number_text(1.0 / T) + " Hz over the record");
+            if (!off(run_median(k)))
+                continue;
+            // The first run off the rate: its median turns when half of it
+            // is past the change, so the change is half a run in.
+            std::size_t first = k;
+            while (first > 0 && off(run_median(first - 1)))
+                --first;
+            const std::size_t at = std::min(steps.size(), first + run / 2);
+            fault(fault_row, at,
+                  "the sample rate changes here: about " + number_text(1.0 / run_median(first)) + " Hz after, " +
+                      number_text(1.0 / T) + " Hz over the record (no one grid holds both; split the record)");
         }
         idx = rounded_indices(t, T, forced);
     }
