@@ -315,3 +315,37 @@ static PyObject *read_source(const char *uri)
     return result;
 }
 %}
+
+/* gyrf.capi.stamp_grid(t_s): the library's sample grid of stamps in seconds
+ * (gyrf_stamp_grid_fit_s): a dict of gyrf_stamp_quality's figures; a series
+ * no grid fits raises ValueError with the library's reason and the stamp.
+ * (It releases the GIL itself: SWIG must not.) */
+%nothread stamp_grid;
+%inline %{
+static PyObject *stamp_grid(const double *x, size_t n)
+{
+    gyrf_stamp_quality q;
+    memset(&q, 0, sizeof q);
+    q.struct_size = sizeof q;
+    gyrf_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = gyrf_stamp_grid_fit_s(x, NULL, n, &q, NULL, 0, NULL);
+    Py_END_ALLOW_THREADS
+    if (st != GYRF_OK) {
+        char buf[640];
+        snprintf(buf, sizeof buf, "stamp %llu: %s", (unsigned long long)q.fault_index, gyrf_stamp_grid_error());
+        gyrf_py_raise(st, buf);
+        return NULL;
+    }
+    return Py_BuildValue("{s:K,s:d,s:d,s:d,s:K,s:d,s:K,s:K,s:K,s:K,s:K,s:K,s:d,s:O,s:O}",
+                         "samples", (unsigned long long)q.samples, "rate_hz", q.rate_hz,
+                         "jitter_rms_periods", q.jitter_rms, "jitter_max_s", q.jitter_max_s,
+                         "late_stamps", (unsigned long long)q.late, "longest_step_s", q.longest_step_s,
+                         "gaps", (unsigned long long)q.gaps, "missing_samples", (unsigned long long)q.missing,
+                         "largest_gap_samples", (unsigned long long)q.largest_gap,
+                         "largest_gap_index", (unsigned long long)q.largest_gap_index,
+                         "stalls", (unsigned long long)q.stalls, "stall_periods", (unsigned long long)q.stall_periods,
+                         "longest_stall_s", q.longest_stall_s, "host_bursts", q.bursts ? Py_True : Py_False,
+                         "sequence_counter", q.sequence ? Py_True : Py_False);
+}
+%}

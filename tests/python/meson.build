@@ -15,6 +15,14 @@ if get_option('tool').allowed()
     depends: python_binding_targets,
     protocol: 'tap', suite: 'bindings', timeout: 600)
 endif
+# One stamp grid: Python and the tool agree on every simulated class.
+if get_option('tool').allowed()
+  test('python-stamp-grid', python_binding_py,
+    args: [files('test_stamp_grid.py'), gyrf_exe],
+    env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+    depends: python_binding_targets,
+    protocol: 'tap', suite: 'bindings', timeout: 120)
+endif
 # Coverage of the noise terms' 68 % intervals over 300 synthetic seeds.
 test('python-noise-coverage', python_binding_py,
   args: [files('test_noise_coverage.py')],

@@ -413,6 +413,20 @@ class BagRecording:
         return len(self.t_ns)
 
 
+def stamp_grid(t):
+    """The sample grid behind time stamps t (1-D, s, non-decreasing), from the
+    library's one estimator (gyrf_stamp_grid_fit_s, the one ``gyrf`` uses):
+    a dict with rate_hz, jitter_rms_periods, jitter_max_s, late_stamps,
+    longest_step_s, gaps, missing_samples, largest_gap_samples,
+    largest_gap_index, stalls, stall_periods, longest_stall_s, host_bursts,
+    sequence_counter, samples. Stamps that go back, span no time or change
+    rate raise ValueError naming the stamp."""
+    a = np.ascontiguousarray(t, dtype=np.float64)
+    if a.ndim != 1:
+        raise ValueError("stamp_grid: t must be 1-D")
+    return capi.stamp_grid(a)
+
+
 def read(path, topic=None, field=None) -> BagRecording:
     """Reads a bag's IMU topic: an MCAP file, a ROS 1 .bag, a ROS 2 .db3 or a
     ROS 2 bag folder, with no ROS installation.

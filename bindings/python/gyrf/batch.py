@@ -210,8 +210,11 @@ def _read_text(path, o: Options):
     rate = o.rate
     if o.time_column is not None:
         t = data[:, index_of(o.time_column)]
-        k = np.arange(t.size, dtype=np.float64)
-        rate = 1.0 / np.polyfit(k, t, 1)[0]  # the least-squares sample period
+        try:
+            grid = _stamp_grid(t)  # the library's grid fit, as gyrf's
+        except ValueError as e:
+            raise UnitError(f"{path}: {o.time_column}: {e}") from None
+        return series, grid["rate_hz"], int(grid["gaps"])
     if rate is None:
         rate = next((preamble[k] for k in ("fs", "rate", "sample_rate") if k in preamble), None)
     if rate is None:
@@ -219,12 +222,18 @@ def _read_text(path, o: Options):
     return series, rate, 0
 
 
+def _stamp_grid(t):
+    """gyrf.stamp_grid (imported late: the package imports this module)."""
+    from . import stamp_grid
+    return stamp_grid(t)
+
+
 def _read_bag(path, o: Options):
     from . import read
     rec = read(path, topic=o.topic, field=o.field)
     # Stamps from the first one, in exact integer ns before the float seconds.
     t = (rec.t_ns - rec.t_ns[0]).astype(np.float64) * 1e-9
-    rate = 1.0 / np.polyfit(np.arange(len(rec), dtype=np.float64), t, 1)[0]  # the least-squares period
+    rate = _stamp_grid(t)["rate_hz"]  # the library's grid fit, as gyrf's
     series = [(rec.channels[i], np.ascontiguousarray(rec.gyro[:, i]), rec.units[i]) for i in range(3)]
     if rec.accel is not None:
         series += [(rec.channels[3 + i], np.ascontiguousarray(rec.accel[:, i]), "m/s^2") for i in range(3)]
