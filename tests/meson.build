@@ -36,6 +36,15 @@ if any_bag
     cpp_args: ['-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
     dependencies: [gyrf_core_dep, cmocka_dep])
   test('bags', bags_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
+  # The MCAP suite's own files, through the C API (needs nlohmann-json for
+  # the expectations, and the MCAP reader).
+  conformance_json = dependency('nlohmann_json', required: false)
+  if conformance_json.found() and have_mcap
+    mcap_conformance_test = executable('test-mcap-conformance', 'unit/test_mcap_conformance.cpp',
+      cpp_args: ['-DGYRF_CONFORMANCE_DIR="' + fixture_dir / 'mcap-conformance' / 'data' + '"'],
+      dependencies: [gyrf_dep, cmocka_dep, conformance_json])
+    test('mcap-conformance', mcap_conformance_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
+  endif
   bag_source_test = executable('test-bag-source', 'api/test_bag_source.c',
     c_args: ['-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
     dependencies: [gyrf_dep, cmocka_dep])

@@ -416,6 +416,12 @@ const std::vector<TopicInfo> &McapContainer::topics()
     bool unnamed = false;
     for (const auto &[id, n] : counts_)
         unnamed = unnamed || (n > 0 && channels_.find(id) == channels_.end());
+    // A summary may repeat the channels but not their schemas (a writer's
+    // repeatSchemas: false): a schema id that no summary record defines is
+    // in the data section, which the walk reads (schemas resolve by id
+    // wherever they stand; schema id 0 is "no schema").
+    for (const auto &[id, ch] : channels_)
+        unnamed = unnamed || (ch.schema_id != 0 && schemas_.find(ch.schema_id) == schemas_.end());
     if (unnamed) {
         counts_.clear();
         have_counts_ = false;
