@@ -175,22 +175,39 @@ for sig in (signal.SIGINT, signal.SIGTERM):
         stop = threading.Event()
         th = threading.Thread(target=feed_fifo, args=(fifo, 30, stop))
         th.start()
-        out = os.path.join(tmp, f"sig-{cmd}.csv")
+        out = os.path.join(tmp, f"sig{int(sig)}-{cmd}.csv")  # a fresh file: rows counted are this run's
         args = [GYRF, cmd, uri] + (["--out", out] if cmd == "record" else ["--method", "kf", "--ar", "0.5", "--q", "1", "--r", "1"])
         p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-        time.sleep(1.5)
+        # The signal once more than 20 rows are out (not after a fixed time:
+        # under ASan on a busy machine the start alone can take a second):
+        # record's file as it flushes, live's stdout as it is read here.
+        lines = []
+        reader = threading.Thread(target=lambda: lines.extend(p.stdout)) if cmd == "live" else None
+        if reader:
+            reader.start()
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 30 and p.poll() is None:
+            done = len(lines) - 1 if reader else \
+                (len(open(out).read().splitlines()) - 3 if os.path.exists(out) else 0)
+            if done > 20:
+                break
+            time.sleep(0.05)
+        waited = time.monotonic() - t0
         p.send_signal(sig)
         try:
-            so, se = p.communicate(timeout=20)
+            _, se = p.communicate(timeout=20)
         except subprocess.TimeoutExpired:
             p.kill()
-            so, se = p.communicate()
+            _, se = p.communicate()
+        if reader:
+            reader.join()
         stop.set()
         th.join()
-        rows = (len(open(out).read().splitlines()) - 3) if cmd == "record" else len(so.splitlines()) - 1
+        rows = (len(open(out).read().splitlines()) - 3) if cmd == "record" else len(lines) - 1
         summary = b"recorded" in se if cmd == "record" else True
         report(p.returncode == 0 and rows > 20 and summary and b"Interrupted" not in se,
-               f"{cmd} on IIO, {signal.Signals(sig).name} after 1.5 s: exit 0, {rows} rows", se.decode()[-300:])
+               f"{cmd} on IIO, {signal.Signals(sig).name} after {waited:.1f} s (more than 20 rows out): exit 0, {rows} rows",
+               se.decode()[-300:])
 
 # A device that sends nothing: --duration is wall-clock time, and a silence
 # longer than --no-data-timeout is an error with a message; no busy loop.
