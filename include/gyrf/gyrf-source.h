@@ -192,6 +192,14 @@ GYRF_API const char *gyrf_protocol_description(int index);
  * gyrf_source_last_error). Since 0.7. */
 GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality);
 
+/* The holes of that grid: up to capacity into out (indices count the
+ * stamps handed out, from 0), *count the number of holes (two-call idiom:
+ * out may be NULL). A bag whose type has header.seq (ROS 1) tells losses
+ * (the counter jumps) from stalls (it runs on): hole.lost. Errors as
+ * gyrf_source_stamp_quality (GYRF_E_INVALID_ARG: count NULL). Since 0.7. */
+GYRF_API gyrf_status gyrf_source_stamp_holes(const gyrf_source *s, gyrf_stamp_hole *out, size_t capacity,
+                                             size_t *count);
+
 #ifdef __cplusplus
 }
 #endif

@@ -255,3 +255,17 @@ extern "C" GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, 
         gyrf::api::to_quality(g, std::min(h->src->stamps_kept(), core::Source::kStampsKept), *quality);
     });
 }
+
+extern "C" GYRF_API gyrf_status gyrf_source_stamp_holes(const gyrf_source *s, gyrf_stamp_hole *out, size_t capacity,
+                                                        size_t *count)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        if (!count)
+            core::fail(core::ErrorKind::invalid_argument, "count must not be NULL");
+        const core::StampGrid &g = h->src->stamp_grid();
+        for (std::size_t i = 0; out && i < std::min(capacity, g.holes.size()); ++i)
+            out[i] = gyrf_stamp_hole{g.holes[i].row, g.holes[i].periods, g.holes[i].lost};
+        *count = g.holes.size();
+    });
+}

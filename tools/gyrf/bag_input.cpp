@@ -161,7 +161,32 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
                      static_cast<unsigned long long>(repeated));
     std::fprintf(stderr, "\n");
     if (back == 0) {
-        analyse_time(rec);
+        // The library's grid of the source's stamps: with header.seq where
+        // the type has one (losses told from stalls); where no grid fits (a
+        // rate change), the stamps' own fit names the message at fault.
+        gyrf_stamp_quality q{};
+        q.struct_size = sizeof q;
+        std::size_t count = 0;
+        std::vector<gyrf_stamp_hole> holes;
+        bool fitted = stamps.size() > 1 && gyrf_source_stamp_quality(raw, &q) == GYRF_OK &&
+                      gyrf_source_stamp_holes(raw, nullptr, 0, &count) == GYRF_OK;
+        if (fitted) {
+            holes.resize(count);
+            fitted = gyrf_source_stamp_holes(raw, holes.data(), holes.size(), &count) == GYRF_OK;
+        }
+        if (fitted) {
+            rec.time_rate_hz = q.rate_hz;
+            rec.time_jitter_s = q.jitter_max_s;
+            rec.stamp_quality = q;
+            for (const gyrf_stamp_hole &h : holes)
+                rec.gap_rows.emplace_back(static_cast<std::size_t>(h.index), h.periods);
+            rec.gaps = q.gaps;
+            rec.missing_samples = q.missing;
+            rec.largest_gap = q.largest_gap;
+            rec.largest_gap_line = q.gaps > 0 ? rec.axes[0].lines[q.largest_gap_index] : 0;
+        } else {
+            analyse_time(rec);
+        }
     } else if (stamps.size() > 1 && stamps.back() > stamps.front()) {
         // No grid fits stamps that go back: the rate from the span, no gap search.
         rec.time_rate_hz = static_cast<double>(stamps.size() - 1) * 1e9 / static_cast<double>(stamps.back() - stamps.front());

@@ -105,7 +105,7 @@ ImuReader::ImuReader(Container &bag, const std::string &topic, const std::string
     stamp_source_ = decoder_->has_stamp() ? decoder_->stamp_field() : "receive time";
 }
 
-std::size_t ImuReader::read(std::int64_t *t_ns, double *gyro, double *accel, std::size_t capacity)
+std::size_t ImuReader::read(std::int64_t *t_ns, double *gyro, double *accel, std::size_t capacity, std::uint64_t *seq)
 {
     std::size_t n = 0;
     RawMessage m;
@@ -133,6 +133,8 @@ std::size_t ImuReader::read(std::int64_t *t_ns, double *gyro, double *accel, std
         last_ns_ = t;
         ++counters_.messages;
         t_ns[n] = t;
+        if (seq)
+            seq[n] = v.seq;
         for (int a = 0; a < 3; ++a) {
             gyro[3 * n + static_cast<std::size_t>(a)] = v.gyro[a];
             if (accel)

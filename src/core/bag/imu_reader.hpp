@@ -42,7 +42,11 @@ public:
     // (accel may be null; zeros when the type has no accelerometer). 0 at
     // the end. Throws Error(bad_data) "FILE: TOPIC message N (chunk at offset
     // X): what" for a message that does not decode.
-    std::size_t read(std::int64_t *t_ns, double *gyro, double *accel, std::size_t capacity);
+    // seq (may be null): each message's header.seq where the type has one
+    // (has_seq()).
+    std::size_t read(std::int64_t *t_ns, double *gyro, double *accel, std::size_t capacity,
+                     std::uint64_t *seq = nullptr);
+    bool has_seq() const { return decoder_->has_seq(); }
 
     const TopicInfo &topic() const { return topic_; }
     bool has_accel() const { return decoder_->has_accel(); }

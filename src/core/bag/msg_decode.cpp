@@ -11,7 +11,7 @@ namespace gyrf::core::bag {
 namespace {
 
 using Path = std::vector<std::size_t>; // field indices from the root
-constexpr std::int8_t kSlotStampSec = 6, kSlotStampNsec = 7, kSlotRos1Time = 8;
+constexpr std::int8_t kSlotStampSec = 6, kSlotStampNsec = 7, kSlotRos1Time = 8, kSlotSeq = 9;
 
 int field_index(const MessageDef &def, const char *name)
 {
@@ -296,6 +296,8 @@ void run(const std::vector<std::vector<ImuDecoder::Op>> &programs, std::size_t i
                     need(c, 8);
                     sec = load<std::uint32_t>(c);
                     nsec = load<std::uint32_t>(c);
+                } else if (op.slot == kSlotSeq) {
+                    out.seq = static_cast<std::uint64_t>(integer(c, op.prim));
                 } else {
                     (op.slot == kSlotStampSec ? sec : nsec) = integer(c, op.prim);
                 }
@@ -431,6 +433,18 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
             }
             if (has_stamp_) {
                 stamp_path_ = path_text(schema, sp);
+                // The header's message counter (ROS 1's std_msgs/Header
+                // has uint32 seq; ROS 2's has none): it tells samples lost
+                // in transport from stalls of the sensor.
+                const int q = field_index(*hdr, "seq");
+                if (q >= 0) {
+                    const FieldDef &f = hdr->fields[static_cast<std::size_t>(q)];
+                    if (f.array == ArrayKind::scalar && prim_is_number(f.prim) && f.prim != Prim::float32 &&
+                        f.prim != Prim::float64) {
+                        slots[child(child(p, static_cast<std::size_t>(h)), static_cast<std::size_t>(q))] = kSlotSeq;
+                        has_seq_ = true;
+                    }
+                }
                 break;
             }
         }
@@ -500,6 +514,7 @@ void ImuDecoder::decode(const std::uint8_t *data, std::size_t size, ImuValues &o
     }
     std::int64_t sec = 0, nsec = 0;
     out.accel[0] = out.accel[1] = out.accel[2] = 0.0;
+    out.seq = 0;
     run(programs_, 0, c, out, sec, nsec, 0);
     std::int64_t ns;
     if (__builtin_mul_overflow(sec, std::int64_t{1000000000}, &ns) || __builtin_add_overflow(ns, nsec, &ns))

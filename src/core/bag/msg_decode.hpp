@@ -37,6 +37,7 @@ struct ImuValues {
     double gyro[3];
     double accel[3];
     std::int64_t stamp_ns; // header stamp (sec * 1e9 + nsec); meaningful when the decoder has_stamp()
+    std::uint64_t seq;     // header.seq (ROS 1's std_msgs/Header); meaningful when the decoder has_seq()
 };
 
 class ImuDecoder {
@@ -53,6 +54,7 @@ public:
 
     bool has_accel() const { return has_accel_; }
     bool has_stamp() const { return has_stamp_; }
+    bool has_seq() const { return has_seq_; }
     const std::string &gyro_field() const { return gyro_path_; }   // "angular_velocity", "imu.angular_velocity"
     const std::string &accel_field() const { return accel_path_; } // "" without one
     const std::string &stamp_field() const { return stamp_path_; } // "header.stamp" or ""
@@ -63,7 +65,7 @@ public:
         ArrayKind array;
         std::uint32_t count; // fixed length, or dynamic bound (0: none)
         std::int32_t sub;    // message elements: index of their program; -1 otherwise
-        std::int8_t slot;    // -1: skipped; 0..2 gyro, 3..5 accel, 6 stamp sec, 7 stamp nsec, 8 ROS 1 time
+        std::int8_t slot;    // -1: skipped; 0..2 gyro, 3..5 accel, 6 stamp sec, 7 stamp nsec, 8 ROS 1 time, 9 seq
     };
 
 private:
@@ -71,7 +73,7 @@ private:
 
     std::vector<std::vector<Op>> programs_; // [0]: the root's, cut after its last read field
     WireFormat format_;
-    bool has_accel_ = false, has_stamp_ = false;
+    bool has_accel_ = false, has_stamp_ = false, has_seq_ = false;
     std::string gyro_path_, accel_path_, stamp_path_;
 };
 

@@ -92,10 +92,16 @@ void Source::open_bag(const SourceUri &u)
 #endif
 }
 
-void Source::keep_stamps(const std::int64_t *t_ns, std::size_t n)
+void Source::keep_stamps(const std::int64_t *t_ns, std::size_t n, const std::uint64_t *seq)
 {
     const std::size_t room = kStampsKept - std::min(kStampsKept, kept_stamps_.size());
     kept_stamps_.insert(kept_stamps_.end(), t_ns, t_ns + std::min(n, room));
+#if GYRF_HAVE_BAGS
+    if (seq && imu_ && imu_->has_seq())
+        kept_seq_.insert(kept_seq_.end(), seq, seq + std::min(n, room));
+#else
+    (void)seq;
+#endif
 }
 
 const StampGrid &Source::stamp_grid() const
@@ -104,7 +110,8 @@ const StampGrid &Source::stamp_grid() const
         fail(ErrorKind::not_enough_data, "fewer than two time stamps read so far");
     if (grid_stamps_ != kept_stamps_.size()) {
         std::size_t row = 0;
-        grid_ = fit_stamp_grid_ns(kept_stamps_.data(), nullptr, kept_stamps_.size(), &row);
+        const bool counted = kept_seq_.size() == kept_stamps_.size();
+        grid_ = fit_stamp_grid_ns(kept_stamps_.data(), counted ? kept_seq_.data() : nullptr, kept_stamps_.size(), &row);
         grid_stamps_ = kept_stamps_.size();
     }
     return grid_;
@@ -190,7 +197,8 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
             bag_t_.resize(1);
             bag_gyro_.resize(3);
             bag_accel_.resize(3);
-            if (imu_->read(bag_t_.data(), bag_gyro_.data(), bag_accel_.data(), 1) == 0) {
+            bag_seq_.resize(1);
+            if (imu_->read(bag_t_.data(), bag_gyro_.data(), bag_accel_.data(), 1, bag_seq_.data()) == 0) {
                 ended_ = true;
                 return 0;
             }
@@ -210,13 +218,14 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
             values[a] = a < 3 ? bag_gyro_[a] : bag_accel_[a - 3];
         bag_t_.clear();
         count_gaps(t_ns, 1);
-        keep_stamps(t_ns, 1);
+        keep_stamps(t_ns, 1, bag_seq_.data());
         return 1;
     }
     const std::size_t block = realtime_ ? 1 : capacity;
     bag_gyro_.resize(3 * block);
     bag_accel_.resize(3 * block);
-    const std::size_t n = imu_->read(t_ns, bag_gyro_.data(), bag_accel_.data(), block);
+    bag_seq_.resize(block);
+    const std::size_t n = imu_->read(t_ns, bag_gyro_.data(), bag_accel_.data(), block, bag_seq_.data());
     if (n == 0) {
         ended_ = true;
         return 0;
@@ -229,7 +238,7 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
     if (realtime_)
         opened_ = std::chrono::steady_clock::now(); // the clock starts at the first sample
     count_gaps(t_ns, n);
-    keep_stamps(t_ns, n);
+    keep_stamps(t_ns, n, bag_seq_.data());
     return n;
 #else
     (void)t_ns, (void)values, (void)capacity, (void)timeout_ms;

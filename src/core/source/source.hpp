@@ -75,7 +75,7 @@ private:
     void open_bag(const SourceUri &u);
     std::size_t read_bag(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms);
     void count_gaps(const std::int64_t *t_ns, std::size_t n);
-    void keep_stamps(const std::int64_t *t_ns, std::size_t n);
+    void keep_stamps(const std::int64_t *t_ns, std::size_t n, const std::uint64_t *seq = nullptr);
 
 #if GYRF_HAVE_BAGS
     std::unique_ptr<bag::Container> bag_;
@@ -88,6 +88,8 @@ private:
     std::uint64_t gaps_ = 0, lost_ = 0, handed_ = 0;
     std::vector<std::string> channel_names_;
     std::vector<std::int64_t> kept_stamps_; // handed out, up to kStampsKept
+    std::vector<std::uint64_t> kept_seq_;   // their header.seq, for a bag type that has one
+    std::vector<std::uint64_t> bag_seq_;
     mutable StampGrid grid_;
     mutable std::size_t grid_stamps_ = 0; // stamps grid_ was fitted to
     std::size_t gyro_axes_ = 3;
