@@ -36,7 +36,11 @@ nlohmann::json stamp_summary(const Recording &r)
     j["missing_samples"] = r.missing_samples;
     j["largest_gap_samples"] = r.largest_gap;
     j["jitter_s"] = r.time_jitter_s;
-    j["stamps"] = stamp_json(r);
+    // The grid's figures beside them, under the names every command's
+    // "stamps" uses (rate_hz, gaps, missing_samples agree by construction).
+    const nlohmann::json q = stamp_json(r);
+    if (q.is_object())
+        j.update(q);
     return j;
 }
 
@@ -52,6 +56,18 @@ void print_stamps(const nlohmann::json &s)
         std::printf("; stamps back %llu, repeated %llu", s["out_of_order"].get<unsigned long long>(),
                     s["duplicates"].get<unsigned long long>());
     std::printf("\n");
+    if (s.contains("jitter_rms_periods")) {
+        const nlohmann::json &q = s;
+        std::printf("    stamps: jitter %.3g periods rms, %llu late, longest step %.3g s", q["jitter_rms_periods"].get<double>(),
+                    q["late_stamps"].get<unsigned long long>(), q["longest_step_s"].get<double>());
+        if (q["sequence_counter"].get<bool>())
+            std::printf("; header.seq: %llu stalls (%llu periods, longest %.3g s), the gaps its jumps",
+                        q["stalls"].get<unsigned long long>(), q["stall_periods"].get<unsigned long long>(),
+                        q["longest_stall_s"].get<double>());
+        if (q["host_bursts"].get<bool>())
+            std::printf("; host stamps of buffered bursts");
+        std::printf("\n");
+    }
 }
 
 int run_info(const InfoOptions &o)
