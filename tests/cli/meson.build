@@ -40,6 +40,9 @@ test('cli-faults', python3,
   args: [files('test-faults.py'), gyrf_exe],
   protocol: 'tap', suite: 'cli', timeout: 600)
 if any_bag
+  test('cli-rosbag2-suite', python3,
+    args: [files('test-rosbag2-suite.py'), gyrf_exe, meson.project_source_root()],
+    protocol: 'tap', suite: 'cli', timeout: 300)
   test('cli-stamps', python3,
     args: [files('test-stamps.py'), gyrf_exe, meson.project_source_root()],
     protocol: 'tap', suite: 'cli', timeout: 300)
