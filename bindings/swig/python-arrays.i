@@ -237,7 +237,8 @@ static PyArrayObject *gyrf_py_new_vector(size_t n, int typenum)
 
 /* gyrf.capi.read_source(uri): every sample of a "bag:" source (or any source
  * that ends) as (t_ns int64[n], values float64[n, axes], channel names,
- * channel units, (gaps, lost, stamps back, stamps repeated)). Reads in blocks
+ * channel units, (gaps, lost, stamps back, stamps repeated, the stamp grid's
+ * rate in Hz, its stalls)). Reads in blocks
  * through gyrf_source_read_ns with the GIL released; an error raises with the
  * source's message. (It releases the GIL itself: SWIG must not.) */
 %nothread read_source;
@@ -291,6 +292,15 @@ static PyObject *read_source(const char *uri)
         uint64_t gaps = 0, lost = 0, back = 0, dup = 0;
         gyrf_source_stats(s, &gaps, &lost, NULL, NULL);
         gyrf_source_stamp_stats(s, &back, &dup);
+        /* The library's grid of the stamps (header.seq where the type has
+         * one): its rate and stalls; NaN and 0 where no grid fits. */
+        gyrf_stamp_quality q;
+        memset(&q, 0, sizeof q);
+        q.struct_size = sizeof q;
+        if (gyrf_source_stamp_quality(s, &q) != GYRF_OK) {
+            q.rate_hz = Py_NAN;
+            q.stalls = 0;
+        }
         if (ta && va && names && units) {
             memcpy(PyArray_DATA((PyArrayObject *)ta), t, n * sizeof *t);
             memcpy(PyArray_DATA((PyArrayObject *)va), v, n * axes * sizeof *v);
@@ -300,8 +310,9 @@ static PyObject *read_source(const char *uri)
                 PyList_SET_ITEM(names, (Py_ssize_t)c, PyUnicode_FromString(name));
                 PyList_SET_ITEM(units, (Py_ssize_t)c, PyUnicode_FromString(unit));
             }
-            result = Py_BuildValue("(NNNN(KKKK))", ta, va, names, units, (unsigned long long)gaps,
-                                   (unsigned long long)lost, (unsigned long long)back, (unsigned long long)dup);
+            result = Py_BuildValue("(NNNN(KKKKdK))", ta, va, names, units, (unsigned long long)gaps,
+                                   (unsigned long long)lost, (unsigned long long)back, (unsigned long long)dup,
+                                   q.rate_hz, (unsigned long long)q.stalls);
         } else {
             Py_XDECREF(ta);
             Py_XDECREF(va);

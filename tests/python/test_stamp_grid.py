@@ -55,4 +55,18 @@ with tempfile.TemporaryDirectory(prefix="gyrf-stamps.") as tmp:
         report(same and py["missing_samples"] == truth,
                f"{name}: Python {py['rate_hz']:.6f} Hz, {py['gaps']} gaps, {py['missing_samples']} missing "
                f"(truth {truth}); gyrf info the same", r.stderr[-400:] + r.stdout[-400:])
+# Bags: gyrf.read's rate and gaps (the bag source's grid, header.seq used)
+# are gyrf info's, on the two driver-pattern bags.
+DRIVERS = os.path.join(HERE, "..", "fixtures", "bags", "drivers")
+truth = json.load(open(os.path.join(DRIVERS, "truth.json")))
+for name, want in truth.items():
+    path = os.path.join(DRIVERS, name)
+    rec = gyrf.read(path)
+    r = subprocess.run([sys.argv[1], "info", path, "--json"], capture_output=True, text=True)
+    j = json.loads(r.stdout) if r.returncode == 0 else {}
+    s = next((t.get("stamps") for t in j.get("topics", []) if t.get("name") == want["topic"]), None) or {}
+    report(s.get("rate_hz") == rec.rate and s.get("gaps") == rec.gaps and s.get("missing_samples") == rec.lost
+           and s.get("stalls") == rec.stalls and rec.lost == want["missing_samples"] and rec.stalls == want["stalls"],
+           f"{name}: gyrf.read {rec.rate:.6f} Hz, {rec.gaps} gaps, {rec.lost} lost, {rec.stalls} stalls; gyrf info the same",
+           r.stderr[-300:])
 finish()

@@ -391,8 +391,11 @@ class BagRecording:
     stamps, about 0.2 us resolution), ``t_ns`` (int64 [n], the same stamps exact
     in ns), ``gyro`` (float64 [n, 3], rad/s), ``accel`` (float64 [n, 3], m/s^2;
     None when the message type has no accelerometer), ``channels`` and
-    ``units`` (names and units of the library's channels), ``gaps`` and
-    ``lost`` (holes in the stamps, found as for IIO), ``stamps_back`` and
+    ``units`` (names and units of the library's channels), ``rate`` (Hz, the
+    library's sample grid of the stamps, as ``gyrf`` reads it; NaN where no
+    grid fits), ``gaps`` and ``lost`` (holes of that grid with samples lost,
+    and how many: a ROS 1 header.seq tells them from ``stalls``, holes where
+    the sensor paused), ``stamps_back`` and
     ``stamps_repeated`` (stamps before, or equal to, the previous one: kept in
     file order, counted).
     """
@@ -404,7 +407,7 @@ class BagRecording:
         self.accel = values[:, 3:6] if values.shape[1] >= 6 else None
         self.channels = channels
         self.units = units
-        self.gaps, self.lost, self.stamps_back, self.stamps_repeated = counters
+        self.gaps, self.lost, self.stamps_back, self.stamps_repeated, self.rate, self.stalls = counters
 
     def __iter__(self):
         return iter((self.t, self.gyro, self.accel))

@@ -233,7 +233,9 @@ def _read_bag(path, o: Options):
     rec = read(path, topic=o.topic, field=o.field)
     # Stamps from the first one, in exact integer ns before the float seconds.
     t = (rec.t_ns - rec.t_ns[0]).astype(np.float64) * 1e-9
-    rate = _stamp_grid(t)["rate_hz"]  # the library's grid fit, as gyrf's
+    rate = rec.rate  # the library's grid of the bag's stamps (with header.seq), as gyrf's
+    if not np.isfinite(rate):
+        rate = _stamp_grid(t)["rate_hz"]  # (no grid of the source: the stamps' own fit says why)
     series = [(rec.channels[i], np.ascontiguousarray(rec.gyro[:, i]), rec.units[i]) for i in range(3)]
     if rec.accel is not None:
         series += [(rec.channels[3 + i], np.ascontiguousarray(rec.accel[:, i]), "m/s^2") for i in range(3)]
