@@ -51,6 +51,30 @@ for name, want in truth.items():
                f"{name}: the longest stall {s.get('longest_stall_s')} s (truth {want['longest_stall_s']}), "
                f"{s.get('stall_periods')} stall periods (truth {want['stall_periods']})")
 
+# Real driver bags (imu_tools' sample bags; stamps.json: the figures ROS's
+# own reader gives): exit 0 in info and allan, the warning line, the rate
+# within 0.3 % of 1 / median step where the sensor holds one rate (the
+# Razor's serial loop wanders 66-72 Hz: its rate within 0.3 % of count / span),
+# nothing lost where header.seq is contiguous, the longest step as ROS reads it.
+REAL = os.path.join(ROOT, "tests", "fixtures", "bags", "imu_tools")
+for name, want in json.load(open(os.path.join(REAL, "stamps.json"))).items():
+    path = os.path.join(REAL, name)
+    info = gyrf("info", path, "--json")
+    j = json.loads(info.stdout) if info.returncode == 0 else {}
+    s = next((t.get("stamps") for t in j.get("topics", []) if t.get("name") == want["topic"]), None) or {}
+    rate = s.get("rate_hz", 0.0)
+    wandering = want["steps_over_2_median"] == 0 and name.startswith("sparkfun")
+    ref = (want["messages"] - 1) / want["span_s"] if wandering else 1.0 / want["median_step_s"]
+    a = gyrf("allan", path, "--json")
+    warned = "gyrf: warning:" in a.stderr and "stamps at" in a.stderr
+    report(info.returncode == 0 and a.returncode == 0 and warned and abs(rate / ref - 1) < 3e-3
+           and s.get("missing_samples") == 0 and s.get("sequence_counter") is True
+           and abs(s.get("longest_step_s", 0) - want["longest_step_s"]) < 1e-9,
+           f"{name} (real driver): {rate:.4f} Hz ({'count / span' if wandering else '1 / median step'} "
+           f"{ref:.4f}), {s.get('missing_samples')} missing, {s.get('stalls')} stalls, jitter "
+           f"{s.get('jitter_rms_periods', 0):.3g} periods rms; info and allan exit 0 with the warning",
+           info.stderr[-300:] + a.stderr[-300:])
+
 # The schema only in the data section (the summary repeats the channel).
 noschemas = os.path.join(ROOT, "tests", "fixtures", "bags", "imu_noschemas.mcap")
 info = gyrf("info", noschemas, "--json")

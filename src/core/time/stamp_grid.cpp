@@ -249,6 +249,21 @@ std::vector<double> rounded_indices(const std::vector<double> &t, double &T, con
         // counter's lost samples in between), so indices strictly increase.
         for (std::size_t k = n - 1; k-- > 0;)
             idx[k] = std::min(idx[k], idx[k + 1] - 1.0 - static_cast<double>(forced[k + 1]));
+        // A hole needs a step to hold it: h missing periods need a step of
+        // at least h + 0.3 periods (the stamp before may be up to 0.7 late).
+        // A hole where the step is shorter is the grid slipping against a
+        // rate that wanders (a host-stamped serial IMU's loop), not a sample
+        // missing: the indices after it move back (the counter's losses stay).
+        double back = 0.0;
+        for (std::size_t k = 1; k < n; ++k) {
+            idx[k] -= back;
+            const double hole = idx[k] - idx[k - 1] - 1.0;
+            const double room = std::max(static_cast<double>(forced[k]), std::floor((t[k] - t[k - 1]) / T - 0.3));
+            if (hole > room) {
+                back += hole - room;
+                idx[k] -= hole - room;
+            }
+        }
         const double first = idx[0];
         for (double &g : idx)
             g -= first;
