@@ -34,6 +34,13 @@ def classes():
     for at in range(500, n, 500):
         idx[at:] += 1 + (at // 500) % 7
     yield "lost samples", 0.02 * idx + 0.002 * rng.uniform(-1, 1, n), int(idx[-1] - k[-1])
+    idx = k.copy()
+    for at in range(300, n, 300):
+        idx[at:] += 1 + (at // 300) % 40  # stalls without a counter: gaps
+    yield "stalls, no counter", 0.02 * idx + 0.002 * rng.uniform(-1, 1, n), int(idx[-1] - k[-1])
+    idx = k + (k // 186)  # the USB pattern: a single sample lost every 186
+    usb = 0.004 * idx + 0.0002 * rng.uniform(size=n) + np.where(rng.uniform(size=n) < 0.02, 0.0024 * rng.uniform(size=n), 0)
+    yield "USB 250 Hz pattern", usb, int(idx[-1] - k[-1])
     bursts = np.concatenate([0.01 * (b + 9) + 0.005 * rng.uniform() + 2e-4 * np.arange(10) for b in range(0, n, 10)])
     yield "host bursts", bursts, 0
 
