@@ -43,9 +43,9 @@
  * names each). Bag stamps: each message's header stamp (ns since the epoch,
  * exact through gyrf_source_read_ns), the bag's receive time when the type
  * has no header or its first stamp is zero; stamps that go back or repeat are
- * handed out as they are and counted (gyrf_source_stamp_stats); gaps (a step
- * over 1.5 periods, the rate from the topic's count and span) counted as for
- * IIO. Time stamps: IIO's timestamp channel (s), else sample count /
+ * handed out as they are and counted (gyrf_source_stamp_stats); gaps and
+ * lost samples from the sample grid of the stamps handed out
+ * (gyrf_source_stamp_quality: header.seq tells losses from stalls). Time stamps: IIO's timestamp channel (s), else sample count /
  * rate; serial: seconds since open on the host's monotonic clock, one stamp per
  * sample, on a line of slope one period (rate=, else the rate measured from
  * the arrivals so far) through the earliest arrival seen, so that a read that
@@ -100,8 +100,9 @@ GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double
 GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, double *values, size_t capacity, size_t *count,
                                       int timeout_ms);
 
-/* Counters so far: gaps and lost samples (IIO timestamps), frames with a bad
- * checksum and malformed lines (serial). Any output may be NULL. Since 0.2. */
+/* Counters so far: gaps and lost samples (IIO timestamps; a bag: its stamp
+ * grid's gaps and missing samples, refitted when samples came since the last
+ * call), frames with a bad checksum and malformed lines (serial). Any output may be NULL. Since 0.2. */
 GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t *gaps, uint64_t *lost,
                                        uint64_t *checksum_errors, uint64_t *malformed);
 
