@@ -75,6 +75,18 @@ for name, want in json.load(open(os.path.join(REAL, "stamps.json"))).items():
            f"{s.get('jitter_rms_periods', 0):.3g} periods rms; info and allan exit 0 with the warning",
            info.stderr[-300:] + a.stderr[-300:])
 
+# A vendor type's own counter (ROS 2 headers have no seq): acme CountedImu's
+# packet_counter runs on over a 5-period stall and jumps by 8 where 7 samples
+# were lost (tests/fixtures/bags/counted.mcap, @mcap/core).
+counted = os.path.join(ROOT, "tests", "fixtures", "bags", "counted.mcap")
+info = gyrf("info", counted, "--json")
+j = json.loads(info.stdout) if info.returncode == 0 else {}
+s = next((t.get("stamps") for t in j.get("topics", [])), None) or {}
+report(info.returncode == 0 and s.get("sequence_counter") is True and s.get("gaps") == 1 and s.get("missing_samples") == 7
+       and s.get("stalls") == 1 and s.get("stall_periods") == 5 and abs(s.get("rate_hz", 0) - 200) < 1e-3,
+       f"vendor packet_counter: {s.get('gaps')} gap of {s.get('missing_samples')} lost (truth 7), {s.get('stalls')} stall "
+       f"of {s.get('stall_periods')} periods (truth 5), {s.get('rate_hz', 0):.4f} Hz", info.stderr[-300:] + json.dumps(s))
+
 # The schema only in the data section (the summary repeats the channel).
 noschemas = os.path.join(ROOT, "tests", "fixtures", "bags", "imu_noschemas.mcap")
 info = gyrf("info", noschemas, "--json")

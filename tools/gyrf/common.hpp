@@ -185,7 +185,7 @@ inline void report_gaps(const Recording &rec, bool uniform)
               << (q.bursts ? " (host stamps of buffered bursts)" : "");
     if (q.stalls > 0)
         std::cerr << "; " << q.stalls << " stall" << (q.stalls == 1 ? "" : "s") << " (" << q.stall_periods
-                  << " periods, longest " << q.longest_stall_s << " s; header.seq shows nothing lost)";
+                  << " periods, longest " << q.longest_stall_s << " s; the sequence counter shows nothing lost)";
     std::cerr << "\n";
     if (rec.gaps == 0)
         return;

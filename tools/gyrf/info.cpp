@@ -61,7 +61,7 @@ void print_stamps(const nlohmann::json &s)
         std::printf("    stamps: jitter %.3g periods rms, %llu late, longest step %.3g s", q["jitter_rms_periods"].get<double>(),
                     q["late_stamps"].get<unsigned long long>(), q["longest_step_s"].get<double>());
         if (q["sequence_counter"].get<bool>())
-            std::printf("; header.seq: %llu stalls (%llu periods, longest %.3g s), the gaps its jumps",
+            std::printf("; sequence counter: %llu stalls (%llu periods, longest %.3g s), the gaps its jumps",
                         q["stalls"].get<unsigned long long>(), q["stall_periods"].get<unsigned long long>(),
                         q["longest_stall_s"].get<double>());
         if (q["host_bursts"].get<bool>())

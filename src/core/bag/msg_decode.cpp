@@ -453,6 +453,27 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
     }
 
     programs_.emplace_back();
+    // No header.seq: a vendor type's own message counter, an integer field
+    // of the reading's message or an ancestor, by the names drivers give it.
+    if (!has_seq_)
+        for (Path p = parent;; p.pop_back()) {
+            const MessageDef &def = def_at(schema, p);
+            for (const char *name : {"seq", "sequence", "sequence_number", "seq_num", "packet_counter",
+                                     "packet_count", "frame_counter", "sample_counter"}) {
+                const int q = field_index(def, name);
+                if (q < 0)
+                    continue;
+                const FieldDef &f = def.fields[static_cast<std::size_t>(q)];
+                if (f.array == ArrayKind::scalar && prim_is_number(f.prim) && f.prim != Prim::float32 &&
+                    f.prim != Prim::float64) {
+                    slots[child(p, static_cast<std::size_t>(q))] = kSlotSeq;
+                    has_seq_ = true;
+                    break;
+                }
+            }
+            if (has_seq_ || p.empty())
+                break;
+        }
     Compiler comp{schema, slots, programs_, {}};
     std::vector<Op> root_ops;
     comp.inline_fields(root, Path{}, root_ops, 0);
