@@ -310,8 +310,11 @@ static void test_serial_bursts_stamped_per_sample(void **state)
         printf("# %s: 200 samples, 200 distinct stamps, slope %.5f s per sample, sender's %.5f\n", queries[q], slope,
                sender);
         assert_true(fabs(slope / sender - 1.0) < 0.1);
-        /* The same stamps through the source's stamp grid: its rate is the
-         * sender's, no samples missing (nothing was lost on the pty). */
+        /* The same stamps through the source's stamp grid. Without rate=:
+         * the sender's rate (within 10 %, as the slope). With rate=100 the
+         * stamps are a 10 ms grid whose holes are the sender's pauses (its
+         * sleeps overshoot on a busy machine: the sender falls to ~90 Hz):
+         * the grid's rate is the configured one. */
         gyrf_stamp_quality sq;
         memset(&sq, 0, sizeof sq);
         sq.struct_size = sizeof sq;
@@ -319,7 +322,10 @@ static void test_serial_bursts_stamped_per_sample(void **state)
         printf("# %s: stamp grid %.3f Hz, %llu samples, %llu missing\n", queries[q], sq.rate_hz,
                (unsigned long long)sq.samples, (unsigned long long)sq.missing);
         assert_int_equal(sq.samples, 200);
-        assert_true(fabs(sq.rate_hz * sender - 1.0) < 0.1);
+        if (q == 0)
+            assert_true(fabs(sq.rate_hz * sender - 1.0) < 0.1);
+        else
+            assert_true(fabs(sq.rate_hz / 100.0 - 1.0) < 0.02); /* the first read spread: up to ~0.7 % */
         if (q == 1) {
             /* rate=100 given: inside a burst (one write, one read) the
              * samples are a period apart, 10 ms to rounding; the median of
