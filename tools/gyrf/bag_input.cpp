@@ -1,4 +1,5 @@
 #include "bag_input.hpp"
+#include "time_grid.hpp"
 
 #include <gyrf/gyrf.h>
 
@@ -164,26 +165,21 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
         // The library's grid of the source's stamps: with header.seq where
         // the type has one (losses told from stalls); where no grid fits (a
         // rate change), the stamps' own fit names the message at fault.
-        gyrf_stamp_quality q{};
-        q.struct_size = sizeof q;
+        TimeGrid grid;
+        grid.quality.struct_size = sizeof grid.quality;
         std::size_t count = 0;
         std::vector<gyrf_stamp_hole> holes;
-        bool fitted = stamps.size() > 1 && gyrf_source_stamp_quality(raw, &q) == GYRF_OK &&
+        bool fitted = stamps.size() > 1 && gyrf_source_stamp_quality(raw, &grid.quality) == GYRF_OK &&
                       gyrf_source_stamp_holes(raw, nullptr, 0, &count) == GYRF_OK;
         if (fitted) {
             holes.resize(count);
             fitted = gyrf_source_stamp_holes(raw, holes.data(), holes.size(), &count) == GYRF_OK;
         }
         if (fitted) {
-            rec.time_rate_hz = q.rate_hz;
-            rec.time_jitter_s = q.jitter_max_s;
-            rec.stamp_quality = q;
+            grid.period_s = 1.0 / grid.quality.rate_hz;
             for (const gyrf_stamp_hole &h : holes)
-                rec.gap_rows.emplace_back(static_cast<std::size_t>(h.index), h.periods);
-            rec.gaps = q.gaps;
-            rec.missing_samples = q.missing;
-            rec.largest_gap = q.largest_gap;
-            rec.largest_gap_line = q.gaps > 0 ? rec.axes[0].lines[q.largest_gap_index] : 0;
+                grid.holes.emplace_back(static_cast<std::size_t>(h.index), h.periods);
+            apply_time_grid(rec, grid);
         } else {
             analyse_time(rec);
         }

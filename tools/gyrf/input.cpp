@@ -833,6 +833,18 @@ std::vector<std::string> split_list(const std::string &spec)
 // reading with the line at fault.
 } // namespace
 
+void apply_time_grid(Recording &r, const TimeGrid &grid)
+{
+    r.time_rate_hz = 1.0 / grid.period_s;
+    r.time_jitter_s = grid.quality.jitter_max_s;
+    r.stamp_quality = grid.quality;
+    r.gap_rows = grid.holes;
+    r.gaps = grid.quality.gaps;
+    r.missing_samples = grid.quality.missing;
+    r.largest_gap = grid.quality.largest_gap;
+    r.largest_gap_line = grid.quality.gaps > 0 ? r.axes[0].lines[grid.quality.largest_gap_index] : 0;
+}
+
 void analyse_time(Recording &r)
 {
     if (r.time_s.size() < 2)
@@ -844,14 +856,7 @@ void analyse_time(Recording &r)
         throw InputError(r.file + ":" + (r.row_name == "line" ? "" : " " + r.row_name + " ") +
                          std::to_string(r.axes[0].lines[e.row]) + ": " + r.time_column + ": " + e.what());
     }
-    r.time_rate_hz = 1.0 / grid.period_s;
-    r.time_jitter_s = grid.quality.jitter_max_s;
-    r.stamp_quality = grid.quality;
-    r.gap_rows = grid.holes;
-    r.gaps = grid.quality.gaps;
-    r.missing_samples = grid.quality.missing;
-    r.largest_gap = grid.quality.largest_gap;
-    r.largest_gap_line = grid.quality.gaps > 0 ? r.axes[0].lines[grid.quality.largest_gap_index] : 0;
+    apply_time_grid(r, grid);
 }
 
 

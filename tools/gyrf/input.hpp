@@ -124,6 +124,10 @@ Recording read_input(const InputOptions &in, double scale);
 // The rate and gaps of r.time_s from the sample grid fitted to it (time_grid.hpp);
 // a series no one-rate grid explains is an InputError naming the row.
 void analyse_time(Recording &r);
+// The grid's rate, gaps, holes and quality into r (one mapping for text
+// columns and bags).
+struct TimeGrid;
+void apply_time_grid(Recording &r, const TimeGrid &grid);
 
 // One axis only (column: "" for the first numeric column, digits for a 0-based index, else a
 // header name. scale multiplies every value.

@@ -117,35 +117,36 @@ const StampGrid &Source::stamp_grid() const
     return grid_;
 }
 
+// A bag's stamp grid for its gap counters; null for devices, before two
+// stamps, with stamps that go back, or where no grid fits (a rate change):
+// then the step counts (count_gaps) stand.
+const StampGrid *Source::bag_grid() const
+{
+#if GYRF_HAVE_BAGS
+    if (imu_ && kept_stamps_.size() >= 2 && out_of_order() == 0) {
+        try {
+            return &stamp_grid();
+        } catch (const Error &) {
+        }
+    }
+#endif
+    return nullptr;
+}
+
 std::uint64_t Source::gaps() const
 {
     if (iio_)
         return iio_->gaps();
-#if GYRF_HAVE_BAGS
-    if (imu_ && kept_stamps_.size() >= 2 && out_of_order() == 0) {
-        try {
-            return stamp_grid().gaps;
-        } catch (const Error &) {
-            // no grid (a rate change): the step counts below
-        }
-    }
-#endif
-    return gaps_;
+    const StampGrid *g = bag_grid();
+    return g ? g->gaps : gaps_;
 }
 
 std::uint64_t Source::lost_samples() const
 {
     if (iio_)
         return iio_->lost_samples();
-#if GYRF_HAVE_BAGS
-    if (imu_ && kept_stamps_.size() >= 2 && out_of_order() == 0) {
-        try {
-            return stamp_grid().missing;
-        } catch (const Error &) {
-        }
-    }
-#endif
-    return lost_;
+    const StampGrid *g = bag_grid();
+    return g ? g->missing : lost_;
 }
 
 std::uint64_t Source::out_of_order() const

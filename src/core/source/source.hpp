@@ -76,6 +76,7 @@ private:
     std::size_t read_bag(std::int64_t *t_ns, double *values, std::size_t capacity, int timeout_ms);
     void count_gaps(const std::int64_t *t_ns, std::size_t n);
     void keep_stamps(const std::int64_t *t_ns, std::size_t n, const std::uint64_t *seq = nullptr);
+    const StampGrid *bag_grid() const;
 
 #if GYRF_HAVE_BAGS
     std::unique_ptr<bag::Container> bag_;
