@@ -172,6 +172,16 @@ typedef struct gyrf_bag_topic {
 GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
                                      const char **format);
 
+/* What a bag source found its bag's index or summary contradicting, one
+ * line each ('\n'-separated, no final newline), "" when nothing: a chunk the
+ * index said lacked the topic but whose own index lists its messages (read
+ * after all), and, once the topic has been read to its end, a count of
+ * messages read that differs from the one the bag states ("FILE: the bag's
+ * summary says 200 messages on /imu, 100 were read"). Devices: "". *text
+ * stays valid until the next call on s or gyrf_source_close. Errors:
+ * GYRF_E_INVALID_ARG (s or text NULL). Since 0.8. */
+GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const char **text);
+
 /* Close: an IIO device's buffer settings are restored. NULL is a no-op. Since 0.2. */
 GYRF_API void gyrf_source_close(gyrf_source *s);
 

@@ -33,6 +33,7 @@ struct gyrf_source : gyrf::api::HandleBase {
     gyrf_source() : HandleBase(kTagSource) {}
     std::unique_ptr<core::Source> src;
     std::vector<std::int64_t> stamps; // gyrf_source_read's ns stamps before conversion
+    std::string notes;                // gyrf_source_notes' text
 };
 
 extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri)
@@ -137,6 +138,17 @@ extern "C" GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, ui
             *out_of_order = h->src->out_of_order();
         if (duplicates)
             *duplicates = h->src->duplicates();
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const char **text)
+{
+    gyrf_source *h = const_cast<gyrf_source *>(s);
+    return guard<kTagSource>(h, [&] {
+        if (text == nullptr)
+            gyrf::core::fail(gyrf::core::ErrorKind::invalid_argument, "text must not be NULL");
+        h->notes = h->src->notes();
+        *text = h->notes.c_str();
     });
 }
 

@@ -8,12 +8,21 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <memory>
 
 namespace gyrf_tool {
 
 namespace {
+
+// a - b in ns as a double, without signed overflow (two int64 stamps from a
+// file can lie more than 2^63 ns apart).
+double span_ns(std::int64_t a, std::int64_t b)
+{
+    return a >= b ? static_cast<double>(static_cast<std::uint64_t>(a) - static_cast<std::uint64_t>(b))
+                  : -static_cast<double>(static_cast<std::uint64_t>(b) - static_cast<std::uint64_t>(a));
+}
 
 struct SourceCloser {
     void operator()(gyrf_source *s) const { gyrf_source_close(s); }
@@ -76,6 +85,9 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
     if (!bag.topic.empty()) {
         uri += sep + "topic=" + bag.topic;
         sep = "&";
+    } else if (bag.topic_index >= 0) {
+        uri += sep + "topic_index=" + std::to_string(bag.topic_index);
+        sep = "&";
     }
     if (!bag.field.empty())
         uri += sep + "field=" + bag.field;
@@ -108,6 +120,7 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
     for (std::size_t c : chosen) {
         Series s;
         s.file = path;
+        s.row_name = "message";
         s.column = kChannels[c];
         s.column_index = c;
         const char *unit = nullptr;
@@ -155,7 +168,15 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
     // keep only ~0.2 us.
     rec.time_s.reserve(stamps.size());
     for (std::int64_t s : stamps)
-        rec.time_s.push_back(static_cast<double>(s - stamps.front()) * 1e-9);
+        rec.time_s.push_back(span_ns(s, stamps.front()) * 1e-9);
+    const char *notes = nullptr;
+    if (gyrf_source_notes(raw, &notes) == GYRF_OK && notes && *notes) {
+        std::istringstream lines(notes);
+        for (std::string line; std::getline(lines, line);)
+            rec.notes.push_back(line);
+    }
+    for (const std::string &n : rec.notes)
+        std::fprintf(stderr, "gyrf: warning: %s\n", n.c_str());
     std::fprintf(stderr, "gyrf: %s: %zu messages", path.c_str(), stamps.size());
     if (back > 0 || repeated > 0)
         std::fprintf(stderr, "; %llu stamp(s) went back, %llu repeated the previous one", static_cast<unsigned long long>(back),
@@ -185,7 +206,7 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
         }
     } else if (stamps.size() > 1 && stamps.back() > stamps.front()) {
         // No grid fits stamps that go back: the rate from the span, no gap search.
-        rec.time_rate_hz = static_cast<double>(stamps.size() - 1) * 1e9 / static_cast<double>(stamps.back() - stamps.front());
+        rec.time_rate_hz = static_cast<double>(stamps.size() - 1) * 1e9 / span_ns(stamps.back(), stamps.front());
         std::fprintf(stderr, "gyrf: %s: rate %.6g Hz from the stamps' span (no gap search: stamps go back)\n", path.c_str(),
                      *rec.time_rate_hz);
     }

@@ -15,6 +15,7 @@
 #include "bag_input.hpp"
 #include "batch_lot.hpp"
 #include "common.hpp"
+#include "file_set.hpp"
 #include "input.hpp"
 #include "plot.hpp"
 
@@ -30,6 +31,8 @@
 #include <cstring>
 #include <dirent.h>
 #include <fcntl.h>
+#include <climits>
+#include <sys/file.h>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -54,7 +57,8 @@ struct BatchOptions {
     std::string out, limits, summary, plot, journal;
     InputOptions in; // in.file unused: each unit's path
     unsigned jobs = 0;
-    double k = 0.0; // 0: not given (the limits' k_sigma, else 4)
+    double k = 0.0;              // 0: not given (the limits' k_sigma, else 4)
+    double unit_timeout = 600.0; // s per unit; 0: none
     bool quiet = false, retry_failed = false;
 };
 
@@ -87,9 +91,19 @@ bool is_dir(const std::string &p)
 
 // Every recording below dir, in name order: each regular file, and each
 // ROS 2 bag folder (a directory holding metadata.yaml) as one. Hidden entries
-// and the batch's own outputs are left out.
-void walk(const std::string &dir, const std::string &rel, const std::set<std::string> &own, std::vector<Unit> &units)
+// and the batch's own outputs are left out. A directory is walked once by
+// its identity (device, inode): a symlink back up (sub/up -> ..) is a loop,
+// said once on stderr and not followed. Entries that are neither files nor
+// directories (a FIFO, a device) are units too, and fail as what they are.
+using DirIds = std::set<std::pair<dev_t, ino_t>>;
+void walk(const std::string &dir, const std::string &rel, const std::set<std::string> &own, std::vector<Unit> &units,
+          DirIds &walked)
 {
+    struct stat ds{};
+    if (::stat(dir.c_str(), &ds) == 0 && !walked.insert({ds.st_dev, ds.st_ino}).second) {
+        std::cerr << "gyrf: warning: " << printable(dir) << ": a directory already walked (a symlink loop?): not walked again\n";
+        return;
+    }
     DIR *d = ::opendir(dir.c_str());
     if (!d)
         throw CommandError{2, dir + ": cannot read the directory: " + std::strerror(errno)};
@@ -108,7 +122,7 @@ void walk(const std::string &dir, const std::string &rel, const std::set<std::st
             if (::access((path + "/metadata.yaml").c_str(), F_OK) == 0)
                 units.push_back({path, r});
             else
-                walk(path, r, own, units);
+                walk(path, r, own, units, walked);
         } else {
             units.push_back({path, unit_name(r)});
         }
@@ -189,6 +203,16 @@ json characterise(const Unit &u, const BatchOptions &o)
 {
     InputOptions in = o.in;
     in.file = u.path;
+    {
+        // Before anything opens it: a FIFO would block the reader.
+        struct stat st{};
+        if (::stat(u.path.c_str(), &st) != 0)
+            throw CommandError{2, u.path + ": " + std::strerror(errno)};
+        if (!S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+            throw CommandError{2, u.path + ": " +
+                                      (S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISSOCK(st.st_mode) ? "a socket" : "a device") +
+                                      ", not a regular file"};
+    }
     const bool bag = is_bag_path(u.path);
     if (bag) {
         // --column and --accel-column name a text recording's columns; a bag
@@ -300,9 +324,11 @@ struct Child {
     std::string out_text, err_text;
     std::size_t unit = 0;
     std::chrono::steady_clock::time_point start;
+    bool timed_out = false; // killed by --unit-timeout
 };
 
-void write_all(int fd, const std::string &text)
+// 0, or the errno of the write that failed (ENOSPC for a write of 0 bytes).
+int write_all(int fd, const std::string &text)
 {
     std::size_t done = 0;
     while (done < text.size()) {
@@ -310,9 +336,10 @@ void write_all(int fd, const std::string &text)
         if (w < 0 && errno == EINTR)
             continue;
         if (w <= 0)
-            return;
+            return w < 0 ? errno : ENOSPC;
         done += static_cast<std::size_t>(w);
     }
+    return 0;
 }
 
 Child start_child(const Unit &u, std::size_t index, const BatchOptions &o)
@@ -380,7 +407,7 @@ std::string warnings_of(const std::string &text)
 
 // The journal entry of a finished child (nullopt-like empty json when it was
 // stopped by the interrupt and must run again).
-json finish_child(Child &c, const Unit &u, const std::string &print)
+json finish_child(Child &c, const Unit &u, const std::string &print, double unit_timeout)
 {
     int status = 0;
     while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
@@ -405,7 +432,9 @@ json finish_child(Child &c, const Unit &u, const std::string &print)
         return entry;
     }
     std::string reason;
-    if (result.is_object())
+    if (c.timed_out)
+        reason = "stopped after " + shortest(unit_timeout) + " s, the time limit per unit (--unit-timeout)";
+    else if (result.is_object())
         reason = result.value("reason", "failed");
     else if (WIFSIGNALED(status))
         reason = std::string("the analysis crashed: ") + strsignal(WTERMSIG(status)) +
@@ -419,6 +448,49 @@ json finish_child(Child &c, const Unit &u, const std::string &print)
     return entry;
 }
 
+// Why a parsed journal line is not an entry this batch wrote ("" when it
+// is one): every field read later has the type it was written with, so a
+// hand-edited or foreign line cannot reach a type assertion.
+std::string journal_entry_fault(const json &e)
+{
+    if (!e.is_object())
+        return "not an object";
+    for (const char *key : {"file", "unit", "options", "status"})
+        if (!e.contains(key) || !e[key].is_string())
+            return std::string("\"") + key + "\" is not a string";
+    for (const char *key : {"size", "mtime_ns"})
+        if (e.contains(key) && !e[key].is_null() && !e[key].is_number_integer())
+            return std::string("\"") + key + "\" is not an integer";
+    if (!e.contains("rows") || !e["rows"].is_array() || e["rows"].empty())
+        return "\"rows\" is not a list of rows";
+    for (const json &r : e["rows"]) {
+        if (!r.is_object())
+            return "a row is not an object";
+        for (const std::string &c : row_columns()) {
+            if (!r.contains(c))
+                return "a row lacks \"" + c + "\"";
+            const json &v = r[c];
+            if (!(v.is_null() || v.is_string() || v.is_number() || v.is_boolean()))
+                return "a row's \"" + c + "\" is not a value";
+        }
+        for (const char *key : {"unit", "status", "axis", "sensor"})
+            if (!r[key].is_string())
+                return std::string("a row's \"") + key + "\" is not a string";
+    }
+    if (!e.contains("curves") || !e["curves"].is_array())
+        return "\"curves\" is not a list";
+    for (const json &c : e["curves"]) {
+        if (!c.is_object() || !c.contains("sensor") || !c["sensor"].is_string() || !c.contains("axis") ||
+            !c["axis"].is_string() || !c.contains("tau") || !c["tau"].is_array() || !c.contains("dev") ||
+            !c["dev"].is_array() || c["tau"].size() != c["dev"].size())
+            return "a curve is not {sensor, axis, tau, dev}";
+        for (const json &t : c["tau"])
+            if (!t.is_number())
+                return "a curve's tau is not numbers";
+    }
+    return "";
+}
+
 // The journal's entries by file (the last one of each file wins); a last
 // line cut short by a kill is dropped with a note.
 std::map<std::string, json> read_journal(const std::string &path, bool quiet)
@@ -430,10 +502,16 @@ std::map<std::string, json> read_journal(const std::string &path, bool quiet)
     while (std::getline(f, line)) {
         ++n;
         json e = json::parse(line, nullptr, false);
-        if (e.is_discarded() || !e.is_object() || !e.contains("file") || !e["file"].is_string() || !e.contains("rows")) {
+        if (e.is_discarded()) {
             if (!quiet)
-                std::cerr << "gyrf: " << path << ":" << n << ": an unfinished journal line (the batch was killed "
-                          << "while writing it): that unit runs again\n";
+                std::cerr << "gyrf: " << printable(path) << ":" << n << ": an unfinished journal line (the batch was "
+                          << "stopped while writing it, or its disk was full): that unit runs again\n";
+            continue;
+        }
+        if (const std::string why = journal_entry_fault(e); !why.empty()) {
+            if (!quiet)
+                std::cerr << "gyrf: " << printable(path) << ":" << n << ": not a journal entry (" << why
+                          << "): that unit runs again\n";
             continue;
         }
         const std::string file = e["file"].is_string() ? e["file"].get<std::string>() : "";
@@ -453,7 +531,13 @@ std::string csv_cell(const json &v)
     if (v.is_number())
         return v.dump();
     std::string s = v.is_string() ? v.get<std::string>() : v.dump();
-    if (s.find_first_of(",\"\n\r") == std::string::npos)
+    // A text cell a spreadsheet would evaluate (OWASP, "CSV Injection": a
+    // lead of = + - @, tab or carriage return) gets a leading apostrophe,
+    // which spreadsheets show as text; the cell is then quoted.
+    const bool formula = !s.empty() && std::string("=+-@\t\r").find(s[0]) != std::string::npos;
+    if (formula)
+        s = "'" + s;
+    if (!formula && s.find_first_of(",\"\n\r") == std::string::npos)
         return s;
     std::string q = "\"";
     for (char ch : s)
@@ -463,17 +547,9 @@ std::string csv_cell(const json &v)
 
 void write_text(const std::string &path, const std::string &text)
 {
-    // Written beside and renamed over: a reader never sees half a table.
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        f.close();
-        if (!f)
-            throw CommandError{1, path + ": cannot write: " + std::strerror(errno)};
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw CommandError{1, path + ": cannot write: " + std::strerror(errno)};
+    // Written beside (an O_EXCL temp name) and renamed over: a reader never
+    // sees half a table, and no symlink is followed.
+    write_whole_file(path, text);
 }
 
 std::string stem_of(const std::string &out)
@@ -579,25 +655,51 @@ int run_batch(BatchOptions &o)
             own.insert(std::string(real) + "/" + p.substr(p.find_last_of('/') + 1));
     }
     std::vector<Unit> units;
+    DirIds walked;
     for (const std::string &input : o.inputs) {
         if (is_dir(input) && ::access((input + "/metadata.yaml").c_str(), F_OK) != 0)
-            walk(input, "", own, units);
+            walk(input, "", own, units, walked);
         else if (::access(input.c_str(), R_OK) == 0 || input == "-")
             read_list(input == "-" ? "/dev/stdin" : input, units);
         else
             throw CommandError{2, input + ": no such directory or list file"};
     }
     {
-        std::set<std::string> seen;
+        // Each file once, by its real path (two names of one file, through a
+        // symlink or "./", are one unit), said on stderr.
+        std::map<std::string, std::string> seen; // real path -> the unit's path
         std::vector<Unit> unique;
-        for (const Unit &u : units)
-            if (seen.insert(u.path).second)
+        for (const Unit &u : units) {
+            char real[PATH_MAX];
+            const std::string key = ::realpath(u.path.c_str(), real) ? std::string(real) : u.path;
+            const auto [it, fresh] = seen.emplace(key, u.path);
+            if (fresh)
                 unique.push_back(u);
+            else if (!o.quiet && it->second != u.path)
+                std::cerr << "gyrf: warning: " << printable(u.path) << " is " << printable(it->second)
+                          << " (the same file): characterised once\n";
+        }
         units.swap(unique);
     }
     if (units.empty())
         throw CommandError{2, "no recordings in " + o.inputs.front()};
 
+    // The journal, locked for this batch: a second batch on the same --out
+    // is refused instead of interleaving with this one. O_NOFOLLOW: a
+    // symlink planted at its name is not written through.
+    const int journal_fd = ::open(o.journal.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (journal_fd < 0)
+        throw CommandError{1, o.journal + ": cannot write the journal: " + std::strerror(errno) +
+                                  (errno == ELOOP ? " (it is a symlink)" : "")};
+    struct FdCloser {
+        int fd;
+        ~FdCloser() { ::close(fd); }
+    } journal_closer{journal_fd};
+    if (::flock(journal_fd, LOCK_EX | LOCK_NB) != 0)
+        throw CommandError{1, o.journal + ": " +
+                                  (errno == EWOULDBLOCK ? std::string("another gyrf batch is writing ") + o.out +
+                                                              " (its journal is locked); wait for it or choose another --out"
+                                                        : std::string("cannot lock the journal: ") + std::strerror(errno))};
     const std::string print = fingerprint(o);
     std::map<std::string, json> journal = read_journal(o.journal, o.quiet);
     std::vector<json> entries(units.size());
@@ -623,9 +725,6 @@ int run_batch(BatchOptions &o)
         std::cerr << "gyrf: batch: " << reused << " of " << units.size() << " units already in " << o.journal
                   << ", " << todo.size() << " to characterise\n";
 
-    const int journal_fd = ::open(o.journal.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (journal_fd < 0)
-        throw CommandError{1, o.journal + ": cannot write the journal: " + std::strerror(errno)};
     struct sigaction sa{};
     sa.sa_handler = on_interrupt;
     ::sigaction(SIGINT, &sa, nullptr);
@@ -650,6 +749,15 @@ int run_batch(BatchOptions &o)
         if (g_interrupted)
             for (const Child &c : running)
                 ::kill(c.pid, SIGTERM);
+        // A unit over its time limit (a reader stuck on a hostile file) is
+        // killed and becomes a failed row.
+        if (o.unit_timeout > 0.0)
+            for (Child &c : running)
+                if (!c.timed_out &&
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count() > o.unit_timeout) {
+                    ::kill(c.pid, SIGKILL);
+                    c.timed_out = true;
+                }
         for (std::size_t ci = 0; ci < running.size();) {
             Child &c = running[ci];
             bool eof = false;
@@ -675,11 +783,26 @@ int run_batch(BatchOptions &o)
             ::fcntl(c.err, F_SETFL, flags | O_NONBLOCK);
             while ((r = ::read(c.err, buf, sizeof buf)) > 0)
                 c.err_text.append(buf, static_cast<std::size_t>(r));
-            json entry = finish_child(c, units[c.unit], print);
+            json entry = finish_child(c, units[c.unit], print, o.unit_timeout);
             if (!entry.is_null()) {
                 const std::string line = entry.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-                write_all(journal_fd, line);
-                ::fdatasync(journal_fd);
+                int e = write_all(journal_fd, line);
+                if (e == 0 && ::fdatasync(journal_fd) != 0)
+                    e = errno;
+                if (e != 0) {
+                    // Without its journal the batch cannot be resumed: stop
+                    // now, saying why, rather than finish with results kept
+                    // nowhere.
+                    for (const Child &other : running)
+                        if (other.pid != c.pid)
+                            ::kill(other.pid, SIGKILL);
+                    for (const Child &other : running)
+                        if (other.pid != c.pid)
+                            ::waitpid(other.pid, nullptr, 0);
+                    throw CommandError{1, o.journal + ": cannot write the journal: " + std::strerror(e) + "; " +
+                                              std::to_string(reused + done) + " of " + std::to_string(units.size()) +
+                                              " units are kept in it, the others run again next time"};
+                }
                 entries[c.unit] = std::move(entry);
                 ++done;
                 if (!o.quiet) {
@@ -691,7 +814,6 @@ int run_batch(BatchOptions &o)
             running.erase(running.begin() + static_cast<std::ptrdiff_t>(ci));
         }
     }
-    ::close(journal_fd);
     if (g_interrupted) {
         std::cerr << "gyrf: batch interrupted: " << reused + done << " of " << units.size()
                   << " units are finished and kept in " << o.journal
@@ -766,6 +888,9 @@ void add_batch_command(CLI::App &app, int *exit_status)
     cmd->add_option("--plot", o->plot,
                     "The lot plot, every unit's Allan curve with the limits: FILE.png|.svg|.pdf (default FILE.lot.png "
                     "beside --out), or none");
+    cmd->add_option("--unit-timeout", o->unit_timeout,
+                    "Seconds one unit may take before it is stopped and becomes a failed row (default 600; 0: no limit)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--retry-failed", o->retry_failed, "Characterise again the units the journal holds as failed");
     cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
     InputOptions &in = o->in;

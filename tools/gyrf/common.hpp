@@ -108,6 +108,26 @@ inline int exit_status_of(gyrf_status st)
     }
 }
 
+// Text from a file (a topic name, a type) made safe for a terminal: control
+// bytes (ESC sequences could recolour or rewrite the screen) become \xNN;
+// newlines and tabs stay.
+inline std::string printable(const std::string &text)
+{
+    std::string out;
+    out.reserve(text.size());
+    for (const char c : text) {
+        const auto u = static_cast<unsigned char>(c);
+        if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "\\x%02x", u);
+            out += hex;
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
 // Runs body() (returning an exit status); input and command failures become
 // "gyrf: <message>" on stderr and their exit status.
 template <class F>
@@ -116,10 +136,10 @@ int run_command(F &&body)
     try {
         return body();
     } catch (const InputError &e) {
-        std::cerr << "gyrf: " << e.what() << "\n";
+        std::cerr << "gyrf: " << printable(e.what()) << "\n";
         return 2;
     } catch (const CommandError &e) {
-        std::cerr << "gyrf: " << e.message << "\n";
+        std::cerr << "gyrf: " << printable(e.message) << "\n";
         return e.status;
     }
 }
@@ -132,7 +152,7 @@ inline std::string with_source_line(std::string detail, const std::string &key, 
     if (pos != std::string::npos) {
         const std::size_t idx = std::stoul(detail.substr(pos + key.size()));
         if (idx < series.lines.size())
-            detail += " (line " + std::to_string(series.lines[idx]) + ")";
+            detail += " (" + series.row_name + " " + std::to_string(series.lines[idx]) + ")";
     }
     return detail;
 }
@@ -142,7 +162,10 @@ inline double resolve_rate(double option_rate, const Series &series)
 {
     if (option_rate == 0.0) {
         if (!series.rate_hz)
-            throw CommandError{2, series.file + ": no sample rate: give --rate HZ (the file has no Fs preamble)"};
+            throw CommandError{2, series.file + (series.row_name == "message"
+                                                     ? ": no sample rate: a bag's rate comes from its stamps, and this topic "
+                                                       "has fewer than two distinct ones; give --rate HZ"
+                                                     : ": no sample rate: give --rate HZ (the file has no Fs preamble)")};
         if (!(*series.rate_hz > 0.0))
             throw CommandError{2, series.file + ": the file's sample rate is not > 0"};
         return *series.rate_hz;

@@ -270,7 +270,8 @@ int run_filter(const FilterOptions &o)
             const double t = rec.time_s.empty() ? grid_t : rec.time_s[k];
             const gyrf_status st = gyrf_push_sample(est.g, grid_t, &y[k]);
             if (st != GYRF_OK)
-                throw CommandError{exit_status_of(st), o.in.file + ":" + std::to_string(series.lines[k]) + ": " +
+                throw CommandError{exit_status_of(st), o.in.file + ":" + (series.row_name == "line" ? "" : " " + series.row_name + " ") +
+                                                           std::to_string(series.lines[k]) + ": " +
                                                            gyrf_last_error(est.g)};
             gyrf_estimate(est.g, 0, &s);
             fa.t[k] = t;

@@ -208,7 +208,7 @@ nlohmann::json identify_axis(const IdentifyOptions &o, const Series &series, dou
                   << o.outlier_window << "): " << outliers.size()
                   << (o.outliers == "replace" ? " replaced by the window median" : " flagged, data unchanged");
         for (std::size_t i = 0; i < outliers.size() && i < 8; ++i)
-            std::cout << (i ? ", " : "; at line ") << series.lines[outliers[i]];
+            std::cout << (i ? ", " : "; at " + series.row_name + " ") << series.lines[outliers[i]];
         std::cout << (outliers.size() > 8 ? ", ..." : "") << "\n";
     }
     std::cout << "  stationarity: ADF tau = " << fmt("%.3f", ar.get(GYRF_AR_ADF_STAT)) << " ("

@@ -8,6 +8,7 @@
 #include "axis_analysis.hpp"
 #include "bag_input.hpp"
 #include "common.hpp"
+#include "file_set.hpp"
 #include "handles.hpp"
 #include "input.hpp"
 #include "plot.hpp"
@@ -375,18 +376,6 @@ nlohmann::json summary_json(const Summary &s)
     return j;
 }
 
-void write_file(const std::string &dir, const std::string &name, const std::string &text, bool quiet)
-{
-    const std::string path = dir + "/" + name;
-    std::ofstream f(path, std::ios::binary);
-    f << text;
-    f.close();
-    if (!f)
-        throw CommandError{1, path + ": cannot write: " + std::strerror(errno)};
-    if (!quiet)
-        std::cerr << "gyrf: wrote " << path << "\n";
-}
-
 // The sensor's rate (--rate) against the stamps' rate: unfiltered decimation
 // by k keeps the per-sample noise and divides the rate, so the density read
 // from the record is sqrt(k) times the sensor's.
@@ -572,19 +561,31 @@ int run_imu(const ImuOptions &o)
     for (const std::string &w : s.warnings)
         std::cerr << "gyrf: warning: " << w << "\n";
 
+    // The parameter files as one set: all replaced, or (a write failing)
+    // none, the earlier set left whole.
     const bool all = o.format == "all";
+    FileSet files;
+    std::vector<std::string> written;
+    auto add = [&](const char *name, const std::string &text) {
+        written.push_back(o.out + "/" + name);
+        files.add(written.back(), text);
+    };
     if (all || o.format == "kalibr")
-        write_file(o.out, "imu.yaml", kalibr_yaml(s), o.quiet);
+        add("imu.yaml", kalibr_yaml(s));
     if (all || o.format == "openvins")
-        write_file(o.out, "kalibr_imu_chain.yaml", openvins_yaml(s), o.quiet);
+        add("kalibr_imu_chain.yaml", openvins_yaml(s));
     if (all || o.format == "vins")
-        write_file(o.out, "vins_imu.yaml", vins_yaml(s), o.quiet);
+        add("vins_imu.yaml", vins_yaml(s));
     if (all || o.format == "matlab")
-        write_file(o.out, "imu_params.m", matlab_script(s), o.quiet);
+        add("imu_params.m", matlab_script(s));
     const nlohmann::json j = summary_json(s);
     const std::string json_text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     if ((all || o.format == "json") && !(o.format == "json" && o.json))
-        write_file(o.out, "imu_params.json", json_text, o.quiet);
+        add("imu_params.json", json_text);
+    files.commit();
+    if (!o.quiet)
+        for (const std::string &w : written)
+            std::cerr << "gyrf: wrote " << w << "\n";
     if (o.json)
         std::cout << json_text;
     else

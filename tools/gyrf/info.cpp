@@ -88,18 +88,22 @@ int run_info(const InfoOptions &o)
         out["topics"] = nlohmann::json::array();
         if (!o.json)
             std::printf("%s: %s, %zu topic(s)\n", o.file.c_str(), format, topics.size());
-        for (const gyrf_bag_topic &t : topics) {
+        for (std::size_t ti = 0; ti < topics.size(); ++ti) {
+            const gyrf_bag_topic &t = topics[ti];
             if (!o.topic.empty() && o.topic != t.name)
                 continue;
             nlohmann::json j{{"name", t.name}, {"type", t.type}, {"messages", t.messages}, {"holds_imu", t.holds_imu == 1}};
             if (t.last_ns > t.first_ns)
-                j["receive_span_s"] = static_cast<double>(t.last_ns - t.first_ns) * 1e-9;
+                j["receive_span_s"] = // (unsigned: two int64 stamps can lie more than 2^63 ns apart)
+                    static_cast<double>(static_cast<std::uint64_t>(t.last_ns) - static_cast<std::uint64_t>(t.first_ns)) * 1e-9;
             if (!o.json)
-                std::printf("  %-32s %-36s %10llu messages%s\n", t.name, t.type, static_cast<unsigned long long>(t.messages),
-                            t.holds_imu ? "  (IMU)" : "");
+                std::printf("  %-32s %-36s %10llu messages%s\n", printable(t.name).c_str(), printable(t.type).c_str(),
+                            static_cast<unsigned long long>(t.messages), t.holds_imu ? "  (IMU)" : "");
             if (t.holds_imu && t.messages > 0) {
                 // The stamps, read through the same path as every command.
-                const Recording r = read_bag_recording(o.file, "gyro_x", 1.0, BagChoice{t.name, ""});
+                // By its place in the list: the name in the struct is cut
+                // at 255 bytes and at a NUL, the topic's own is not.
+                const Recording r = read_bag_recording(o.file, "gyro_x", 1.0, BagChoice{"", "", static_cast<long>(ti)});
                 nlohmann::json s = stamp_summary(r);
                 j["channels"] = nlohmann::json::array();
                 for (const auto &[name, unit] : r.channels)
@@ -108,8 +112,13 @@ int run_info(const InfoOptions &o)
                 s["out_of_order"] = back;
                 s["duplicates"] = dup;
                 j["stamps"] = s;
-                if (!o.json)
+                j["samples"] = r.axes.empty() ? 0 : r.axes[0].values.size();
+                j["notes"] = r.notes;
+                if (!o.json) {
                     print_stamps(s);
+                    for (const std::string &n : r.notes)
+                        std::printf("    warning: %s\n", printable(n).c_str());
+                }
             }
             out["topics"].push_back(j);
         }
@@ -137,7 +146,9 @@ int run_info(const InfoOptions &o)
         }
     }
     if (o.json)
-        std::cout << out.dump(2) << "\n";
+        // Names from the file need not be UTF-8 (a Latin-1 type name): such
+        // bytes are written as U+FFFD, not refused.
+        std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
 }
 

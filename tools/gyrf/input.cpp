@@ -38,15 +38,21 @@ inline bool is_space(char c)
     return c == ' ' || (c >= '\t' && c <= '\r');
 }
 
-// Without surrounding white space; quoted cells ("gx") lose their quotes.
-std::string_view trim_view(std::string_view s)
+// Without surrounding white space (a whole line: its quotes are its cells').
+std::string_view strip_view(std::string_view s)
 {
     std::size_t b = 0, e = s.size();
     while (b < e && is_space(s[b]))
         ++b;
     while (e > b && is_space(s[e - 1]))
         --e;
-    s = s.substr(b, e - b);
+    return s.substr(b, e - b);
+}
+
+// A cell without surrounding white space; quoted cells ("gx") lose their quotes.
+std::string_view trim_view(std::string_view s)
+{
+    s = strip_view(s);
     if (s.size() >= 2 && s.front() == '"' && s.back() == '"')
         s = s.substr(1, s.size() - 2);
     return s;
@@ -98,7 +104,7 @@ void split_views(std::string_view line, Delim d, std::vector<std::string_view> &
             std::size_t j = i;
             while (j < line.size() && !is_space(line[j]))
                 ++j;
-            cells.push_back(line.substr(i, j - i));
+            cells.push_back(trim_view(line.substr(i, j - i)));
             i = j;
         }
         return;
@@ -569,7 +575,7 @@ void parse_block(TextBlock &b, const RowLayout &layout, FastRow &fast)
             return fail_at("a NUL byte in the line (binary data?)");
         if (static_cast<std::size_t>(line_end - p) > kMaxLine)
             return fail_at("line longer than 1 MiB (not a text recording?)");
-        const std::string_view row_text = trim_view(std::string_view(p, static_cast<std::size_t>(line_end - p)));
+        const std::string_view row_text = strip_view(std::string_view(p, static_cast<std::size_t>(line_end - p)));
         if (!row_text.empty() && row_text[0] != '#') {
             try {
                 parse_row(row_text, layout, fast, one);
@@ -1029,7 +1035,7 @@ Recording read_recording(const std::string &path, const std::string &columns, co
     std::size_t fast_needed = 0;         // fields a row must have
     while (reader.next(line)) {
         const std::size_t line_no = reader.number();
-        const std::string_view tv = trim_view(line);
+        const std::string_view tv = strip_view(line);
         if (tv.empty() || tv[0] == '#')
             continue;
         if (layout_known && fast.parse(tv, delim, fast_index, fast_needed)) {
@@ -1125,7 +1131,7 @@ std::vector<std::string> read_header(const std::string &path)
     LineReader reader(path);
     std::string line;
     while (reader.next(line)) {
-        const std::string t = trim(line);
+        const std::string t(strip_view(line));
         if (t.empty() || t[0] == '#')
             continue;
         const Delim delim = detect_delimiter(t);

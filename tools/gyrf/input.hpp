@@ -73,6 +73,7 @@ struct Series {
     LineMap lines;                             // 1-based source line of each sample
     std::map<std::string, std::string> preamble; // key -> value, in file order of keys
     std::optional<double> rate_hz;             // from an `Fs`/`rate`/`sample_rate` preamble entry
+    std::string row_name = "line";             // what `lines` numbers: "line", or "message" for a bag
 };
 
 // A recording of one or more axes read together: every axis has the same
@@ -100,12 +101,15 @@ struct Recording {
     // channel its topic offers (name, unit), chosen or not.
     std::uint64_t stamps_back = 0, stamps_repeated = 0;
     std::vector<std::pair<std::string, std::string>> channels;
+    // A bag's notes: where its index or summary disagreed with what was read.
+    std::vector<std::string> notes;
 };
 
 // Which topic of a bag to read (--topic; "" the only IMU topic) and, for a
 // vendor type, the gyro vector's field (--field; "" automatic).
 struct BagChoice {
     std::string topic, field;
+    long topic_index = -1; // >= 0: the topic by its place in gyrf_bag_topics' list (topic "")
 };
 
 // columns: "" for the first numeric column, or a comma-separated list of

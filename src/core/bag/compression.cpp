@@ -17,9 +17,19 @@
 
 namespace gyrf::core::bag {
 
-namespace {
-constexpr std::uint64_t kMaxChunk = std::uint64_t{256} << 20;
-} // namespace
+InflateBudget::InflateBudget(std::uint64_t file_bytes)
+    : limit_(file_bytes > (UINT64_MAX - kPassBase) / kPassRatio ? UINT64_MAX : kPassBase + kPassRatio * file_bytes)
+{
+}
+
+void InflateBudget::charge(std::uint64_t bytes, const std::string &what)
+{
+    if (bytes > limit_ - used_)
+        fail(ErrorKind::bad_data, what + ": inflating " + std::to_string(bytes) + " more bytes would pass this file's budget of " +
+                                      std::to_string(limit_) + " bytes (" + std::to_string(used_) +
+                                      " inflated so far; 256 MiB + 128 times the file's size)");
+    used_ += bytes;
+}
 
 bool codec_available(Codec c)
 {
@@ -51,7 +61,7 @@ const char *codec_name(Codec c)
 }
 
 void decompress(Codec c, const std::uint8_t *data, std::size_t n, std::uint64_t expected, std::vector<std::uint8_t> &out,
-                const std::string &what)
+                const std::string &what, InflateBudget *budget)
 {
     if (!codec_available(c))
         fail(ErrorKind::unsupported, what + ": " + codec_name(c) + " compression, and this libgyrf was built without it");
@@ -62,6 +72,11 @@ void decompress(Codec c, const std::uint8_t *data, std::size_t n, std::uint64_t 
     // (LZ4 expands at most 255-fold; a zstd frame states its size).
     if (expected > kMaxChunk)
         fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " uncompressed bytes (over 256 MiB)");
+    if (c != Codec::none && expected > kMaxRatio * static_cast<std::uint64_t>(n) + kRatioSlack)
+        fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " bytes from " + std::to_string(n) +
+                                      " compressed bytes (over " + std::to_string(kMaxRatio) + " to 1)");
+    if (budget)
+        budget->charge(expected, what);
     if (c == Codec::lz4_frame && expected > 255 * static_cast<std::uint64_t>(n) + 65536)
         fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " bytes from " + std::to_string(n) +
                                       " bytes of lz4");

@@ -45,6 +45,12 @@ public:
     virtual bool next(RawMessage &out) = 0;
     // Where the last message came from, for error messages ("chunk at offset 123").
     virtual std::string position() const = 0;
+    // What the walk found its index contradicting (a chunk the index said
+    // held none of the topic's messages, read after all), one line each.
+    const std::vector<std::string> &notes() const { return notes_; }
+
+protected:
+    std::vector<std::string> notes_;
 };
 
 class Container {

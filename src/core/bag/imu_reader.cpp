@@ -110,7 +110,11 @@ std::size_t ImuReader::read(std::int64_t *t_ns, double *gyro, double *accel, std
     std::size_t n = 0;
     RawMessage m;
     ImuValues v;
-    while (n < capacity && cursor_->next(m)) {
+    while (n < capacity && !ended_) {
+        if (!cursor_->next(m)) {
+            ended_ = true;
+            break;
+        }
         try {
             decoder_->decode(m.data, m.size, v);
         } catch (const Error &e) {
@@ -143,6 +147,16 @@ std::size_t ImuReader::read(std::int64_t *t_ns, double *gyro, double *accel, std
         ++n;
     }
     return n;
+}
+
+std::vector<std::string> ImuReader::notes() const
+{
+    std::vector<std::string> out = cursor_->notes();
+    if (ended_ && counters_.messages != topic_.messages)
+        out.push_back(bag_.path() + ": the bag's " + (std::string(bag_.format_name()) == "MCAP" ? "summary" : "index") +
+                      " says " + std::to_string(topic_.messages) + " messages on " + topic_.name + ", " +
+                      std::to_string(counters_.messages) + " were read");
+    return out;
 }
 
 } // namespace gyrf::core::bag

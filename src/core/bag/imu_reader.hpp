@@ -56,6 +56,11 @@ public:
     const std::string &gyro_field() const { return decoder_->gyro_field(); }
     const std::string &accel_field() const { return decoder_->accel_field(); }
     const ImuCounters &counters() const { return counters_; }
+    // What the reading found its bag's index or summary contradicting, one
+    // line each: chunks read against the index, and at the end a count of
+    // messages read that differs from the one the bag states ("the bag's
+    // index says 200 messages on /imu, 100 were read").
+    std::vector<std::string> notes() const;
 
 private:
     Container &bag_;
@@ -67,6 +72,7 @@ private:
     bool use_header_ = false, decided_ = false;
     std::int64_t last_ns_ = 0;
     ImuCounters counters_;
+    bool ended_ = false;
 };
 
 } // namespace gyrf::core::bag

@@ -4,6 +4,7 @@
 
 #include <zlib.h>
 
+#include <cstdint>
 #include <cstring>
 
 namespace gyrf::core::bag {
@@ -18,6 +19,7 @@ enum Op : std::uint8_t {
     kChannel = 0x04,
     kMessage = 0x05,
     kChunk = 0x06,
+    kMessageIndex = 0x07,
     kChunkIndex = 0x08,
     kStatistics = 0x0B,
     kDataEnd = 0x0F,
@@ -92,7 +94,7 @@ public:
     // topic "" with every_channel: all messages (the counting scan).
     Walker(McapContainer &bag, std::string topic, bool every_channel)
         : bag_(bag), topic_(std::move(topic)), every_(every_channel), top_(bag.file().sub(0, bag.data_end()), &bag.path()),
-          state_(65536, 0)
+          state_(65536, 0), budget_(bag.file().size)
     {
         top_.seek(8);
     }
@@ -121,13 +123,33 @@ public:
             if (rec.op == kFooter)
                 return false;
             if (rec.op == kChunk) {
-                enter_chunk(rec);
+                skipped_ = false;
+                enter_chunk(rec, false);
+                continue;
+            }
+            if (rec.op == kMessageIndex) {
+                // The message index after a chunk the summary's chunk index
+                // said lacked the topic: when it lists the topic's messages
+                // there, the two disagree and the chunk is read after all.
+                ByteReader r(rec.content, &bag_.path());
+                const std::uint16_t id = r.u16("message index");
+                const std::uint32_t bytes = r.u32("message index");
+                if (skipped_ && bytes > 0 && wanted(id, rec.offset)) {
+                    notes_.push_back("chunk at offset " + std::to_string(skipped_chunk_.offset) +
+                                     ": the summary's chunk index lists none of " + topic_ +
+                                     "'s messages, its message index " + std::to_string(bytes / 16) + "; the chunk was read");
+                    skipped_ = false;
+                    enter_chunk(skipped_chunk_, true);
+                }
                 continue;
             }
             if (take(rec, out, channel))
                 return true;
         }
     }
+
+    // Chunks read against their index (see next()), one line each.
+    const std::vector<std::string> &notes() const { return notes_; }
 
     std::string position() const
     {
@@ -158,7 +180,11 @@ private:
             if (!wanted(id, rec.offset))
                 return false;
             r.skip(4, "message record"); // sequence
-            out.log_time_ns = static_cast<std::int64_t>(r.u64("message record"));
+            const std::uint64_t log_time = r.u64("message record");
+            if (log_time > static_cast<std::uint64_t>(INT64_MAX))
+                fail_at(bag_.path(), rec.offset, "message log time " + std::to_string(log_time) +
+                                                     " ns lies beyond the int64 range (after the year 2262)");
+            out.log_time_ns = static_cast<std::int64_t>(log_time);
             r.skip(8, "message record"); // publish time
             out.data = r.here();
             out.size = r.left();
@@ -178,19 +204,22 @@ private:
         return false;
     }
 
-    void enter_chunk(const Record &rec)
+    void enter_chunk(const Record &rec, bool force)
     {
         ++chunks_;
         chunk_offset_ = rec.offset;
-        if (!every_)
+        if (!every_ && !force)
             if (const McapContainer::ChunkChannels *index = bag_.chunk_channels()) {
                 const auto it = index->find(rec.offset);
                 if (it != index->end()) {
                     bool any = false;
                     for (std::uint16_t id : it->second)
                         any = any || wanted(id, rec.offset);
-                    if (!any)
-                        return; // the index says none of the topic's messages are here
+                    if (!any) { // the index says none of the topic's messages are here
+                        skipped_ = true;
+                        skipped_chunk_ = rec;
+                        return;
+                    }
                 }
             }
         ByteReader r(rec.content, &bag_.path());
@@ -218,7 +247,7 @@ private:
                 codec = Codec::lz4_frame;
             else
                 fail_at(bag_.path(), rec.offset, "unknown chunk compression \"" + std::string(compression) + "\"");
-            decompress(codec, records.data, records.size, size, buffer_, what);
+            decompress(codec, records.data, records.size, size, buffer_, what, &budget_);
             // Offsets inside a decompressed chunk are reported as the chunk's.
             plain = ByteSpan{buffer_.data(), buffer_.size(), rec.offset};
         }
@@ -254,6 +283,10 @@ private:
     bool in_chunk_ = false;
     std::vector<std::uint8_t> buffer_;
     std::vector<std::uint8_t> state_; // per channel id: 0 unknown, 1 wanted, 2 not
+    InflateBudget budget_; // this pass's
+    bool skipped_ = false; // the last chunk was skipped by the index: skipped_chunk_
+    Record skipped_chunk_{};
+    std::vector<std::string> notes_;
     std::uint64_t index_ = 0, chunks_ = 0, chunk_offset_ = 0, last_offset_ = 0;
 };
 
@@ -263,7 +296,10 @@ public:
     bool next(RawMessage &out) override
     {
         std::uint16_t channel;
-        return walker_.next(out, channel);
+        const bool more = walker_.next(out, channel);
+        if (walker_.notes().size() != notes_.size())
+            notes_ = walker_.notes();
+        return more;
     }
     std::string position() const override { return walker_.position(); }
 
@@ -353,11 +389,19 @@ void McapContainer::read_summary()
             c.skip(8 + 2 + 4 + 4 + 4 + 4 + 8 + 8, "statistics");
             const std::uint32_t map_bytes = c.u32("statistics");
             ByteReader m(c.bytes(map_bytes, "statistics' channel message counts"), &path_);
+            // A message record takes 31 bytes or more once inflated, and a
+            // pass inflates at most its budget (compression.hpp): a count
+            // beyond that is not this file's, and the walk counts instead.
+            const std::uint64_t most = (kPassBase + (kPassRatio + 1) * static_cast<std::uint64_t>(n)) / 31;
+            bool plausible = true;
             while (!m.at_end()) {
                 const std::uint16_t ch = m.u16("channel message count");
                 counts_[ch] = m.u64("channel message count");
+                plausible = plausible && counts_[ch] <= most;
             }
-            have_counts_ = true;
+            have_counts_ = plausible;
+            if (!plausible)
+                counts_.clear();
             break;
         }
         default:

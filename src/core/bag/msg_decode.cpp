@@ -3,8 +3,10 @@
 #include "util/error.hpp"
 
 #include <cstring>
+#include <algorithm>
 #include <deque>
 #include <map>
+#include <set>
 
 namespace gyrf::core::bag {
 
@@ -81,20 +83,42 @@ Path child(Path p, std::size_t i)
     return p;
 }
 
+// Turns the type tree into decoding programs. A nested message is inlined
+// (its fields become the parent's steps) only on the paths to the fields read;
+// every other nested type is one program of its own, shared by all its uses:
+// a type used twice in each of 40 levels stays 40 programs, not 2^40 steps.
 struct Compiler {
     const MessageSchema &schema;
-    std::map<Path, std::int8_t> slots;
+    const std::map<Path, std::int8_t> &slots;
+    WireFormat format;
     std::vector<std::vector<ImuDecoder::Op>> &programs;
+    std::set<Path> on_slot_path; // every prefix of a slot's path
     std::map<std::string, std::int32_t> subs;
+
+    Compiler(const MessageSchema &s, const std::map<Path, std::int8_t> &sl, WireFormat f,
+             std::vector<std::vector<ImuDecoder::Op>> &p)
+        : schema(s), slots(sl), format(f), programs(p)
+    {
+        for (const auto &[path, slot] : slots)
+            for (std::size_t n = 1; n <= path.size(); ++n)
+                on_slot_path.insert(Path(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(n)));
+    }
 
     void inline_fields(const MessageDef &def, const Path &path, std::vector<ImuDecoder::Op> &out, int depth)
     {
-        if (depth > 64)
-            fail(ErrorKind::bad_data, "definition of " + schema.root().name + ": types nested deeper than 64 levels");
+        if (depth > kMaxDepth)
+            fail(ErrorKind::bad_data, "definition of " + schema.root().name + ": types nested deeper than " +
+                                          std::to_string(kMaxDepth) + " levels");
+        // ROS 2 gives a message without fields one member on the wire,
+        // "uint8 structure_needs_at_least_one_member" (rosidl_adapter's
+        // conversion of .msg to IDL); ROS 1 writes nothing for it.
+        if (def.fields.empty() && format == WireFormat::cdr)
+            out.push_back({Prim::uint8, ArrayKind::scalar, 0, -1, -1});
         for (std::size_t i = 0; i < def.fields.size(); ++i) {
             const FieldDef &f = def.fields[i];
             const Path fp = child(path, i);
-            if (f.prim == Prim::message && f.array == ArrayKind::scalar) {
+            if (f.prim == Prim::message && f.array == ArrayKind::scalar &&
+                (on_slot_path.count(fp) || (flat_steps(f.type) <= 64 && out.size() < 4096))) {
                 inline_fields(*schema.find(f.type), fp, out, depth + 1);
                 continue;
             }
@@ -106,6 +130,20 @@ struct Compiler {
                     op.slot = it->second;
             out.push_back(op);
         }
+    }
+    // Steps a type takes inlined whole (saturating): small types (a
+    // quaternion) are inlined so adjacent skips merge.
+    std::map<std::string, std::uint64_t> flat;
+    std::uint64_t flat_steps(const std::string &type)
+    {
+        if (const auto it = flat.find(type); it != flat.end())
+            return it->second;
+        std::uint64_t n = 0;
+        for (const FieldDef &f : schema.find(type)->fields)
+            n = std::min<std::uint64_t>(1u << 20, n + (f.prim == Prim::message && f.array == ArrayKind::scalar
+                                                           ? flat_steps(f.type) : 1));
+        flat[type] = n;
+        return n;
     }
     std::int32_t sub_program(const std::string &type, int depth)
     {
@@ -119,6 +157,23 @@ struct Compiler {
         return index;
     }
 };
+
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b)
+{
+    std::uint64_t r;
+    return __builtin_mul_overflow(a, b, &r) ? UINT64_MAX : r;
+}
+
+// The fewest bytes an op takes on the wire (a string or a sequence: its
+// length word; a fixed array: its elements).
+std::uint64_t op_min_size(const ImuDecoder::Op &op, const std::vector<std::uint64_t> &program_min)
+{
+    if (op.array == ArrayKind::dynamic || op.prim == Prim::string || op.prim == Prim::wstring)
+        return 4;
+    const std::uint64_t element =
+        op.prim == Prim::message ? program_min[static_cast<std::size_t>(op.sub)] : static_cast<std::uint64_t>(prim_size(op.prim));
+    return op.array == ArrayKind::fixed ? saturating_mul(element, op.count) : element;
+}
 
 // ---- decoding --------------------------------------------------------------
 
@@ -248,18 +303,22 @@ std::int64_t integer(Cursor &c, Prim p)
     }
 }
 
-void run(const std::vector<std::vector<ImuDecoder::Op>> &programs, std::size_t index, Cursor &c, ImuValues &out,
-         std::int64_t &sec, std::int64_t &nsec, int depth);
+void run(const ImuDecoder::Programs &programs, std::size_t index, Cursor &c, ImuValues &out, std::int64_t &sec,
+         std::int64_t &nsec, int depth);
 
-void elements(const std::vector<std::vector<ImuDecoder::Op>> &programs, const ImuDecoder::Op &op, std::uint64_t n,
-              Cursor &c, ImuValues &out, std::int64_t &sec, std::int64_t &nsec, int depth)
+void elements(const ImuDecoder::Programs &programs, const ImuDecoder::Op &op, std::uint64_t n, Cursor &c,
+              ImuValues &out, std::int64_t &sec, std::int64_t &nsec, int depth)
 {
     if (op.prim == Prim::message) {
-        // Every element takes at least a byte in CDR (ROS 2 gives empty types a
-        // placeholder member); a count beyond the bytes left is corrupt.
-        if (n > static_cast<std::uint64_t>(c.end - c.p))
-            fail(ErrorKind::bad_data, "array of " + std::to_string(n) + " elements in a payload of " +
-                                              std::to_string(c.end - c.p) + " bytes left");
+        // Every element takes at least its type's fewest bytes (never 0): a
+        // count beyond what the bytes left can hold is corrupt, and the steps
+        // per message stay within the payload's bytes times the depth.
+        const std::uint64_t element = programs.min_size[static_cast<std::size_t>(op.sub)];
+        if (element == 0)
+            return; // a type of no bytes: its program is empty
+        if (n > static_cast<std::uint64_t>(c.end - c.p) / element)
+            fail(ErrorKind::bad_data, "array of " + std::to_string(n) + " elements of " + std::to_string(element) +
+                                          "+ bytes in a payload of " + std::to_string(c.end - c.p) + " bytes left");
         for (std::uint64_t i = 0; i < n; ++i)
             run(programs, static_cast<std::size_t>(op.sub), c, out, sec, nsec, depth + 1);
         return;
@@ -281,12 +340,12 @@ void elements(const std::vector<std::vector<ImuDecoder::Op>> &programs, const Im
     c.p += n * size;
 }
 
-void run(const std::vector<std::vector<ImuDecoder::Op>> &programs, std::size_t index, Cursor &c, ImuValues &out,
-         std::int64_t &sec, std::int64_t &nsec, int depth)
+void run(const ImuDecoder::Programs &programs, std::size_t index, Cursor &c, ImuValues &out, std::int64_t &sec,
+         std::int64_t &nsec, int depth)
 {
-    if (depth > 64)
-        fail(ErrorKind::bad_data, "message nested deeper than 64 levels");
-    for (const ImuDecoder::Op &op : programs[index]) {
+    if (depth > kMaxDepth)
+        fail(ErrorKind::bad_data, "message nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    for (const ImuDecoder::Op &op : programs.ops[index]) {
         if (op.array == ArrayKind::scalar) {
             if (op.slot >= 0) {
                 if (op.slot < kSlotStampSec) {
@@ -328,11 +387,17 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
     Path parent;
     int gyro = -1;
     if (field.empty()) {
+        // Breadth-first over paths, each type expanded once: a type met again
+        // deeper cannot hold an earlier match (its first, shallower use was
+        // searched), and a type used twice at every level stays linear.
         std::deque<Path> queue{Path{}};
+        std::set<const MessageDef *> expanded;
         while (!queue.empty() && gyro < 0) {
             const Path p = queue.front();
             queue.pop_front();
             const MessageDef &def = def_at(schema, p);
+            if (!expanded.insert(&def).second)
+                continue;
             const int av = field_index(def, "angular_velocity");
             if (const MessageDef *v = scalar_message(schema, def, av); v && vector_fields(*v).ok()) {
                 parent = p;
@@ -452,7 +517,7 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
             break;
     }
 
-    programs_.emplace_back();
+    programs_.ops.emplace_back();
     // No header.seq: a vendor type's own message counter, an integer field
     // of the reading's message or an ancestor, by the names drivers give it.
     if (!has_seq_)
@@ -474,7 +539,7 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
             if (has_seq_ || p.empty())
                 break;
         }
-    Compiler comp{schema, slots, programs_, {}};
+    Compiler comp(schema, slots, format, programs_.ops);
     std::vector<Op> root_ops;
     comp.inline_fields(root, Path{}, root_ops, 0);
     // Nothing after the last field read matters: stop there.
@@ -486,9 +551,30 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
     for (const Op &op : root_ops)
         if (op.prim == Prim::wstring)
             fail(ErrorKind::unsupported, "type " + root.name + ": a wstring field precedes the IMU fields (not supported)");
-    programs_[0] = std::move(root_ops);
-    for (auto &program : programs_)
+    programs_.ops[0] = std::move(root_ops);
+    // Each program's fewest bytes. A sub-program is stored before the
+    // programs that use it, so in index order every sub-program's size is
+    // known before its users' (the root, [0], is done last).
+    std::vector<std::uint64_t> &min = programs_.min_size;
+    min.assign(programs_.ops.size(), 0);
+    auto program_min = [&](std::size_t i) {
+        std::uint64_t total = 0;
+        for (const Op &op : programs_.ops[i])
+            total = std::min(UINT64_MAX - 1, total + std::min(op_min_size(op, min), UINT64_MAX / 2));
+        return total;
+    };
+    for (std::size_t i = 1; i < programs_.ops.size(); ++i)
+        min[i] = program_min(i);
+    // Steps of no bytes (an empty ROS 1 type, a fixed array of length 0) read
+    // nothing and hold no slot: dropped, so no step is free of bytes and an
+    // array of a million empty types costs nothing.
+    for (auto &program : programs_.ops)
+        program.erase(std::remove_if(program.begin(), program.end(),
+                                     [&](const Op &op) { return op.slot < 0 && op_min_size(op, min) == 0; }),
+                      program.end());
+    for (auto &program : programs_.ops)
         merge_skips(program);
+    min[0] = program_min(0);
 }
 
 // Adjacent skipped numbers of one size (a quaternion and the covariance

@@ -67,11 +67,18 @@ public:
         std::int32_t sub;    // message elements: index of their program; -1 otherwise
         std::int8_t slot;    // -1: skipped; 0..2 gyro, 3..5 accel, 6 stamp sec, 7 stamp nsec, 8 ROS 1 time, 9 seq
     };
+    // The programs ([0]: the root's, cut after its last read field) and the
+    // fewest bytes each takes on the wire (never 0: types of no bytes are
+    // dropped), which bounds the work per message (docs/bags.md).
+    struct Programs {
+        std::vector<std::vector<Op>> ops;
+        std::vector<std::uint64_t> min_size;
+    };
 
 private:
     static void merge_skips(std::vector<Op> &program);
 
-    std::vector<std::vector<Op>> programs_; // [0]: the root's, cut after its last read field
+    Programs programs_;
     WireFormat format_;
     bool has_accel_ = false, has_stamp_ = false, has_seq_ = false;
     std::string gyro_path_, accel_path_, stamp_path_;

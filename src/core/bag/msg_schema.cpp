@@ -3,7 +3,6 @@
 #include "util/error.hpp"
 
 #include <cctype>
-#include <functional>
 #include <sstream>
 
 namespace gyrf::core::bag {
@@ -113,6 +112,10 @@ std::string normalize_type_name(const std::string &name)
 
 MessageSchema::MessageSchema(const std::string &root_type, const std::string &text) : root_(normalize_type_name(root_type))
 {
+    if (text.size() > kMaxDefinitionBytes)
+        fail(ErrorKind::bad_data, "definition of " + root_ + ": " + std::to_string(text.size()) +
+                                      " bytes of text (the limit is " + std::to_string(kMaxDefinitionBytes) + ")");
+    std::size_t fields = 0;
     std::istringstream in(text);
     std::string raw;
     std::string current = root_;
@@ -131,6 +134,8 @@ MessageSchema::MessageSchema(const std::string &root_type, const std::string &te
         if (t.compare(0, 4, "MSG:") == 0) {
             current = normalize_type_name(trim(t.substr(4)));
             types_[current].name = current;
+            if (types_.size() > kMaxTypes)
+                bad_line(root_, line_no, "more than " + std::to_string(kMaxTypes) + " types in one definition");
             continue;
         }
         // TYPE NAME [DEFAULT] or TYPE NAME=VALUE (a constant: takes no bytes).
@@ -180,6 +185,8 @@ MessageSchema::MessageSchema(const std::string &root_type, const std::string &te
             else
                 f.type = normalize_type_name(type);
         }
+        if (++fields > kMaxFields)
+            bad_line(root_, line_no, "more than " + std::to_string(kMaxFields) + " fields in one definition");
         types_[current].fields.push_back(std::move(f));
     }
     for (const auto &[name, def] : types_)
@@ -188,21 +195,39 @@ MessageSchema::MessageSchema(const std::string &root_type, const std::string &te
                 fail(ErrorKind::bad_data, "definition of " + root_ + ": type " + f.type + " (field " + name + "." + f.name +
                                               ") is used but not defined");
     // ROS types cannot contain themselves; a corrupt definition that does
-    // would make every walk over the type endless.
-    std::map<std::string, int> state; // 1: on the current path, 2: done
-    const std::function<void(const std::string &)> visit = [&](const std::string &type) {
-        int &st = state[type];
-        if (st == 2)
-            return;
-        if (st == 1)
-            fail(ErrorKind::bad_data, "definition of " + root_ + ": type " + type + " contains itself");
-        st = 1;
-        for (const FieldDef &f : types_.at(type).fields)
-            if (f.prim == Prim::message)
-                visit(f.type);
-        state[type] = 2;
+    // would make every walk over the type endless. An iterative depth-first
+    // walk from the root (an explicit stack: a chain of thousands of types
+    // must not overflow the call stack) finds a cycle and the nesting depth.
+    struct Frame {
+        const MessageDef *def;
+        std::size_t next_field;
     };
-    visit(root_);
+    std::map<const MessageDef *, int> state; // 1: on the current path, 2: done
+    std::vector<Frame> stack{{&types_.at(root_), 0}};
+    state[stack.back().def] = 1;
+    while (!stack.empty()) {
+        Frame &top = stack.back();
+        if (top.next_field == top.def->fields.size()) {
+            state[top.def] = 2;
+            stack.pop_back();
+            continue;
+        }
+        const FieldDef &f = top.def->fields[top.next_field++];
+        if (f.prim != Prim::message)
+            continue;
+        const MessageDef *sub = &types_.at(f.type);
+        int &st = state[sub];
+        if (st == 2)
+            continue;
+        if (st == 1)
+            fail(ErrorKind::bad_data, "definition of " + root_ + ": type " + sub->name + " contains itself (field " +
+                                          top.def->name + "." + f.name + ")");
+        if (stack.size() > static_cast<std::size_t>(kMaxDepth))
+            fail(ErrorKind::bad_data, "definition of " + root_ + ": types nested deeper than " +
+                                          std::to_string(kMaxDepth) + " levels (at " + sub->name + ")");
+        st = 1;
+        stack.push_back({sub, 0});
+    }
 }
 
 const MessageDef *MessageSchema::find(const std::string &type) const

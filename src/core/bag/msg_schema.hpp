@@ -13,6 +13,7 @@
 // be bounded ("string<=N").
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -61,16 +62,29 @@ struct MessageDef {
 // "pkg/msg/Type" -> "pkg/Type"; other names unchanged.
 std::string normalize_type_name(const std::string &name);
 
+// Limits on a definition, because the text comes from the file: a crafted
+// one can chain thousands of types, nest them past any stack or make a walk
+// over its paths exponential. Real definitions are far inside them (a
+// sensor_msgs/Imu is 5 types, 4 levels, 3 KiB; large vendor types a few
+// dozen types). Stated in docs/bags.md.
+constexpr std::size_t kMaxDefinitionBytes = std::size_t{1} << 20; // 1 MiB of text
+constexpr std::size_t kMaxTypes = 1000;                           // types defined in one text
+constexpr std::size_t kMaxFields = 20000;                         // fields over all its types
+constexpr int kMaxDepth = 64;                                     // levels of nested messages below the root
+
 class MessageSchema {
 public:
     // root_type: the type the text defines first ("sensor_msgs/msg/Imu").
-    // Throws Error(bad_data) naming the line on a field it cannot read, and on
-    // a message type used but not defined in the text.
+    // Throws Error(bad_data) naming the line on a field it cannot read, on a
+    // message type used but not defined in the text, on a type that contains
+    // itself, and on a text beyond the limits above (saying which). Works
+    // iteratively (no recursion over the text's types).
     MessageSchema(const std::string &root_type, const std::string &text);
 
     const MessageDef &root() const { return types_.at(root_); }
     // nullptr when the text does not define it.
     const MessageDef *find(const std::string &type) const;
+    std::size_t type_count() const { return types_.size(); }
 
 private:
     std::string root_;

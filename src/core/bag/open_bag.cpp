@@ -15,7 +15,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <climits>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace gyrf::core::bag {
@@ -28,7 +30,9 @@ class MappedFile {
 public:
     explicit MappedFile(const std::string &path)
     {
-        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        // O_NONBLOCK: opening a FIFO must not wait for a writer (it is
+        // refused as not a regular file just below).
+        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
         if (fd < 0)
             fail(ErrorKind::io, path + ": " + std::strerror(errno));
         struct stat st {};
@@ -132,6 +136,8 @@ private:
                     out.index = index_++;
                     return true;
                 }
+                for (const std::string &n : cur_->notes())
+                    notes_.push_back(where_ + ": " + n);
                 cur_.reset();
             }
         }
@@ -163,14 +169,75 @@ bool ends_with(const std::string &s, const char *suffix)
     return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
 }
 
-// The first bytes of a file (fewer when it is shorter; none when unreadable).
+// What a path is when it is not a regular file, for messages.
+const char *kind_of(mode_t m)
+{
+    if (S_ISDIR(m))
+        return "a directory";
+    if (S_ISFIFO(m))
+        return "a FIFO";
+    if (S_ISCHR(m) || S_ISBLK(m))
+        return "a device";
+    if (S_ISSOCK(m))
+        return "a socket";
+    return "not a regular file";
+}
+
+// A regular file opened for reading, or Error(io) naming it: FIFOs, devices
+// and directories are refused by what they are (a FIFO would block, a
+// device such as /dev/zero never end). `listed` names where the path came
+// from ("listed in F") for the message.
+class RegularFile {
+public:
+    RegularFile(const std::string &path, const std::string &listed)
+    {
+        const std::string from = listed.empty() ? "" : " (" + listed + ")";
+        fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+        if (fd_ < 0)
+            fail(ErrorKind::io, path + ": " + std::strerror(errno) + from);
+        struct stat st {};
+        if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+            const std::string what = ::fstat(fd_, &st) == 0 ? kind_of(st.st_mode) : std::strerror(errno);
+            ::close(fd_);
+            fail(ErrorKind::io, path + ": " + what + ", not a regular file" + from);
+        }
+        size_ = static_cast<std::uint64_t>(st.st_size);
+    }
+    ~RegularFile() { ::close(fd_); }
+    RegularFile(const RegularFile &) = delete;
+    RegularFile &operator=(const RegularFile &) = delete;
+    std::uint64_t size() const { return size_; }
+    // Up to n bytes from the start (fewer when the file is shorter).
+    std::string head(std::size_t n) const
+    {
+        std::string out(n, '\0');
+        std::size_t got = 0;
+        while (got < n) {
+            const ssize_t r = ::pread(fd_, out.data() + got, n - got, static_cast<off_t>(got));
+            if (r < 0 && errno == EINTR)
+                continue;
+            if (r <= 0)
+                break;
+            got += static_cast<std::size_t>(r);
+        }
+        out.resize(got);
+        return out;
+    }
+
+private:
+    int fd_ = -1;
+    std::uint64_t size_ = 0;
+};
+
+// The first bytes of a file (fewer when it is shorter; none when it is not a
+// readable regular file).
 std::string first_bytes(const std::string &path, std::size_t n)
 {
-    std::ifstream in(path, std::ios::binary);
-    std::string out(n, '\0');
-    in.read(out.data(), static_cast<std::streamsize>(n));
-    out.resize(static_cast<std::size_t>(in.gcount()));
-    return out;
+    try {
+        return RegularFile(path, "").head(n);
+    } catch (const Error &) {
+        return "";
+    }
 }
 
 // What a ROS 2 bag folder's metadata.yaml says about its files. Read by a
@@ -196,11 +263,16 @@ std::string yaml_scalar(std::string v)
     return v;
 }
 
+// rosbag2's metadata is kilobytes (a few lines per topic and file).
+constexpr std::size_t kMaxMetadataBytes = std::size_t{16} << 20;
+
 BagMetadata read_metadata(const std::string &file)
 {
-    std::ifstream in(file);
-    if (!in)
-        fail(ErrorKind::io, file + ": cannot open");
+    const RegularFile f(file, "");
+    if (f.size() > kMaxMetadataBytes)
+        fail(ErrorKind::bad_data, file + ": " + std::to_string(f.size()) + " bytes (a bag's metadata.yaml is kilobytes; the "
+                                         "limit is 16 MiB)");
+    std::istringstream in(f.head(static_cast<std::size_t>(f.size())));
     BagMetadata m;
     std::string line;
     bool in_files = false;
@@ -235,9 +307,15 @@ BagMetadata read_metadata(const std::string &file)
     return m;
 }
 
-std::unique_ptr<Container> open_file(const std::string &path, bool compressed_messages)
+std::unique_ptr<Container> open_file(const std::string &path, bool compressed_messages, const std::string &listed)
 {
-    const std::string head = first_bytes(path, 16);
+    std::string head;
+    std::uint64_t size;
+    {
+        const RegularFile f(path, listed);
+        head = f.head(16);
+        size = f.size();
+    }
     const auto *h = reinterpret_cast<const std::uint8_t *>(head.data());
     if (is_mcap(h, head.size())) {
 #if GYRF_HAVE_MCAP
@@ -255,9 +333,10 @@ std::unique_ptr<Container> open_file(const std::string &path, bool compressed_me
     }
     if (head.compare(0, 15, "SQLite format 3") == 0) {
 #if GYRF_HAVE_ROSBAG2
-        return open_rosbag2_sqlite(path, compressed_messages);
+        return open_rosbag2_sqlite(path, compressed_messages, size);
 #else
         (void)compressed_messages;
+        (void)size;
         fail(ErrorKind::unsupported, path + ": a ROS 2 SQLite bag, and this libgyrf was built without ROS 2 SQLite support");
 #endif
     }
@@ -292,10 +371,7 @@ bool looks_like_bag(const std::string &path)
 std::unique_ptr<Container> open_bag(const std::string &path)
 {
     if (!is_dir(path)) {
-        struct stat st {};
-        if (::stat(path.c_str(), &st) != 0)
-            fail(ErrorKind::io, path + ": " + std::strerror(errno));
-        return open_file(path, false);
+        return open_file(path, false, "");
     }
     const std::string meta = path + "/metadata.yaml";
     const BagMetadata m = read_metadata(meta);
@@ -304,9 +380,31 @@ std::unique_ptr<Container> open_bag(const std::string &path)
     const bool per_message = m.compression_mode == "MESSAGE" || m.compression_mode == "message";
     if (!m.compression_format.empty() && m.compression_format != "zstd")
         fail(ErrorKind::unsupported, meta + ": compression_format " + m.compression_format + " (only zstd is known)");
+    // Each listed file must lie inside the folder (no absolute path, no
+    // "..", no symlink leading out) and is read once however often listed.
+    char root_real[PATH_MAX];
+    if (!::realpath(path.c_str(), root_real))
+        fail(ErrorKind::io, path + ": " + std::strerror(errno));
+    const std::string root = root_real;
+    std::set<std::string> seen;
     std::vector<std::unique_ptr<Container>> parts;
-    for (const std::string &f : m.files)
-        parts.push_back(open_file(path + "/" + f, per_message && !m.compression_format.empty()));
+    for (const std::string &f : m.files) {
+        const std::string listed = "listed in " + meta;
+        if (f.empty() || f[0] == '/' || f == ".." || f.compare(0, 3, "../") == 0 || f.find("/../") != std::string::npos ||
+            (f.size() >= 3 && f.compare(f.size() - 3, 3, "/..") == 0))
+            fail(ErrorKind::bad_data, meta + ": relative_file_paths entry \"" + f + "\" leads outside the bag folder");
+        const std::string file = path + "/" + f;
+        char real[PATH_MAX];
+        if (!::realpath(file.c_str(), real))
+            fail(ErrorKind::io, file + ": " + std::strerror(errno) + " (" + listed + ")");
+        const std::string r = real;
+        if (r.compare(0, root.size() + 1, root + "/") != 0)
+            fail(ErrorKind::bad_data, meta + ": relative_file_paths entry \"" + f + "\" resolves to " + r +
+                                          ", outside the bag folder");
+        if (!seen.insert(r).second)
+            continue;
+        parts.push_back(open_file(file, per_message && !m.compression_format.empty(), listed));
+    }
     if (parts.size() == 1)
         return std::move(parts.front());
     return std::make_unique<ChainContainer>(path, std::move(parts));

@@ -124,7 +124,8 @@ Rosbag1Container::Connection parse_connection(const Record &rec, const std::stri
 class Rosbag1Cursor : public MessageCursor {
 public:
     Rosbag1Cursor(Rosbag1Container &bag, std::string topic, bool every)
-        : bag_(bag), topic_(std::move(topic)), every_(every), top_(bag.file().sub(0, bag.data_end()), &bag.path())
+        : bag_(bag), topic_(std::move(topic)), every_(every), top_(bag.file().sub(0, bag.data_end()), &bag.path()),
+          budget_(bag.file().size)
     {
         top_.seek(bag.first_record());
     }
@@ -152,10 +153,25 @@ public:
                 return false;
             const Record rec = next_record(top_);
             last_offset_ = rec.offset;
-            if (rec.op == kChunk)
-                enter_chunk(rec);
-            else if (take(rec, out, conn))
+            if (rec.op == kChunk) {
+                skipped_ = false;
+                enter_chunk(rec, false);
+            } else if (rec.op == kIndexData && skipped_) {
+                // The index data after a chunk the chunk info said lacked the
+                // topic: when it lists the topic's messages there, the two
+                // disagree and the chunk is read after all.
+                const std::uint32_t id = rec.number<std::uint32_t>(bag_.path(), "conn");
+                const std::uint32_t count = rec.number<std::uint32_t>(bag_.path(), "count");
+                if (count > 0 && wanted(id, rec.offset)) {
+                    notes_.push_back("chunk at offset " + std::to_string(skipped_chunk_.offset) +
+                                     ": the index's chunk info lists none of " + topic_ + "'s messages, its index data " +
+                                     std::to_string(count) + "; the chunk was read");
+                    skipped_ = false;
+                    enter_chunk(skipped_chunk_, true);
+                }
+            } else if (take(rec, out, conn)) {
                 return true;
+            }
         }
     }
 
@@ -202,18 +218,21 @@ private:
         return true;
     }
 
-    void enter_chunk(const Record &rec)
+    void enter_chunk(const Record &rec, bool force)
     {
         chunk_offset_ = rec.offset;
-        if (!every_)
+        if (!every_ && !force)
             if (const auto *counts = bag_.chunk_counts()) {
                 const auto it = counts->find(rec.offset);
                 if (it != counts->end()) {
                     bool any = false;
                     for (const auto &[id, n] : it->second)
                         any = any || (n > 0 && wanted(id, rec.offset));
-                    if (!any)
+                    if (!any) {
+                        skipped_ = true;
+                        skipped_chunk_ = rec;
                         return;
+                    }
                 }
             }
         const std::string compression = rec.text(bag_.path(), "compression");
@@ -233,7 +252,7 @@ private:
             else
                 fail_at(bag_.path(), rec.offset, "unknown chunk compression \"" + compression + "\"");
             decompress(codec, rec.data.data, rec.data.size, size, buffer_,
-                       bag_.path() + ": chunk at offset " + std::to_string(rec.offset));
+                       bag_.path() + ": chunk at offset " + std::to_string(rec.offset), &budget_);
             plain = ByteSpan{buffer_.data(), buffer_.size(), rec.offset};
         }
         chunk_ = ByteReader(plain, &bag_.path());
@@ -248,6 +267,9 @@ private:
     ByteReader chunk_{ByteSpan{}, nullptr};
     bool in_chunk_ = false;
     std::vector<std::uint8_t> buffer_;
+    InflateBudget budget_; // this pass's
+    bool skipped_ = false; // the last chunk was skipped by the index: skipped_chunk_
+    Record skipped_chunk_;
     std::uint64_t index_ = 0, chunk_offset_ = 0, last_offset_ = 0;
     std::uint32_t last_conn_ = UINT32_MAX; // the connection last looked up, and whether it is wanted
     bool last_wanted_ = false;

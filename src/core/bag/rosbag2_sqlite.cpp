@@ -9,7 +9,9 @@
 #include <zstd.h>
 #endif
 
+#include <algorithm>
 #include <map>
+#include <set>
 
 namespace gyrf::core::bag {
 
@@ -34,16 +36,19 @@ class SqliteContainer;
 
 class SqliteCursor : public MessageCursor {
 public:
-    SqliteCursor(const std::string &path, sqlite3 *db, std::int64_t topic_id, bool compressed)
-        : path_(path), compressed_(compressed)
+    SqliteCursor(const std::string &path, sqlite3 *db, const std::string &topic, bool compressed, std::uint64_t file_bytes)
+        : path_(path), compressed_(compressed), budget_(file_bytes)
     {
         sqlite3_stmt *raw = nullptr;
-        // rosbag2 replays in timestamp order; the id breaks ties in insertion order.
-        if (sqlite3_prepare_v2(db, "SELECT timestamp, data FROM messages WHERE topic_id = ? ORDER BY timestamp, id", -1,
-                               &raw, nullptr) != SQLITE_OK)
+        // rosbag2 replays in timestamp order; the id breaks ties in insertion
+        // order. Every topics row of the name counts (a bag may repeat one).
+        if (sqlite3_prepare_v2(db,
+                               "SELECT timestamp, data FROM messages WHERE topic_id IN (SELECT id FROM topics WHERE name = ?) "
+                               "ORDER BY timestamp, id",
+                               -1, &raw, nullptr) != SQLITE_OK)
             fail(ErrorKind::bad_data, path_ + ": not a rosbag2 database (" + sqlite3_errmsg(db) + ")");
         stmt_.reset(raw);
-        sqlite3_bind_int64(raw, 1, topic_id);
+        sqlite3_bind_text(raw, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_TRANSIENT);
         db_ = db;
     }
 
@@ -71,7 +76,7 @@ public:
         const unsigned long long plain = ZSTD_getFrameContentSize(data, size);
         if (plain == ZSTD_CONTENTSIZE_ERROR || plain == ZSTD_CONTENTSIZE_UNKNOWN)
             fail(ErrorKind::bad_data, path_ + ": message " + std::to_string(out.index) + ": not a zstd frame with its size");
-        decompress(Codec::zstd, data, size, plain, buffer_, path_ + ": message " + std::to_string(out.index));
+        decompress(Codec::zstd, data, size, plain, buffer_, path_ + ": message " + std::to_string(out.index), &budget_);
         out.data = buffer_.data();
         out.size = buffer_.size();
         return true;
@@ -89,11 +94,13 @@ private:
     bool done_ = false;
     std::uint64_t index_ = 0;
     std::vector<std::uint8_t> buffer_;
+    InflateBudget budget_;
 };
 
 class SqliteContainer : public Container {
 public:
-    SqliteContainer(std::string path, bool compressed) : path_(std::move(path)), compressed_(compressed)
+    SqliteContainer(std::string path, bool compressed, std::uint64_t file_bytes)
+        : path_(std::move(path)), compressed_(compressed), file_bytes_(file_bytes)
     {
         sqlite3 *raw = nullptr;
         const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
@@ -109,10 +116,13 @@ public:
 
     std::unique_ptr<MessageCursor> messages(const std::string &topic) override
     {
-        const auto it = ids_.find(topic);
-        if (it == ids_.end())
+        const auto it = types_.find(topic);
+        if (it == types_.end())
             fail(ErrorKind::invalid_argument, path_ + ": no topic " + topic);
-        return std::make_unique<SqliteCursor>(path_, db_.get(), it->second, compressed_);
+        if (it->second.size() > 1)
+            fail(ErrorKind::bad_data, path_ + ": the topics table gives " + topic + " " + std::to_string(it->second.size()) +
+                                          " types (" + *it->second.begin() + ", " + *std::next(it->second.begin()) + ")");
+        return std::make_unique<SqliteCursor>(path_, db_.get(), topic, compressed_, file_bytes_);
     }
 
 private:
@@ -126,6 +136,22 @@ private:
 
     void read_topics()
     {
+        // The tables read must be tables: a view can be anything, a
+        // recursive one a query that never returns.
+        {
+            const Stmt kinds = prepare("SELECT name, type FROM sqlite_master WHERE name IN ('topics', 'messages')");
+            std::map<std::string, std::string> kind;
+            while (sqlite3_step(kinds.get()) == SQLITE_ROW)
+                kind[column_text(kinds.get(), 0)] = column_text(kinds.get(), 1);
+            for (const char *table : {"topics", "messages"}) {
+                const auto k = kind.find(table);
+                if (k == kind.end())
+                    fail(ErrorKind::bad_data, path_ + ": not a rosbag2 database (no " + table + " table)");
+                if (k->second != "table")
+                    fail(ErrorKind::bad_data, path_ + ": not a rosbag2 database (its " + table + " is a " + k->second +
+                                                  ", not a table)");
+            }
+        }
         std::map<std::string, std::pair<std::string, std::string>> definitions; // type -> (encoding, text)
         {
             const Stmt has = prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'message_definitions'");
@@ -150,7 +176,7 @@ private:
                 info.schema_encoding = "ros2msg";
                 info.definition = d->second.second;
             }
-            ids_[info.name] = id;
+            types_[info.name].insert(info.type);
             by_id[id] = std::move(info);
         }
         if (rc != SQLITE_DONE)
@@ -166,22 +192,38 @@ private:
         }
         if (rc != SQLITE_DONE)
             fail(ErrorKind::bad_data, path_ + ": reading the messages table: " + sqlite3_errmsg(db_.get()));
-        for (auto &[id, info] : by_id)
-            topics_.push_back(std::move(info));
+        // One entry per topic name: rows repeating a name add up (their
+        // messages are read together, in time order).
+        for (auto &[id, info] : by_id) {
+            TopicInfo *same = nullptr;
+            for (TopicInfo &u : topics_)
+                if (u.name == info.name)
+                    same = &u;
+            if (!same) {
+                topics_.push_back(std::move(info));
+                continue;
+            }
+            if (info.messages > 0) {
+                same->first_ns = same->messages == 0 ? info.first_ns : std::min(same->first_ns, info.first_ns);
+                same->last_ns = std::max(same->last_ns, info.last_ns);
+            }
+            same->messages += info.messages;
+        }
     }
 
     std::string path_;
     bool compressed_;
     Db db_;
     std::vector<TopicInfo> topics_;
-    std::map<std::string, std::int64_t> ids_;
+    std::uint64_t file_bytes_;
+    std::map<std::string, std::set<std::string>> types_; // topic name -> the types its rows give
 };
 
 } // namespace
 
-std::unique_ptr<Container> open_rosbag2_sqlite(const std::string &db3_path, bool compressed_messages)
+std::unique_ptr<Container> open_rosbag2_sqlite(const std::string &db3_path, bool compressed_messages, std::uint64_t file_bytes)
 {
-    return std::make_unique<SqliteContainer>(db3_path, compressed_messages);
+    return std::make_unique<SqliteContainer>(db3_path, compressed_messages, file_bytes);
 }
 
 } // namespace gyrf::core::bag

@@ -11,9 +11,12 @@
 
 namespace gyrf::core::bag {
 
-// One .db3 file. compressed_messages: each message's data is a zstd frame.
-// Throws Error(io) when the file cannot be opened, Error(bad_data) naming the
-// file when it is not a rosbag2 database.
-std::unique_ptr<Container> open_rosbag2_sqlite(const std::string &db3_path, bool compressed_messages);
+// One .db3 file (a regular file: the caller checks). compressed_messages:
+// each message's data is a zstd frame; file_bytes: the file's size, for the
+// inflation budget (compression.hpp). Throws Error(io) when the file cannot
+// be opened, Error(bad_data) naming the file when it is not a rosbag2
+// database (its topics or messages missing or not tables).
+std::unique_ptr<Container> open_rosbag2_sqlite(const std::string &db3_path, bool compressed_messages,
+                                               std::uint64_t file_bytes);
 
 } // namespace gyrf::core::bag

@@ -1,4 +1,5 @@
 #include "source/source.hpp"
+#include "util/ns_math.hpp"
 
 #include "source/decode/source_uri.hpp"
 #include "util/error.hpp"
@@ -59,13 +60,13 @@ Source::Source(const std::string &text)
                                                   : std::string(kLetters[a - gyro_axes_])));
 }
 
-// bag:PATH?topic=NAME&field=PATH&pace=fast|realtime: the topic's samples in
+// bag:PATH?topic=NAME|topic_index=N&field=PATH&pace=fast|realtime: the topic's samples in
 // file order, gyro x, y, z (rad/s, as ROS messages carry them) then, when the
 // type has one, accelerometer x, y, z (m/s^2).
 void Source::open_bag(const SourceUri &u)
 {
 #if GYRF_HAVE_BAGS
-    u.check_keys({"topic", "field", "pace"});
+    u.check_keys({"topic", "topic_index", "field", "pace"});
     const auto get = [&](const char *key) {
         const auto it = u.query.find(key);
         return it == u.query.end() ? std::string() : it->second;
@@ -77,7 +78,19 @@ void Source::open_bag(const SourceUri &u)
     if (u.target.empty())
         fail(ErrorKind::invalid_argument, u.text + ": no bag path");
     bag_ = bag::open_bag(u.target);
-    imu_ = std::make_unique<bag::ImuReader>(*bag_, get("topic"), get("field"));
+    std::string topic = get("topic");
+    if (const std::string index = get("topic_index"); !index.empty()) {
+        // The topic by its place in gyrf_bag_topics' list: names a URI cannot
+        // carry (a NUL, over 255 bytes) stay reachable.
+        char *end = nullptr;
+        const unsigned long long i = std::strtoull(index.c_str(), &end, 10);
+        const auto &topics = bag_->topics();
+        if (!topic.empty() || index[0] == '-' || *end != '\0' || i >= topics.size())
+            fail(ErrorKind::invalid_argument, u.text + ": topic_index=" + index + " (0 to " +
+                                                  std::to_string(topics.size()) + " - 1, and without topic=)");
+        topic = topics[static_cast<std::size_t>(i)].name;
+    }
+    imu_ = std::make_unique<bag::ImuReader>(*bag_, topic, get("field"));
     gyro_axes_ = 3;
     axes_ = imu_->has_accel() ? 6 : 3;
     unit_ = "rad/s";
@@ -86,7 +99,7 @@ void Source::open_bag(const SourceUri &u)
             channel_names_.push_back(n);
     const bag::TopicInfo &t = imu_->topic();
     if (t.messages > 1 && t.last_ns > t.first_ns)
-        rate_ = static_cast<double>(t.messages - 1) * 1e9 / static_cast<double>(t.last_ns - t.first_ns);
+        rate_ = static_cast<double>(t.messages - 1) * 1e9 / ns_difference(t.last_ns, t.first_ns);
 #else
     fail(ErrorKind::unsupported, u.text + ": this libgyrf was built without bag readers");
 #endif
@@ -141,6 +154,15 @@ std::uint64_t Source::gaps() const
     return g ? g->gaps : gaps_;
 }
 
+std::string Source::notes() const
+{
+    std::string out;
+    if (imu_)
+        for (const std::string &n : imu_->notes())
+            out += (out.empty() ? "" : "\n") + n;
+    return out;
+}
+
 std::uint64_t Source::lost_samples() const
 {
     if (iio_)
@@ -173,10 +195,10 @@ void Source::count_gaps(const std::int64_t *t_ns, std::size_t n)
 {
     for (std::size_t i = 0; i < n; ++i) {
         if (handed_ > 0 && rate_ > 0.0) {
-            const double steps = static_cast<double>(t_ns[i] - last_bag_stamp_) * 1e-9 * rate_;
+            const double steps = ns_difference(t_ns[i], last_bag_stamp_) * 1e-9 * rate_;
             if (steps > 1.5) {
                 ++gaps_;
-                lost_ += static_cast<std::uint64_t>(std::llround(steps)) - 1;
+                lost_ += static_cast<std::uint64_t>(std::llround(std::min(steps, 1e18))) - 1;
             }
         }
         if (handed_ == 0)
@@ -204,7 +226,8 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
                 return 0;
             }
         }
-        const auto due = opened_ + std::chrono::nanoseconds(bag_t_[0] - first_stamp_);
+        const auto due = opened_ + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                        std::clamp(ns_difference(bag_t_[0], first_stamp_), -9e18, 9e18)));
         const auto now = std::chrono::steady_clock::now();
         if (due > now) {
             const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(due - now);
@@ -235,7 +258,7 @@ std::size_t Source::read_bag(std::int64_t *t_ns, double *values, std::size_t cap
         for (std::size_t a = 0; a < axes_; ++a)
             values[i * axes_ + a] = a < 3 ? bag_gyro_[3 * i + a] : bag_accel_[3 * i + a - 3];
     if (rate_ == 0.0 && n > 1 && t_ns[n - 1] > t_ns[0])
-        rate_ = static_cast<double>(n - 1) * 1e9 / static_cast<double>(t_ns[n - 1] - t_ns[0]);
+        rate_ = static_cast<double>(n - 1) * 1e9 / ns_difference(t_ns[n - 1], t_ns[0]);
     if (realtime_)
         opened_ = std::chrono::steady_clock::now(); // the clock starts at the first sample
     count_gaps(t_ns, n);

@@ -68,6 +68,9 @@ public:
     std::size_t stamps_kept() const { return kept_stamps_.size(); }
     std::uint64_t out_of_order() const;
     std::uint64_t duplicates() const;
+    // A bag's notes (bag::ImuReader::notes): lines, '\n'-separated; "" for
+    // devices and for a bag whose index agrees with what was read.
+    std::string notes() const;
     DecoderStats decoder_stats() const { return decoder_ ? decoder_->stats() : DecoderStats{}; }
 
 private:
