@@ -60,6 +60,17 @@ bool is_bag_path(const std::string &path)
         return false;
     if (S_ISDIR(st.st_mode))
         return ::stat((path + "/metadata.yaml").c_str(), &st) == 0;
+    auto bag_extension = [&] {
+        for (const char *ext : {".mcap", ".bag", ".db3"})
+            if (path.size() > std::strlen(ext) && path.compare(path.size() - std::strlen(ext), std::string::npos, ext) == 0)
+                return true;
+        return false;
+    };
+    // A FIFO or device is not peeked at (that would block or consume it): a
+    // bag by its name (which the bag reader then refuses as not a regular
+    // file), else text through the line reader (a pipe, <(cmd)).
+    if (!S_ISREG(st.st_mode))
+        return bag_extension();
     std::ifstream in(path, std::ios::binary);
     char head[16] = {};
     in.read(head, sizeof head);

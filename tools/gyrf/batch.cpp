@@ -744,7 +744,15 @@ int run_batch(BatchOptions &o)
             fds.push_back({c.out, POLLIN, 0});
             fds.push_back({c.err, POLLIN, 0});
         }
-        if (::poll(fds.data(), fds.size(), 500) < 0 && errno != EINTR)
+        // Woken at least every 500 ms, and at the next unit's time limit.
+        int wait_ms = 500;
+        if (o.unit_timeout > 0.0)
+            for (const Child &c : running) {
+                const double left =
+                    o.unit_timeout - std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
+                wait_ms = std::min(wait_ms, std::max(1, static_cast<int>(std::ceil(left * 1000.0))));
+            }
+        if (::poll(fds.data(), fds.size(), wait_ms) < 0 && errno != EINTR)
             throw CommandError{1, std::string("poll: ") + std::strerror(errno)};
         if (g_interrupted)
             for (const Child &c : running)

@@ -47,6 +47,15 @@ TermValue term_value(const nlohmann::json &row, const std::string &term)
     return t;
 }
 
+// A mapping's key as text; a key that is not a scalar ({a: 1}: 2, [x]: 3)
+// is refused naming the file and its line.
+std::string yaml_key(const YAML::Node &k, const std::string &file)
+{
+    if (!k.IsScalar())
+        throw CommandError{2, file + ":" + std::to_string(k.Mark().line + 1) + ": a key that is not a name"};
+    return k.Scalar();
+}
+
 double yaml_number(const YAML::Node &n, const std::string &file, const std::string &key)
 {
     double v = NAN;
@@ -92,7 +101,7 @@ Limits read_limits(const std::string &path)
     if (!root.IsMap())
         throw CommandError{2, path + ": the limits file must be a mapping (gyroscope:, accelerometer:, min_hours:, k_sigma:)"};
     for (const auto &entry : root) {
-        const std::string key = entry.first.as<std::string>();
+        const std::string key = yaml_key(entry.first, path);
         if (key == "min_hours") {
             l.min_hours = yaml_number(entry.second, path, key);
         } else if (key == "k_sigma") {
@@ -103,7 +112,7 @@ Limits read_limits(const std::string &path)
             if (!entry.second.IsMap())
                 throw CommandError{2, path + ": " + key + ": a mapping of noise_density, bias_instability, random_walk"};
             for (const auto &t : entry.second) {
-                const std::string term = t.first.as<std::string>();
+                const std::string term = yaml_key(t.first, path);
                 if (std::find(std::begin(kLotTerms), std::end(kLotTerms), term) == std::end(kLotTerms))
                     throw CommandError{2, path + ": " + key + "." + term +
                                               ": unknown term (noise_density, bias_instability, random_walk)"};
@@ -112,7 +121,7 @@ Limits read_limits(const std::string &path)
                     tl.max = yaml_number(t.second, path, key + "." + term);
                 } else if (t.second.IsMap()) {
                     for (const auto &b : t.second) {
-                        const std::string bound = b.first.as<std::string>();
+                        const std::string bound = yaml_key(b.first, path);
                         const std::string where = key + "." + term + "." + bound;
                         if (bound == "max")
                             tl.max = yaml_number(b.second, path, where);

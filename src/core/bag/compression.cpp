@@ -72,9 +72,6 @@ void decompress(Codec c, const std::uint8_t *data, std::size_t n, std::uint64_t 
     // (LZ4 expands at most 255-fold; a zstd frame states its size).
     if (expected > kMaxChunk)
         fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " uncompressed bytes (over 256 MiB)");
-    if (c != Codec::none && expected > kMaxRatio * static_cast<std::uint64_t>(n) + kRatioSlack)
-        fail(ErrorKind::bad_data, what + ": claims " + std::to_string(expected) + " bytes from " + std::to_string(n) +
-                                      " compressed bytes (over " + std::to_string(kMaxRatio) + " to 1)");
     if (budget)
         budget->charge(expected, what);
     if (c == Codec::lz4_frame && expected > 255 * static_cast<std::uint64_t>(n) + 65536)

@@ -18,13 +18,12 @@ bool codec_available(Codec c);
 const char *codec_name(Codec c);
 
 // What one pass over a file may inflate, because a few kilobytes of bz2 or
-// zstd can claim gigabytes: a chunk at most kMaxChunk bytes and kMaxRatio
-// times its compressed size (plus kRatioSlack), and the whole pass at most
-// kPassBase plus kPassRatio times the file's size. Real bags are far inside
-// (IMU chunks compress 2-10 fold, images less). Stated in docs/bags.md.
+// zstd can claim gigabytes: a chunk at most kMaxChunk bytes, and the whole
+// pass at most kPassBase plus kPassRatio times the file's size (the file's
+// ratio). No ratio per chunk: a chunk of zeros (a capped camera) compresses
+// thousands-fold and is harmless while the pass stays in budget. Real bags
+// are far inside (IMU chunks compress 2-10 fold). Stated in docs/bags.md.
 constexpr std::uint64_t kMaxChunk = std::uint64_t{256} << 20;
-constexpr std::uint64_t kMaxRatio = 1024;
-constexpr std::uint64_t kRatioSlack = std::uint64_t{1} << 20;
 constexpr std::uint64_t kPassBase = std::uint64_t{256} << 20;
 constexpr std::uint64_t kPassRatio = 128;
 

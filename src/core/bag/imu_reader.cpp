@@ -73,6 +73,23 @@ const TopicInfo &choose_imu_topic(Container &bag, const std::string &topic)
         }
     if (usable == 1)
         return *only;
+    // A definition that cannot be read (corrupt, beyond the limits) is the
+    // likelier story than a type without a gyro: say so per topic.
+    std::string faults;
+    if (usable == 0)
+        for (const TopicInfo &t : topics) {
+            const std::string def = definition_of(t);
+            if (def.empty())
+                continue;
+            try {
+                const MessageSchema schema(t.type, def);
+            } catch (const Error &e) {
+                faults += "\n  " + t.name + ": " + e.what();
+            }
+        }
+    if (!faults.empty())
+        fail(ErrorKind::bad_data, bag.path() + ": no topic holds an IMU reading that can be read; these definitions are "
+                                               "not:" + faults);
     fail(ErrorKind::invalid_argument,
          bag.path() + (usable == 0 ? ": no topic holds an IMU reading (sensor_msgs/Imu, Vector3Stamped or a type with an "
                                      "angular_velocity vector); name the topic and the gyro vector's field:"
@@ -151,7 +168,9 @@ std::size_t ImuReader::read(std::int64_t *t_ns, double *gyro, double *accel, std
 
 std::vector<std::string> ImuReader::notes() const
 {
-    std::vector<std::string> out = cursor_->notes();
+    std::vector<std::string> out;
+    for (const std::string &n : cursor_->notes())
+        out.push_back(bag_.path() + ": " + n);
     if (ended_ && counters_.messages != topic_.messages)
         out.push_back(bag_.path() + ": the bag's " + (std::string(bag_.format_name()) == "MCAP" ? "summary" : "index") +
                       " says " + std::to_string(topic_.messages) + " messages on " + topic_.name + ", " +

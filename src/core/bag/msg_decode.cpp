@@ -317,8 +317,9 @@ void elements(const ImuDecoder::Programs &programs, const ImuDecoder::Op &op, st
         if (element == 0)
             return; // a type of no bytes: its program is empty
         if (n > static_cast<std::uint64_t>(c.end - c.p) / element)
-            fail(ErrorKind::bad_data, "array of " + std::to_string(n) + " elements of " + std::to_string(element) +
-                                          "+ bytes in a payload of " + std::to_string(c.end - c.p) + " bytes left");
+            fail(ErrorKind::bad_data, "truncated message (" + std::to_string(n) + " element(s) of " + std::to_string(element) +
+                                          " bytes or more at byte " + std::to_string(c.p - c.base) + " of the payload, " +
+                                          std::to_string(c.end - c.p) + " left)");
         for (std::uint64_t i = 0; i < n; ++i)
             run(programs, static_cast<std::size_t>(op.sub), c, out, sec, nsec, depth + 1);
         return;
