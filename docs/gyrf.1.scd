@@ -251,6 +251,10 @@ child process of its own: a recording that crashes its reader is that unit's
 failed row. Every finished unit goes to _FILE_.journal at once; after a kill,
 a crash or Ctrl-C (exit status 130) the same command goes on where it stopped
 and recomputes none of them (*--retry-failed* runs the failed ones again).
+A unit still running after *--unit-timeout* _S_ seconds (default 600; 0: no
+limit) is stopped and becomes a failed row. The journal is locked: a second
+batch on the same *--out* stops at once. Text cells that a spreadsheet would
+evaluate (led by = + - @, tab or CR) are written with a leading apostrophe.
 *--limits* _limits.yaml_ judges each axis (pass, marginal, fail, with the
 reason); the lot summary (_FILE_.lot.json, or *--summary*) gives per axis and
 term the median and the robust spread of log10 values, and the outliers beyond

@@ -16,8 +16,10 @@ if [ "$target" = text_reader ]; then
         -lz -o "$out/fuzz"
 elif [ "$target" = mcap ] || [ "$target" = rosbag1 ] || [ "$target" = msg_decode ]; then
     max_len=65536
-    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
-        -DGYRF_HAVE_MCAP=1 -DGYRF_HAVE_ROSBAG1=1 -DGYRF_HAVE_ROSBAG2=0 -DGYRF_HAVE_ZSTD=1 -DGYRF_HAVE_LZ4=1 -DGYRF_HAVE_BZIP2=1 \
+    # GYRF_FUZZ_MUTATOR: the structure-aware mutation of definitions
+    # (definition_mutator.hpp) beside libFuzzer's byte mutations.
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core -Itests/fuzz \
+        -DGYRF_FUZZ_MUTATOR=1 -DGYRF_HAVE_MCAP=1 -DGYRF_HAVE_ROSBAG1=1 -DGYRF_HAVE_ROSBAG2=0 -DGYRF_HAVE_ZSTD=1 -DGYRF_HAVE_LZ4=1 -DGYRF_HAVE_BZIP2=1 \
         "tests/fuzz/fuzz_$target.cpp" src/core/bag/msg_schema.cpp src/core/bag/msg_decode.cpp src/core/bag/compression.cpp \
         src/core/bag/mcap.cpp src/core/bag/rosbag1.cpp src/core/bag/imu_reader.cpp -lz -lzstd -llz4 -lbz2 -o "$out/fuzz"
 else
@@ -25,7 +27,7 @@ else
         "tests/fuzz/fuzz_$target.cpp" src/core/source/decode/protocols.cpp src/core/source/decode/iio_scan.cpp -o "$out/fuzz"
 fi
 mkdir -p "$out/new"
-"$out/fuzz" -max_total_time="$seconds" -max_len="${max_len:-4096}" -close_fd_mask=2 "$out/new" "tests/fuzz/corpus/$target" 2>&1 | tail -n 5
+"$out/fuzz" -max_total_time="$seconds" -max_len="${max_len:-4096}" -close_fd_mask=2 -rss_limit_mb=2560 -timeout=10 "$out/new" "tests/fuzz/corpus/$target" 2>&1 | tail -n 5
 # Keep a minimal set: merge the new finds into the committed corpus.
 "$out/fuzz" -merge=1 "tests/fuzz/corpus/$target" "$out/new" 2>&1 | tail -n 1
 rm -rf "$out"

@@ -5,6 +5,7 @@
 // bit for bit (expected/*.csv holds each double's shortest round-trip
 // decimal), every stamp to the nanosecond; corrupt copies of the bags must
 // fail with the file and the offset or message named.
+#include "bag/compression.hpp"
 #include "bag/imu_reader.hpp"
 #include "bag/msg_decode.hpp"
 #include "bag/open_bag.hpp"
@@ -335,6 +336,110 @@ void test_definition_parser(void **)
     }
 }
 
+std::string error_text(const std::function<void()> &f)
+{
+    try {
+        f();
+    } catch (const Error &e) {
+        return e.what();
+    }
+    return "";
+}
+
+// The limits of docs/bags.md ("Limits against hostile files"), each at its
+// edge: the value itself passes, one more fails with the limit named.
+void test_definition_limits(void **)
+{
+    const std::string vec = "===\nMSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n";
+    auto chain = [&](int levels) { // root -> a/C0 -> ... -> a/C{levels-1} (levels below the root)
+        std::string t = "a/C0 c\ngeometry_msgs/Vector3 angular_velocity\n" + vec;
+        for (int i = 0; i < levels; ++i)
+            t += "===\nMSG: a/C" + std::to_string(i) + "\n" + (i + 1 < levels ? "a/C" + std::to_string(i + 1) + " c\n" : "uint8 v\n");
+        return t;
+    };
+    // 64 levels below the root: accepted; 65: refused by the iterative walk.
+    assert_string_equal(error_text([&] { bag::MessageSchema("a/Root", chain(64)); }).c_str(), "");
+    assert_non_null(std::strstr(error_text([&] { bag::MessageSchema("a/Root", chain(65)); }).c_str(),
+                                "nested deeper than 64 levels"));
+    // 999 types besides the root pass the count; 1000 do not (the root is one).
+    auto flat = [&](int types) {
+        std::string t = "geometry_msgs/Vector3 angular_velocity\n" + vec;
+        for (int i = 1; i < types; ++i)
+            t += "===\nMSG: a/U" + std::to_string(i) + "\nuint8 v\n";
+        return t;
+    };
+    assert_string_equal(error_text([&] { bag::MessageSchema("a/Root", flat(1000 - 1)); }).c_str(), "");
+    assert_non_null(std::strstr(error_text([&] { bag::MessageSchema("a/Root", flat(1000)); }).c_str(),
+                                "more than 1000 types"));
+    // Text over 1 MiB.
+    std::string big = "geometry_msgs/Vector3 angular_velocity\n" + vec + std::string(bag::kMaxDefinitionBytes, '#');
+    assert_non_null(std::strstr(error_text([&] { bag::MessageSchema("a/Root", big); }).c_str(), "the limit is 1048576"));
+    // 20,001 fields.
+    std::string fields = "geometry_msgs/Vector3 angular_velocity\n";
+    for (int i = 0; i < 20000; ++i)
+        fields += "uint8 f" + std::to_string(i) + "\n";
+    fields += vec;
+    assert_non_null(std::strstr(error_text([&] { bag::MessageSchema("a/Root", fields); }).c_str(), "more than 20000 fields"));
+    // A cycle three types long, found without recursion.
+    assert_non_null(std::strstr(error_text([&] {
+                                    bag::MessageSchema("a/Root", "a/A a\ngeometry_msgs/Vector3 angular_velocity\n" + vec +
+                                                                     "===\nMSG: a/A\na/B b\n===\nMSG: a/B\na/C[] c\n"
+                                                                     "===\nMSG: a/C\na/A a\n");
+                                }).c_str(),
+                                "contains itself"));
+}
+
+// Work per message: arrays of a million empty types cost nothing in ROS 1
+// and the reading after them decodes exactly; in CDR an empty type is the
+// one byte rosidl gives it. Types of two fields of the next, 40 deep,
+// compile at once.
+void test_decoding_work(void **)
+{
+    const std::string vec = "===\nMSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n";
+    const bag::MessageSchema empties("a/Root", "a/E1[1000] e\ngeometry_msgs/Vector3 angular_velocity\n" + vec +
+                                                   "===\nMSG: a/E1\na/E2[1000] e\n===\nMSG: a/E2\nstd_msgs/Empty[1000] e\n"
+                                                   "===\nMSG: std_msgs/Empty\n");
+    const bag::ImuDecoder ros1(empties, bag::WireFormat::ros1, "");
+    const double v[3] = {1.5, -2.25, 1e-3};
+    bag::ImuValues out{};
+    ros1.decode(reinterpret_cast<const std::uint8_t *>(v), sizeof v, out); // 1e9 empty elements, no bytes
+    assert_true(out.gyro[0] == 1.5 && out.gyro[1] == -2.25 && out.gyro[2] == 1e-3);
+    // CDR: std_msgs/Empty before the vector is one byte, then 7 of padding.
+    const bag::MessageSchema one("a/Root", "std_msgs/Empty e\ngeometry_msgs/Vector3 angular_velocity\n" + vec +
+                                               "===\nMSG: std_msgs/Empty\n");
+    const bag::ImuDecoder cdr(one, bag::WireFormat::cdr, "");
+    std::uint8_t payload[4 + 8 + 24] = {0x00, 0x01, 0x00, 0x00, 0x7f};
+    std::memcpy(payload + 12, v, sizeof v);
+    cdr.decode(payload, sizeof payload, out);
+    assert_true(out.gyro[0] == 1.5 && out.gyro[2] == 1e-3);
+    std::string diamond = "a/D0 d\ngeometry_msgs/Vector3 angular_velocity\n" + vec;
+    for (int i = 0; i < 40; ++i)
+        diamond += "===\nMSG: a/D" + std::to_string(i) + "\na/D" + std::to_string(i + 1) + " l\na/D" +
+                   std::to_string(i + 1) + " r\n";
+    diamond += "===\nMSG: a/D40\n";
+    for (const auto format : {bag::WireFormat::ros1, bag::WireFormat::cdr}) {
+        const bag::MessageSchema d("a/Root", diamond);
+        const bag::ImuDecoder dec(d, format, ""); // would inline 2^40 steps
+        // ROS 1: the diamond of empty types is no bytes; CDR: 2^40 bytes, so
+        // a 36-byte payload is truncated, said at once.
+        const std::string e = error_text([&] { dec.decode(payload, sizeof payload, out); });
+        assert_true(format == bag::WireFormat::ros1 ? e.empty() || std::strstr(e.c_str(), "truncated") != nullptr
+                                                    : std::strstr(e.c_str(), "truncated") != nullptr);
+    }
+}
+
+// The inflation budget of a pass: 256 MiB + 128 times the file's size.
+void test_inflate_budget(void **)
+{
+    bag::InflateBudget b(1000);
+    const std::uint64_t limit = (std::uint64_t{256} << 20) + 128 * 1000;
+    b.charge(limit - 1, "x");
+    b.charge(1, "x");
+    assert_non_null(std::strstr(error_text([&] { b.charge(1, "chunk at offset 7"); }).c_str(), "chunk at offset 7"));
+    bag::InflateBudget huge(UINT64_MAX / 2); // no overflow in the limit
+    huge.charge(UINT64_MAX / 4, "x");
+}
+
 } // namespace
 
 int main()
@@ -342,7 +447,8 @@ int main()
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mcap_layouts),   cmocka_unit_test(test_mcap_topics),  cmocka_unit_test(test_custom_types),
         cmocka_unit_test(test_rosbag1),        cmocka_unit_test(test_rosbag2_sqlite), cmocka_unit_test(test_bad_input),
-        cmocka_unit_test(test_definition_parser),
+        cmocka_unit_test(test_definition_parser), cmocka_unit_test(test_definition_limits),
+        cmocka_unit_test(test_decoding_work),     cmocka_unit_test(test_inflate_budget),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

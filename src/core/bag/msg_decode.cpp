@@ -140,8 +140,10 @@ struct Compiler {
             return it->second;
         std::uint64_t n = 0;
         for (const FieldDef &f : schema.find(type)->fields)
+            // (an empty type counts one: a diamond of empty types would
+            // otherwise count 0 and be inlined 2^depth times)
             n = std::min<std::uint64_t>(1u << 20, n + (f.prim == Prim::message && f.array == ArrayKind::scalar
-                                                           ? flat_steps(f.type) : 1));
+                                                           ? std::max<std::uint64_t>(1, flat_steps(f.type)) : 1));
         flat[type] = n;
         return n;
     }
