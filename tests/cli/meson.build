@@ -48,11 +48,17 @@ if any_bag
     protocol: 'tap', suite: 'cli', timeout: 300)
   # The hostile files of issue 35 (crafted bags, FIFOs, symlinks, budgets).
   # With the Python module built, its reader and batch are attacked too.
-  hostile_env = python_binding_dir == '' ? [] : ['PYTHONPATH=' + python_binding_dir,
-                                                 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src']
-  test('cli-hostile', python_binding_dir == '' ? python3 : python_binding_py,
+  hostile_py = python3
+  hostile_env = []
+  hostile_depends = []
+  if python_binding_dir != ''
+    hostile_py = python_binding_py
+    hostile_env = ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src']
+    hostile_depends = python_binding_targets
+  endif
+  test('cli-hostile', hostile_py,
     args: [files('test-hostile.py'), gyrf_exe, meson.project_source_root()],
-    env: hostile_env, depends: python_binding_dir == '' ? [] : python_binding_targets,
+    env: hostile_env, depends: hostile_depends,
     protocol: 'tap', suite: 'cli', timeout: 600)
   test('cli-bags', python3,
     args: [files('test-bags.py'), gyrf_exe, meson.project_source_root(), meson.project_build_root()],

@@ -263,9 +263,12 @@ lines = open(out8 + ".journal").read().splitlines()
 entry = json.loads(lines[0])
 bad = []
 for field, value in [("rows", {"a": 1}), ("rows", [1, 2]), ("file", 7), ("curves", "x"), ("size", "big"),
-                     ("options", None)]:
-    e = dict(entry)
-    e[field] = value
+                     ("options", None), ("noise_density", "abc"), ("unit", {"x": 1})]:
+    e = json.loads(json.dumps(entry))
+    if field in ("noise_density", "unit"):
+        e["rows"][0][field] = value  # a row's number as text, a row's name as an object
+    else:
+        e[field] = value
     bad.append(json.dumps(e))
 with open(out8 + ".journal", "w") as f:
     f.write("\n".join(bad) + "\n")
@@ -385,12 +388,12 @@ wide = ("std_msgs/Header header\ngeometry_msgs/Vector3 angular_velocity\n===\nMS
         "===\nMSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n")
 wide_db = os.path.join(work, "wide.db3")
 make_db3(wide_db, [(1, "/imu", "a/msg/Wide")],
-         [(1, i, cdr_stamped(s, 0, 0.0, 0.0, 0.0, int64_sec=True)) for i, s in enumerate([-4_700_000_000, 0, 4_700_000_000])],
+         [(1, s * 10**9, cdr_stamped(s, 0, 0.0, 0.0, 0.0, int64_sec=True)) for s in [-4_700_000_000, 0, 4_700_000_000]],
          {"a/msg/Wide": wide})
 for cmd in (["info"], ["info", "--json"], ["allan"]):
     r = run(*cmd, wide_db)
     report(clean_exit(r[0], r[2]) and r[0] in (0, 2) and "go back" not in r[2],
-           f"14: int64 header seconds spanning 9.4e18 ns: {' '.join(cmd)} without overflow", f"rc {r[0]} {r[2][-500:]}")
+           f"14: header stamps and receive times spanning 9.4e18 ns: {' '.join(cmd)} without overflow", f"rc {r[0]} {r[2][-500:]}")
 
 # ---- 15: a symlink loop in a lot ---------------------------------------------
 lot = os.path.join(work, "lot15")

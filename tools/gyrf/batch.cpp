@@ -316,6 +316,9 @@ json failed_rows(const Unit &u, const std::string &reason)
 }
 
 volatile std::sig_atomic_t g_interrupted = 0;
+// The locked journal: a child closes its copy at once, so that the lock ends
+// with the batch (a killed batch's children would otherwise keep it).
+int g_journal_fd = -1;
 void on_interrupt(int) { g_interrupted = 1; }
 
 struct Child {
@@ -357,6 +360,8 @@ Child start_child(const Unit &u, std::size_t index, const BatchOptions &o)
         // the parent; it ends with _exit, leaving the parent's buffers alone.
         std::signal(SIGINT, SIG_DFL);
         std::signal(SIGTERM, SIG_DFL);
+        if (g_journal_fd >= 0)
+            ::close(g_journal_fd);
         ::close(out[0]);
         ::close(err[0]);
         ::dup2(err[1], STDERR_FILENO);
@@ -466,15 +471,16 @@ std::string journal_entry_fault(const json &e)
     for (const json &r : e["rows"]) {
         if (!r.is_object())
             return "a row is not an object";
-        for (const std::string &c : row_columns()) {
-            if (!r.contains(c))
-                return "a row lacks \"" + c + "\"";
-            const json &v = r[c];
-            if (!(v.is_null() || v.is_string() || v.is_number() || v.is_boolean()))
-                return "a row's \"" + c + "\" is not a value";
+        // Text columns are strings, every other one a number, a boolean or
+        // null (the verdict columns are added after the journal, by the limits).
+        static const std::set<std::string> text = {"unit", "file", "status", "reason", "axis", "sensor", "si_unit",
+                                                   "warnings", "verdict", "verdict_reason", "outlier_terms"};
+        for (const auto &[c, v] : r.items()) {
+            if (text.count(c) ? !(v.is_string() || v.is_null()) : !(v.is_null() || v.is_number() || v.is_boolean()))
+                return "a row's \"" + c + "\" is not a " + (text.count(c) ? "text" : "number");
         }
         for (const char *key : {"unit", "status", "axis", "sensor"})
-            if (!r[key].is_string())
+            if (!r.contains(key) || !r[key].is_string())
                 return std::string("a row's \"") + key + "\" is not a string";
     }
     if (!e.contains("curves") || !e["curves"].is_array())
@@ -695,6 +701,7 @@ int run_batch(BatchOptions &o)
         int fd;
         ~FdCloser() { ::close(fd); }
     } journal_closer{journal_fd};
+    g_journal_fd = journal_fd;
     if (::flock(journal_fd, LOCK_EX | LOCK_NB) != 0)
         throw CommandError{1, o.journal + ": " +
                                   (errno == EWOULDBLOCK ? std::string("another gyrf batch is writing ") + o.out +
