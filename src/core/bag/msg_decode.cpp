@@ -104,7 +104,11 @@ struct Compiler {
                 on_slot_path.insert(Path(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(n)));
     }
 
-    void inline_fields(const MessageDef &def, const Path &path, std::vector<ImuDecoder::Op> &out, int depth)
+    // rooted: path is from the root (the root's program and what it
+    // inlines); a sub-program's paths are from its own type and never carry
+    // a slot (a path {1, 2} inside an array's element type is not the
+    // root's field {1, 2}).
+    void inline_fields(const MessageDef &def, const Path &path, std::vector<ImuDecoder::Op> &out, int depth, bool rooted)
     {
         if (depth > kMaxDepth)
             fail(ErrorKind::bad_data, "definition of " + schema.root().name + ": types nested deeper than " +
@@ -118,14 +122,14 @@ struct Compiler {
             const FieldDef &f = def.fields[i];
             const Path fp = child(path, i);
             if (f.prim == Prim::message && f.array == ArrayKind::scalar &&
-                (on_slot_path.count(fp) || (flat_steps(f.type) <= 64 && out.size() < 4096))) {
-                inline_fields(*schema.find(f.type), fp, out, depth + 1);
+                ((rooted && on_slot_path.count(fp)) || (flat_steps(f.type) <= 64 && out.size() < 4096))) {
+                inline_fields(*schema.find(f.type), fp, out, depth + 1, rooted);
                 continue;
             }
             ImuDecoder::Op op{f.prim, f.array, f.count, -1, -1};
             if (f.prim == Prim::message)
                 op.sub = sub_program(f.type, depth + 1);
-            else if (f.array == ArrayKind::scalar)
+            else if (rooted && f.array == ArrayKind::scalar)
                 if (const auto it = slots.find(fp); it != slots.end())
                     op.slot = it->second;
             out.push_back(op);
@@ -152,7 +156,7 @@ struct Compiler {
         if (const auto it = subs.find(type); it != subs.end())
             return it->second;
         std::vector<ImuDecoder::Op> ops;
-        inline_fields(*schema.find(type), Path{}, ops, depth);
+        inline_fields(*schema.find(type), Path{}, ops, depth, false);
         programs.push_back(std::move(ops));
         const auto index = static_cast<std::int32_t>(programs.size() - 1);
         subs[type] = index;
@@ -544,7 +548,7 @@ ImuDecoder::ImuDecoder(const MessageSchema &schema, WireFormat format, const std
         }
     Compiler comp(schema, slots, format, programs_.ops);
     std::vector<Op> root_ops;
-    comp.inline_fields(root, Path{}, root_ops, 0);
+    comp.inline_fields(root, Path{}, root_ops, 0, true);
     // Nothing after the last field read matters: stop there.
     std::size_t last = 0;
     for (std::size_t i = 0; i < root_ops.size(); ++i)
