@@ -190,12 +190,68 @@ static void test_errors(void **state)
     assert_int_equal(gyrf_bag_topics(NULL, NULL, 0, &count, NULL), GYRF_E_INVALID_ARG);
 }
 
+/* gyrf_source_notes on the hostile bags of tests/fixtures/hostile: a ROS 1
+ * chunk info giving one chunk no messages (patched after python3-rosbag
+ * wrote it) and an MCAP chunk index naming the wrong channel (patched, CRC
+ * valid): every message read, and both contradictions said. */
+static void read_to_end(gyrf_source *s, size_t *n)
+{
+    double t[256], v[256 * 6];
+    size_t count = 0;
+    *n = 0;
+    for (;;) {
+        assert_int_equal(gyrf_source_read(s, t, v, 256, &count, 0), GYRF_OK);
+        *n += count;
+        int ended = 0;
+        gyrf_source_ended(s, &ended);
+        if (count == 0 && ended)
+            break;
+    }
+}
+
+static void test_notes(void **state)
+{
+    (void)state;
+    char uri[600];
+    gyrf_source *s = NULL;
+    const char *text = NULL;
+    size_t n = 0;
+    snprintf(uri, sizeof uri, "bag:%s/../hostile/chunkinfo0.bag", GYRF_BAG_DIR);
+    assert_int_equal(gyrf_source_open(&s, uri), GYRF_OK);
+    assert_int_equal(gyrf_source_notes(s, &text), GYRF_OK);
+    assert_string_equal(text, ""); /* nothing read yet */
+    read_to_end(s, &n);
+    assert_int_equal(n, 1000);
+    assert_int_equal(gyrf_source_notes(s, &text), GYRF_OK);
+    assert_non_null(strstr(text, "its index data 57; the chunk was read"));
+    assert_non_null(strstr(text, "\n"));
+    assert_non_null(strstr(text, "the bag's index says 943 messages on /imu, 1000 were read"));
+    assert_int_equal(gyrf_source_notes(s, NULL), GYRF_E_INVALID_ARG);
+    gyrf_source_close(s);
+    snprintf(uri, sizeof uri, "bag:%s/../hostile/misassigned.mcap?topic=/imu", GYRF_BAG_DIR);
+    assert_int_equal(gyrf_source_open(&s, uri), GYRF_OK);
+    read_to_end(s, &n);
+    assert_int_equal(n, 200);
+    assert_int_equal(gyrf_source_notes(s, &text), GYRF_OK);
+    assert_non_null(strstr(text, "the summary's chunk index lists none of /imu's messages"));
+    assert_null(strstr(text, "were read")); /* the counts agree once the chunk is read */
+    gyrf_source_close(s);
+    /* A bag that agrees with its index: no notes. */
+    snprintf(uri, sizeof uri, "bag:%s/imu_zstd.mcap", GYRF_BAG_DIR);
+    assert_int_equal(gyrf_source_open(&s, uri), GYRF_OK);
+    read_to_end(s, &n);
+    assert_int_equal(gyrf_source_notes(s, &text), GYRF_OK);
+    assert_string_equal(text, "");
+    gyrf_source_close(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_format),
         cmocka_unit_test(test_topics_and_choice),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_notes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
