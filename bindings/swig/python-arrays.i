@@ -238,7 +238,8 @@ static PyArrayObject *gyrf_py_new_vector(size_t n, int typenum)
 /* gyrf.capi.read_source(uri): every sample of a "bag:" source (or any source
  * that ends) as (t_ns int64[n], values float64[n, axes], channel names,
  * channel units, (gaps, lost, stamps back, stamps repeated, the stamp grid's
- * rate in Hz, its stalls)). Reads in blocks
+ * rate in Hz, its stalls), the source's notes (gyrf_source_notes: lines
+ * where the bag's index disagreed with what was read)). Reads in blocks
  * through gyrf_source_read_ns with the GIL released; an error raises with the
  * source's message. (It releases the GIL itself: SWIG must not.) */
 %nothread read_source;
@@ -310,9 +311,13 @@ static PyObject *read_source(const char *uri)
                 PyList_SET_ITEM(names, (Py_ssize_t)c, PyUnicode_FromString(name));
                 PyList_SET_ITEM(units, (Py_ssize_t)c, PyUnicode_FromString(unit));
             }
-            result = Py_BuildValue("(NNNN(KKKKdK))", ta, va, names, units, (unsigned long long)gaps,
+            const char *notes = "";
+            if (gyrf_source_notes(s, &notes) != GYRF_OK || !notes)
+                notes = "";
+            result = Py_BuildValue("(NNNN(KKKKdK)N)", ta, va, names, units, (unsigned long long)gaps,
                                    (unsigned long long)lost, (unsigned long long)back, (unsigned long long)dup,
-                                   q.rate_hz, (unsigned long long)q.stalls);
+                                   q.rate_hz, (unsigned long long)q.stalls,
+                                   PyUnicode_DecodeUTF8(notes, (Py_ssize_t)strlen(notes), "replace"));
         } else {
             Py_XDECREF(ta);
             Py_XDECREF(va);

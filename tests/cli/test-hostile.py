@@ -144,12 +144,19 @@ try:
     os.makedirs(lot)
     shutil.copy(h("chain50k.bag"), lot)
     shutil.copy(good_db, lot)
+    import warnings
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        rec = gyrf.read(h("chunkinfo0.bag"))
+    report(len(rec) == 1000 and any("943 messages" in n for n in rec.notes) and
+           any("943 messages" in str(w.message) for w in caught),
+           "13: Python gyrf.read: 1000 of 1000, the count mismatch in .notes and as a warning", str(rec.notes))
     frame = gyrf.batch.characterize([lot], jobs=1)
     status = dict(zip(frame["unit"], frame["status"]))
     report(status.get("chain50k") == "failed" and status.get("good") == "ok",
            "1: gyrf.batch.characterize keeps the lot: the chain a failed row, the good unit ok", str(status))
 except ImportError:
-    report(True, "1: Python gyrf.read and gyrf.batch on chain50k # SKIP the gyrf module is not built")
+    report(True, "1, 13: Python gyrf.read and gyrf.batch # SKIP the gyrf module is not built")
 lot = os.path.join(work, "lot1cli")
 os.makedirs(lot)
 shutil.copy(h("chain50k.mcap"), lot)

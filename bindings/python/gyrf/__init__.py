@@ -397,10 +397,12 @@ class BagRecording:
     and how many: a ROS 1 header.seq tells them from ``stalls``, holes where
     the sensor paused), ``stamps_back`` and
     ``stamps_repeated`` (stamps before, or equal to, the previous one: kept in
-    file order, counted).
+    file order, counted), ``notes`` (lines where the bag's index or summary
+    disagreed with what was read, each also issued as a RuntimeWarning:
+    "... the bag's index says 943 messages on /imu, 1000 were read").
     """
 
-    def __init__(self, t_ns, values, channels, units, counters):
+    def __init__(self, t_ns, values, channels, units, counters, notes=""):
         self.t_ns = t_ns
         self.t = t_ns.astype(np.float64) * 1e-9
         self.gyro = values[:, 0:3]
@@ -408,6 +410,9 @@ class BagRecording:
         self.channels = channels
         self.units = units
         self.gaps, self.lost, self.stamps_back, self.stamps_repeated, self.rate, self.stalls = counters
+        self.notes = [line for line in notes.split("\n") if line]
+        for line in self.notes:
+            warnings.warn(line, RuntimeWarning, stacklevel=3)
 
     def __iter__(self):
         return iter((self.t, self.gyro, self.accel))
