@@ -11,9 +11,14 @@ out=$(mktemp -d)
 max_len=4096
 if [ "$target" = text_reader ]; then
     ff=""; [ -f /usr/include/fast_float/fast_float.h ] && ff=-DGYRF_HAVE_FAST_FLOAT
-    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf -Isrc/core $ff -pthread \
+    # The reader fits its stamps through the library's C API (gyrf-time.h):
+    # those sources too, with a version header made from its template.
+    mkdir -p "$out/gyrf"
+    sed -e 's/@GYRF_VERSION_STRING@/"0.0.0"/' -e 's/@[A-Z_]*@/0/g' include/gyrf/gyrf-version.h.in > "$out/gyrf/gyrf-version.h"
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf -Isrc/core -Isrc \
+        -Iinclude -I"$out" -DGYRF_BUILDING_LIBRARY $ff -pthread \
         tests/fuzz/fuzz_text_reader.cpp tests/fuzz/bag_input_stub.cpp tools/gyrf/input.cpp tools/gyrf/time_grid.cpp \
-        -lz -o "$out/fuzz"
+        src/api/time.cpp src/api/common.cpp src/core/time/stamp_grid.cpp -lz -o "$out/fuzz"
 elif [ "$target" = mcap ] || [ "$target" = rosbag1 ] || [ "$target" = msg_decode ]; then
     max_len=65536
     # GYRF_FUZZ_MUTATOR: the structure-aware mutation of definitions
