@@ -324,7 +324,7 @@ def fsize_limit():
     resource.setrlimit(resource.RLIMIT_FSIZE, (2048, 2048))
 
 
-shutil.copy(h("one_message.bag"), work)  # (an input unlike the first, so the files would differ)
+# Another recording (its files would differ), written under a 2 KiB file size limit.
 r2 = run("imu", os.path.join(BAGS, "imu_zstd.mcap"), "--out", out11, "--quiet", preexec=fsize_limit)
 after = {f: sha(os.path.join(out11, f)) for f in os.listdir(out11)}
 report(ok and r2[0] == 1 and after == before and "cannot write" in r2[2],

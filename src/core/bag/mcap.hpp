@@ -11,7 +11,11 @@
 // present and intact, gives the topics and their counts without a scan and
 // lets a topic's reader skip the chunks its chunk index says hold none of its
 // messages; without one (an interrupted recording) the walk finds the
-// channels as it goes and counting topics takes one pass. Every chunk read is
+// channels as it goes and counting topics takes one pass. A chunk skipped by
+// the chunk index is read after all when the message index records after it
+// list the topic (a cursor note says so); statistics counts beyond what the
+// file could hold are ignored and the messages counted. Each pass inflates
+// within a budget (compression.hpp). Every chunk read is
 // checked against its CRC (a stored CRC of 0 means "not computed", as the spec
 // says). Pure code: no system calls.
 #pragma once

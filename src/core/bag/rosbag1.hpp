@@ -11,8 +11,10 @@
 //
 // Reading: with an index, the topics and counts come from it and a topic's
 // reader decompresses only the chunks that hold it; a bag without one (an
-// unindexed, interrupted recording) is walked chunk by chunk. Pure code: no
-// system calls.
+// unindexed, interrupted recording) is walked chunk by chunk. A chunk the
+// chunk info says lacks the topic is read after all when the index data
+// records after it list the topic's messages (a cursor note says so). Each
+// pass inflates within a budget (compression.hpp). Pure code: no system calls.
 #pragma once
 
 #include "bag/bytes.hpp"
