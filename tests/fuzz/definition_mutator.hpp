@@ -250,4 +250,26 @@ inline std::string rosbag1_file(Rng &r, const std::string &definition)
     return f;
 }
 
+// The custom mutator of a file target: six times in ten libFuzzer's byte
+// mutation (mutate), else a small file made by make_file(rng, definition)
+// around a generated and edited definition (ROS 1's when ros1_only, else
+// either).
+template <class Mutate, class MakeFile>
+std::size_t mutate_file(std::uint8_t *data, std::size_t size, std::size_t max_size, unsigned seed, bool ros1_only,
+                        Mutate mutate, MakeFile make_file)
+{
+    Rng r(seed);
+    if (pick(r, 10) < 6)
+        return mutate(data, size, max_size);
+    const bool ros1 = ros1_only || pick(r, 2) == 0;
+    std::string def = generate(r, ros1);
+    for (unsigned k = pick(r, 3); k > 0; --k)
+        def = edit(r, def);
+    const std::string file = make_file(r, def);
+    if (file.size() > max_size)
+        return mutate(data, size, max_size);
+    std::memcpy(data, file.data(), file.size());
+    return file.size();
+}
+
 } // namespace fuzz_defs

@@ -17,23 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 // small file around a definition mutated by structure (definition_mutator.hpp).
 #include "definition_mutator.hpp"
 
-#include <cstring>
-
 extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t *data, std::size_t size, std::size_t max_size);
 
 extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t *data, std::size_t size, std::size_t max_size, unsigned seed)
 {
-    fuzz_defs::Rng r(seed);
-    if (fuzz_defs::pick(r, 10) < 6)
-        return LLVMFuzzerMutate(data, size, max_size);
-    const bool ros1 = fuzz_defs::pick(r, 2) == 0;
-    std::string def = fuzz_defs::generate(r, ros1);
-    for (unsigned k = fuzz_defs::pick(r, 3); k > 0; --k)
-        def = fuzz_defs::edit(r, def);
-    const std::string file = fuzz_defs::mcap_file(r, def);
-    if (file.size() > max_size)
-        return LLVMFuzzerMutate(data, size, max_size);
-    std::memcpy(data, file.data(), file.size());
-    return file.size();
+    return fuzz_defs::mutate_file(data, size, max_size, seed, false, LLVMFuzzerMutate, fuzz_defs::mcap_file);
 }
 #endif

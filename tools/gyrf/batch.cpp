@@ -330,21 +330,6 @@ struct Child {
     bool timed_out = false; // killed by --unit-timeout
 };
 
-// 0, or the errno of the write that failed (ENOSPC for a write of 0 bytes).
-int write_all(int fd, const std::string &text)
-{
-    std::size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0)
-            return w < 0 ? errno : ENOSPC;
-        done += static_cast<std::size_t>(w);
-    }
-    return 0;
-}
-
 Child start_child(const Unit &u, std::size_t index, const BatchOptions &o)
 {
     int out[2], err[2];
@@ -379,7 +364,7 @@ Child start_child(const Unit &u, std::size_t index, const BatchOptions &o)
             result = {{"status", "failed"}, {"reason", std::string("internal error: ") + e.what()}};
         }
         std::cerr.flush();
-        write_all(out[1], result.dump(-1, ' ', false, json::error_handler_t::replace));
+        write_fully(out[1], result.dump(-1, ' ', false, json::error_handler_t::replace));
         ::_exit(0);
     }
     ::close(out[1]);
@@ -801,7 +786,7 @@ int run_batch(BatchOptions &o)
             json entry = finish_child(c, units[c.unit], print, o.unit_timeout);
             if (!entry.is_null()) {
                 const std::string line = entry.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
-                int e = write_all(journal_fd, line);
+                int e = write_fully(journal_fd, line);
                 if (e == 0 && ::fdatasync(journal_fd) != 0)
                     e = errno;
                 if (e != 0) {

@@ -36,15 +36,8 @@ void FileSet::add(const std::string &path, const std::string &text)
     ::umask(mask);
     if (::fchmod(fd, 0666 & ~mask) != 0)
         failed(errno);
-    std::size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0)
-            failed(w < 0 ? errno : ENOSPC);
-        done += static_cast<std::size_t>(w);
-    }
+    if (const int e = write_fully(fd, text); e != 0)
+        failed(e);
     if (::fsync(fd) != 0)
         failed(errno);
     if (::close(fd) != 0) {
@@ -71,6 +64,20 @@ void FileSet::commit()
         replaced += (replaced.empty() ? "" : ", ") + p.path;
     }
     pending_.clear();
+}
+
+int write_fully(int fd, const std::string &text)
+{
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return w < 0 ? errno : ENOSPC;
+        done += static_cast<std::size_t>(w);
+    }
+    return 0;
 }
 
 void write_whole_file(const std::string &path, const std::string &text)

@@ -32,6 +32,10 @@ private:
     std::vector<Pending> pending_;
 };
 
+// Writes all of text to fd, retrying short and interrupted writes: 0, or the
+// errno of the write that failed (ENOSPC for a write of 0 bytes).
+int write_fully(int fd, const std::string &text);
+
 // One file, whole or not at all (a FileSet of one).
 void write_whole_file(const std::string &path, const std::string &text);
 
