@@ -225,8 +225,10 @@ rate and length, its deviation compared with the measured one (median relative
 difference and worst ratio; a poor agreement is a warning, exit status 0).
 Files in *--out* _DIR_ (default .), *--format kalibr* (imu.yaml), *openvins*
 (kalibr_imu_chain.yaml), *vins* (vins_imu.yaml: per-sample values), *matlab*
-(imu_params.m: gyroparams, accelparams, imuSensor), *json* (imu_params.json) or
-*all* (default). Single-valued fields take the worst axis or the mean
+(imu_params.m: gyroparams, accelparams, imuSensor), *json* (imu_params.json),
+*orbslam3* (orbslam3_imu.yaml: IMU.NoiseGyro ... IMU.Frequency, to merge into the
+settings file), *basalt* (basalt_imu.json: per-axis noise and bias std) or *all*
+(default). Single-valued fields take the worst axis or the mean
 (*--choose worst|mean*, default worst); *--inflate* _X_ multiplies every written
 value, both recorded as comments in each file. With time stamps and *--rate* _HZ_
 (the sensor's output rate), a record whose stamps show a lower rate is warned

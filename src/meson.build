@@ -28,7 +28,21 @@ core_sources = files(
   'core/source/decode/source_uri.cpp',
   'core/source/source.cpp',
   'core/time/stamp_grid.cpp',
+  'core/imu/closed_loop_sim.cpp',
+  'core/imu/axis_characterisation.cpp',
+  'core/imu/imu_characterisation.cpp',
+  'core/imu/param_formats.cpp',
+  'core/imu/formats/file_text.cpp',
+  'core/imu/formats/kalibr.cpp',
+  'core/imu/formats/vins.cpp',
+  'core/imu/formats/matlab.cpp',
+  'core/imu/formats/json_summary.cpp',
+  'core/imu/formats/orbslam3.cpp',
+  'core/imu/formats/basalt.cpp',
 )
+# The JSON parameter files (core/imu/formats) are written with nlohmann-json
+# (header-only: nothing is linked, nothing reaches the installed headers).
+core_json_dep = dependency('nlohmann_json', version: '>= 3.9')
 
 # Bag readers, each behind its feature: a build without them has none of
 # these dependencies. The MCAP and ROS 1 parsers are pure code over bytes.
@@ -76,10 +90,10 @@ summary({'MCAP': have_mcap, 'ROS 1 bags': have_rosbag1, 'ROS 2 SQLite bags': hav
 core_args = cxx.get_supported_arguments('-fopenmp-simd', '-fno-trapping-math') + bag_args
 # The exact likelihood runs a long record's steady filter as two halves in two threads.
 threads_dep = dependency('threads')
-gyrf_core = static_library('gyrf-core', core_sources,
+gyrf_core = static_library('gyrf-core', core_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: core_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep] + bag_deps,
   pic: true,
   gnu_symbol_visibility: 'hidden',
   install: false)
@@ -87,15 +101,17 @@ gyrf_core_dep = declare_dependency(
   link_with: gyrf_core,
   include_directories: [inc, core_inc],
   compile_args: bag_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps)
+  sources: version_h,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep] + bag_deps)
 
-api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp', 'api/time.cpp')
+api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp', 'api/time.cpp',
+  'api/imu.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: ['-DGYRF_BUILDING_LIBRARY'] + bag_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep] + bag_deps,
   link_whole: gyrf_core,
   gnu_symbol_visibility: 'hidden',
   link_args: cxx.get_supported_link_arguments('-Wl,--version-script=' + map_file, '-Wl,--no-undefined'),

@@ -10,5 +10,6 @@
 #include <gyrf/gyrf-estimator.h>
 #include <gyrf/gyrf-source.h>
 #include <gyrf/gyrf-time.h>
+#include <gyrf/gyrf-imu.h>
 
 #endif /* GYRF_H */

@@ -5,10 +5,12 @@
 # readers' zlib, sqlite3, zstd, lz4 and bz2 are Requires.private/Libs.private,
 # what a static link of libgyrf.a needs), no installed
 # header mentions Eigen, and the installed library's SONAME is libgyrf.so.0.
-# The C example of the README is compiled and run the same way.
-# usage: check-install.sh BUILD_DIR CC CONSUMER.c README.md
+# The C example of the README is compiled and run the same way, and so is
+# tests/abi/imu_from_bag.c (below).
+# usage: check-install.sh BUILD_DIR CC CONSUMER.c README.md [IMU_PROGRAM.c BAG_DIR GYRF]
 set -eu
 build=$1; cc=$2; consumer=$3; readme=$4
+imu_program=${5:-}; bag_dir=${6:-}; gyrf=${7:-}
 dest=$(mktemp -d); trap 'rm -rf "$dest"' EXIT
 meson install -C "$build" --destdir "$dest" --no-rebuild --quiet >/dev/null
 pc=$(find "$dest" -name gyrf.pc | head -n 1)
@@ -49,3 +51,19 @@ EOC
 # shellcheck disable=SC2086
 $cc -std=c99 -pedantic -Werror -Wall -Wextra -o "$dest/readme" "$dest/readme.c" $flags
 LD_LIBRARY_PATH="$(dirname "$so")" "$dest/readme" | grep -E '^AR\(1\): a1 = 0\.(5[5-9]|6[0-5])' || { echo "FAIL: README example output"; exit 1; }
+
+# A C program on the installed headers alone writes Kalibr's imu.yaml from
+# real driver bags (tests/fixtures/bags/imu_tools) through gyrf_imu: the
+# bytes must be those `gyrf imu --format kalibr` writes.
+if [ -n "${imu_program:-}" ] && [ -x "${gyrf:-}" ]; then
+    # shellcheck disable=SC2086
+    $cc -std=c99 -pedantic -Werror -Wall -Wextra -o "$dest/imu_from_bag" "$imu_program" $flags
+    for bag in "$bag_dir"/ardrone_imu.bag "$bag_dir"/phidgets_imu_upside_down.bag; do
+        mkdir -p "$dest/tool"
+        LD_LIBRARY_PATH="$(dirname "$so")" "$dest/imu_from_bag" "$bag" "$dest/c.yaml"
+        "$gyrf" imu "$bag" --format kalibr --out "$dest/tool" --quiet > /dev/null 2>&1 ||
+            { echo "FAIL: gyrf imu $bag"; exit 1; }
+        cmp "$dest/c.yaml" "$dest/tool/imu.yaml" || { echo "FAIL: imu.yaml of $bag differs"; diff "$dest/c.yaml" "$dest/tool/imu.yaml"; exit 1; }
+        echo "imu.yaml of $(basename "$bag"): the C program's bytes are gyrf imu's ($(wc -c < "$dest/c.yaml") bytes)"
+    done
+fi

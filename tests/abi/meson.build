@@ -16,7 +16,9 @@ test('headers', sh,
 if not sanitized
   test('install-pkgconfig', sh,
     args: [files('check-install.sh'), meson.project_build_root(), ' '.join(cc.cmd_array()), files('consumer.c'),
-           meson.project_source_root() / 'README.md'],
+           meson.project_source_root() / 'README.md', files('imu_from_bag.c'),
+           meson.project_source_root() / 'tests' / 'fixtures' / 'bags' / 'imu_tools',
+           is_variable('gyrf_exe') ? gyrf_exe.full_path() : ''],
     suite: 'abi',
     # `meson test` builds only what tests depend on; installing needs every
     # installed target built.

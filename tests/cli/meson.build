@@ -72,6 +72,10 @@ test('cli-batch', python3,
 test('cli-imu', python3,
   args: [files('test-imu.py'), gyrf_exe, meson.project_source_root() / 'tests' / 'fixtures'],
   protocol: 'tap', suite: 'cli', timeout: 600)
+# ORB-SLAM3's and Basalt's files read by OpenCV FileStorage and a JSON parser.
+test('cli-imu-formats', python3,
+  args: [files('test-imu-formats.py'), gyrf_exe, meson.project_source_root()],
+  protocol: 'tap', suite: 'cli', timeout: 300)
 # The text reader's block pipeline: 3e6-row files, faults at known deep lines, .gz cut short.
 test('cli-reader', python3,
   args: [files('test-reader.py'), gyrf_exe],

@@ -11,7 +11,7 @@
 // is killed or interrupted goes on where it stopped when run again.
 #include "commands.hpp"
 
-#include "axis_analysis.hpp"
+#include "imu_characterisation.hpp"
 #include "bag_input.hpp"
 #include "batch_lot.hpp"
 #include "common.hpp"
@@ -246,56 +246,61 @@ json characterise(const Unit &u, const BatchOptions &o)
     }
     const double rate = rec.time_rate_hz ? *rec.time_rate_hz : resolve_rate(o.in.rate, rec);
     const std::size_t n = rec.axes.front().values.size();
-    const bool units_given = !o.in.units.empty() && o.in.units != "none";
+    ImuCharacterisation::Settings settings;
+    settings.seed = 0;
+    settings.closed_loop = false;
+    ImuCharacterisation c(settings, rec, rate, 0.0, u.path, "");
     json rows = json::array(), curves = json::array();
     for (std::size_t i = 0; i < rec.axes.size(); ++i) {
         const Series &series = rec.axes[i];
-        const std::string unit =
-            series.unit == "m/s^2" ? series.unit : units_given || series.unit.empty() ? o.in.units : series.unit;
+        const std::string unit = axis_unit(series, o.in.units);
         if (unit != "deg/s" && unit != "rad/s" && unit != "m/s^2")
             throw CommandError{2, u.path + ": " + series.column +
                                       ": unit unknown: give --units deg/s or rad/s for the gyro columns"};
-        const AxisResult a = analyse_axis(series, unit, rate, u.path, 0, i, false);
+        c.add(series, unit);
+    }
+    for (const AxisView &v : c.axes()) {
+        const gyrf_imu_axis &a = v.a;
         json r;
         r["unit"] = u.name;
         r["file"] = u.path;
         r["status"] = "ok";
         r["reason"] = "";
         r["axis"] = a.name;
-        r["sensor"] = a.accel ? "accelerometer" : "gyroscope";
-        r["si_unit"] = a.accel ? "m/s^2" : "rad/s";
+        r["sensor"] = a.accelerometer ? "accelerometer" : "gyroscope";
+        r["si_unit"] = a.accelerometer ? "m/s^2" : "rad/s";
         r["samples"] = n;
         r["rate_hz"] = rate;
         r["hours"] = static_cast<double>(n) / rate / 3600.0;
         r["gaps"] = rec.gaps;
         // A fitted term: its value, and its sigma when resolved, else its upper bound.
-        auto put = [&r](const std::string &key, const Estimate &e, bool with_upper) {
+        auto put = [&r](const std::string &key, const gyrf_imu_estimate &e, bool with_upper) {
             r[key] = num(e.value);
             r[key + "_sigma"] = num(e.resolved ? e.sigma : NAN);
-            r[key + "_resolved"] = e.resolved;
+            r[key + "_resolved"] = e.resolved != 0;
             if (with_upper)
                 r[key + "_upper"] = num(e.resolved ? NAN : e.upper);
         };
-        put("noise_density", a.N, true);
+        put("noise_density", a.noise_density, true);
         r["bias_instability"] = num(a.bias_instability);
-        r["bias_instability_low"] = num(a.bi_low);
-        r["bias_instability_high"] = num(a.bi_high);
-        r["bias_instability_tau"] = num(a.bi_tau);
-        r["bias_instability_resolved"] = a.bi_resolved;
-        put("b_coefficient", a.B_fit, false);
-        put("random_walk", a.K, true);
-        r["fit_median_rel_error"] = num(a.median_rel_error);
-        r["fit_worst_ratio"] = num(a.worst_ratio);
-        r["fit_chi2_per_dof"] = num(a.chi2);
+        r["bias_instability_low"] = num(a.bias_instability_low);
+        r["bias_instability_high"] = num(a.bias_instability_high);
+        r["bias_instability_tau"] = num(a.bias_instability_tau);
+        r["bias_instability_resolved"] = a.bias_instability_resolved != 0;
+        put("b_coefficient", a.b_coefficient, false);
+        put("random_walk", a.random_walk, true);
+        r["fit_median_rel_error"] = num(a.fit_median_rel_error);
+        r["fit_worst_ratio"] = num(a.fit_worst_ratio);
+        r["fit_chi2_per_dof"] = num(a.fit_chi2_per_dof);
         r["fit_tau_min"] = num(a.fit_tau_min);
         r["fit_tau_max"] = num(a.fit_tau_max);
-        r["record_long_enough"] = !std::isfinite(a.hours_needed) && !a.hours_lower_bound;
-        r["hours_for_random_walk_20pct"] = num(a.hours_needed);
+        r["record_long_enough"] = !std::isfinite(a.hours_for_random_walk_20pct) && !a.hours_is_lower_bound;
+        r["hours_for_random_walk_20pct"] = num(a.hours_for_random_walk_20pct);
         rows.push_back(r);
         json dev = json::array();
-        for (double d : a.dev)
-            dev.push_back(num(d * a.to_si));
-        curves.push_back({{"axis", a.name}, {"sensor", r["sensor"]}, {"tau", a.tau}, {"dev", dev}});
+        for (double d : v.dev)
+            dev.push_back(num(d));
+        curves.push_back({{"axis", a.name}, {"sensor", r["sensor"]}, {"tau", v.tau}, {"dev", dev}});
     }
     return {{"rows", rows}, {"curves", curves}};
 }

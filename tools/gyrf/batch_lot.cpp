@@ -1,7 +1,6 @@
 // Limits, verdicts and lot statistics of gyrf batch (batch_lot.hpp).
 #include "batch_lot.hpp"
 
-#include "axis_analysis.hpp"
 #include "common.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -15,6 +14,15 @@ namespace gyrf_tool {
 namespace {
 
 std::string sci_text(double v) { return fmt(v, "%.4g"); }
+
+double median(std::vector<double> v)
+{
+    if (v.empty())
+        return NAN;
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
 
 double number_or_nan(const nlohmann::json &j)
 {

@@ -87,6 +87,16 @@ inline std::string shortest(double v)
     return std::string(buf, r.ptr);
 }
 
+// printf's format f of v ("%.4g" by default), "-" when v is not finite.
+inline std::string fmt(double v, const char *f = "%.4g")
+{
+    if (!std::isfinite(v))
+        return "-";
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
 // "status text: detail", without saying the same thing twice (the detail of
 // an allocation failure is often just "out of memory").
 inline std::string status_message(gyrf_status st, const std::string &detail)

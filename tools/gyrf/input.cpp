@@ -841,7 +841,8 @@ std::vector<std::string> split_list(const std::string &spec)
 
 void apply_time_grid(Recording &r, const TimeGrid &grid)
 {
-    r.time_rate_hz = 1.0 / grid.period_s;
+    // The library's rate itself (1 / (1 / rate) can differ from it in the last bit).
+    r.time_rate_hz = grid.quality.rate_hz;
     r.time_jitter_s = grid.quality.jitter_max_s;
     r.stamp_quality = grid.quality;
     r.gap_rows = grid.holes;

@@ -17,7 +17,7 @@ tool_args += ['-DGYRF_DATA_INSTALL_DIR="@0@"'.format(get_option('prefix') / get_
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found() and yaml_dep.found()
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp', 'imu.cpp', 'imu_sim.cpp', 'axis_analysis.cpp', 'batch.cpp', 'batch_lot.cpp', 'file_set.cpp',
+    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp', 'imu.cpp', 'imu_characterisation.cpp', 'batch.cpp', 'batch_lot.cpp', 'file_set.cpp',
     cpp_args: tool_args,
     # The library's header-only huge-page reserve (util/huge_pages.hpp) sizes
     # the reader's arrays; nothing else of the library's internals is used.

@@ -1,5 +1,6 @@
-// The closed-loop check of `gyrf imu`: a rate record simulated from fitted
-// IEEE Std 952 terms at the data's rate and length, and its Allan deviation.
+// The closed-loop check of an IMU characterisation: a rate record simulated
+// from fitted IEEE Std 952 terms at the data's rate and length, and its
+// overlapping Allan deviation at octave averaging factors.
 #pragma once
 
 #include <array>
@@ -7,13 +8,13 @@
 #include <cstdint>
 #include <vector>
 
-namespace gyrf_tool {
+namespace gyrf::core::imu {
 
 struct SimulatedAllan {
     std::vector<double> tau, dev; // octave taus (s), OADEV (rate unit)
 };
 
-// terms: Q, N, B, K, R in the base units of gyrf_allan_noise (Q [U], N
+// terms: Q, N, B, K, R in the base units of the noise fit (Q [U], N
 // [U/sqrt(s)], B [U/s], K [U/s/sqrt(s)], R [U/s^2]); n samples at rate_hz;
 // OADEV at m = 1, 2, 4, ... <= max_m. The record is generated and analysed
 // block by block (memory O(max_m), not O(n)):
@@ -27,8 +28,10 @@ struct SimulatedAllan {
 //    spacing r; within about 1 % between the poles);
 //  - K: a random walk of step K sqrt(dt);
 //  - R: a ramp R t.
-// The same seed gives the same record.
+// The same seed gives the same record on every platform (splitmix64 and
+// Box-Muller, not <random>, whose distributions are implementation-defined).
+// Throws Error (bad_data) when the terms make a record that is not finite.
 SimulatedAllan simulate_allan(const std::array<double, 5> &terms, double rate_hz, std::size_t n, std::uint64_t seed,
                               std::size_t max_m);
 
-} // namespace gyrf_tool
+} // namespace gyrf::core::imu

@@ -1,19 +1,34 @@
-#include "imu_sim.hpp"
+#include "imu/closed_loop_sim.hpp"
 
-#include "common.hpp"
-#include "sim.hpp"
-
-#include <gyrf/gyrf.h>
+#include "allan/stream.hpp"
+#include "util/error.hpp"
 
 #include <cmath>
-#include <memory>
 
-namespace gyrf_tool {
+namespace gyrf::core::imu {
 
 namespace {
-struct StreamCloser {
-    void operator()(gyrf_allan_stream *s) const { gyrf_allan_stream_destroy(s); }
+
+// splitmix64 (Steele, Lea & Flood 2014) uniforms on (0, 1) and Box-Muller
+// normals: the stream every closed-loop record of libgyrf has been drawn
+// from, so that a seed keeps its record across releases.
+class SplitMixNoise {
+public:
+    explicit SplitMixNoise(std::uint64_t seed) : s_(seed) {}
+    double uniform()
+    {
+        std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+    }
+    double gauss() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
+
+private:
+    std::uint64_t s_;
 };
+
 } // namespace
 
 SimulatedAllan simulate_allan(const std::array<double, 5> &terms, double rate_hz, std::size_t n, std::uint64_t seed,
@@ -24,12 +39,9 @@ SimulatedAllan simulate_allan(const std::array<double, 5> &terms, double rate_hz
     unsigned octave = 0;
     while (octave < 40 && (std::size_t(1) << (octave + 1)) <= max_m)
         ++octave;
-    gyrf_allan_stream *raw = nullptr;
-    if (gyrf_allan_stream_create(&raw, rate_hz, octave) != GYRF_OK)
-        throw CommandError{1, "closed-loop check: out of memory"};
-    const std::unique_ptr<gyrf_allan_stream, StreamCloser> stream(raw);
+    AllanStream stream(rate_hz, octave);
 
-    Noise noise(seed);
+    SplitMixNoise noise(seed);
     // Flicker: poles three per decade; uniform innovations of the same
     // variance (the sum of ~20 poles is Gaussian to the eye, and the Allan
     // variance sees second moments only; a uniform costs a tenth of a normal).
@@ -66,18 +78,18 @@ SimulatedAllan simulate_allan(const std::array<double, 5> &terms, double rate_hz
                 v += walk;
             }
             v += R * static_cast<double>(start + i) * dt;
+            if (!std::isfinite(v))
+                fail(ErrorKind::bad_data, "closed-loop check: the simulated record is not finite");
             y[i] = v;
         }
-        if (gyrf_allan_stream_push(raw, y.data(), len) != GYRF_OK)
-            throw CommandError{1, "closed-loop check: the simulated record is not finite"};
+        stream.push(y.data(), len);
     }
-    std::size_t count = 0;
-    gyrf_allan_stream_result(raw, nullptr, nullptr, nullptr, 0, &count);
     SimulatedAllan out;
-    out.tau.resize(count);
-    out.dev.resize(count);
-    gyrf_allan_stream_result(raw, out.tau.data(), out.dev.data(), nullptr, count, &count);
+    for (const auto &p : stream.result()) {
+        out.tau.push_back(p.tau);
+        out.dev.push_back(p.dev);
+    }
     return out;
 }
 
-} // namespace gyrf_tool
+} // namespace gyrf::core::imu
