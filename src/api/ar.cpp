@@ -255,17 +255,19 @@ extern "C" GYRF_API gyrf_status gyrf_ar_state_space(const double *coef, size_t p
 {
     return guard_stateless([&] {
         check_model(coef, p, var_w);
-        const Eigen::MatrixXd F = core::companion_matrix(Eigen::Map<const Eigen::VectorXd>(coef, static_cast<Eigen::Index>(p)));
+        const core::CompanionStateSpace m =
+            core::companion_state_space(Eigen::Map<const Eigen::VectorXd>(coef, static_cast<Eigen::Index>(p)), var_w);
+        const auto at = [](size_t i) { return static_cast<Eigen::Index>(i); };
         for (size_t i = 0; i < p; ++i)
-            for (size_t j = 0; j < p; ++j) {
+            for (size_t j = 0; j < p; ++j) { // row-major out
                 if (A)
-                    A[i * p + j] = F(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)); // row-major out
+                    A[i * p + j] = m.A(at(i), at(j));
                 if (Q)
-                    Q[i * p + j] = (i == 0 && j == 0) ? var_w : 0.0;
+                    Q[i * p + j] = m.Q(at(i), at(j));
             }
         if (C)
             for (size_t j = 0; j < p; ++j)
-                C[j] = j == 0 ? 1.0 : 0.0;
+                C[j] = m.C(at(j));
     });
 }
 

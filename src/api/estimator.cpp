@@ -79,18 +79,6 @@ extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method me
     });
 }
 
-namespace {
-// A symmetric positive semi-definite matrix, to rounding: symmetric to 1e-9 of
-// its largest entry, no eigenvalue below -1e-9 of the largest.
-bool symmetric_psd(const Eigen::MatrixXd &S)
-{
-    const double scale = std::max(S.cwiseAbs().maxCoeff(), 1e-300);
-    if ((S - S.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
-        return false;
-    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
-    return ev.minCoeff() >= -1e-9 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
-}
-} // namespace
 
 extern "C" GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gyrf_method method, size_t n_axes,
                                                         size_t n, const double *F, const double *Q, const double *P0,
@@ -118,28 +106,10 @@ extern "C" GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gy
         std::vector<core::DriftModel> models;
         for (size_t a = 0; a < n_axes; ++a) {
             const std::string axis = " of axis " + std::to_string(a);
-            core::DriftModel model;
-            model.F = Eigen::Map<const RowMajor>(F + a * n * n, dim, dim);
-            model.Q = Eigen::Map<const RowMajor>(Q + a * n * n, dim, dim);
-            model.P0 = Eigen::Map<const RowMajor>(P0 + a * n * n, dim, dim);
-            if (!model.F.allFinite() || !model.Q.allFinite() || !model.P0.allFinite())
-                invalid("F, Q or P0" + axis + " is not finite");
-            if (!symmetric_psd(model.Q))
-                invalid("Q" + axis + " is not symmetric positive semi-definite");
-            if (!symmetric_psd(model.P0))
-                invalid("P0" + axis + " is not symmetric positive semi-definite");
-            if (!std::isfinite(var_v[a]) || var_v[a] < 0.0)
-                invalid("var_v" + axis + " must be >= 0");
-            if (info->is_particle && !(var_v[a] > 0.0))
-                invalid("particle filters need var_v > 0 (axis " + std::to_string(a) + ")");
-            if (!(model.Q(0, 0) + var_v[a] > 0.0))
-                invalid("Q[0][0] + var_v" + axis + " must be > 0");
-            model.Q = 0.5 * (model.Q + model.Q.transpose());
-            model.P0 = 0.5 * (model.P0 + model.P0.transpose());
-            model.var_v = var_v[a];
-            model.var_w = model.Q(0, 0);
-            model.force_nonstationary = true;
-            models.push_back(std::move(model));
+            models.push_back(core::general_drift_model(Eigen::Map<const RowMajor>(F + a * n * n, dim, dim),
+                                                       Eigen::Map<const RowMajor>(Q + a * n * n, dim, dim),
+                                                       Eigen::Map<const RowMajor>(P0 + a * n * n, dim, dim), var_v[a],
+                                                       info->is_particle, axis));
         }
         auto g = std::make_unique<gyrf_estimator>();
         g->est = std::make_unique<core::Estimator>(*info, std::move(models), 1.0 / rate_hz);

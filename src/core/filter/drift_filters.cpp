@@ -3,12 +3,49 @@
 #include "filter/drift_filters.hpp"
 
 #include "filter/kalman_ar.hpp"
+#include "util/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace gyrf::core {
+
+namespace {
+bool symmetric_psd(const Eigen::MatrixXd &S)
+{
+    const double scale = std::max(S.cwiseAbs().maxCoeff(), 1e-300);
+    if ((S - S.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+        return false;
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
+    return ev.minCoeff() >= -1e-9 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
+}
+} // namespace
+
+DriftModel general_drift_model(const Eigen::MatrixXd &F, const Eigen::MatrixXd &Q, const Eigen::MatrixXd &P0,
+                               double var_v, bool particle, const std::string &axis)
+{
+    if (!F.allFinite() || !Q.allFinite() || !P0.allFinite())
+        fail(ErrorKind::invalid_argument, "F, Q or P0" + axis + " is not finite");
+    if (!symmetric_psd(Q))
+        fail(ErrorKind::invalid_argument, "Q" + axis + " is not symmetric positive semi-definite");
+    if (!symmetric_psd(P0))
+        fail(ErrorKind::invalid_argument, "P0" + axis + " is not symmetric positive semi-definite");
+    if (!std::isfinite(var_v) || var_v < 0.0)
+        fail(ErrorKind::invalid_argument, "var_v" + axis + " must be >= 0");
+    if (particle && !(var_v > 0.0))
+        fail(ErrorKind::invalid_argument, "particle filters need var_v > 0 (axis" + axis.substr(axis.rfind(' ')) + ")");
+    if (!(Q(0, 0) + var_v > 0.0))
+        fail(ErrorKind::invalid_argument, "Q[0][0] + var_v" + axis + " must be > 0");
+    DriftModel model;
+    model.F = F;
+    model.Q = 0.5 * (Q + Q.transpose());
+    model.P0 = 0.5 * (P0 + P0.transpose());
+    model.var_v = var_v;
+    model.var_w = model.Q(0, 0);
+    model.force_nonstationary = true;
+    return model;
+}
 
 Eigen::MatrixXd psd_square_root(const Eigen::MatrixXd &S)
 {

@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 
+#include <string>
+
 #include <cstdint>
 #include <cmath>
 #include <memory>
@@ -32,6 +34,15 @@ struct DriftModel {
     // Variance of the process noise on the drift component (var_w, or Q[0][0]).
     double drift_noise_var() const { return general() ? Q(0, 0) : var_w; }
 };
+
+// The general linear-Gaussian model of one axis from a caller's matrices,
+// checked: F, Q, P0 finite; Q and P0 symmetric positive semi-definite to
+// rounding (symmetric to 1e-9 of the largest entry, no eigenvalue below -1e-9
+// of the largest) and then symmetrised exactly; var_v finite, >= 0 (> 0 for
+// a particle filter); Q[0][0] + var_v > 0. `axis` (" of axis 2") ends each
+// message. Throws Error (invalid_argument).
+DriftModel general_drift_model(const Eigen::MatrixXd &F, const Eigen::MatrixXd &Q, const Eigen::MatrixXd &P0,
+                               double var_v, bool particle, const std::string &axis);
 
 // A square root G of a symmetric positive semi-definite matrix, G G^T = S
 // (Cholesky when S is definite, else from its eigen decomposition with the

@@ -60,6 +60,18 @@ Eigen::MatrixXd companion_matrix(const Eigen::VectorXd &a)
     return A;
 }
 
+CompanionStateSpace companion_state_space(const Eigen::VectorXd &a, double var_w)
+{
+    const Eigen::Index p = a.size();
+    CompanionStateSpace m;
+    m.A = companion_matrix(a);
+    m.Q = Eigen::MatrixXd::Zero(p, p);
+    m.Q(0, 0) = var_w;
+    m.C = Eigen::RowVectorXd::Zero(p);
+    m.C(0) = 1.0;
+    return m;
+}
+
 bool ar_is_stationary(const Eigen::VectorXd &a)
 {
     Eigen::EigenSolver<Eigen::MatrixXd> es(companion_matrix(a), false);

@@ -19,6 +19,15 @@ Eigen::VectorXd ar_autocovariance(const Eigen::VectorXd &a, double var_w, std::s
 // Companion matrix of the AR(p) model: first row a_1..a_p, shifted identity below.
 Eigen::MatrixXd companion_matrix(const Eigen::VectorXd &a);
 
+// The whole companion state space of the method paper (eq. 12-13): A the
+// companion matrix, Q = var_w e1 e1^T (the innovation drives the first
+// state alone), C = e1^T (the drift is the first state).
+struct CompanionStateSpace {
+    Eigen::MatrixXd A, Q;
+    Eigen::RowVectorXd C;
+};
+CompanionStateSpace companion_state_space(const Eigen::VectorXd &a, double var_w);
+
 // True when every root of z^p - a_1 z^{p-1} - ... - a_p has modulus < 1.
 bool ar_is_stationary(const Eigen::VectorXd &a);
 
