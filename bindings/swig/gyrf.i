@@ -251,6 +251,26 @@ GYRF_STATUS_OF("")
 %include <gyrf/gyrf-ar.h>
 %include <gyrf/gyrf-allan.h>
 %include <gyrf/gyrf-estimator.h>
+/* gyrf-imu.h: its enums and the format table; the handle's calls are
+ * Python's capi.imu_* helpers (python-arrays.i), which own buffers and
+ * strings. */
+%ignore gyrf_imu_create;
+%ignore gyrf_imu_destroy;
+%ignore gyrf_imu_set_param;
+%ignore gyrf_imu_set_record;
+%ignore gyrf_imu_add_axis;
+%ignore gyrf_imu_axis_count;
+%ignore gyrf_imu_get_axis;
+%ignore gyrf_imu_axis_array;
+%ignore gyrf_imu_chosen;
+%ignore gyrf_imu_warnings;
+%ignore gyrf_imu_write;
+%ignore gyrf_imu_last_error;
+%ignore gyrf_imu_record;
+%ignore gyrf_imu_estimate;
+%ignore gyrf_imu_axis;
+%ignore gyrf_imu_value;
+%include <gyrf/gyrf-imu.h>
 
 /* ---- Handles as classes --------------------------------------------------- */
 

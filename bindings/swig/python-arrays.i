@@ -365,3 +365,203 @@ static PyObject *stamp_grid(const double *x, size_t n)
                          "sequence_counter", q.sequence ? Py_True : Py_False);
 }
 %}
+
+/* gyrf.capi.imu_*: the IMU characterisation of gyrf-imu.h for gyrf.imu_params
+ * (bindings/python/gyrf/imu.py). A capsule owns the handle (freed with it);
+ * every failure raises with the handle's message. imu_set_record fits the
+ * library's stamp grid to t_s (n = 0: no stamps) as the gyrf tool does. */
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *t_s, size_t n_t) };
+%nothread imu_new;
+%nothread imu_set_record;
+%nothread imu_add_axis;
+%nothread imu_axes;
+%nothread imu_chosen;
+%nothread imu_write;
+%nothread imu_warnings;
+%inline %{
+static void gyrf_py_imu_free(PyObject *capsule)
+{
+    gyrf_imu_destroy((gyrf_imu *)PyCapsule_GetPointer(capsule, "gyrf_imu"));
+}
+
+static gyrf_imu *gyrf_py_imu(PyObject *capsule)
+{
+    return (gyrf_imu *)PyCapsule_GetPointer(capsule, "gyrf_imu"); /* NULL and TypeError for anything else */
+}
+
+static PyObject *gyrf_py_imu_fail(gyrf_imu *h, gyrf_status st)
+{
+    gyrf_py_raise(st, gyrf_imu_last_error(h));
+    return NULL;
+}
+
+static PyObject *imu_new(int choice, double inflate, double seed, int closed_loop)
+{
+    gyrf_imu *h = NULL;
+    if (gyrf_imu_create(&h) != GYRF_OK)
+        return PyErr_NoMemory();
+    PyObject *capsule = PyCapsule_New(h, "gyrf_imu", gyrf_py_imu_free);
+    if (!capsule) {
+        gyrf_imu_destroy(h);
+        return NULL;
+    }
+    const double values[4] = {(double)choice, inflate, seed, (double)closed_loop};
+    const gyrf_imu_param keys[4] = {GYRF_IMU_PARAM_CHOICE, GYRF_IMU_PARAM_INFLATE, GYRF_IMU_PARAM_SEED,
+                                    GYRF_IMU_PARAM_CLOSED_LOOP};
+    for (int i = 0; i < 4; ++i) {
+        gyrf_status st = gyrf_imu_set_param(h, keys[i], values[i]);
+        if (st != GYRF_OK) {
+            gyrf_py_raise(st, gyrf_imu_last_error(h));
+            Py_DECREF(capsule);
+            return NULL;
+        }
+    }
+    return capsule;
+}
+
+static PyObject *imu_set_record(PyObject *capsule, const char *file, const char *topic, double rate_hz,
+                                int rate_from_stamps, double sensor_rate_hz, const double *t_s, size_t n_t)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    if (!h)
+        return NULL;
+    gyrf_stamp_quality q;
+    memset(&q, 0, sizeof q);
+    q.struct_size = sizeof q;
+    if (n_t > 0) {
+        gyrf_status st = gyrf_stamp_grid_fit_s(t_s, NULL, n_t, &q, NULL, 0, NULL);
+        if (st != GYRF_OK) {
+            char buf[640];
+            snprintf(buf, sizeof buf, "stamp %llu: %s", (unsigned long long)q.fault_index, gyrf_stamp_grid_error());
+            gyrf_py_raise(st, buf);
+            return NULL;
+        }
+        rate_hz = q.rate_hz;
+        rate_from_stamps = 1;
+    }
+    gyrf_imu_record r;
+    memset(&r, 0, sizeof r);
+    r.struct_size = sizeof r;
+    r.file = file;
+    r.topic = topic;
+    r.rate_hz = rate_hz;
+    r.rate_from_stamps = rate_from_stamps;
+    r.sensor_rate_hz = sensor_rate_hz;
+    r.stamps = n_t > 0 ? &q : NULL;
+    gyrf_status st = gyrf_imu_set_record(h, &r);
+    if (st != GYRF_OK)
+        return gyrf_py_imu_fail(h, st);
+    return PyFloat_FromDouble(rate_hz);
+}
+
+static PyObject *imu_add_axis(PyObject *capsule, const char *name, int unit, const double *x, size_t n)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    if (!h)
+        return NULL;
+    gyrf_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = gyrf_imu_add_axis(h, name, (gyrf_imu_unit)unit, x, n);
+    Py_END_ALLOW_THREADS
+    if (st != GYRF_OK)
+        return gyrf_py_imu_fail(h, st);
+    Py_RETURN_NONE;
+}
+
+static PyObject *gyrf_py_estimate(const gyrf_imu_estimate *e)
+{
+    return Py_BuildValue("{s:d,s:d,s:d,s:O}", "value", e->value, "sigma", e->sigma, "upper", e->upper, "resolved",
+                         e->resolved ? Py_True : Py_False);
+}
+
+/* Every axis as a dict of gyrf_imu_axis's fields and its arrays (SI). */
+static PyObject *imu_axes(PyObject *capsule)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    if (!h)
+        return NULL;
+    size_t n = 0;
+    gyrf_imu_axis_count(h, &n);
+    PyObject *list = PyList_New(0);
+    static const char *array_names[] = {"tau", "dev", "ci_low", "ci_high", "edf", "model_dev", "simulated_dev"};
+    for (size_t i = 0; list && i < n; ++i) {
+        gyrf_imu_axis a;
+        memset(&a, 0, sizeof a);
+        a.struct_size = sizeof a;
+        gyrf_imu_get_axis(h, i, &a);
+        PyObject *d = Py_BuildValue(
+            "{s:s,s:i,s:O,s:d,s:N,s:N,s:N,s:d,s:d,s:d,s:d,s:O,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:K,s:d,s:O}",
+            "name", a.name, "unit", (int)a.unit, "accelerometer", a.accelerometer ? Py_True : Py_False, "to_si", a.to_si,
+            "noise_density", gyrf_py_estimate(&a.noise_density), "random_walk", gyrf_py_estimate(&a.random_walk),
+            "b_coefficient", gyrf_py_estimate(&a.b_coefficient), "bias_instability", a.bias_instability,
+            "bias_instability_low", a.bias_instability_low, "bias_instability_high", a.bias_instability_high,
+            "bias_instability_tau", a.bias_instability_tau,
+            "bias_instability_resolved", a.bias_instability_resolved ? Py_True : Py_False,
+            "fit_median_rel_error", a.fit_median_rel_error, "fit_worst_ratio", a.fit_worst_ratio,
+            "fit_chi2_per_dof", a.fit_chi2_per_dof, "fit_tau_min", a.fit_tau_min, "fit_tau_max", a.fit_tau_max,
+            "loop_median_rel_error", a.loop_median_rel_error, "loop_worst_ratio", a.loop_worst_ratio,
+            "loop_inside_ci", a.loop_inside_ci, "loop_points", (unsigned long long)a.loop_points,
+            "hours_for_random_walk_20pct", a.hours_for_random_walk_20pct,
+            "hours_is_lower_bound", a.hours_is_lower_bound ? Py_True : Py_False);
+        for (int k = 0; d && k < 7; ++k) {
+            size_t count = 0;
+            gyrf_imu_axis_array(h, i, (gyrf_imu_array)k, NULL, 0, &count);
+            PyArrayObject *v = gyrf_py_new_vector(count, NPY_DOUBLE);
+            if (!v) {
+                Py_CLEAR(d);
+                break;
+            }
+            gyrf_imu_axis_array(h, i, (gyrf_imu_array)k, (double *)PyArray_DATA(v), count, &count);
+            PyDict_SetItemString(d, array_names[k], (PyObject *)v);
+            Py_DECREF(v);
+        }
+        if (!d || PyList_Append(list, d) != 0)
+            Py_CLEAR(list);
+        Py_XDECREF(d);
+    }
+    return list;
+}
+
+static PyObject *imu_chosen(PyObject *capsule, int sensor, int term, int choice)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    if (!h)
+        return NULL;
+    gyrf_imu_value v;
+    memset(&v, 0, sizeof v);
+    v.struct_size = sizeof v;
+    gyrf_status st = gyrf_imu_chosen(h, (gyrf_imu_sensor)sensor, (gyrf_imu_term)term, (gyrf_imu_choice)choice, &v);
+    if (st != GYRF_OK)
+        return gyrf_py_imu_fail(h, st);
+    return Py_BuildValue("{s:d,s:d,s:O,s:s}", "value", v.value, "sigma", v.sigma, "resolved",
+                         v.resolved ? Py_True : Py_False, "from", v.from);
+}
+
+/* The text of a format (gyrf_imu_write) or the warnings, as str. */
+static PyObject *gyrf_py_imu_text(gyrf_imu *h, const char *format)
+{
+    size_t length = 0;
+    gyrf_status st = format ? gyrf_imu_write(h, format, NULL, 0, &length) : gyrf_imu_warnings(h, NULL, 0, &length);
+    if (st != GYRF_OK)
+        return gyrf_py_imu_fail(h, st);
+    char *text = (char *)malloc(length + 1);
+    if (!text)
+        return PyErr_NoMemory();
+    st = format ? gyrf_imu_write(h, format, text, length + 1, &length) : gyrf_imu_warnings(h, text, length + 1, &length);
+    PyObject *result = st == GYRF_OK ? PyUnicode_DecodeUTF8(text, (Py_ssize_t)length, "replace") : gyrf_py_imu_fail(h, st);
+    free(text);
+    return result;
+}
+
+static PyObject *imu_write(PyObject *capsule, const char *format)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    return h ? gyrf_py_imu_text(h, format) : NULL;
+}
+
+static PyObject *imu_warnings(PyObject *capsule)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    return h ? gyrf_py_imu_text(h, NULL) : NULL;
+}
+%}

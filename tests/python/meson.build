@@ -15,6 +15,14 @@ if get_option('tool').allowed()
     depends: python_binding_targets,
     protocol: 'tap', suite: 'bindings', timeout: 600)
 endif
+# gyrf.imu_params and gyrf imu: the same bytes in every format, the same refusals.
+if get_option('tool').allowed()
+  test('python-imu-cli', python_binding_py,
+    args: [files('test_imu_cli.py'), gyrf_exe, meson.project_source_root()],
+    env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+    depends: python_binding_targets,
+    protocol: 'tap', suite: 'bindings', timeout: 300)
+endif
 # One stamp grid: Python and the tool agree on every simulated class.
 if get_option('tool').allowed()
   test('python-stamp-grid', python_binding_py,

@@ -253,7 +253,7 @@ g6 = np.column_stack([n / np.sqrt(dt6) * rng6.standard_normal(n6) + np.cumsum(k 
 a6 = np.column_stack([n / np.sqrt(dt6) * rng6.standard_normal(n6) + np.cumsum(k * np.sqrt(dt6) * rng6.standard_normal(n6))
                       for n, k in zip(aN, aK)])
 p6 = gyrf.imu_params(np.arange(n6) * dt6, g6, a6)
-ok6 = abs(p6.rate - 100.0) < 1e-9
+ok6 = abs(p6.rate / 100.0 - 1) < 1e-9  # the library's stamp grid, as gyrf imu's
 for ax, truth_n, truth_k in zip(p6.gyro + p6.accel, gN + aN, gK + aK):
     ok6 = ok6 and abs(ax.noise_density / truth_n - 1) < 0.05 and abs(ax.noise_density - truth_n) < 3 * ax.noise_density_sigma
     ok6 = ok6 and (not ax.random_walk_resolved or abs(ax.random_walk - truth_k) < 3 * ax.random_walk_sigma)
@@ -274,6 +274,11 @@ check("imu_params.to_openvins() / to_matlab()", p6.to_openvins().startswith("%YA
       and "gyroparams('NoiseDensity', [" in p6.to_matlab())
 raises("imu_params: neither t nor rate", ValueError, lambda: gyrf.imu_params(None, g6), "give t")
 raises("imu_params: inflate < 1", ValueError, lambda: gyrf.imu_params(None, g6, rate=100, inflate=0.5), "inflate")
+check("imu_params: every format of the library's table", set(gyrf.imu.formats()) >= {"kalibr", "openvins", "vins", "matlab",
+      "json", "orbslam3", "basalt"} and all(p6.write(f) for f in gyrf.imu.formats()), gyrf.imu.formats())
+raises("imu_params: an unknown format names the known ones", ValueError, lambda: p6.write("rovio"), "kalibr, openvins")
+raises("imu_params: a non-finite sample is a DataError naming it", gyrf.DataError,
+       lambda: gyrf.imu_params(None, np.r_[g6[:5000, 0], np.nan], rate=100), "sample 5000")
 
 print(f"1..{len(results)}")
 sys.exit(0 if all(results) else 1)
