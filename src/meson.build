@@ -39,10 +39,14 @@ core_sources = files(
   'core/imu/formats/json_summary.cpp',
   'core/imu/formats/orbslam3.cpp',
   'core/imu/formats/basalt.cpp',
+  'core/lot/lot_limits.cpp',
+  'core/lot/lot_analysis.cpp',
 )
 # The JSON parameter files (core/imu/formats) are written with nlohmann-json
 # (header-only: nothing is linked, nothing reaches the installed headers).
 core_json_dep = dependency('nlohmann_json', version: '>= 3.9')
+# A lot's limits file (core/lot) is YAML, read with yaml-cpp.
+core_yaml_dep = dependency('yaml-cpp')
 
 # Bag readers, each behind its feature: a build without them has none of
 # these dependencies. The MCAP and ROS 1 parsers are pure code over bytes.
@@ -93,7 +97,7 @@ threads_dep = dependency('threads')
 gyrf_core = static_library('gyrf-core', core_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: core_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep] + bag_deps,
   pic: true,
   gnu_symbol_visibility: 'hidden',
   install: false)
@@ -102,16 +106,16 @@ gyrf_core_dep = declare_dependency(
   include_directories: [inc, core_inc],
   compile_args: bag_args,
   sources: version_h,
-  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep] + bag_deps)
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep] + bag_deps)
 
 api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp', 'api/time.cpp',
-  'api/imu.cpp')
+  'api/imu.cpp', 'api/lot.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: ['-DGYRF_BUILDING_LIBRARY'] + bag_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep] + bag_deps,
   link_whole: gyrf_core,
   gnu_symbol_visibility: 'hidden',
   link_args: cxx.get_supported_link_arguments('-Wl,--version-script=' + map_file, '-Wl,--no-undefined'),

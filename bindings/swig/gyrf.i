@@ -271,6 +271,21 @@ GYRF_STATUS_OF("")
 %ignore gyrf_imu_axis;
 %ignore gyrf_imu_value;
 %include <gyrf/gyrf-imu.h>
+/* gyrf-lot.h: its enums; the handle's calls are capi.lot_* (python-arrays.i). */
+%ignore gyrf_lot_create;
+%ignore gyrf_lot_destroy;
+%ignore gyrf_lot_read_limits;
+%ignore gyrf_lot_read_limits_text;
+%ignore gyrf_lot_limit;
+%ignore gyrf_lot_add_row;
+%ignore gyrf_lot_add_imu;
+%ignore gyrf_lot_judge;
+%ignore gyrf_lot_get_verdict;
+%ignore gyrf_lot_text;
+%ignore gyrf_lot_last_error;
+%ignore gyrf_lot_row;
+%ignore gyrf_lot_term;
+%include <gyrf/gyrf-lot.h>
 
 /* ---- Handles as classes --------------------------------------------------- */
 

@@ -565,3 +565,132 @@ static PyObject *imu_warnings(PyObject *capsule)
     return h ? gyrf_py_imu_text(h, NULL) : NULL;
 }
 %}
+
+/* gyrf.capi.lot_*: the lot of gyrf-lot.h for gyrf.batch (limits, verdicts,
+ * lot statistics). A capsule owns the handle. lot_add_row's terms: value,
+ * low, high, resolved of noise_density, bias_instability, random_walk (12
+ * numbers). */
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *terms, size_t n_terms) };
+%nothread lot_new;
+%nothread lot_read_limits;
+%nothread lot_add_row;
+%nothread lot_judge;
+%nothread lot_row;
+%inline %{
+static void gyrf_py_lot_free(PyObject *capsule)
+{
+    gyrf_lot_destroy((gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot"));
+}
+
+static PyObject *lot_new(void)
+{
+    gyrf_lot *h = NULL;
+    if (gyrf_lot_create(&h) != GYRF_OK)
+        return PyErr_NoMemory();
+    PyObject *capsule = PyCapsule_New(h, "gyrf_lot", gyrf_py_lot_free);
+    if (!capsule)
+        gyrf_lot_destroy(h);
+    return capsule;
+}
+
+static PyObject *lot_read_limits(PyObject *capsule, const char *path, const char *text)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    gyrf_status st = text ? gyrf_lot_read_limits_text(h, text, path) : gyrf_lot_read_limits(h, path);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+        return NULL;
+    }
+    Py_RETURN_NONE;
+}
+
+static PyObject *lot_add_row(PyObject *capsule, const char *unit, const char *axis, int sensor, int ok,
+                             const char *reason, double hours, const double *terms, size_t n_terms)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    if (n_terms != 12) {
+        PyErr_SetString(PyExc_ValueError, "lot_add_row: 12 term numbers");
+        return NULL;
+    }
+    gyrf_lot_row r;
+    memset(&r, 0, sizeof r);
+    r.struct_size = sizeof r;
+    r.unit = unit;
+    r.axis = axis;
+    r.sensor = (gyrf_imu_sensor)sensor;
+    r.ok = ok;
+    r.reason = reason;
+    r.hours = hours;
+    gyrf_lot_term *t[3] = {&r.noise_density, &r.bias_instability, &r.random_walk};
+    for (int i = 0; i < 3; ++i) {
+        t[i]->value = terms[4 * i];
+        t[i]->low = terms[4 * i + 1];
+        t[i]->high = terms[4 * i + 2];
+        t[i]->resolved = terms[4 * i + 3] != 0.0;
+    }
+    gyrf_status st = gyrf_lot_add_row(h, &r);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+        return NULL;
+    }
+    Py_RETURN_NONE;
+}
+
+static PyObject *gyrf_py_lot_text(gyrf_lot *h, size_t index, gyrf_lot_text_key key)
+{
+    size_t length = 0;
+    gyrf_status st = gyrf_lot_text(h, index, key, NULL, 0, &length);
+    char *text = st == GYRF_OK ? (char *)malloc(length + 1) : NULL;
+    if (st == GYRF_OK && !text)
+        return PyErr_NoMemory();
+    if (st == GYRF_OK)
+        st = gyrf_lot_text(h, index, key, text, length + 1, &length);
+    PyObject *result = NULL;
+    if (st == GYRF_OK)
+        result = PyUnicode_DecodeUTF8(text, (Py_ssize_t)length, "replace");
+    else
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+    free(text);
+    return result;
+}
+
+/* Judge the rows; the summary as JSON text. */
+static PyObject *lot_judge(PyObject *capsule, double k)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    gyrf_status st = gyrf_lot_judge(h, k);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+        return NULL;
+    }
+    return gyrf_py_lot_text(h, 0, GYRF_LOT_SUMMARY_JSON);
+}
+
+/* Row i's (verdict name, verdict reason, outlier, outlier terms). */
+static PyObject *lot_row(PyObject *capsule, size_t index)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    gyrf_lot_verdict v = GYRF_LOT_NO_LIMITS;
+    int outlier = 0;
+    gyrf_status st = gyrf_lot_get_verdict(h, index, &v, &outlier);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+        return NULL;
+    }
+    PyObject *reason = gyrf_py_lot_text(h, index, GYRF_LOT_VERDICT_REASON);
+    PyObject *terms = reason ? gyrf_py_lot_text(h, index, GYRF_LOT_OUTLIER_TERMS) : NULL;
+    if (!terms) {
+        Py_XDECREF(reason);
+        return NULL;
+    }
+    return Py_BuildValue("(sNON)", gyrf_lot_verdict_name(v), reason, outlier ? Py_True : Py_False, terms);
+}
+%}

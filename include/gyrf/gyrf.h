@@ -11,5 +11,6 @@
 #include <gyrf/gyrf-source.h>
 #include <gyrf/gyrf-time.h>
 #include <gyrf/gyrf-imu.h>
+#include <gyrf/gyrf-lot.h>
 
 #endif /* GYRF_H */

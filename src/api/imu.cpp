@@ -3,6 +3,7 @@
 #include "gyrf/gyrf-imu.h"
 
 #include "api/guard.hpp"
+#include "api/imu_handle.hpp"
 #include "imu/imu_characterisation.hpp"
 #include "imu/param_formats.hpp"
 
@@ -19,7 +20,7 @@ namespace core = gyrf::core;
 namespace imu = gyrf::core::imu;
 
 namespace {
-constexpr std::uint32_t kTagImu = 0x6779696du; // "gyim"
+using gyrf::api::kTagImu;
 
 static_assert(static_cast<int>(imu::AxisUnit::m_s2) == GYRF_IMU_M_S2 && static_cast<int>(imu::AxisUnit::deg_s) == GYRF_IMU_DEG_S,
               "AxisUnit must match gyrf_imu_unit");
@@ -47,12 +48,6 @@ void require_struct(const size_t *struct_size, size_t needed, const char *name)
 }
 
 } // namespace
-
-struct gyrf_imu : gyrf::api::HandleBase {
-    gyrf_imu() : HandleBase(kTagImu) {}
-    imu::ImuCharacterisation c;
-    bool record_set = false;
-};
 
 namespace {
 const imu::AxisCharacterisation &axis_at(const gyrf_imu *h, size_t index)

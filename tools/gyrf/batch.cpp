@@ -586,7 +586,7 @@ void print_summary(const json &lot, const std::vector<json> &rows, std::size_t u
 }
 
 void lot_plot(const std::string &file, const std::vector<json> &entries, const std::vector<json> &rows,
-              const Limits &limits)
+              const Lot &lot)
 {
     std::set<std::pair<std::string, std::string>> outlier_axes;
     for (const json &r : rows)
@@ -612,11 +612,9 @@ void lot_plot(const std::string &file, const std::vector<json> &entries, const s
             }
         if (panel.curves.empty())
             continue;
-        const auto l = limits.terms.find(sensor);
-        if (l != limits.terms.end())
-            for (const auto &[term, tl] : l->second)
-                if (std::isfinite(tl.max))
-                    panel.limits.push_back({term, tl.max});
+        for (const char *term : {"bias_instability", "noise_density", "random_walk"}) // (the order of earlier releases)
+            if (std::isfinite(lot.limit_max(sensor, term)))
+                panel.limits.push_back({term, lot.limit_max(sensor, term)});
         p.panels.push_back(std::move(panel));
     }
     if (p.panels.empty())
@@ -636,8 +634,7 @@ int run_batch(BatchOptions &o)
     if (o.plot != "none")
         check_plot_target(o.plot);
     o.journal = o.out + ".journal";
-    const Limits limits = read_limits(o.limits);
-    const double k = o.k > 0.0 ? o.k : limits.k_sigma > 0.0 ? limits.k_sigma : 4.0;
+    Lot lot_of_units(o.limits);
     if (o.jobs == 0)
         o.jobs = static_cast<unsigned>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
 
@@ -833,8 +830,7 @@ int run_batch(BatchOptions &o)
         for (const json &r : e["rows"])
             rows.push_back(r);
     }
-    apply_limits(rows, limits);
-    json lot = analyse_lot(rows, k);
+    json lot = lot_of_units.judge(rows, o.k);
     lot["units"] = units.size();
     lot["failed"] = failed;
     lot["limits"] = o.limits.empty() ? json(nullptr) : json(o.limits);
@@ -863,7 +859,7 @@ int run_batch(BatchOptions &o)
     }
     write_text(o.summary, lot.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
     if (o.plot != "none")
-        lot_plot(o.plot, entries, rows, limits);
+        lot_plot(o.plot, entries, rows, lot_of_units);
     print_summary(lot, rows, units.size(), failed, reused, o);
     if (failed > 0)
         std::cerr << "gyrf: batch: " << failed << " of " << units.size() << " units failed (their reasons in "

@@ -14,6 +14,7 @@ released), with a ``dask.distributed.Client`` on the cluster's workers (the
 files must be readable there under the same paths). Limits and lot
 statistics are applied afterwards, in the caller, the same way for both.
 """
+import json
 import math
 import os
 import warnings
@@ -334,142 +335,56 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
         return {"status": "failed", "rows": [row], "curves": []}
 
 
-# --- limits and the lot (the rules of docs/fleet.md, as gyrf batch applies them)
+# --- limits and the lot: the library's (gyrf-lot.h), as gyrf batch's
 
-def read_limits(limits) -> Dict:
-    """A limits file (YAML path) or mapping, checked: {"gyroscope": {term:
-    {"min", "max"}}, "accelerometer": ..., "min_hours", "k_sigma"}. Raises
-    ValueError naming the key at fault."""
+def _lot(limits):
+    """A library lot with `limits` read: a YAML file's path, a mapping (dumped to
+    YAML text for the library's reader), or None. Raises ValueError or OSError
+    with the library's message, naming the file and the key at fault."""
+    lot = capi.lot_new()
     if limits is None:
-        return {}
+        return lot
     if isinstance(limits, (str, os.PathLike)):
+        capi.lot_read_limits(lot, os.fspath(limits), None)
+    elif isinstance(limits, dict):
         import yaml
-        with open(limits) as f:
-            limits = yaml.safe_load(f)
-    if not isinstance(limits, dict):
-        raise ValueError("limits: a mapping (gyroscope:, accelerometer:, min_hours:, k_sigma:)")
-    out = {"terms": {}}
-    for key, value in limits.items():
-        if key in ("min_hours", "k_sigma"):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"limits: {key}: must be a finite number >= 0")
-            out[key] = float(value)
-        elif key in ("gyroscope", "accelerometer"):
-            if not isinstance(value, dict):
-                raise ValueError(f"limits: {key}: a mapping of noise_density, bias_instability, random_walk")
-            for term, bound in value.items():
-                if term not in _TERMS:
-                    raise ValueError(f"limits: {key}.{term}: unknown term (noise_density, bias_instability, random_walk)")
-                b = {"max": bound} if isinstance(bound, (int, float)) else bound
-                if not isinstance(b, dict) or set(b) - {"min", "max"}:
-                    raise ValueError(f"limits: {key}.{term}: a number (the maximum) or {{min:, max:}}")
-                for which, v in b.items():
-                    if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                        raise ValueError(f"limits: {key}.{term}.{which}: must be a finite number >= 0")
-                out["terms"].setdefault(key, {})[term] = {k: float(v) for k, v in b.items()}
-        else:
-            raise ValueError(f"limits: unknown key {key} (gyroscope, accelerometer, min_hours, k_sigma)")
-    return out
+        capi.lot_read_limits(lot, "limits", yaml.safe_dump(limits))
+    else:
+        raise ValueError("limits: a YAML file or a mapping (gyroscope:, accelerometer:, min_hours:, k_sigma:)")
+    return lot
 
 
-def _g4(v):
-    return "%.4g" % v
+def _num(v):
+    return float("nan") if v is None else float(v)
 
 
-def _term_value(row, term):
-    v = row.get(term)
-    v = float("nan") if v is None else v
-    resolved = bool(row.get(term + "_resolved"))
+def _term_numbers(row, term):
+    """value, low, high, resolved of a row's term as the lot judges it."""
+    v = _num(row.get(term))
+    resolved = row.get(term + "_resolved") is True
     if term == "bias_instability":
-        lo, hi = row.get("bias_instability_low"), row.get("bias_instability_high")
+        lo, hi = _num(row.get("bias_instability_low")), _num(row.get("bias_instability_high"))
     elif resolved:
-        s = row.get(term + "_sigma") or float("nan")
+        s = _num(row.get(term + "_sigma"))
         lo, hi = max(0.0, v - s), v + s
     else:
-        lo, hi = 0.0, row.get(term + "_upper")
-    lo = float("nan") if lo is None else lo
-    hi = float("nan") if hi is None else hi
-    return v, lo, hi, resolved
+        lo, hi = 0.0, _num(row.get(term + "_upper"))
+    return [v, lo, hi, 1.0 if resolved else 0.0]
 
 
-def apply_limits(rows, limits):
-    """Sets each row's verdict (pass, marginal, fail; "no limits"; "error" for
-    a failed unit) and verdict_reason."""
+def judge_lot(rows, limits=None, k=None) -> Dict:
+    """Sets each row's verdict, verdict_reason, outlier and outlier_terms by the
+    library's lot (gyrf-lot.h: the rules of docs/fleet.md); returns the lot
+    summary (k_sigma, groups, outliers), as gyrf batch's FILE.lot.json."""
+    lot = _lot(limits)
     for row in rows:
-        if row["status"] != "ok":
-            row["verdict"], row["verdict_reason"] = "error", row["reason"]
-            continue
-        if not limits:
-            row["verdict"], row["verdict_reason"] = "no limits", ""
-            continue
-        worst, reasons = 0, []
-
-        def note(level, text):
-            nonlocal worst
-            worst = max(worst, level)
-            reasons.append(text)
-        if "min_hours" in limits and not row["hours"] >= limits["min_hours"]:
-            note(2, "record %s h < min_hours %g" % ("%.3g" % row["hours"], limits["min_hours"]))
-        for term, b in sorted(limits["terms"].get(row["sensor"], {}).items()):
-            v, lo, hi, resolved = _term_value(row, term)
-            if not math.isfinite(v):
-                note(2, term + " not measured")
-                continue
-            if "max" in b:
-                if v > b["max"]:
-                    note(2, f"{term} {_g4(v)} > max {_g4(b['max'])}")
-                elif not hi <= b["max"]:
-                    what = " interval" if resolved or term == "bias_instability" else " upper bound"
-                    note(1, f"{term}{what} {_g4(hi)} > max {_g4(b['max'])}")
-            if "min" in b:
-                if v < b["min"]:
-                    note(2, f"{term} {_g4(v)} < min {_g4(b['min'])}")
-                elif not lo >= b["min"]:
-                    note(1, f"{term} interval {_g4(lo)} < min {_g4(b['min'])}")
-        row["verdict"] = ("pass", "marginal", "fail")[worst]
-        row["verdict_reason"] = "; ".join(reasons)
-
-
-def analyse_lot(rows, k=4.0) -> Dict:
-    """Lot statistics per (sensor, axis, term) on log10 of the resolved values:
-    median, robust spread (1.4826 MAD); a value beyond k spreads (or k of its
-    own half-interval, where wider) is an outlier. Sets each row's outlier and
-    outlier_terms; returns the summary (as gyrf batch's FILE.lot.json)."""
-    groups = {}
+        terms = np.array(sum((_term_numbers(row, t) for t in _TERMS), []), dtype=np.float64)
+        capi.lot_add_row(lot, str(row["unit"]), row.get("axis") or "",
+                         capi.GYRF_IMU_ACCELEROMETER if row.get("sensor") == "accelerometer" else capi.GYRF_IMU_GYROSCOPE,
+                         1 if row["status"] == "ok" else 0, row.get("reason") or "", _num(row.get("hours")), terms)
+    summary = json.loads(capi.lot_judge(lot, 0.0 if k is None else float(k)))
     for i, row in enumerate(rows):
-        row["outlier"], row["outlier_terms"] = False, ""
-        if row["status"] != "ok":
-            continue
-        for term in _TERMS:
-            v, lo, hi, resolved = _term_value(row, term)
-            if resolved and math.isfinite(v) and v > 0:
-                half = 0.5 * (hi - lo) / v / math.log(10.0)
-                groups.setdefault((row["sensor"], row["axis"], term), []).append(
-                    (i, math.log10(v), half if math.isfinite(half) else 0.0))
-    summary = {"k_sigma": k, "groups": [], "outliers": []}
-    for (sensor, axis, term) in sorted(groups):
-        members = groups[(sensor, axis, term)]
-        logs = np.array([m[1] for m in members])
-        med = float(np.median(logs))
-        spread = 1.4826 * float(np.median(np.abs(logs - med)))
-        tested = len(members) >= 8 and spread > 0
-        summary["groups"].append({
-            "sensor": sensor, "axis": axis, "term": term, "count": len(members), "median": 10 ** med,
-            "spread_log10": spread, "spread_factor": 10 ** spread, "min": 10 ** float(logs.min()),
-            "max": 10 ** float(logs.max()), "outlier_test": tested,
-            "low_limit": 10 ** (med - k * spread) if tested else None,
-            "high_limit": 10 ** (med + k * spread) if tested else None})
-        if not tested:
-            continue
-        for i, lv, ls in members:
-            z = (lv - med) / max(spread, ls)
-            if abs(z) <= k:
-                continue
-            row = rows[i]
-            row["outlier"] = True
-            row["outlier_terms"] += (" " if row["outlier_terms"] else "") + f"{term}(z={z:.1f})"
-            summary["outliers"].append({"unit": row["unit"], "axis": axis, "sensor": sensor, "term": term,
-                                        "value": 10 ** lv, "z": z})
+        row["verdict"], row["verdict_reason"], row["outlier"], row["outlier_terms"] = capi.lot_row(lot, i)
     return summary
 
 
@@ -493,9 +408,7 @@ def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Op
     import pandas as pd
     o = options or Options(**option_fields)
     units = units_of(paths)
-    lim = read_limits(limits)
-    if k is None:
-        k = lim.get("k_sigma") or 4.0
+    _lot(limits)  # a bad limits file fails before any unit is read
     if client is None:
         with ThreadPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
             results = list(pool.map(lambda u: characterize_unit(u[0], u[1], o), units))
@@ -515,8 +428,7 @@ def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Op
                              [o] * len(units), pure=False)
         results = client.gather(futures)
     rows = [r for res in results for r in res["rows"]]
-    apply_limits(rows, lim)
-    lot = analyse_lot(rows, k)
+    lot = judge_lot(rows, limits, k)
     lot["units"] = len(units)
     lot["failed"] = sum(res["status"] != "ok" for res in results)
     lot["failures"] = [{"unit": r["unit"], "file": r["file"], "reason": r["reason"]} for r in rows

@@ -4,6 +4,7 @@
 #include "allan/confidence.hpp"
 #include "allan/statistics.hpp"
 #include "imu/closed_loop_sim.hpp"
+#include "util/median.hpp"
 
 #include <algorithm>
 
@@ -81,15 +82,6 @@ void closed_loop_check(AxisCharacterisation &a, double rate, std::size_t n, std:
 }
 
 } // namespace
-
-double median(std::vector<double> v)
-{
-    if (v.empty())
-        return NAN;
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
 
 AxisCharacterisation characterise_axis(const double *x, std::size_t n, double rate_hz, AxisUnit unit,
                                        const std::string &name, std::uint64_t seed, std::size_t index,

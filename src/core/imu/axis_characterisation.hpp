@@ -60,7 +60,4 @@ AxisCharacterisation characterise_axis(const double *x, std::size_t n, double ra
                                        const std::string &name, std::uint64_t seed, std::size_t index,
                                        bool closed_loop);
 
-// The median of v (NaN when empty).
-double median(std::vector<double> v);
-
 } // namespace gyrf::core::imu

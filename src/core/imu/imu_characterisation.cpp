@@ -1,6 +1,6 @@
 #include "imu/imu_characterisation.hpp"
 
-#include "imu/number_text.hpp"
+#include "util/number_text.hpp"
 #include "util/error.hpp"
 
 namespace gyrf::core::imu {

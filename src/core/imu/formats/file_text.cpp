@@ -1,6 +1,6 @@
 #include "imu/formats/file_text.hpp"
 
-#include "imu/number_text.hpp"
+#include "util/number_text.hpp"
 #include "util/error.hpp"
 
 #include "gyrf/gyrf-version.h"

@@ -2,7 +2,7 @@
 // noise densities and bias random walks (Kalibr's IMU noise model wiki;
 // OpenVINS reads the same four keys and discretises them itself).
 #include "imu/formats/file_text.hpp"
-#include "imu/number_text.hpp"
+#include "util/number_text.hpp"
 
 namespace gyrf::core::imu {
 

@@ -3,7 +3,7 @@
 // m/s^2: the Allan floor / 0.664), RandomWalk (rad/s*sqrt(Hz),
 // m/s^2*sqrt(Hz): K). An axis with no floor writes 0 there.
 #include "imu/formats/file_text.hpp"
-#include "imu/number_text.hpp"
+#include "util/number_text.hpp"
 
 namespace gyrf::core::imu {
 

@@ -9,7 +9,7 @@
 // wants IMU.T_b_c1, the camera-IMU extrinsic, which a static IMU record cannot
 // give: the lines go into the settings file that holds it.
 #include "imu/formats/file_text.hpp"
-#include "imu/number_text.hpp"
+#include "util/number_text.hpp"
 
 namespace gyrf::core::imu {
 

@@ -5,7 +5,7 @@
 // per step), so w_d = K sqrt(rate) for a continuous random walk K^2 dt per
 // step (docs/imu-params.md).
 #include "imu/formats/file_text.hpp"
-#include "imu/number_text.hpp"
+#include "util/number_text.hpp"
 
 #include <algorithm>
 

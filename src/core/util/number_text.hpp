@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-namespace gyrf::core::imu {
+namespace gyrf::core {
 
 // printf's %.<precision>e, %.<precision>g or %.<precision>f of v.
 inline std::string scientific(double v, int precision = 6)
@@ -30,4 +30,4 @@ inline std::string fixed(double v, int precision)
     return std::string(b, r.ptr);
 }
 
-} // namespace gyrf::core::imu
+} // namespace gyrf::core

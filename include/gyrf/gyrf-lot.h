@@ -1,0 +1,127 @@
+/* gyrf-lot.h: a lot of IMUs judged together, as a fleet operator or an IMU
+ * maker screens units: each unit's axis rows (from gyrf-imu.h or given),
+ * limits read from a YAML file (docs/fleet.md "Limits"), a verdict per row,
+ * and the lot's statistics per (sensor, axis, term) with the units that
+ * stand out.
+ *
+ * Verdicts: fail when a term is beyond its limit (or the record is shorter
+ * than min_hours); marginal when the term is within it but its 68 % interval
+ * (an unresolved random walk: its upper bound) reaches past it; pass; "no
+ * limits" without a limits file; error for a unit that failed. Lot
+ * statistics, on log10 of the resolved values of the ok rows: the median and
+ * the robust spread (1.4826 x the median absolute deviation); a value more
+ * than k spreads from the median (k of its own 68 % half-interval where that
+ * is the wider) is an outlier; groups of fewer than 8 values have no outlier
+ * test.
+ *
+ * Thread-safety: a handle is used by one thread at a time.
+ */
+#ifndef GYRF_LOT_H
+#define GYRF_LOT_H
+
+#include <gyrf/gyrf-common.h>
+#include <gyrf/gyrf-imu.h>
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct gyrf_lot gyrf_lot;
+
+/* Verdicts. Pinned values. */
+typedef enum gyrf_lot_verdict {
+    GYRF_LOT_PASS = 0,
+    GYRF_LOT_MARGINAL = 1,
+    GYRF_LOT_FAIL = 2,
+    GYRF_LOT_NO_LIMITS = 3,
+    GYRF_LOT_ERROR = 4
+} gyrf_lot_verdict;
+
+/* A term of a row: its value and 68 % interval [low, high]; resolved 0: not
+ * resolved, [0, upper bound]. NaN value: not measured. */
+typedef struct gyrf_lot_term {
+    double value;
+    double low;
+    double high;
+    int resolved;
+} gyrf_lot_term;
+
+/* One axis of one unit. Size-versioned: set struct_size = sizeof. */
+typedef struct gyrf_lot_row {
+    size_t struct_size;
+    const char *unit;             /* the unit's name (copied; not NULL) */
+    const char *axis;             /* the axis's name (copied; "" for a failed unit) */
+    gyrf_imu_sensor sensor;
+    int ok;                       /* 0: the unit failed, `reason` says why (its terms are not read) */
+    const char *reason;           /* (copied; may be NULL) */
+    double hours;                 /* the record's length */
+    gyrf_lot_term noise_density;  /* SI, as gyrf-imu.h */
+    gyrf_lot_term bias_instability;
+    gyrf_lot_term random_walk;
+} gyrf_lot_row;
+
+/* Create / destroy (NULL is a no-op). Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_create(gyrf_lot **out);
+GYRF_API void gyrf_lot_destroy(gyrf_lot *lot);
+
+/* Read the limits file at path (YAML: gyroscope: and accelerometer: per term
+ * a maximum or {min:, max:}, min_hours:, k_sigma:). Errors: GYRF_E_IO (cannot
+ * read it), GYRF_E_INVALID_ARG (not YAML, an unknown key or term, a value
+ * that is not a finite number >= 0, min > max: the message names the file,
+ * the key and, where it can, the line); the lot's limits are as before on
+ * error. Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_read_limits(gyrf_lot *lot, const char *path);
+
+/* The same from the file's text (a program's own limits); name stands for
+ * the file in messages ("limits"). Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_read_limits_text(gyrf_lot *lot, const char *yaml_text, const char *name);
+
+/* The limit of a term ("noise_density", "bias_instability", "random_walk")
+ * of a sensor: NaN where none. Errors: GYRF_E_INVALID_ARG. Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_limit(const gyrf_lot *lot, gyrf_imu_sensor sensor, const char *term, double *min,
+                                    double *max);
+
+/* Add a row / every axis of a characterisation as rows of unit `unit`.
+ * Errors: GYRF_E_INVALID_ARG (NULL, struct_size too small). Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *lot, const gyrf_lot_row *row);
+GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *lot, const char *unit, const gyrf_imu *imu);
+
+/* Judge the rows: verdicts, lot statistics, outliers; k > 0 the outlier
+ * rule's k, else the limits' k_sigma, else 4. Call again after adding rows.
+ * Errors: GYRF_E_INVALID_ARG (k not finite). Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_judge(gyrf_lot *lot, double k);
+
+/* Row `index`'s verdict and whether it is an outlier. Errors:
+ * GYRF_E_INVALID_ARG (index out of range), GYRF_E_STATE (not judged since
+ * the last row was added). Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_get_verdict(const gyrf_lot *lot, size_t index, gyrf_lot_verdict *verdict, int *outlier);
+
+/* Texts of a row and of the lot. Pinned values. */
+typedef enum gyrf_lot_text_key {
+    GYRF_LOT_VERDICT_REASON = 0, /* why (each limit crossed, "; "-separated; a failed unit's reason) */
+    GYRF_LOT_OUTLIER_TERMS = 1,  /* "random_walk(z=5.2) noise_density(z=-4.4)", "" when none */
+    GYRF_LOT_SUMMARY_JSON = 2    /* the lot (index ignored): {"k_sigma", "groups": [{sensor, axis, term, count,
+                                    median, spread_log10, spread_factor, min, max, outlier_test, low_limit,
+                                    high_limit}], "outliers": [{unit, axis, sensor, term, value, z}]} */
+} gyrf_lot_text_key;
+
+/* *length the text's length without the NUL; the text and a NUL are copied
+ * into out when capacity > *length (two-call idiom). Errors as
+ * gyrf_lot_get_verdict. Since 0.9. */
+GYRF_API gyrf_status gyrf_lot_text(const gyrf_lot *lot, size_t index, gyrf_lot_text_key key, char *out, size_t capacity,
+                                   size_t *length);
+
+/* "pass", "marginal", "fail", "no limits", "error"; NULL for another value. Since 0.9. */
+GYRF_API const char *gyrf_lot_verdict_name(gyrf_lot_verdict verdict);
+
+/* The message of the handle's last failure; never NULL. Since 0.9. */
+GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *lot);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GYRF_LOT_H */
