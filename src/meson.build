@@ -41,6 +41,7 @@ core_sources = files(
   'core/imu/formats/basalt.cpp',
   'core/lot/lot_limits.cpp',
   'core/lot/lot_analysis.cpp',
+  'core/bag/bag_formats.cpp',
 )
 # The JSON parameter files (core/imu/formats) are written with nlohmann-json
 # (header-only: nothing is linked, nothing reaches the installed headers).

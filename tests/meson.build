@@ -46,7 +46,7 @@ if any_bag
     test('mcap-conformance', mcap_conformance_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 120)
   endif
   bag_source_test = executable('test-bag-source', 'api/test_bag_source.c',
-    c_args: ['-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
+    c_args: ['-D_GNU_SOURCE', '-DGYRF_BAG_DIR="' + fixture_dir / 'bags' + '"'],
     dependencies: [gyrf_dep, cmocka_dep])
   test('bag-source', bag_source_test, env: test_env, protocol: 'tap', suite: 'api', timeout: 120)
 endif

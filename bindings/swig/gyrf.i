@@ -286,6 +286,15 @@ GYRF_STATUS_OF("")
 %ignore gyrf_lot_row;
 %ignore gyrf_lot_term;
 %include <gyrf/gyrf-lot.h>
+/* gyrf-source.h's bag format table and sniffer (the rest of the sources is
+ * read through capi.read_source). */
+%apply int *OUTPUT { int *format };
+const char *gyrf_bag_format_name(int index);
+const char *gyrf_bag_format_description(int index);
+int gyrf_bag_format_built(int index);
+gyrf_status gyrf_bag_probe(const char *path, int *format);
+#define GYRF_BAG_NONE (-1)
+#define GYRF_BAG_FOLDER (-2)
 
 /* ---- Handles as classes --------------------------------------------------- */
 

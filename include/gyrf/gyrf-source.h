@@ -172,6 +172,26 @@ typedef struct gyrf_bag_topic {
 GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
                                      const char **format);
 
+/* The bag formats, one table: the name of row `index` (0, 1, ... up to the
+ * first NULL: "mcap", "ros1", "ros2-sqlite"), what messages call it ("MCAP",
+ * "ROS 1 bag", "ROS 2 SQLite bag"; gyrf_bag_topics' *format), and whether
+ * this build reads it (1) or refuses it as GYRF_E_UNSUPPORTED (0; -1 past
+ * the last row). Static strings. Thread-safe. Since 0.9. */
+GYRF_API const char *gyrf_bag_format_name(int index);
+GYRF_API const char *gyrf_bag_format_description(int index);
+GYRF_API int gyrf_bag_format_built(int index);
+
+#define GYRF_BAG_NONE (-1)   /* gyrf_bag_probe: not a bag */
+#define GYRF_BAG_FOLDER (-2) /* gyrf_bag_probe: a ROS 2 bag folder (metadata.yaml) */
+
+/* What path is by its form, the library's one sniffer: *format a row of the
+ * table above for a bag file (by its first 16 bytes; an empty file, a FIFO or
+ * a device by its extension, never read), GYRF_BAG_FOLDER for a folder holding
+ * metadata.yaml, GYRF_BAG_NONE for anything else (a missing path too; a text
+ * recording). In every build, bag readers or not. Errors: GYRF_E_INVALID_ARG
+ * (NULL). Thread-safe. Since 0.9. */
+GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format);
+
 /* What a bag source found its bag's index or summary contradicting, one
  * line each ('\n'-separated, no final newline), "" when nothing: a chunk the
  * index said lacked the topic but whose own index lists its messages (read

@@ -3,6 +3,7 @@
 #include "gyrf/gyrf-source.h"
 
 #include "api/guard.hpp"
+#include "bag/bag_formats.hpp"
 #include "api/stamp_quality.hpp"
 #include "source/decode/protocols.hpp"
 #include "source/device/iio_device.hpp"
@@ -254,6 +255,31 @@ extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic
     } catch (...) {
         return gyrf::api::map_current_exception(g_open_error);
     }
+}
+
+extern "C" GYRF_API const char *gyrf_bag_format_name(int index)
+{
+    const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);
+    return f ? f->name : nullptr;
+}
+
+extern "C" GYRF_API const char *gyrf_bag_format_description(int index)
+{
+    const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);
+    return f ? f->description : nullptr;
+}
+
+extern "C" GYRF_API int gyrf_bag_format_built(int index)
+{
+    const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);
+    return f ? (f->built ? 1 : 0) : -1;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format)
+{
+    if (path == nullptr || format == nullptr)
+        return GYRF_E_INVALID_ARG;
+    return gyrf::api::guard_stateless([&] { *format = core::bag::probe_bag_path(path); });
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality)

@@ -12,6 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define MAX_ROWS 2000
 
@@ -245,6 +247,53 @@ static void test_notes(void **state)
     gyrf_source_close(s);
 }
 
+/* The one sniffer, gyrf_bag_probe, on files written by each format's own
+ * writer (the fixtures' README), a ROS 2 bag folder, a text file, and a FIFO
+ * and an empty file named as bags (by their names, the FIFO never read). */
+static void test_probe(void **state)
+{
+    (void)state;
+    char path[512];
+    int f = 99;
+    const struct {
+        const char *file;
+        const char *format;
+    } files[] = {{"imu_zstd.mcap", "mcap"}, {"imu_lz4.bag", "ros1"}, {"rosbag2_humble/rosbag2_humble_0.db3", "ros2-sqlite"},
+                 {"imu_tools/ardrone_imu.bag", "ros1"}};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        snprintf(path, sizeof path, "%s/%s", GYRF_BAG_DIR, files[i].file);
+        assert_int_equal(gyrf_bag_probe(path, &f), GYRF_OK);
+        assert_true(f >= 0);
+        assert_string_equal(gyrf_bag_format_name(f), files[i].format);
+    }
+    snprintf(path, sizeof path, "%s/rosbag2_iron", GYRF_BAG_DIR);
+    assert_int_equal(gyrf_bag_probe(path, &f), GYRF_OK);
+    assert_int_equal(f, GYRF_BAG_FOLDER);
+    snprintf(path, sizeof path, "%s/README.md", GYRF_BAG_DIR);
+    assert_int_equal(gyrf_bag_probe(path, &f), GYRF_OK);
+    assert_int_equal(f, GYRF_BAG_NONE);
+    assert_int_equal(gyrf_bag_probe("/nonexistent/x.mcap", &f), GYRF_OK);
+    assert_int_equal(f, GYRF_BAG_NONE);
+    char dir[] = "/tmp/gyrf-probe-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/pipe.bag", dir);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    assert_int_equal(gyrf_bag_probe(path, &f), GYRF_OK); /* would block if it were opened for a read */
+    assert_string_equal(gyrf_bag_format_name(f), "ros1");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/empty.mcap", dir);
+    FILE *e = fopen(path, "w");
+    assert_non_null(e);
+    fclose(e);
+    assert_int_equal(gyrf_bag_probe(path, &f), GYRF_OK);
+    assert_string_equal(gyrf_bag_format_name(f), "mcap");
+    unlink(path);
+    rmdir(dir);
+    assert_null(gyrf_bag_format_name(3));
+    assert_int_equal(gyrf_bag_format_built(0), 1);
+    assert_int_equal(gyrf_bag_probe(NULL, &f), GYRF_E_INVALID_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -252,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_topics_and_choice),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_notes),
+        cmocka_unit_test(test_probe),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

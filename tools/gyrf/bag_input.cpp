@@ -55,35 +55,8 @@ void check_uri_text(const std::string &text, const char *what)
 
 bool is_bag_path(const std::string &path)
 {
-    struct stat st {};
-    if (::stat(path.c_str(), &st) != 0)
-        return false;
-    if (S_ISDIR(st.st_mode))
-        return ::stat((path + "/metadata.yaml").c_str(), &st) == 0;
-    auto bag_extension = [&] {
-        for (const char *ext : {".mcap", ".bag", ".db3"})
-            if (path.size() > std::strlen(ext) && path.compare(path.size() - std::strlen(ext), std::string::npos, ext) == 0)
-                return true;
-        return false;
-    };
-    // A FIFO or device is not peeked at (that would block or consume it): a
-    // bag by its name (which the bag reader then refuses as not a regular
-    // file), else text through the line reader (a pipe, <(cmd)).
-    if (!S_ISREG(st.st_mode))
-        return bag_extension();
-    std::ifstream in(path, std::ios::binary);
-    char head[16] = {};
-    in.read(head, sizeof head);
-    const std::size_t n = static_cast<std::size_t>(in.gcount());
-    if (n == 0) { // an empty file: a bag by its name, so the error says what it should have been
-        for (const char *ext : {".mcap", ".bag", ".db3"})
-            if (path.size() > std::strlen(ext) && path.compare(path.size() - std::strlen(ext), std::string::npos, ext) == 0)
-                return true;
-        return false;
-    }
-    static const char kMcap[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-    return (n >= 8 && std::memcmp(head, kMcap, 8) == 0) || (n >= 9 && std::memcmp(head, "#ROSBAG V", 9) == 0) ||
-           (n >= 15 && std::memcmp(head, "SQLite format 3", 15) == 0);
+    int format = GYRF_BAG_NONE;
+    return gyrf_bag_probe(path.c_str(), &format) == GYRF_OK && format != GYRF_BAG_NONE;
 }
 
 Recording read_bag_recording(const std::string &path, const std::string &columns, double scale, const BagChoice &bag)

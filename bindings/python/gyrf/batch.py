@@ -118,16 +118,8 @@ def units_of(paths) -> List[tuple]:
 
 
 def _is_bag(path):
-    if os.path.isdir(path):
-        return os.path.exists(os.path.join(path, "metadata.yaml"))
-    try:
-        with open(path, "rb") as f:
-            head = f.read(16)
-    except OSError:
-        return False
-    if not head:
-        return path.endswith((".mcap", ".bag", ".db3"))
-    return head.startswith(b"\x89MCAP") or head.startswith(b"#ROSBAG V2.0") or head.startswith(b"SQLite format 3")
+    """The library's sniffer (gyrf_bag_probe): a bag file by its magic, a ROS 2 bag folder."""
+    return capi.gyrf_bag_probe(os.fspath(path)) != capi.GYRF_BAG_NONE
 
 
 def _binary_offset(path):

@@ -1,5 +1,6 @@
 #include "bag/open_bag.hpp"
 
+#include "bag/bag_formats.hpp"
 #include "bag/mcap.hpp"
 #include "bag/rosbag1.hpp"
 #include "util/error.hpp"
@@ -163,12 +164,6 @@ bool is_dir(const std::string &path)
     return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-bool ends_with(const std::string &s, const char *suffix)
-{
-    const std::size_t n = std::strlen(suffix);
-    return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
-}
-
 // What a path is when it is not a regular file, for messages.
 const char *kind_of(mode_t m)
 {
@@ -228,17 +223,6 @@ private:
     int fd_ = -1;
     std::uint64_t size_ = 0;
 };
-
-// The first bytes of a file (fewer when it is shorter; none when it is not a
-// readable regular file).
-std::string first_bytes(const std::string &path, std::size_t n)
-{
-    try {
-        return RegularFile(path, "").head(n);
-    } catch (const Error &) {
-        return "";
-    }
-}
 
 // What a ROS 2 bag folder's metadata.yaml says about its files. Read by a
 // line scan of the few keys needed, not a YAML library: rosbag2 writes this
@@ -317,29 +301,26 @@ std::unique_ptr<Container> open_file(const std::string &path, bool compressed_me
         size = f.size();
     }
     const auto *h = reinterpret_cast<const std::uint8_t *>(head.data());
-    if (is_mcap(h, head.size())) {
+    if (const BagFormatInfo *f = bag_format_of(h, head.size())) {
+        if (!f->built)
+            fail(ErrorKind::unsupported,
+                 path + ": " + f->a_file + ", and this libgyrf was built without " + f->feature + " support");
+        const std::string name = f->name;
 #if GYRF_HAVE_MCAP
-        return std::make_unique<MappedContainer<McapContainer>>(path);
-#else
-        fail(ErrorKind::unsupported, path + ": an MCAP file, and this libgyrf was built without MCAP support");
+        if (name == "mcap")
+            return std::make_unique<MappedContainer<McapContainer>>(path);
 #endif
-    }
-    if (head.compare(0, 9, "#ROSBAG V") == 0) {
 #if GYRF_HAVE_ROSBAG1
-        return std::make_unique<MappedContainer<Rosbag1Container>>(path);
-#else
-        fail(ErrorKind::unsupported, path + ": a ROS 1 bag, and this libgyrf was built without ROS 1 bag support");
+        if (name == "ros1")
+            return std::make_unique<MappedContainer<Rosbag1Container>>(path);
 #endif
-    }
-    if (head.compare(0, 15, "SQLite format 3") == 0) {
 #if GYRF_HAVE_ROSBAG2
-        return open_rosbag2_sqlite(path, compressed_messages, size);
-#else
-        (void)compressed_messages;
-        (void)size;
-        fail(ErrorKind::unsupported, path + ": a ROS 2 SQLite bag, and this libgyrf was built without ROS 2 SQLite support");
+        if (name == "ros2-sqlite")
+            return open_rosbag2_sqlite(path, compressed_messages, size);
 #endif
     }
+    (void)compressed_messages;
+    (void)size;
     if (head.size() >= 4 && static_cast<unsigned char>(head[0]) == 0x28 && static_cast<unsigned char>(head[1]) == 0xb5 &&
         static_cast<unsigned char>(head[2]) == 0x2f && static_cast<unsigned char>(head[3]) == 0xfd)
         fail(ErrorKind::unsupported, path + ": a zstd-compressed file (a rosbag2 bag compressed per file): decompress it "
@@ -352,21 +333,6 @@ std::unique_ptr<Container> open_file(const std::string &path, bool compressed_me
 } // namespace
 
 std::string RawMessage::where() const { return "message " + std::to_string(index); }
-
-bool looks_like_bag(const std::string &path)
-{
-    if (is_dir(path)) {
-        struct stat st {};
-        return ::stat((path + "/metadata.yaml").c_str(), &st) == 0;
-    }
-    const std::string head = first_bytes(path, 16);
-    if (!head.empty()) {
-        const auto *h = reinterpret_cast<const std::uint8_t *>(head.data());
-        return is_mcap(h, head.size()) || head.compare(0, 9, "#ROSBAG V") == 0 ||
-               (head.compare(0, 15, "SQLite format 3") == 0);
-    }
-    return ends_with(path, ".bag") || ends_with(path, ".mcap") || ends_with(path, ".db3");
-}
 
 std::unique_ptr<Container> open_bag(const std::string &path)
 {
@@ -408,19 +374,6 @@ std::unique_ptr<Container> open_bag(const std::string &path)
     if (parts.size() == 1)
         return std::move(parts.front());
     return std::make_unique<ChainContainer>(path, std::move(parts));
-}
-
-std::string bag_formats_built()
-{
-    std::string out;
-    auto add = [&](bool on, const char *name) {
-        if (on)
-            out += (out.empty() ? "" : ", ") + std::string(name);
-    };
-    add(GYRF_HAVE_MCAP, "MCAP");
-    add(GYRF_HAVE_ROSBAG1, "ROS 1 bag");
-    add(GYRF_HAVE_ROSBAG2, "ROS 2 SQLite");
-    return out.empty() ? "none" : out;
 }
 
 } // namespace gyrf::core::bag

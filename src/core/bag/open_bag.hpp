@@ -13,18 +13,10 @@
 
 namespace gyrf::core::bag {
 
-// Whether path names a bag by its form: a .bag, .mcap or .db3 file (by its
-// first bytes when it exists, else by its extension), or a folder holding
-// metadata.yaml. Does not throw.
-bool looks_like_bag(const std::string &path);
-
 // Throws Error(io) for a missing or unreadable file, Error(bad_data) naming
 // the file for one that is none of the formats or is corrupt where its
 // layout is read (header, index, summary), Error(unsupported) for a format or
 // compression this build lacks.
 std::unique_ptr<Container> open_bag(const std::string &path);
-
-// Which formats this build reads: "MCAP, ROS 1, ROS 2 SQLite" (for messages).
-std::string bag_formats_built();
 
 } // namespace gyrf::core::bag
