@@ -11,6 +11,7 @@ core_sources = files(
   'core/ar/estimators.cpp',
   'core/ar/diagnostics.cpp',
   'core/ar/identify.cpp',
+  'core/ar/ar_families.cpp',
   'core/allan/statistics.cpp',
   'core/allan/confidence.cpp',
   'core/allan/noise_terms.cpp',

@@ -246,6 +246,24 @@ GYRF_API gyrf_status gyrf_ar_kalman_filter(const double *coef, size_t p, double 
                                            double var_v, const double *y, size_t n,
                                            double *z, double *z_sd, double *loglik);
 
+/* The names of each enumerated setting, as the gyrf tool's options and
+ * Python's keywords take them: methods "yw", "burg", "ls", "ml"; criteria
+ * "aic", "bic"; detrending "none", "mean", "linear"; outlier modes "off",
+ * "flag", "replace", "reject". *_name returns NULL for an unknown value (a
+ * family is its values 0, 1, ... up to the first without a name); *_from_name
+ * returns GYRF_E_INVALID_ARG for an unknown name or NULL, leaving *out as it
+ * was; *_description is one line for help text (NULL for an unknown value).
+ * Static strings. Thread-safe. Since 0.9. */
+GYRF_API const char *gyrf_ar_method_name(gyrf_ar_method method);
+GYRF_API gyrf_status gyrf_ar_method_from_name(const char *name, gyrf_ar_method *out);
+GYRF_API const char *gyrf_ar_method_description(gyrf_ar_method method);
+GYRF_API const char *gyrf_criterion_name(gyrf_criterion criterion);
+GYRF_API gyrf_status gyrf_criterion_from_name(const char *name, gyrf_criterion *out);
+GYRF_API const char *gyrf_detrend_name(gyrf_detrend detrend);
+GYRF_API gyrf_status gyrf_detrend_from_name(const char *name, gyrf_detrend *out);
+GYRF_API const char *gyrf_outlier_mode_name(gyrf_outlier_mode mode);
+GYRF_API gyrf_status gyrf_outlier_mode_from_name(const char *name, gyrf_outlier_mode *out);
+
 #ifdef __cplusplus
 }
 #endif

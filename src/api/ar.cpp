@@ -2,6 +2,7 @@
 #include "gyrf/gyrf-ar.h"
 
 #include "api/guard.hpp"
+#include "ar/ar_families.hpp"
 #include "ar/identify.hpp"
 #include "filter/kalman_ar.hpp"
 
@@ -294,4 +295,49 @@ extern "C" GYRF_API gyrf_status gyrf_ar_kalman_filter(const double *coef, size_t
         if (loglik)
             *loglik = s.loglik;
     });
+}
+
+// The AR families' names (core/ar/ar_families).
+namespace {
+template <class E>
+const char *family_name(gyrf::core::ArFamily f, E value, bool description = false)
+{
+    const gyrf::core::ArFamilyRow *r = gyrf::core::find_ar_row(f, gyrf::api::raw_enum(value));
+    return r ? (description ? r->description : r->name) : nullptr;
+}
+template <class E>
+gyrf_status family_from_name(gyrf::core::ArFamily f, const char *name, E *out)
+{
+    const gyrf::core::ArFamilyRow *r = gyrf::core::find_ar_row(f, name);
+    if (r == nullptr || out == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *out = static_cast<E>(r->value);
+    return GYRF_OK;
+}
+using gyrf::core::ArFamily;
+} // namespace
+
+extern "C" GYRF_API const char *gyrf_ar_method_name(gyrf_ar_method m) { return family_name(ArFamily::method, m); }
+extern "C" GYRF_API gyrf_status gyrf_ar_method_from_name(const char *n, gyrf_ar_method *out)
+{
+    return family_from_name(ArFamily::method, n, out);
+}
+extern "C" GYRF_API const char *gyrf_ar_method_description(gyrf_ar_method m)
+{
+    return family_name(ArFamily::method, m, true);
+}
+extern "C" GYRF_API const char *gyrf_criterion_name(gyrf_criterion c) { return family_name(ArFamily::criterion, c); }
+extern "C" GYRF_API gyrf_status gyrf_criterion_from_name(const char *n, gyrf_criterion *out)
+{
+    return family_from_name(ArFamily::criterion, n, out);
+}
+extern "C" GYRF_API const char *gyrf_detrend_name(gyrf_detrend d) { return family_name(ArFamily::detrend, d); }
+extern "C" GYRF_API gyrf_status gyrf_detrend_from_name(const char *n, gyrf_detrend *out)
+{
+    return family_from_name(ArFamily::detrend, n, out);
+}
+extern "C" GYRF_API const char *gyrf_outlier_mode_name(gyrf_outlier_mode m) { return family_name(ArFamily::outliers, m); }
+extern "C" GYRF_API gyrf_status gyrf_outlier_mode_from_name(const char *n, gyrf_outlier_mode *out)
+{
+    return family_from_name(ArFamily::outliers, n, out);
 }

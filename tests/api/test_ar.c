@@ -428,6 +428,41 @@ static void test_bad_input(void **state)
     free(x);
 }
 
+/* The AR families' names are the documented ones, in the pinned order, and
+ * the reverse lookup takes them back (gyrf-ar.h). */
+static void test_family_names(void **state)
+{
+    (void)state;
+    const char *methods[] = {"yw", "burg", "ls", "ml", NULL}, *criteria[] = {"aic", "bic", NULL};
+    const char *detrends[] = {"none", "mean", "linear", NULL}, *modes[] = {"off", "flag", "replace", "reject", NULL};
+    for (int i = 0; methods[i] || gyrf_ar_method_name((gyrf_ar_method)i); ++i) {
+        assert_non_null(methods[i]);
+        assert_string_equal(gyrf_ar_method_name((gyrf_ar_method)i), methods[i]);
+        gyrf_ar_method m = (gyrf_ar_method)99;
+        assert_int_equal(gyrf_ar_method_from_name(methods[i], &m), GYRF_OK);
+        assert_int_equal(m, i);
+        assert_non_null(gyrf_ar_method_description((gyrf_ar_method)i));
+    }
+    assert_string_equal(gyrf_ar_method_description(GYRF_AR_MAX_LIKELIHOOD), "exact maximum likelihood (AR + white noise)");
+    for (int i = 0; criteria[i] || gyrf_criterion_name((gyrf_criterion)i); ++i)
+        assert_string_equal(gyrf_criterion_name((gyrf_criterion)i), criteria[i]);
+    for (int i = 0; detrends[i] || gyrf_detrend_name((gyrf_detrend)i); ++i)
+        assert_string_equal(gyrf_detrend_name((gyrf_detrend)i), detrends[i]);
+    for (int i = 0; modes[i] || gyrf_outlier_mode_name((gyrf_outlier_mode)i); ++i)
+        assert_string_equal(gyrf_outlier_mode_name((gyrf_outlier_mode)i), modes[i]);
+    gyrf_outlier_mode o = GYRF_OUTLIERS_FLAG;
+    assert_int_equal(gyrf_outlier_mode_from_name("drop", &o), GYRF_E_INVALID_ARG);
+    assert_int_equal(o, GYRF_OUTLIERS_FLAG);
+    assert_int_equal(gyrf_outlier_mode_from_name(NULL, &o), GYRF_E_INVALID_ARG);
+    gyrf_criterion c = GYRF_CRITERION_AIC;
+    assert_int_equal(gyrf_criterion_from_name("bic", &c), GYRF_OK);
+    assert_int_equal(c, GYRF_CRITERION_BIC);
+    gyrf_detrend d = GYRF_DETREND_NONE;
+    assert_int_equal(gyrf_detrend_from_name("linear", &d), GYRF_OK);
+    assert_int_equal(d, GYRF_DETREND_LINEAR);
+    assert_null(gyrf_ar_method_name((gyrf_ar_method)-1));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -442,6 +477,7 @@ int main(void)
         cmocka_unit_test(test_outliers),
         cmocka_unit_test(test_linear_detrend),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_family_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

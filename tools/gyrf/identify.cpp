@@ -1,6 +1,7 @@
 #include "stamp_json.hpp"
 #include "commands.hpp"
 
+#include "choices.hpp"
 #include "common.hpp"
 #include "handles.hpp"
 #include "input.hpp"
@@ -38,16 +39,6 @@ struct IdentifyOptions {
     bool json = false, quiet = false;
 };
 
-const std::map<std::string, gyrf_ar_method> kMethods = {
-    {"yw", GYRF_AR_YULE_WALKER}, {"burg", GYRF_AR_BURG}, {"ls", GYRF_AR_LEAST_SQUARES}, {"ml", GYRF_AR_MAX_LIKELIHOOD}};
-const std::map<std::string, gyrf_criterion> kCriteria = {{"aic", GYRF_CRITERION_AIC}, {"bic", GYRF_CRITERION_BIC}};
-const std::map<std::string, gyrf_detrend> kDetrend = {
-    {"none", GYRF_DETREND_NONE}, {"mean", GYRF_DETREND_MEAN}, {"linear", GYRF_DETREND_LINEAR}};
-const std::map<std::string, gyrf_outlier_mode> kOutliers = {{"off", GYRF_OUTLIERS_OFF},
-                                                            {"flag", GYRF_OUTLIERS_FLAG},
-                                                            {"replace", GYRF_OUTLIERS_REPLACE},
-                                                            {"reject", GYRF_OUTLIERS_REJECT}};
-const char *kMethodNames[] = {"Yule-Walker", "Burg", "conditional least squares", "exact maximum likelihood (AR + white noise)"};
 
 // Indices the outlier screen flagged, of the last identification.
 std::vector<size_t> outlier_indices(const ArHandle &ar)
@@ -84,12 +75,12 @@ nlohmann::json identify_axis(const IdentifyOptions &o, const Series &series, dou
                                   std::to_string(std::max(10, 3 * (o.order + 1))) + " needed)"};
 
     ArHandle ar;
-    ar.set(GYRF_AR_PARAM_METHOD, kMethods.at(o.method));
+    ar.set(GYRF_AR_PARAM_METHOD, family_value(gyrf_ar_method_from_name, o.method));
     ar.set(GYRF_AR_PARAM_ORDER, o.order);
     ar.set(GYRF_AR_PARAM_MAX_ORDER, o.max_order);
-    ar.set(GYRF_AR_PARAM_CRITERION, kCriteria.at(o.criterion));
-    ar.set(GYRF_AR_PARAM_DETREND, kDetrend.at(o.detrend));
-    ar.set(GYRF_AR_PARAM_OUTLIERS, kOutliers.at(o.outliers));
+    ar.set(GYRF_AR_PARAM_CRITERION, family_value(gyrf_criterion_from_name, o.criterion));
+    ar.set(GYRF_AR_PARAM_DETREND, family_value(gyrf_detrend_from_name, o.detrend));
+    ar.set(GYRF_AR_PARAM_OUTLIERS, family_value(gyrf_outlier_mode_from_name, o.outliers));
     ar.set(GYRF_AR_PARAM_OUTLIER_THRESHOLD, o.outlier_threshold);
     ar.set(GYRF_AR_PARAM_OUTLIER_WINDOW, o.outlier_window);
     ar.set(GYRF_AR_PARAM_LJUNG_BOX_LAGS, o.ljung_box_lags);
@@ -97,7 +88,7 @@ nlohmann::json identify_axis(const IdentifyOptions &o, const Series &series, dou
     // can take minutes; a log file otherwise shows nothing).
     if (!o.quiet)
         std::cerr << "gyrf: identifying AR(" << (o.order > 0 ? std::to_string(o.order) : "1.." + std::to_string(o.max_order))
-                  << ") by " << kMethodNames[kMethods.at(o.method)] << " on " << series.values.size() << " samples of "
+                  << ") by " << gyrf_ar_method_description(family_value(gyrf_ar_method_from_name, o.method)) << " on " << series.values.size() << " samples of "
                   << series.column << "\n";
     const gyrf_status st = gyrf_ar_identify(ar.h, series.values.data(), series.values.size(), rate);
     if (st != GYRF_OK) {
@@ -216,7 +207,7 @@ nlohmann::json identify_axis(const IdentifyOptions &o, const Series &series, dou
               << (adf_p < 0.05 ? "  -> unit root rejected (stationary)" : "  -> unit root NOT rejected") << "\n";
     std::cout << "  normality: Jarque-Bera = " << fmt("%.4g", ar.get(GYRF_AR_JB_STAT))
               << ", p = " << fmt("%.4g", ar.get(GYRF_AR_JB_P)) << "\n";
-    std::cout << "model: AR(" << p << ") by " << kMethodNames[kMethods.at(o.method)];
+    std::cout << "model: AR(" << p << ") by " << gyrf_ar_method_description(family_value(gyrf_ar_method_from_name, o.method));
     if (o.order > 0)
         std::cout << ", order fixed\n";
     else
@@ -286,19 +277,14 @@ void add_identify_command(CLI::App &app, int *exit_status)
     CLI::App *cmd = app.add_subcommand("identify", "Identify the AR drift model of one recorded gyro axis");
     add_input_options(cmd, o->in, "gaps reported", "for var(w) and var(v)");
     cmd->add_option("--plot", o->plot, "Write residual ACF + characteristic roots to FILE.png|.svg|.pdf");
-    cmd->add_option("--method", o->method, "Estimator: yw (Yule-Walker), burg, ls (least squares), ml (AR + noise)")
-        ->check(CLI::IsMember({"yw", "burg", "ls", "ml"}));
+    add_choice_option(cmd, "--method", o->method, gyrf_ar_method_name, "Estimator: ");
     auto *order = cmd->add_option("--order", o->order, "Fixed AR order, 1..64")->check(CLI::Range(1, 64));
     cmd->add_option("--max-order", o->max_order, "Largest order tried when selecting, 1..64 (default 10)")
         ->check(CLI::Range(1, 64))
         ->excludes(order);
-    cmd->add_option("--criterion", o->criterion, "Order selection: aic or bic (default bic)")
-        ->check(CLI::IsMember({"aic", "bic"}))
-        ->excludes(order);
-    cmd->add_option("--detrend", o->detrend, "none, mean (default) or linear")
-        ->check(CLI::IsMember({"none", "mean", "linear"}));
-    cmd->add_option("--outliers", o->outliers, "off, flag (default), replace or reject")
-        ->check(CLI::IsMember({"off", "flag", "replace", "reject"}));
+    add_choice_option(cmd, "--criterion", o->criterion, gyrf_criterion_name, "Order selection: ")->excludes(order);
+    add_choice_option(cmd, "--detrend", o->detrend, gyrf_detrend_name);
+    add_choice_option(cmd, "--outliers", o->outliers, gyrf_outlier_mode_name);
     cmd->add_option("--outlier-threshold", o->outlier_threshold, "Hampel threshold in robust sd (default 5)")
         ->check(CLI::Range(1.0, 1e6));
     cmd->add_option("--outlier-window", o->outlier_window, "Hampel half-window in samples, 0 = whole series (default 50)")

@@ -28,14 +28,6 @@ __version__ = capi.gyrf_version_string()
 __all__ = ["identify", "Model", "Filter", "allan", "AllanResult", "read", "BagRecording", "imu_params", "ImuParams",
            "AxisParams", "batch", "Error", "DataError", "capi", "__version__"]
 
-_AR_METHODS = {"yw": capi.GYRF_AR_YULE_WALKER, "burg": capi.GYRF_AR_BURG,
-               "ls": capi.GYRF_AR_LEAST_SQUARES, "ml": capi.GYRF_AR_MAX_LIKELIHOOD}
-_DETREND = {"none": capi.GYRF_DETREND_NONE, "mean": capi.GYRF_DETREND_MEAN, "linear": capi.GYRF_DETREND_LINEAR}
-_OUTLIERS = {"off": capi.GYRF_OUTLIERS_OFF, "flag": capi.GYRF_OUTLIERS_FLAG,
-             "replace": capi.GYRF_OUTLIERS_REPLACE, "reject": capi.GYRF_OUTLIERS_REJECT}
-_CRITERIA = {"aic": capi.GYRF_CRITERION_AIC, "bic": capi.GYRF_CRITERION_BIC}
-
-
 def _family(name_of):
     """{name: value} of an enumerated library family, from its C name function
     (values 0, 1, ... up to the first without a name): a value the library
@@ -47,6 +39,10 @@ def _family(name_of):
     return table
 
 
+_AR_METHODS = _family(capi.gyrf_ar_method_name)
+_DETREND = _family(capi.gyrf_detrend_name)
+_OUTLIERS = _family(capi.gyrf_outlier_mode_name)
+_CRITERIA = _family(capi.gyrf_criterion_name)
 _FILTERS = _family(capi.gyrf_method_name)
 _RESAMPLERS = _family(capi.gyrf_resampler_name)
 _STATS = _family(capi.gyrf_allan_stat_name)
