@@ -65,9 +65,9 @@ typedef enum gyrf_allan_stat {
  * values 0, 1, 2, ... up to the first without a name. The reverse returns
  * GYRF_E_INVALID_ARG for an unknown name or NULL. One line describing it
  * (static storage, for help text), or NULL. Thread-safe. Since 0.4. */
-GYRF_API const char *gyrf_allan_stat_name(gyrf_allan_stat stat);
-GYRF_API gyrf_status gyrf_allan_stat_from_name(const char *name, gyrf_allan_stat *stat);
-GYRF_API const char *gyrf_allan_stat_description(gyrf_allan_stat stat);
+GYRF_API const char *gyrf_allan_stat_name(gyrf_allan_stat stat) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_allan_stat_from_name(const char *name, gyrf_allan_stat *stat) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_allan_stat_description(gyrf_allan_stat stat) GYRF_NOEXCEPT;
 
 /* Input kind. Pinned values. */
 typedef enum gyrf_allan_input {
@@ -132,7 +132,7 @@ typedef enum gyrf_noise_term {
 
 /* Name of a noise term ("Q", "N", "B", "K", "R"), or NULL for an unknown
  * value (enumerate from 0 as for the statistics). Thread-safe. Since 0.4. */
-GYRF_API const char *gyrf_noise_term_name(gyrf_noise_term term);
+GYRF_API const char *gyrf_noise_term_name(gyrf_noise_term term) GYRF_NOEXCEPT;
 
 /* How the noise terms are read off the Allan variance. Pinned values.
  * FIT: weighted least squares of the statistic's response to the terms; for
@@ -170,19 +170,19 @@ typedef enum gyrf_noise_method {
 /* Create an analysis with default settings (OADEV, rate input, octave taus,
  * 68.3 %). Caller owns *out. Errors: GYRF_E_INVALID_ARG, GYRF_E_NO_MEMORY.
  * Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out);
+GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out) GYRF_NOEXCEPT;
 
 /* Free an analysis; NULL is a no-op. Since 0.1. */
-GYRF_API void gyrf_allan_destroy(gyrf_allan *a);
+GYRF_API void gyrf_allan_destroy(gyrf_allan *a) GYRF_NOEXCEPT;
 
 /* Change one setting. Errors: GYRF_E_INVALID_ARG (unknown key, value out of
  * range); the setting is then unchanged. Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value);
+GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value) GYRF_NOEXCEPT;
 
 /* Averaging factors for GYRF_ALLAN_TAUS_EXPLICIT: n positive integers (copied).
  * Errors: GYRF_E_INVALID_ARG (NULL with n > 0, a value not a positive integer).
  * Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t n);
+GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t n) GYRF_NOEXCEPT;
 
 /* Compute the statistic of x[0..n-1] sampled at rate_hz > 0 for the configured
  * averaging factors; factors too large for n are listed in
@@ -195,12 +195,12 @@ GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t 
  * eight consecutive factors per pass and, when the work exceeds about 1e9
  * terms (an all-tau analysis of a long record), on up to 3 threads that end
  * before the call returns. Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz);
+GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz) GYRF_NOEXCEPT;
 
 /* Copy a per-tau result, two-call idiom (see gyrf-common.h). Errors:
  * GYRF_E_INVALID_ARG, GYRF_E_STATE (no result yet). Since 0.1. */
 GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_allan_array key, double *out,
-                                          size_t capacity, size_t *count);
+                                          size_t capacity, size_t *count) GYRF_NOEXCEPT;
 
 /* One IEEE 952 noise term of the last result (a rate input; each statistic
  * with its own response, see gyrf_noise_method) with its
@@ -208,10 +208,10 @@ GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_allan_array 
  * GYRF_E_NUMERICAL (the term cannot be read: see gyrf_noise_method; *value and
  * *sigma are then 0 and NaN). Since 0.1. */
 GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise_method method, gyrf_noise_term term,
-                                      double *value, double *sigma);
+                                      double *value, double *sigma) GYRF_NOEXCEPT;
 
 /* Last error message of the handle, never NULL. Since 0.1. */
-GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a);
+GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a) GYRF_NOEXCEPT;
 
 /* Figures of the last result's noise-term fit (GYRF_NOISE_FIT) and the
  * datasheet reading of bias instability. Pinned values. Since 0.3. */
@@ -240,7 +240,7 @@ typedef enum gyrf_allan_fit_key {
  * point from half its tau to four times it (every tau when fewer than 3 are
  * that reliable). Errors: GYRF_E_INVALID_ARG (NULL, unknown key), GYRF_E_STATE
  * (no result yet). Since 0.3. */
-GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key key, double *value);
+GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key key, double *value) GYRF_NOEXCEPT;
 
 /* Whether the record resolves a fitted noise term: *resolved = 1 when the
  * 1-sigma interval of the squared term excludes 0 and the term is the largest
@@ -248,18 +248,18 @@ GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key 
  * upper bound on the term (sqrt(c + 2 sd(c)) of its square c, units of
  * gyrf_noise_term); *upper is NaN for a resolved term. Errors:
  * GYRF_E_INVALID_ARG, GYRF_E_STATE. Since 0.3. */
-GYRF_API gyrf_status gyrf_allan_noise_bound(const gyrf_allan *a, gyrf_noise_term term, int *resolved, double *upper);
+GYRF_API gyrf_status gyrf_allan_noise_bound(const gyrf_allan *a, gyrf_noise_term term, int *resolved, double *upper) GYRF_NOEXCEPT;
 
 /* Equivalent degrees of freedom of statistic stat at averaging factor m for N
  * angle samples and noise exponent alpha (integer -2..2; Greenhall & Riley 2004,
  * or SP 1065 Table 7 for TOTDEV). Errors: GYRF_E_INVALID_ARG (NULL, m or N out of
  * range, alpha not an integer in -2..2 or invalid for the statistic).
  * Thread-safe. Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, size_t m, size_t N, double *edf);
+GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, size_t m, size_t N, double *edf) GYRF_NOEXCEPT;
 
 /* Chi-squared confidence interval of a deviation dev with edf degrees of freedom
  * at level in (0, 1). Errors: GYRF_E_INVALID_ARG. Thread-safe. Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level, double *low, double *high);
+GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level, double *low, double *high) GYRF_NOEXCEPT;
 
 /* Create a streaming accumulator of octave-tau overlapping ADEV for a rate
  * input at rate_hz, for m = 1, 2, 4, ..., 2^(max_octave) (max_octave 0..40).
@@ -267,22 +267,22 @@ GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level,
  * tau (8 bytes each), a block of 4096 and O(1) per tau: 16 MiB for max_octave = 20. Results
  * equal the batch OADEV of the same samples to about 1e-12 relative.
  * Errors: GYRF_E_INVALID_ARG, GYRF_E_NO_MEMORY. Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave);
+GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave) GYRF_NOEXCEPT;
 
 /* Free an accumulator; NULL is a no-op. Since 0.1. */
-GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s);
+GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s) GYRF_NOEXCEPT;
 
 /* Add n rate samples. Errors: GYRF_E_INVALID_ARG (NULL), GYRF_E_BAD_DATA (a
  * non-finite sample: nothing of this block is added). Allocates nothing.
  * Since 0.1. */
-GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n);
+GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n) GYRF_NOEXCEPT;
 
 /* Current OADEV at the octave taus that have at least one term: tau (s), dev
  * (U/s) and count into caller arrays of the given capacity (any may be NULL);
  * *count the number of taus (two-call idiom). Errors: GYRF_E_INVALID_ARG.
  * Since 0.1. */
 GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream *s, double *tau, double *dev,
-                                              double *terms, size_t capacity, size_t *count);
+                                              double *terms, size_t capacity, size_t *count) GYRF_NOEXCEPT;
 
 /* Turn the accumulator's current OADEV into a full result of the analysis
  * handle a, as if gyrf_allan_compute() had run on the samples pushed so far
@@ -293,7 +293,7 @@ GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream *s, double
  * not changed (its statistic is reported as OADEV of a rate input). Errors:
  * GYRF_E_INVALID_ARG, GYRF_E_NOT_ENOUGH_DATA (no tau has a term yet); a is
  * unchanged on error. Since 0.3. */
-GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_stream *s, gyrf_allan *a);
+GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_stream *s, gyrf_allan *a) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

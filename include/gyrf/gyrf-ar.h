@@ -169,24 +169,24 @@ typedef enum gyrf_ar_array {
 /* Create an identifier with default settings in *out (caller owns it; free with
  * gyrf_ar_destroy). Errors: GYRF_E_INVALID_ARG (out NULL), GYRF_E_NO_MEMORY; *out
  * is NULL on error when out is not NULL. Thread-safe. Since 0.1. */
-GYRF_API gyrf_status gyrf_ar_create(gyrf_ar **out);
+GYRF_API gyrf_status gyrf_ar_create(gyrf_ar **out) GYRF_NOEXCEPT;
 
 /* Free an identifier and its result. NULL is a no-op. Since 0.1. */
-GYRF_API void gyrf_ar_destroy(gyrf_ar *ar);
+GYRF_API void gyrf_ar_destroy(gyrf_ar *ar) GYRF_NOEXCEPT;
 
 /* Change one setting (keys and ranges at gyrf_ar_param). Takes effect at the next
  * gyrf_ar_identify(); an existing result is kept. Errors: GYRF_E_INVALID_ARG (ar
  * NULL, unknown key, value not finite, out of range, or not an integer where one
  * is needed); the setting is then unchanged. Since 0.1. */
-GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key, double value);
+GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key, double value) GYRF_NOEXCEPT;
 
 /* Read one setting into *value. Errors: GYRF_E_INVALID_ARG (NULL, unknown key).
  * Since 0.1. */
-GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_param key, double *value);
+GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_param key, double *value) GYRF_NOEXCEPT;
 
 /* Valid range [*lo, *hi] of a setting (enumerations: first and last value).
  * Errors: GYRF_E_INVALID_ARG (unknown key, NULL output). Thread-safe. Since 0.1. */
-GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double *hi);
+GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double *hi) GYRF_NOEXCEPT;
 
 /* Identify the drift model of n samples x[0..n-1] (one gyro axis, any rate unit,
  * uniformly sampled at rate_hz > 0 Hz). The array is read, not kept or modified.
@@ -199,28 +199,28 @@ GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double 
  * GYRF_E_NUMERICAL (the estimator failed, e.g. ML did not converge),
  * GYRF_E_NO_MEMORY. Cost: O(n (p + log)) plus, for ML, a few hundred Kalman
  * passes per candidate order. Since 0.1. */
-GYRF_API gyrf_status gyrf_ar_identify(gyrf_ar *ar, const double *x, size_t n, double rate_hz);
+GYRF_API gyrf_status gyrf_ar_identify(gyrf_ar *ar, const double *x, size_t n, double rate_hz) GYRF_NOEXCEPT;
 
 /* Read one scalar result into *value. Errors: GYRF_E_INVALID_ARG (NULL, unknown
  * key), GYRF_E_STATE (no successful identify yet). Since 0.1. */
-GYRF_API gyrf_status gyrf_ar_get(const gyrf_ar *ar, gyrf_ar_value key, double *value);
+GYRF_API gyrf_status gyrf_ar_get(const gyrf_ar *ar, gyrf_ar_value key, double *value) GYRF_NOEXCEPT;
 
 /* Copy one array result into out[0..capacity-1] and store its length in *count.
  * If out is NULL or capacity < *count, nothing is copied and GYRF_OK is returned
  * with *count set (two-call idiom). Errors: GYRF_E_INVALID_ARG (ar or count NULL,
  * unknown key), GYRF_E_STATE (no result yet). Since 0.1. */
 GYRF_API gyrf_status gyrf_ar_get_array(const gyrf_ar *ar, gyrf_ar_array key,
-                                       double *out, size_t capacity, size_t *count);
+                                       double *out, size_t capacity, size_t *count) GYRF_NOEXCEPT;
 
 /* Indices (0-based, ascending) of the detected outliers, two-call idiom as
  * gyrf_ar_get_array(). Errors: as gyrf_ar_get_array(). Since 0.1. */
 GYRF_API gyrf_status gyrf_ar_outlier_indices(const gyrf_ar *ar, size_t *out,
-                                             size_t capacity, size_t *count);
+                                             size_t capacity, size_t *count) GYRF_NOEXCEPT;
 
 /* Message describing the last error of this handle, with detail (which argument,
  * which value, which index), or "" after a success. Never NULL (also for ar NULL:
  * then a static text). Valid until the next call on the handle. Since 0.1. */
-GYRF_API const char *gyrf_ar_last_error(const gyrf_ar *ar);
+GYRF_API const char *gyrf_ar_last_error(const gyrf_ar *ar) GYRF_NOEXCEPT;
 
 /* Companion-form state space of an AR(p) model, 1 <= p <= 64:
  *   x_k = A x_{k-1} + G w_k,  y_k = C x_k + v_k,  x_k = [z_k, z_{k-1}, ..., z_{k-p+1}]
@@ -229,7 +229,7 @@ GYRF_API const char *gyrf_ar_last_error(const gyrf_ar *ar);
  * C (p) is [1, 0, ..., 0]. Any of A, Q, C may be NULL. Errors: GYRF_E_INVALID_ARG
  * (coef NULL, p outside 1..64, var_w not finite or < 0). Thread-safe. Since 0.1. */
 GYRF_API gyrf_status gyrf_ar_state_space(const double *coef, size_t p, double var_w,
-                                         double *A, double *Q, double *C);
+                                         double *A, double *Q, double *C) GYRF_NOEXCEPT;
 
 /* Exact (linear) Kalman filter of the model above over y[0..n-1], started from
  * the stationary distribution of the state (mean 0, covariance the Toeplitz
@@ -244,7 +244,7 @@ GYRF_API gyrf_status gyrf_ar_state_space(const double *coef, size_t p, double va
  * non-finite y), GYRF_E_NO_MEMORY. Thread-safe. Since 0.1. */
 GYRF_API gyrf_status gyrf_ar_kalman_filter(const double *coef, size_t p, double var_w,
                                            double var_v, const double *y, size_t n,
-                                           double *z, double *z_sd, double *loglik);
+                                           double *z, double *z_sd, double *loglik) GYRF_NOEXCEPT;
 
 /* The names of each enumerated setting, as the gyrf tool's options and
  * Python's keywords take them: methods "yw", "burg", "ls", "ml"; criteria
@@ -254,15 +254,15 @@ GYRF_API gyrf_status gyrf_ar_kalman_filter(const double *coef, size_t p, double 
  * returns GYRF_E_INVALID_ARG for an unknown name or NULL, leaving *out as it
  * was; *_description is one line for help text (NULL for an unknown value).
  * Static strings. Thread-safe. Since 0.9. */
-GYRF_API const char *gyrf_ar_method_name(gyrf_ar_method method);
-GYRF_API gyrf_status gyrf_ar_method_from_name(const char *name, gyrf_ar_method *out);
-GYRF_API const char *gyrf_ar_method_description(gyrf_ar_method method);
-GYRF_API const char *gyrf_criterion_name(gyrf_criterion criterion);
-GYRF_API gyrf_status gyrf_criterion_from_name(const char *name, gyrf_criterion *out);
-GYRF_API const char *gyrf_detrend_name(gyrf_detrend detrend);
-GYRF_API gyrf_status gyrf_detrend_from_name(const char *name, gyrf_detrend *out);
-GYRF_API const char *gyrf_outlier_mode_name(gyrf_outlier_mode mode);
-GYRF_API gyrf_status gyrf_outlier_mode_from_name(const char *name, gyrf_outlier_mode *out);
+GYRF_API const char *gyrf_ar_method_name(gyrf_ar_method method) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_ar_method_from_name(const char *name, gyrf_ar_method *out) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_ar_method_description(gyrf_ar_method method) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_criterion_name(gyrf_criterion criterion) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_criterion_from_name(const char *name, gyrf_criterion *out) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_detrend_name(gyrf_detrend detrend) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_detrend_from_name(const char *name, gyrf_detrend *out) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_outlier_mode_name(gyrf_outlier_mode mode) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_outlier_mode_from_name(const char *name, gyrf_outlier_mode *out) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

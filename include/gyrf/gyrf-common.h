@@ -24,6 +24,13 @@
 extern "C" {
 #endif
 
+/* Every function is noexcept to a C++ caller: no exception leaves the library. */
+#if defined(__cplusplus)
+#define GYRF_NOEXCEPT noexcept
+#else
+#define GYRF_NOEXCEPT
+#endif
+
 #if defined(GYRF_BUILDING_LIBRARY) && defined(__GNUC__)
 #define GYRF_API __attribute__((visibility("default")))
 #else
@@ -48,16 +55,16 @@ typedef enum gyrf_status {
 /* Static English text describing status. Never NULL, also for codes this
  * release does not know ("unknown status code"). The returned string must not
  * be freed. Thread-safe. Since 0.1. */
-GYRF_API const char *gyrf_strerror(gyrf_status status);
+GYRF_API const char *gyrf_strerror(gyrf_status status) GYRF_NOEXCEPT;
 
 /* Version of the library actually loaded, as "MAJOR.MINOR.PATCH". Static
  * string, never NULL, not to be freed. Thread-safe. Since 0.1. */
-GYRF_API const char *gyrf_version_string(void);
+GYRF_API const char *gyrf_version_string(void) GYRF_NOEXCEPT;
 
 /* Version of the library actually loaded, MAJOR * 10000 + MINOR * 100 + PATCH
  * (same encoding as GYRF_VERSION_NUMBER in gyrf-version.h). Thread-safe.
  * Since 0.1. */
-GYRF_API uint32_t gyrf_version_number(void);
+GYRF_API uint32_t gyrf_version_number(void) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

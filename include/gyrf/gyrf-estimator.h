@@ -100,7 +100,7 @@ typedef struct gyrf_state {
  * Errors: GYRF_E_INVALID_ARG (any argument out of range: the status only, *out
  * NULL), GYRF_E_NO_MEMORY. Since 0.1. */
 GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method method, size_t axes, const double *coef, size_t p,
-                                 const double *var_w, const double *var_v, double rate_hz, int force_nonstationary);
+                                 const double *var_w, const double *var_v, double rate_hz, int force_nonstationary) GYRF_NOEXCEPT;
 
 /* Create an estimator whose drift is a general linear-Gaussian state model,
  * per axis:  x_k = F x_{k-1} + w_k, w_k ~ N(0, Q);  y_k = x_k[0] + v_k,
@@ -119,7 +119,7 @@ GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method method, size_
  * NULL), GYRF_E_NO_MEMORY. Since 0.6. */
 GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gyrf_method method, size_t axes, size_t n,
                                              const double *F, const double *Q, const double *P0,
-                                             const double *var_v, double rate_hz);
+                                             const double *var_v, double rate_hz) GYRF_NOEXCEPT;
 
 /* The drift model of one axis from its IEEE Std 952 noise terms (see
  * gyrf_model_from_noise). State x = [drift, Gauss-Markov part]; the drift is a
@@ -156,26 +156,26 @@ typedef struct gyrf_noise_model {
  * finite, all of Q, N, B, K zero, rate_hz out of range, out NULL or its
  * struct_size smaller than its first member). Thread-safe. Since 0.6. */
 GYRF_API gyrf_status gyrf_model_from_noise(const double *terms, double floor_tau_s, double bias_sd, double rate_hz,
-                                           gyrf_noise_model *out);
+                                           gyrf_noise_model *out) GYRF_NOEXCEPT;
 
 /* Free an estimator. NULL is a no-op. Since 0.1. */
-GYRF_API void gyrf_destroy(gyrf_estimator *g);
+GYRF_API void gyrf_destroy(gyrf_estimator *g) GYRF_NOEXCEPT;
 
 /* Change a setting (see gyrf_param). May allocate (PARTICLES); not for the
  * per-sample path. Errors: GYRF_E_INVALID_ARG (unknown key, value out of range,
  * a particle setting on a KF/UKF handle is accepted and ignored),
  * GYRF_E_NO_MEMORY (the previous size is kept). Since 0.1. */
-GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value);
+GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value) GYRF_NOEXCEPT;
 
 /* The handle's shape: method, number of axes and AR order p (any output may be
  * NULL). Lets a caller (or a language binding) size the arrays it passes to
  * gyrf_push_sample and gyrf_push_block. Errors: GYRF_E_INVALID_ARG (g NULL or
  * not an estimator). Thread-safety as for gyrf_estimate. Since 0.2. */
-GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, size_t *axes, size_t *order);
+GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, size_t *axes, size_t *order) GYRF_NOEXCEPT;
 
 /* Back to the stationary prior, sample count 0, RNG reseeded. Keeps
  * allocations. Since 0.1. */
-GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g);
+GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g) GYRF_NOEXCEPT;
 
 /* One sample of every axis, y[0..axes-1], taken at t_s seconds. Time stamps
  * must increase: a step of k sample periods (rounded; k >= 2) is a gap of
@@ -190,46 +190,46 @@ GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g);
  * less than half a period after the previous one, a step of more than 2^62
  * periods, a gap too long for the model, a non-finite t_s or y. The first
  * sample's time stamp is free. RT-safe. Since 0.1 (horizon since 0.4). */
-GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y);
+GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y) GYRF_NOEXCEPT;
 
 /* n uniformly spaced samples, y row-major n x axes; the first at the next
  * sample period (or at t = 0 for a fresh handle). drift_out (n x axes, may be
  * NULL) receives the filtered drift after each sample. All samples are checked
  * first: a non-finite value rejects the block (GYRF_E_BAD_DATA, message names
  * the index) and changes nothing. RT-safe. Since 0.1. */
-GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double *y, size_t n, double *drift_out);
+GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double *y, size_t n, double *drift_out) GYRF_NOEXCEPT;
 
 /* The estimate of axis `axis` (see gyrf_state). Errors: GYRF_E_INVALID_ARG (NULL,
  * axis out of range, struct_size < the size of its first member), GYRF_E_STATE
  * (no sample yet). RT-safe. Since 0.1. */
-GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t axis, gyrf_state *out);
+GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t axis, gyrf_state *out) GYRF_NOEXCEPT;
 
 /* Last error message of the handle, never NULL. Since 0.1. */
-GYRF_API const char *gyrf_last_error(const gyrf_estimator *g);
+GYRF_API const char *gyrf_last_error(const gyrf_estimator *g) GYRF_NOEXCEPT;
 
 /* Name of a method ("kf", "ukf", "pf", "rpf", "opf"), or NULL for an unknown
  * value; and the reverse (returns GYRF_E_INVALID_ARG for an unknown name or
  * NULL). The methods are the values 0, 1, 2, ... up to the first that has no
  * name: enumerate them that way rather than keeping a list. Thread-safe.
  * Since 0.1. */
-GYRF_API const char *gyrf_method_name(gyrf_method method);
-GYRF_API gyrf_status gyrf_method_from_name(const char *name, gyrf_method *method);
+GYRF_API const char *gyrf_method_name(gyrf_method method) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_method_from_name(const char *name, gyrf_method *method) GYRF_NOEXCEPT;
 
 /* One line describing a method (static storage, for help text), or NULL for
  * an unknown value. Thread-safe. Since 0.4. */
-GYRF_API const char *gyrf_method_description(gyrf_method method);
+GYRF_API const char *gyrf_method_description(gyrf_method method) GYRF_NOEXCEPT;
 
 /* 1 for a particle method (PF, RPF, OPF: a random estimate with a particle
  * count, seed and resampler, needing var_v > 0), 0 for the others, -1 for an
  * unknown value. Thread-safe. Since 0.4. */
-GYRF_API int gyrf_method_is_particle(gyrf_method method);
+GYRF_API int gyrf_method_is_particle(gyrf_method method) GYRF_NOEXCEPT;
 
 /* Name of a resampling scheme ("systematic", "stratified", "multinomial",
  * "residual"), or NULL for an unknown value (enumerate from 0 as for the
  * methods); the reverse returns GYRF_E_INVALID_ARG for an unknown name or
  * NULL. Thread-safe. Since 0.4. */
-GYRF_API const char *gyrf_resampler_name(gyrf_resampler resampler);
-GYRF_API gyrf_status gyrf_resampler_from_name(const char *name, gyrf_resampler *resampler);
+GYRF_API const char *gyrf_resampler_name(gyrf_resampler resampler) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_resampler_from_name(const char *name, gyrf_resampler *resampler) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -139,19 +139,19 @@ typedef struct gyrf_imu_value {
 
 /* Create with the defaults above / destroy (NULL is a no-op). Errors:
  * GYRF_E_INVALID_ARG (out NULL), GYRF_E_NO_MEMORY. Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_create(gyrf_imu **out);
-GYRF_API void gyrf_imu_destroy(gyrf_imu *h);
+GYRF_API gyrf_status gyrf_imu_create(gyrf_imu **out) GYRF_NOEXCEPT;
+GYRF_API void gyrf_imu_destroy(gyrf_imu *h) GYRF_NOEXCEPT;
 
 /* Set one setting. SEED and CLOSED_LOOP act on the axes added after the call;
  * CHOICE and INFLATE on what is read or written after it. Errors:
  * GYRF_E_INVALID_ARG (unknown key, value out of range: the message says which).
  * Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_set_param(gyrf_imu *h, gyrf_imu_param key, double value);
+GYRF_API gyrf_status gyrf_imu_set_param(gyrf_imu *h, gyrf_imu_param key, double value) GYRF_NOEXCEPT;
 
 /* Set the record, before the first axis (GYRF_E_STATE after it). Errors:
  * GYRF_E_INVALID_ARG (record NULL, struct_size too small, rate_hz not finite
  * and > 0, sensor_rate_hz negative or not finite). Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_record *record);
+GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_record *record) GYRF_NOEXCEPT;
 
 /* Characterise one axis of n samples x (unit `unit`, at the record's rate)
  * and keep its result; name (not NULL) labels it in the files. Every axis
@@ -160,25 +160,25 @@ GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_record *rec
  * GYRF_E_NOT_ENOUGH_DATA (too short for an Allan curve), GYRF_E_BAD_DATA (a
  * sample not finite: "sample i ..."), GYRF_E_NO_MEMORY; the handle is as
  * before on error. O(n log n) time, O(n) memory. Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_add_axis(gyrf_imu *h, const char *name, gyrf_imu_unit unit, const double *x, size_t n);
+GYRF_API gyrf_status gyrf_imu_add_axis(gyrf_imu *h, const char *name, gyrf_imu_unit unit, const double *x, size_t n) GYRF_NOEXCEPT;
 
 /* The number of axes added. Errors: GYRF_E_INVALID_ARG. Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_axis_count(const gyrf_imu *h, size_t *count);
+GYRF_API gyrf_status gyrf_imu_axis_count(const gyrf_imu *h, size_t *count) GYRF_NOEXCEPT;
 
 /* Axis `index` (in the order added). Errors: GYRF_E_INVALID_ARG (NULL,
  * struct_size too small, index out of range). Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_get_axis(const gyrf_imu *h, size_t index, gyrf_imu_axis *out);
+GYRF_API gyrf_status gyrf_imu_get_axis(const gyrf_imu *h, size_t index, gyrf_imu_axis *out) GYRF_NOEXCEPT;
 
 /* An axis's per-tau array: *count its length; copied into out when capacity
  * >= *count (two-call idiom). Errors: GYRF_E_INVALID_ARG. Since 0.9. */
 GYRF_API gyrf_status gyrf_imu_axis_array(const gyrf_imu *h, size_t index, gyrf_imu_array key, double *out,
-                                         size_t capacity, size_t *count);
+                                         size_t capacity, size_t *count) GYRF_NOEXCEPT;
 
 /* The single-valued field of `term` over the `sensor`'s axes by `choice`
  * (the setting CHOICE is what the files take). Errors: GYRF_E_INVALID_ARG.
  * Since 0.9. */
 GYRF_API gyrf_status gyrf_imu_chosen(const gyrf_imu *h, gyrf_imu_sensor sensor, gyrf_imu_term term,
-                                     gyrf_imu_choice choice, gyrf_imu_value *out);
+                                     gyrf_imu_choice choice, gyrf_imu_value *out) GYRF_NOEXCEPT;
 
 /* The warnings the files carry, one per line ('\n'-separated, no final
  * newline; "" for none): gaps and stamps going back, the sensor's rate
@@ -186,16 +186,16 @@ GYRF_API gyrf_status gyrf_imu_chosen(const gyrf_imu *h, gyrf_imu_sensor sensor, 
  * text's length in bytes without the NUL; the text and a NUL are copied into
  * out when capacity > *length (two-call idiom: out may be NULL). Errors:
  * GYRF_E_INVALID_ARG. Since 0.9. */
-GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, size_t capacity, size_t *length);
+GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, size_t capacity, size_t *length) GYRF_NOEXCEPT;
 
 /* The output formats, by row 0, 1, ... up to the first NULL name: the name
  * gyrf_imu_write takes ("kalibr", "openvins", "vins", "matlab", "json",
  * "orbslam3", "basalt"), one line describing it, and the file name the gyrf
  * tool writes it to ("imu.yaml", ...). Static strings; NULL past the last
  * row. Thread-safe. Since 0.9. */
-GYRF_API const char *gyrf_imu_format_name(int index);
-GYRF_API const char *gyrf_imu_format_description(int index);
-GYRF_API const char *gyrf_imu_format_file_name(int index);
+GYRF_API const char *gyrf_imu_format_name(int index) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_imu_format_description(int index) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_imu_format_file_name(int index) GYRF_NOEXCEPT;
 
 /* The text of format `format` (a name above) for the axes so far: *length its
  * length in bytes without the NUL; the text and a NUL are copied into out
@@ -204,11 +204,11 @@ GYRF_API const char *gyrf_imu_format_file_name(int index);
  * format: the message lists the names), GYRF_E_STATE (no gyro axis yet).
  * Since 0.9. */
 GYRF_API gyrf_status gyrf_imu_write(const gyrf_imu *h, const char *format, char *out, size_t capacity,
-                                    size_t *length);
+                                    size_t *length) GYRF_NOEXCEPT;
 
 /* The message of the handle's last failure ("" for none); never NULL; valid
  * until the next call on h. Since 0.9. */
-GYRF_API const char *gyrf_imu_last_error(const gyrf_imu *h);
+GYRF_API const char *gyrf_imu_last_error(const gyrf_imu *h) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -64,8 +64,8 @@ typedef struct gyrf_lot_row {
 } gyrf_lot_row;
 
 /* Create / destroy (NULL is a no-op). Since 0.9. */
-GYRF_API gyrf_status gyrf_lot_create(gyrf_lot **out);
-GYRF_API void gyrf_lot_destroy(gyrf_lot *lot);
+GYRF_API gyrf_status gyrf_lot_create(gyrf_lot **out) GYRF_NOEXCEPT;
+GYRF_API void gyrf_lot_destroy(gyrf_lot *lot) GYRF_NOEXCEPT;
 
 /* Read the limits file at path (YAML: gyroscope: and accelerometer: per term
  * a maximum or {min:, max:}, min_hours:, k_sigma:). Errors: GYRF_E_IO (cannot
@@ -73,31 +73,31 @@ GYRF_API void gyrf_lot_destroy(gyrf_lot *lot);
  * that is not a finite number >= 0, min > max: the message names the file,
  * the key and, where it can, the line); the lot's limits are as before on
  * error. Since 0.9. */
-GYRF_API gyrf_status gyrf_lot_read_limits(gyrf_lot *lot, const char *path);
+GYRF_API gyrf_status gyrf_lot_read_limits(gyrf_lot *lot, const char *path) GYRF_NOEXCEPT;
 
 /* The same from the file's text (a program's own limits); name stands for
  * the file in messages ("limits"). Since 0.9. */
-GYRF_API gyrf_status gyrf_lot_read_limits_text(gyrf_lot *lot, const char *yaml_text, const char *name);
+GYRF_API gyrf_status gyrf_lot_read_limits_text(gyrf_lot *lot, const char *yaml_text, const char *name) GYRF_NOEXCEPT;
 
 /* The limit of a term ("noise_density", "bias_instability", "random_walk")
  * of a sensor: NaN where none. Errors: GYRF_E_INVALID_ARG. Since 0.9. */
 GYRF_API gyrf_status gyrf_lot_limit(const gyrf_lot *lot, gyrf_imu_sensor sensor, const char *term, double *min,
-                                    double *max);
+                                    double *max) GYRF_NOEXCEPT;
 
 /* Add a row / every axis of a characterisation as rows of unit `unit`.
  * Errors: GYRF_E_INVALID_ARG (NULL, struct_size too small). Since 0.9. */
-GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *lot, const gyrf_lot_row *row);
-GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *lot, const char *unit, const gyrf_imu *imu);
+GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *lot, const gyrf_lot_row *row) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *lot, const char *unit, const gyrf_imu *imu) GYRF_NOEXCEPT;
 
 /* Judge the rows: verdicts, lot statistics, outliers; k > 0 the outlier
  * rule's k, else the limits' k_sigma, else 4. Call again after adding rows.
  * Errors: GYRF_E_INVALID_ARG (k not finite). Since 0.9. */
-GYRF_API gyrf_status gyrf_lot_judge(gyrf_lot *lot, double k);
+GYRF_API gyrf_status gyrf_lot_judge(gyrf_lot *lot, double k) GYRF_NOEXCEPT;
 
 /* Row `index`'s verdict and whether it is an outlier. Errors:
  * GYRF_E_INVALID_ARG (index out of range), GYRF_E_STATE (not judged since
  * the last row was added). Since 0.9. */
-GYRF_API gyrf_status gyrf_lot_get_verdict(const gyrf_lot *lot, size_t index, gyrf_lot_verdict *verdict, int *outlier);
+GYRF_API gyrf_status gyrf_lot_get_verdict(const gyrf_lot *lot, size_t index, gyrf_lot_verdict *verdict, int *outlier) GYRF_NOEXCEPT;
 
 /* Texts of a row and of the lot. Pinned values. */
 typedef enum gyrf_lot_text_key {
@@ -112,13 +112,13 @@ typedef enum gyrf_lot_text_key {
  * into out when capacity > *length (two-call idiom). Errors as
  * gyrf_lot_get_verdict. Since 0.9. */
 GYRF_API gyrf_status gyrf_lot_text(const gyrf_lot *lot, size_t index, gyrf_lot_text_key key, char *out, size_t capacity,
-                                   size_t *length);
+                                   size_t *length) GYRF_NOEXCEPT;
 
 /* "pass", "marginal", "fail", "no limits", "error"; NULL for another value. Since 0.9. */
-GYRF_API const char *gyrf_lot_verdict_name(gyrf_lot_verdict verdict);
+GYRF_API const char *gyrf_lot_verdict_name(gyrf_lot_verdict verdict) GYRF_NOEXCEPT;
 
 /* The message of the handle's last failure; never NULL. Since 0.9. */
-GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *lot);
+GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *lot) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -81,16 +81,16 @@ typedef struct gyrf_source gyrf_source;
  * denied, device busy: the message of gyrf_source_open_error() says which),
  * GYRF_E_BAD_DATA (a device with no gyro channels), GYRF_E_UNSUPPORTED (an IIO
  * device without a buffer). On failure *out is NULL. Since 0.2. */
-GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri);
+GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri) GYRF_NOEXCEPT;
 
 /* The last gyrf_source_open() or gyrf_iio_list() failure's message on this thread. Never
  * NULL. Since 0.2. */
-GYRF_API const char *gyrf_source_open_error(void);
+GYRF_API const char *gyrf_source_open_error(void) GYRF_NOEXCEPT;
 
 /* Axes per sample (3 for the serial protocols; the gyro's channels for IIO),
  * its rate in Hz (0 if unknown), and the unit ("rad/s", "deg/s" or "input
  * unit"; a static string). Any output may be NULL. Since 0.2. */
-GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double *rate_hz, const char **unit);
+GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double *rate_hz, const char **unit) GYRF_NOEXCEPT;
 
 /* Read up to capacity samples, waiting up to timeout_ms (-1: forever) for the
  * first: t_s[0..count-1] and values[0..count*axes-1] (row-major). *count may
@@ -98,16 +98,16 @@ GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double
  * dropped). Errors: GYRF_E_INVALID_ARG, GYRF_E_IO (short read, device or port
  * gone). Since 0.2. */
 GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, double *values, size_t capacity, size_t *count,
-                                      int timeout_ms);
+                                      int timeout_ms) GYRF_NOEXCEPT;
 
 /* Counters so far: gaps and lost samples (IIO timestamps; a bag: its stamp
  * grid's gaps and missing samples, refitted when samples came since the last
  * call), frames with a bad checksum and malformed lines (serial). Any output may be NULL. Since 0.2. */
 GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t *gaps, uint64_t *lost,
-                                       uint64_t *checksum_errors, uint64_t *malformed);
+                                       uint64_t *checksum_errors, uint64_t *malformed) GYRF_NOEXCEPT;
 
 /* Detail of the handle's last error, or "". Never NULL. Since 0.2. */
-GYRF_API const char *gyrf_source_last_error(const gyrf_source *s);
+GYRF_API const char *gyrf_source_last_error(const gyrf_source *s) GYRF_NOEXCEPT;
 
 /* One IIO gyro found by gyrf_iio_list(). Size-versioned: set struct_size. */
 typedef struct gyrf_iio_info {
@@ -125,29 +125,29 @@ typedef struct gyrf_iio_info {
  * set by the caller), *count the number found (two-call idiom: out may be
  * NULL). Errors: GYRF_E_INVALID_ARG, GYRF_E_IO (sysfs_root missing or not a
  * folder); the detail in gyrf_source_open_error(). Thread-safe. Since 0.2. */
-GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count);
+GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count) GYRF_NOEXCEPT;
 
 /* As gyrf_source_read, with the stamps in integer ns (a bag's header stamps
  * exactly; IIO's kernel stamps; serial: ns since open). For a bag, count 0
  * with gyrf_source_ended() true means the end: no more samples. Since 0.5. */
 GYRF_API gyrf_status gyrf_source_read_ns(gyrf_source *s, int64_t *t_ns, double *values, size_t capacity,
-                                         size_t *count, int timeout_ms);
+                                         size_t *count, int timeout_ms) GYRF_NOEXCEPT;
 
 /* Channel index (0 .. axes-1) of the values: its name ("gyro_x", "gyro_y",
  * "gyro_z", "accel_x", "accel_y", "accel_z"; an IIO device names its present
  * axes) and unit ("rad/s", "deg/s", "input unit", "m/s^2"); static or
  * handle-owned strings valid until the handle is closed. Either output may be
  * NULL. Errors: GYRF_E_INVALID_ARG (index out of range). Since 0.5. */
-GYRF_API gyrf_status gyrf_source_channel(const gyrf_source *s, size_t index, const char **name, const char **unit);
+GYRF_API gyrf_status gyrf_source_channel(const gyrf_source *s, size_t index, const char **name, const char **unit) GYRF_NOEXCEPT;
 
 /* *ended = 1 once a bag has handed out its last sample (then every read
  * gives count 0); always 0 for devices. Since 0.5. */
-GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *ended);
+GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *ended) GYRF_NOEXCEPT;
 
 /* Stamps so far that went back (before the previous one) and that repeated
  * the previous one (bags; 0 for devices). Either output may be NULL.
  * Since 0.5. */
-GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, uint64_t *out_of_order, uint64_t *duplicates);
+GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, uint64_t *out_of_order, uint64_t *duplicates) GYRF_NOEXCEPT;
 
 /* One topic of a bag, from gyrf_bag_topics(). Size-versioned: set struct_size. */
 typedef struct gyrf_bag_topic {
@@ -170,16 +170,16 @@ typedef struct gyrf_bag_topic {
  * format or compression this build lacks); the detail in
  * gyrf_source_open_error(). Thread-safe. Since 0.5. */
 GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
-                                     const char **format);
+                                     const char **format) GYRF_NOEXCEPT;
 
 /* The bag formats, one table: the name of row `index` (0, 1, ... up to the
  * first NULL: "mcap", "ros1", "ros2-sqlite"), what messages call it ("MCAP",
  * "ROS 1 bag", "ROS 2 SQLite bag"; gyrf_bag_topics' *format), and whether
  * this build reads it (1) or refuses it as GYRF_E_UNSUPPORTED (0; -1 past
  * the last row). Static strings. Thread-safe. Since 0.9. */
-GYRF_API const char *gyrf_bag_format_name(int index);
-GYRF_API const char *gyrf_bag_format_description(int index);
-GYRF_API int gyrf_bag_format_built(int index);
+GYRF_API const char *gyrf_bag_format_name(int index) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_bag_format_description(int index) GYRF_NOEXCEPT;
+GYRF_API int gyrf_bag_format_built(int index) GYRF_NOEXCEPT;
 
 #define GYRF_BAG_NONE (-1)   /* gyrf_bag_probe: not a bag */
 #define GYRF_BAG_FOLDER (-2) /* gyrf_bag_probe: a ROS 2 bag folder (metadata.yaml) */
@@ -190,7 +190,7 @@ GYRF_API int gyrf_bag_format_built(int index);
  * metadata.yaml, GYRF_BAG_NONE for anything else (a missing path too; a text
  * recording). In every build, bag readers or not. Errors: GYRF_E_INVALID_ARG
  * (NULL). Thread-safe. Since 0.9. */
-GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format);
+GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format) GYRF_NOEXCEPT;
 
 /* What a bag source found its bag's index or summary contradicting, one
  * line each ('\n'-separated, no final newline), "" when nothing: a chunk the
@@ -200,17 +200,17 @@ GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format);
  * summary says 200 messages on /imu, 100 were read"). Devices: "". *text
  * stays valid until the next call on s or gyrf_source_close. Errors:
  * GYRF_E_INVALID_ARG (s or text NULL). Since 0.8. */
-GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const char **text);
+GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const char **text) GYRF_NOEXCEPT;
 
 /* Close: an IIO device's buffer settings are restored. NULL is a no-op. Since 0.2. */
-GYRF_API void gyrf_source_close(gyrf_source *s);
+GYRF_API void gyrf_source_close(gyrf_source *s) GYRF_NOEXCEPT;
 
 /* The serial protocols a "serial:" URI's proto= accepts: the name of protocol
  * index (0, 1, ... up to the first NULL; "witmotion", "vectornav", "ascii")
  * and one line describing it (static storage, for help text), NULL past the
  * last. Thread-safe. Since 0.4. */
-GYRF_API const char *gyrf_protocol_name(int index);
-GYRF_API const char *gyrf_protocol_description(int index);
+GYRF_API const char *gyrf_protocol_name(int index) GYRF_NOEXCEPT;
+GYRF_API const char *gyrf_protocol_description(int index) GYRF_NOEXCEPT;
 
 /* The sample grid of the stamps handed out so far (gyrf-time.h; the first
  * 2^23 of them): rate, jitter, late stamps, gaps and missing samples,
@@ -221,7 +221,7 @@ GYRF_API const char *gyrf_protocol_description(int index);
  * struct_size too small), GYRF_E_NOT_ENOUGH_DATA (fewer than two stamps),
  * GYRF_E_BAD_DATA (stamps that go back, a rate change; detail in
  * gyrf_source_last_error). Since 0.7. */
-GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality);
+GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality) GYRF_NOEXCEPT;
 
 /* The holes of that grid: up to capacity into out (indices count the
  * stamps handed out, from 0), *count the number of holes (two-call idiom:
@@ -229,7 +229,7 @@ GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_
  * (the counter jumps) from stalls (it runs on): hole.lost. Errors as
  * gyrf_source_stamp_quality (GYRF_E_INVALID_ARG: count NULL). Since 0.7. */
 GYRF_API gyrf_status gyrf_source_stamp_holes(const gyrf_source *s, gyrf_stamp_hole *out, size_t capacity,
-                                             size_t *count);
+                                             size_t *count) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -72,16 +72,16 @@ typedef struct gyrf_stamp_hole {
  * GYRF_E_NO_MEMORY. O(n log n) time, O(n) memory. Since 0.7. */
 GYRF_API gyrf_status gyrf_stamp_grid_fit(const int64_t *t_ns, const uint64_t *seq, size_t n,
                                          gyrf_stamp_quality *quality, gyrf_stamp_hole *holes, size_t hole_capacity,
-                                         size_t *hole_count);
+                                         size_t *hole_count) GYRF_NOEXCEPT;
 
 /* As gyrf_stamp_grid_fit, for stamps in seconds (a text column; finite).
  * Since 0.7. */
 GYRF_API gyrf_status gyrf_stamp_grid_fit_s(const double *t_s, const uint64_t *seq, size_t n,
                                            gyrf_stamp_quality *quality, gyrf_stamp_hole *holes, size_t hole_capacity,
-                                           size_t *hole_count);
+                                           size_t *hole_count) GYRF_NOEXCEPT;
 
 /* Why this thread's last gyrf_stamp_grid_fit* failed, or "". Never NULL. Since 0.7. */
-GYRF_API const char *gyrf_stamp_grid_error(void);
+GYRF_API const char *gyrf_stamp_grid_error(void) GYRF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

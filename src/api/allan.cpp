@@ -54,7 +54,7 @@ struct gyrf_allan_stream : gyrf::api::HandleBase {
     core::AllanStream acc;
 };
 
-extern "C" GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out)
+extern "C" GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -62,12 +62,12 @@ extern "C" GYRF_API gyrf_status gyrf_allan_create(gyrf_allan **out)
     return guard_stateless([&] { *out = new gyrf_allan(); });
 }
 
-extern "C" GYRF_API void gyrf_allan_destroy(gyrf_allan *a)
+extern "C" GYRF_API void gyrf_allan_destroy(gyrf_allan *a) noexcept
 {
     gyrf::api::destroy_handle<kTagAllan>(a);
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value)
+extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_param key, double value) noexcept
 {
     return guard<kTagAllan>(a, [&] {
         const int k = raw_enum(key);
@@ -105,7 +105,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_set_param(gyrf_allan *a, gyrf_allan_p
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t n)
+extern "C" GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t n) noexcept
 {
     return guard<kTagAllan>(a, [&] {
         if (n > 0)
@@ -120,7 +120,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double 
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz)
+extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz) noexcept
 {
     return guard<kTagAllan>(a, [&] {
         require_nonnull(x, "x");
@@ -131,7 +131,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *
 }
 
 extern "C" GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_allan_array key, double *out,
-                                                     size_t capacity, size_t *count)
+                                                     size_t capacity, size_t *count) noexcept
 {
     gyrf_allan *h = const_cast<gyrf_allan *>(a);
     return guard<kTagAllan>(h, [&] {
@@ -161,7 +161,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_get_array(const gyrf_allan *a, gyrf_a
 }
 
 extern "C" GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise_method method, gyrf_noise_term term,
-                                                 double *value, double *sigma)
+                                                 double *value, double *sigma) noexcept
 {
     gyrf_allan *h = const_cast<gyrf_allan *>(a);
     return guard<kTagAllan>(h, [&] {
@@ -185,7 +185,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_noise(const gyrf_allan *a, gyrf_noise
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key key, double *value)
+extern "C" GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_allan_fit_key key, double *value) noexcept
 {
     gyrf_allan *h = const_cast<gyrf_allan *>(a);
     return guard<kTagAllan>(h, [&] {
@@ -216,7 +216,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_fit_get(const gyrf_allan *a, gyrf_all
 }
 
 extern "C" GYRF_API gyrf_status gyrf_allan_noise_bound(const gyrf_allan *a, gyrf_noise_term term, int *resolved,
-                                                       double *upper)
+                                                       double *upper) noexcept
 {
     gyrf_allan *h = const_cast<gyrf_allan *>(a);
     return guard<kTagAllan>(h, [&] {
@@ -233,7 +233,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_noise_bound(const gyrf_allan *a, gyrf
     });
 }
 
-extern "C" GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a)
+extern "C" GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a) noexcept
 {
     if (a == nullptr)
         return "gyrf_allan handle is NULL";
@@ -242,7 +242,7 @@ extern "C" GYRF_API const char *gyrf_allan_last_error(const gyrf_allan *a)
     return a->message;
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, size_t m, size_t N, double *edf)
+extern "C" GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, size_t m, size_t N, double *edf) noexcept
 {
     return guard_stateless([&] {
         require_nonnull(edf, "edf");
@@ -255,7 +255,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_edf(gyrf_allan_stat stat, int alpha, 
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level, double *low, double *high)
+extern "C" GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, double level, double *low, double *high) noexcept
 {
     return guard_stateless([&] {
         require_nonnull(low, "low");
@@ -266,7 +266,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_confidence(double dev, double edf, do
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave)
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out, double rate_hz, unsigned max_octave) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -276,12 +276,12 @@ extern "C" GYRF_API gyrf_status gyrf_allan_stream_create(gyrf_allan_stream **out
     return guard_stateless([&] { *out = new gyrf_allan_stream(rate_hz, max_octave); });
 }
 
-extern "C" GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s)
+extern "C" GYRF_API void gyrf_allan_stream_destroy(gyrf_allan_stream *s) noexcept
 {
     gyrf::api::destroy_handle<kTagStream>(s);
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n)
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, const double *y, size_t n) noexcept
 {
     return guard<kTagStream>(s, [&] {
         if (n > 0)
@@ -294,7 +294,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_stream_push(gyrf_allan_stream *s, con
 }
 
 extern "C" GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream *s, double *tau, double *dev,
-                                                         double *terms, size_t capacity, size_t *count)
+                                                         double *terms, size_t capacity, size_t *count) noexcept
 {
     gyrf_allan_stream *h = const_cast<gyrf_allan_stream *>(s);
     return guard<kTagStream>(h, [&] {
@@ -314,7 +314,7 @@ extern "C" GYRF_API gyrf_status gyrf_allan_stream_result(const gyrf_allan_stream
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_stream *s, gyrf_allan *a)
+extern "C" GYRF_API gyrf_status gyrf_allan_stream_analyze(const gyrf_allan_stream *s, gyrf_allan *a) noexcept
 {
     if (s == nullptr || s->tag != kTagStream)
         return GYRF_E_INVALID_ARG;
@@ -327,22 +327,22 @@ using gyrf::api::from_name;
 using gyrf::api::row_description;
 using gyrf::api::row_name;
 
-extern "C" GYRF_API const char *gyrf_allan_stat_name(gyrf_allan_stat stat)
+extern "C" GYRF_API const char *gyrf_allan_stat_name(gyrf_allan_stat stat) noexcept
 {
     return row_name(core::find_allan_stat(raw_enum(stat)));
 }
 
-extern "C" GYRF_API gyrf_status gyrf_allan_stat_from_name(const char *name, gyrf_allan_stat *stat)
+extern "C" GYRF_API gyrf_status gyrf_allan_stat_from_name(const char *name, gyrf_allan_stat *stat) noexcept
 {
     return from_name(core::find_allan_stat(name), stat, &core::AllanStatInfo::stat);
 }
 
-extern "C" GYRF_API const char *gyrf_allan_stat_description(gyrf_allan_stat stat)
+extern "C" GYRF_API const char *gyrf_allan_stat_description(gyrf_allan_stat stat) noexcept
 {
     return row_description(core::find_allan_stat(raw_enum(stat)));
 }
 
-extern "C" GYRF_API const char *gyrf_noise_term_name(gyrf_noise_term term)
+extern "C" GYRF_API const char *gyrf_noise_term_name(gyrf_noise_term term) noexcept
 {
     return row_name(core::find_noise_term(raw_enum(term)));
 }

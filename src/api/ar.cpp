@@ -56,7 +56,7 @@ const core::Identification &result_of(const gyrf_ar *ar)
 
 } // namespace
 
-extern "C" GYRF_API gyrf_status gyrf_ar_create(gyrf_ar **out)
+extern "C" GYRF_API gyrf_status gyrf_ar_create(gyrf_ar **out) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -64,12 +64,12 @@ extern "C" GYRF_API gyrf_status gyrf_ar_create(gyrf_ar **out)
     return guard_stateless([&] { *out = new gyrf_ar(); });
 }
 
-extern "C" GYRF_API void gyrf_ar_destroy(gyrf_ar *ar)
+extern "C" GYRF_API void gyrf_ar_destroy(gyrf_ar *ar) noexcept
 {
     gyrf::api::destroy_handle<kTagAr>(ar);
 }
 
-extern "C" GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double *hi)
+extern "C" GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *lo, double *hi) noexcept
 {
     ParamSpec spec{};
     if (lo == nullptr || hi == nullptr || !param_spec(gyrf::api::raw_enum(key), spec))
@@ -79,7 +79,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_param_bounds(gyrf_ar_param key, double *
     return GYRF_OK;
 }
 
-extern "C" GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key, double value)
+extern "C" GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key, double value) noexcept
 {
     return guard<kTagAr>(ar, [&] {
         const int k = gyrf::api::raw_enum(key);
@@ -108,7 +108,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_set_param(gyrf_ar *ar, gyrf_ar_param key
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_param key, double *value)
+extern "C" GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_param key, double *value) noexcept
 {
     gyrf_ar *h = const_cast<gyrf_ar *>(ar); // only the message buffer is written
     return guard<kTagAr>(h, [&] {
@@ -130,7 +130,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get_param(const gyrf_ar *ar, gyrf_ar_par
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_ar_identify(gyrf_ar *ar, const double *x, size_t n, double rate_hz)
+extern "C" GYRF_API gyrf_status gyrf_ar_identify(gyrf_ar *ar, const double *x, size_t n, double rate_hz) noexcept
 {
     return guard<kTagAr>(ar, [&] {
         require_nonnull(x, "x");
@@ -142,7 +142,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_identify(gyrf_ar *ar, const double *x, s
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_ar_get(const gyrf_ar *ar, gyrf_ar_value key, double *value)
+extern "C" GYRF_API gyrf_status gyrf_ar_get(const gyrf_ar *ar, gyrf_ar_value key, double *value) noexcept
 {
     gyrf_ar *h = const_cast<gyrf_ar *>(ar);
     return guard<kTagAr>(h, [&] {
@@ -195,7 +195,7 @@ void copy_out(const Src &src, std::size_t count, T *out, std::size_t capacity, s
 } // namespace
 
 extern "C" GYRF_API gyrf_status gyrf_ar_get_array(const gyrf_ar *ar, gyrf_ar_array key, double *out,
-                                                  size_t capacity, size_t *count)
+                                                  size_t capacity, size_t *count) noexcept
 {
     gyrf_ar *h = const_cast<gyrf_ar *>(ar);
     return guard<kTagAr>(h, [&] {
@@ -218,7 +218,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_get_array(const gyrf_ar *ar, gyrf_ar_arr
 }
 
 extern "C" GYRF_API gyrf_status gyrf_ar_outlier_indices(const gyrf_ar *ar, size_t *out, size_t capacity,
-                                                        size_t *count)
+                                                        size_t *count) noexcept
 {
     gyrf_ar *h = const_cast<gyrf_ar *>(ar);
     return guard<kTagAr>(h, [&] {
@@ -228,7 +228,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_outlier_indices(const gyrf_ar *ar, size_
     });
 }
 
-extern "C" GYRF_API const char *gyrf_ar_last_error(const gyrf_ar *ar)
+extern "C" GYRF_API const char *gyrf_ar_last_error(const gyrf_ar *ar) noexcept
 {
     if (ar == nullptr)
         return "gyrf_ar handle is NULL";
@@ -252,7 +252,7 @@ void check_model(const double *coef, size_t p, double var_w)
 } // namespace
 
 extern "C" GYRF_API gyrf_status gyrf_ar_state_space(const double *coef, size_t p, double var_w, double *A,
-                                                    double *Q, double *C)
+                                                    double *Q, double *C) noexcept
 {
     return guard_stateless([&] {
         check_model(coef, p, var_w);
@@ -274,7 +274,7 @@ extern "C" GYRF_API gyrf_status gyrf_ar_state_space(const double *coef, size_t p
 
 extern "C" GYRF_API gyrf_status gyrf_ar_kalman_filter(const double *coef, size_t p, double var_w, double var_v,
                                                       const double *y, size_t n, double *z, double *z_sd,
-                                                      double *loglik)
+                                                      double *loglik) noexcept
 {
     return guard_stateless([&] {
         check_model(coef, p, var_w);
@@ -317,27 +317,31 @@ gyrf_status family_from_name(gyrf::core::ArFamily f, const char *name, E *out)
 using gyrf::core::ArFamily;
 } // namespace
 
-extern "C" GYRF_API const char *gyrf_ar_method_name(gyrf_ar_method m) { return family_name(ArFamily::method, m); }
-extern "C" GYRF_API gyrf_status gyrf_ar_method_from_name(const char *n, gyrf_ar_method *out)
+extern "C" GYRF_API const char *gyrf_ar_method_name(gyrf_ar_method m) noexcept
+{ return family_name(ArFamily::method, m); }
+extern "C" GYRF_API gyrf_status gyrf_ar_method_from_name(const char *n, gyrf_ar_method *out) noexcept
 {
     return family_from_name(ArFamily::method, n, out);
 }
-extern "C" GYRF_API const char *gyrf_ar_method_description(gyrf_ar_method m)
+extern "C" GYRF_API const char *gyrf_ar_method_description(gyrf_ar_method m) noexcept
 {
     return family_name(ArFamily::method, m, true);
 }
-extern "C" GYRF_API const char *gyrf_criterion_name(gyrf_criterion c) { return family_name(ArFamily::criterion, c); }
-extern "C" GYRF_API gyrf_status gyrf_criterion_from_name(const char *n, gyrf_criterion *out)
+extern "C" GYRF_API const char *gyrf_criterion_name(gyrf_criterion c) noexcept
+{ return family_name(ArFamily::criterion, c); }
+extern "C" GYRF_API gyrf_status gyrf_criterion_from_name(const char *n, gyrf_criterion *out) noexcept
 {
     return family_from_name(ArFamily::criterion, n, out);
 }
-extern "C" GYRF_API const char *gyrf_detrend_name(gyrf_detrend d) { return family_name(ArFamily::detrend, d); }
-extern "C" GYRF_API gyrf_status gyrf_detrend_from_name(const char *n, gyrf_detrend *out)
+extern "C" GYRF_API const char *gyrf_detrend_name(gyrf_detrend d) noexcept
+{ return family_name(ArFamily::detrend, d); }
+extern "C" GYRF_API gyrf_status gyrf_detrend_from_name(const char *n, gyrf_detrend *out) noexcept
 {
     return family_from_name(ArFamily::detrend, n, out);
 }
-extern "C" GYRF_API const char *gyrf_outlier_mode_name(gyrf_outlier_mode m) { return family_name(ArFamily::outliers, m); }
-extern "C" GYRF_API gyrf_status gyrf_outlier_mode_from_name(const char *n, gyrf_outlier_mode *out)
+extern "C" GYRF_API const char *gyrf_outlier_mode_name(gyrf_outlier_mode m) noexcept
+{ return family_name(ArFamily::outliers, m); }
+extern "C" GYRF_API gyrf_status gyrf_outlier_mode_from_name(const char *n, gyrf_outlier_mode *out) noexcept
 {
     return family_from_name(ArFamily::outliers, n, out);
 }

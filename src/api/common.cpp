@@ -4,7 +4,7 @@
 
 #include "api/guard.hpp"
 
-extern "C" GYRF_API const char *gyrf_strerror(gyrf_status status)
+extern "C" GYRF_API const char *gyrf_strerror(gyrf_status status) noexcept
 {
     switch (gyrf::api::raw_enum(status)) {
     case GYRF_OK: return "success";
@@ -21,12 +21,12 @@ extern "C" GYRF_API const char *gyrf_strerror(gyrf_status status)
     return "unknown status code";
 }
 
-extern "C" GYRF_API const char *gyrf_version_string(void)
+extern "C" GYRF_API const char *gyrf_version_string(void) noexcept
 {
     return GYRF_VERSION_STRING;
 }
 
-extern "C" GYRF_API uint32_t gyrf_version_number(void)
+extern "C" GYRF_API uint32_t gyrf_version_number(void) noexcept
 {
     return GYRF_VERSION_NUMBER;
 }

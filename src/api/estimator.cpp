@@ -36,7 +36,7 @@ struct gyrf_estimator : gyrf::api::HandleBase {
 
 extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method method, size_t n_axes, const double *coef, size_t p,
                                             const double *var_w, const double *var_v, double rate_hz,
-                                            int force_nonstationary)
+                                            int force_nonstationary) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -82,7 +82,7 @@ extern "C" GYRF_API gyrf_status gyrf_create(gyrf_estimator **out, gyrf_method me
 
 extern "C" GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gyrf_method method, size_t n_axes,
                                                         size_t n, const double *F, const double *Q, const double *P0,
-                                                        const double *var_v, double rate_hz)
+                                                        const double *var_v, double rate_hz) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -118,7 +118,7 @@ extern "C" GYRF_API gyrf_status gyrf_create_state_space(gyrf_estimator **out, gy
 }
 
 extern "C" GYRF_API gyrf_status gyrf_model_from_noise(const double *terms, double floor_tau_s, double bias_sd,
-                                                      double rate_hz, gyrf_noise_model *out)
+                                                      double rate_hz, gyrf_noise_model *out) noexcept
 {
     if (out == nullptr || out->struct_size < sizeof out->struct_size)
         return GYRF_E_INVALID_ARG;
@@ -147,12 +147,12 @@ extern "C" GYRF_API gyrf_status gyrf_model_from_noise(const double *terms, doubl
     });
 }
 
-extern "C" GYRF_API void gyrf_destroy(gyrf_estimator *g)
+extern "C" GYRF_API void gyrf_destroy(gyrf_estimator *g) noexcept
 {
     gyrf::api::destroy_handle<kTagEstimator>(g);
 }
 
-extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value)
+extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key, double value) noexcept
 {
     return guard<kTagEstimator>(g, [&] {
         const int k = raw_enum(key);
@@ -209,7 +209,7 @@ extern "C" GYRF_API gyrf_status gyrf_set_param(gyrf_estimator *g, gyrf_param key
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, size_t *axes, size_t *order)
+extern "C" GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method *method, size_t *axes, size_t *order) noexcept
 {
     gyrf_estimator *h = const_cast<gyrf_estimator *>(g); // the error message is the only state written
     return guard<kTagEstimator>(h, [&] {
@@ -222,12 +222,12 @@ extern "C" GYRF_API gyrf_status gyrf_shape(const gyrf_estimator *g, gyrf_method 
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g)
+extern "C" GYRF_API gyrf_status gyrf_reset(gyrf_estimator *g) noexcept
 {
     return guard<kTagEstimator>(g, [&] { g->est->reset(); });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y)
+extern "C" GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, const double *y) noexcept
 {
     return guard<kTagEstimator>(g, [&] {
         require_nonnull(y, "y");
@@ -235,7 +235,7 @@ extern "C" GYRF_API gyrf_status gyrf_push_sample(gyrf_estimator *g, double t_s, 
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double *y, size_t n, double *drift_out)
+extern "C" GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double *y, size_t n, double *drift_out) noexcept
 {
     return guard<kTagEstimator>(g, [&] {
         if (n == 0)
@@ -245,7 +245,7 @@ extern "C" GYRF_API gyrf_status gyrf_push_block(gyrf_estimator *g, const double 
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t axis, gyrf_state *out)
+extern "C" GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t axis, gyrf_state *out) noexcept
 {
     gyrf_estimator *h = const_cast<gyrf_estimator *>(g);
     return guard<kTagEstimator>(h, [&] {
@@ -277,7 +277,7 @@ extern "C" GYRF_API gyrf_status gyrf_estimate(const gyrf_estimator *g, size_t ax
     });
 }
 
-extern "C" GYRF_API const char *gyrf_last_error(const gyrf_estimator *g)
+extern "C" GYRF_API const char *gyrf_last_error(const gyrf_estimator *g) noexcept
 {
     if (g == nullptr)
         return "gyrf handle is NULL";
@@ -290,33 +290,33 @@ using gyrf::api::from_name;
 using gyrf::api::row_description;
 using gyrf::api::row_name;
 
-extern "C" GYRF_API const char *gyrf_method_name(gyrf_method method)
+extern "C" GYRF_API const char *gyrf_method_name(gyrf_method method) noexcept
 {
     return row_name(core::find_filter_method(raw_enum(method)));
 }
 
-extern "C" GYRF_API gyrf_status gyrf_method_from_name(const char *name, gyrf_method *method)
+extern "C" GYRF_API gyrf_status gyrf_method_from_name(const char *name, gyrf_method *method) noexcept
 {
     return from_name(core::find_filter_method(name), method, &core::FilterMethodInfo::method);
 }
 
-extern "C" GYRF_API const char *gyrf_method_description(gyrf_method method)
+extern "C" GYRF_API const char *gyrf_method_description(gyrf_method method) noexcept
 {
     return row_description(core::find_filter_method(raw_enum(method)));
 }
 
-extern "C" GYRF_API int gyrf_method_is_particle(gyrf_method method)
+extern "C" GYRF_API int gyrf_method_is_particle(gyrf_method method) noexcept
 {
     const core::FilterMethodInfo *m = core::find_filter_method(raw_enum(method));
     return m ? (m->is_particle ? 1 : 0) : -1;
 }
 
-extern "C" GYRF_API const char *gyrf_resampler_name(gyrf_resampler resampler)
+extern "C" GYRF_API const char *gyrf_resampler_name(gyrf_resampler resampler) noexcept
 {
     return row_name(core::find_resampler(raw_enum(resampler)));
 }
 
-extern "C" GYRF_API gyrf_status gyrf_resampler_from_name(const char *name, gyrf_resampler *resampler)
+extern "C" GYRF_API gyrf_status gyrf_resampler_from_name(const char *name, gyrf_resampler *resampler) noexcept
 {
     return from_name(core::find_resampler(name), resampler, &core::ResamplerInfo::scheme);
 }

@@ -58,7 +58,7 @@ const imu::AxisCharacterisation &axis_at(const gyrf_imu *h, size_t index)
 }
 } // namespace
 
-extern "C" GYRF_API gyrf_status gyrf_imu_create(gyrf_imu **out)
+extern "C" GYRF_API gyrf_status gyrf_imu_create(gyrf_imu **out) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -66,12 +66,12 @@ extern "C" GYRF_API gyrf_status gyrf_imu_create(gyrf_imu **out)
     return gyrf::api::guard_stateless([&] { *out = new gyrf_imu(); });
 }
 
-extern "C" GYRF_API void gyrf_imu_destroy(gyrf_imu *h)
+extern "C" GYRF_API void gyrf_imu_destroy(gyrf_imu *h) noexcept
 {
     gyrf::api::destroy_handle<kTagImu>(h);
 }
 
-extern "C" GYRF_API gyrf_status gyrf_imu_set_param(gyrf_imu *h, gyrf_imu_param key, double value)
+extern "C" GYRF_API gyrf_status gyrf_imu_set_param(gyrf_imu *h, gyrf_imu_param key, double value) noexcept
 {
     return guard<kTagImu>(h, [&] {
         const std::string v = gyrf::api::number_text(value);
@@ -101,7 +101,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_set_param(gyrf_imu *h, gyrf_imu_param k
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_record *record)
+extern "C" GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_record *record) noexcept
 {
     return guard<kTagImu>(h, [&] {
         require_nonnull(record, "record");
@@ -146,7 +146,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_
 }
 
 extern "C" GYRF_API gyrf_status gyrf_imu_add_axis(gyrf_imu *h, const char *name, gyrf_imu_unit unit, const double *x,
-                                                  size_t n)
+                                                  size_t n) noexcept
 {
     return guard<kTagImu>(h, [&] {
         require_nonnull(name, "name");
@@ -160,7 +160,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_add_axis(gyrf_imu *h, const char *name,
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_imu_axis_count(const gyrf_imu *h, size_t *count)
+extern "C" GYRF_API gyrf_status gyrf_imu_axis_count(const gyrf_imu *h, size_t *count) noexcept
 {
     return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
         require_nonnull(count, "count");
@@ -168,7 +168,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_axis_count(const gyrf_imu *h, size_t *c
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_imu_get_axis(const gyrf_imu *h, size_t index, gyrf_imu_axis *out)
+extern "C" GYRF_API gyrf_status gyrf_imu_get_axis(const gyrf_imu *h, size_t index, gyrf_imu_axis *out) noexcept
 {
     return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
         require_nonnull(out, "out");
@@ -204,7 +204,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_get_axis(const gyrf_imu *h, size_t inde
 }
 
 extern "C" GYRF_API gyrf_status gyrf_imu_axis_array(const gyrf_imu *h, size_t index, gyrf_imu_array key, double *out,
-                                                    size_t capacity, size_t *count)
+                                                    size_t capacity, size_t *count) noexcept
 {
     return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
         require_nonnull(count, "count");
@@ -229,7 +229,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_axis_array(const gyrf_imu *h, size_t in
 }
 
 extern "C" GYRF_API gyrf_status gyrf_imu_chosen(const gyrf_imu *h, gyrf_imu_sensor sensor, gyrf_imu_term term,
-                                                gyrf_imu_choice choice, gyrf_imu_value *out)
+                                                gyrf_imu_choice choice, gyrf_imu_value *out) noexcept
 {
     return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
         require_nonnull(out, "out");
@@ -248,7 +248,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_chosen(const gyrf_imu *h, gyrf_imu_sens
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, size_t capacity, size_t *length)
+extern "C" GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, size_t capacity, size_t *length) noexcept
 {
     return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
         require_nonnull(length, "length");
@@ -259,26 +259,26 @@ extern "C" GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, 
     });
 }
 
-extern "C" GYRF_API const char *gyrf_imu_format_name(int index)
+extern "C" GYRF_API const char *gyrf_imu_format_name(int index) noexcept
 {
     const imu::ParamFormat *f = imu::find_param_format(index);
     return f ? f->name : nullptr;
 }
 
-extern "C" GYRF_API const char *gyrf_imu_format_description(int index)
+extern "C" GYRF_API const char *gyrf_imu_format_description(int index) noexcept
 {
     const imu::ParamFormat *f = imu::find_param_format(index);
     return f ? f->description : nullptr;
 }
 
-extern "C" GYRF_API const char *gyrf_imu_format_file_name(int index)
+extern "C" GYRF_API const char *gyrf_imu_format_file_name(int index) noexcept
 {
     const imu::ParamFormat *f = imu::find_param_format(index);
     return f ? f->file_name : nullptr;
 }
 
 extern "C" GYRF_API gyrf_status gyrf_imu_write(const gyrf_imu *h, const char *format, char *out, size_t capacity,
-                                               size_t *length)
+                                               size_t *length) noexcept
 {
     return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
         require_nonnull(format, "format");
@@ -294,7 +294,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_write(const gyrf_imu *h, const char *fo
     });
 }
 
-extern "C" GYRF_API const char *gyrf_imu_last_error(const gyrf_imu *h)
+extern "C" GYRF_API const char *gyrf_imu_last_error(const gyrf_imu *h) noexcept
 {
     if (h == nullptr)
         return "gyrf_imu handle is NULL";

@@ -43,7 +43,7 @@ struct gyrf_lot : gyrf::api::HandleBase {
     bool judged = false;
 };
 
-extern "C" GYRF_API gyrf_status gyrf_lot_create(gyrf_lot **out)
+extern "C" GYRF_API gyrf_status gyrf_lot_create(gyrf_lot **out) noexcept
 {
     if (out == nullptr)
         return GYRF_E_INVALID_ARG;
@@ -51,12 +51,12 @@ extern "C" GYRF_API gyrf_status gyrf_lot_create(gyrf_lot **out)
     return gyrf::api::guard_stateless([&] { *out = new gyrf_lot(); });
 }
 
-extern "C" GYRF_API void gyrf_lot_destroy(gyrf_lot *l)
+extern "C" GYRF_API void gyrf_lot_destroy(gyrf_lot *l) noexcept
 {
     gyrf::api::destroy_handle<kTagLot>(l);
 }
 
-extern "C" GYRF_API gyrf_status gyrf_lot_read_limits(gyrf_lot *l, const char *path)
+extern "C" GYRF_API gyrf_status gyrf_lot_read_limits(gyrf_lot *l, const char *path) noexcept
 {
     return guard<kTagLot>(l, [&] {
         require_nonnull(path, "path");
@@ -65,7 +65,7 @@ extern "C" GYRF_API gyrf_status gyrf_lot_read_limits(gyrf_lot *l, const char *pa
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_lot_read_limits_text(gyrf_lot *l, const char *yaml_text, const char *name)
+extern "C" GYRF_API gyrf_status gyrf_lot_read_limits_text(gyrf_lot *l, const char *yaml_text, const char *name) noexcept
 {
     return guard<kTagLot>(l, [&] {
         require_nonnull(yaml_text, "yaml_text");
@@ -75,7 +75,7 @@ extern "C" GYRF_API gyrf_status gyrf_lot_read_limits_text(gyrf_lot *l, const cha
 }
 
 extern "C" GYRF_API gyrf_status gyrf_lot_limit(const gyrf_lot *l, gyrf_imu_sensor sensor, const char *term, double *min,
-                                               double *max)
+                                               double *max) noexcept
 {
     return guard<kTagLot>(const_cast<gyrf_lot *>(l), [&] {
         require_nonnull(term, "term");
@@ -96,7 +96,7 @@ extern "C" GYRF_API gyrf_status gyrf_lot_limit(const gyrf_lot *l, gyrf_imu_senso
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *l, const gyrf_lot_row *row)
+extern "C" GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *l, const gyrf_lot_row *row) noexcept
 {
     return guard<kTagLot>(l, [&] {
         require_nonnull(row, "row");
@@ -118,7 +118,7 @@ extern "C" GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *l, const gyrf_lot_row
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *l, const char *unit, const gyrf_imu *imu)
+extern "C" GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *l, const char *unit, const gyrf_imu *imu) noexcept
 {
     return guard<kTagLot>(l, [&] {
         require_nonnull(unit, "unit");
@@ -141,7 +141,7 @@ extern "C" GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *l, const char *unit, 
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_lot_judge(gyrf_lot *l, double k)
+extern "C" GYRF_API gyrf_status gyrf_lot_judge(gyrf_lot *l, double k) noexcept
 {
     return guard<kTagLot>(l, [&] {
         if (!std::isfinite(k))
@@ -163,7 +163,7 @@ const lot::Row &judged_row(const gyrf_lot *l, size_t index)
 } // namespace
 
 extern "C" GYRF_API gyrf_status gyrf_lot_get_verdict(const gyrf_lot *l, size_t index, gyrf_lot_verdict *verdict,
-                                                     int *outlier)
+                                                     int *outlier) noexcept
 {
     return guard<kTagLot>(const_cast<gyrf_lot *>(l), [&] {
         require_nonnull(verdict, "verdict");
@@ -175,7 +175,7 @@ extern "C" GYRF_API gyrf_status gyrf_lot_get_verdict(const gyrf_lot *l, size_t i
 }
 
 extern "C" GYRF_API gyrf_status gyrf_lot_text(const gyrf_lot *l, size_t index, gyrf_lot_text_key key, char *out,
-                                              size_t capacity, size_t *length)
+                                              size_t capacity, size_t *length) noexcept
 {
     return guard<kTagLot>(const_cast<gyrf_lot *>(l), [&] {
         require_nonnull(length, "length");
@@ -196,13 +196,13 @@ extern "C" GYRF_API gyrf_status gyrf_lot_text(const gyrf_lot *l, size_t index, g
     });
 }
 
-extern "C" GYRF_API const char *gyrf_lot_verdict_name(gyrf_lot_verdict verdict)
+extern "C" GYRF_API const char *gyrf_lot_verdict_name(gyrf_lot_verdict verdict) noexcept
 {
     const int v = raw_enum(verdict);
     return v >= 0 && v <= GYRF_LOT_ERROR ? lot::verdict_name(static_cast<lot::Verdict>(v)) : nullptr;
 }
 
-extern "C" GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *l)
+extern "C" GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *l) noexcept
 {
     if (l == nullptr)
         return "gyrf_lot handle is NULL";

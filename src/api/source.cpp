@@ -37,7 +37,7 @@ struct gyrf_source : gyrf::api::HandleBase {
     std::string notes;                // gyrf_source_notes' text
 };
 
-extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri)
+extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *uri) noexcept
 {
     g_open_error[0] = '\0';
     if (out == nullptr || uri == nullptr) {
@@ -60,9 +60,10 @@ extern "C" GYRF_API gyrf_status gyrf_source_open(gyrf_source **out, const char *
     return st;
 }
 
-extern "C" GYRF_API const char *gyrf_source_open_error(void) { return g_open_error; }
+extern "C" GYRF_API const char *gyrf_source_open_error(void) noexcept
+{ return g_open_error; }
 
-extern "C" GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double *rate_hz, const char **unit)
+extern "C" GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *axes, double *rate_hz, const char **unit) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s); // only the message is written
     return guard<kTagSource>(h, [&] {
@@ -76,7 +77,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_info(const gyrf_source *s, size_t *a
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, double *values, size_t capacity,
-                                                 size_t *count, int timeout_ms)
+                                                 size_t *count, int timeout_ms) noexcept
 {
     return guard<kTagSource>(s, [&] {
         if (!t_s || !values || !count)
@@ -95,7 +96,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_read(gyrf_source *s, double *t_s, do
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_read_ns(gyrf_source *s, int64_t *t_ns, double *values, size_t capacity,
-                                                    size_t *count, int timeout_ms)
+                                                    size_t *count, int timeout_ms) noexcept
 {
     return guard<kTagSource>(s, [&] {
         if (!t_ns || !values || !count)
@@ -106,7 +107,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_read_ns(gyrf_source *s, int64_t *t_n
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_channel(const gyrf_source *s, size_t index, const char **name,
-                                                    const char **unit)
+                                                    const char **unit) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {
@@ -120,7 +121,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_channel(const gyrf_source *s, size_t
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *ended)
+extern "C" GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *ended) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {
@@ -131,7 +132,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_ended(const gyrf_source *s, int *end
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, uint64_t *out_of_order,
-                                                        uint64_t *duplicates)
+                                                        uint64_t *duplicates) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {
@@ -142,7 +143,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_stamp_stats(const gyrf_source *s, ui
     });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const char **text)
+extern "C" GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const char **text) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {
@@ -154,7 +155,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_notes(const gyrf_source *s, const ch
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t *gaps, uint64_t *lost,
-                                                  uint64_t *checksum_errors, uint64_t *malformed)
+                                                  uint64_t *checksum_errors, uint64_t *malformed) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {
@@ -170,16 +171,17 @@ extern "C" GYRF_API gyrf_status gyrf_source_stats(const gyrf_source *s, uint64_t
     });
 }
 
-extern "C" GYRF_API const char *gyrf_source_last_error(const gyrf_source *s)
+extern "C" GYRF_API const char *gyrf_source_last_error(const gyrf_source *s) noexcept
 {
     if (s == nullptr || s->tag != kTagSource)
         return "invalid handle";
     return s->message;
 }
 
-extern "C" GYRF_API void gyrf_source_close(gyrf_source *s) { gyrf::api::destroy_handle<kTagSource>(s); }
+extern "C" GYRF_API void gyrf_source_close(gyrf_source *s) noexcept
+{ gyrf::api::destroy_handle<kTagSource>(s); }
 
-extern "C" GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count)
+extern "C" GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_info *out, size_t capacity, size_t *count) noexcept
 {
     g_open_error[0] = '\0';
     try {
@@ -211,18 +213,18 @@ extern "C" GYRF_API gyrf_status gyrf_iio_list(const char *sysfs_root, gyrf_iio_i
     }
 }
 
-extern "C" GYRF_API const char *gyrf_protocol_name(int index)
+extern "C" GYRF_API const char *gyrf_protocol_name(int index) noexcept
 {
     return gyrf::api::row_name(core::find_protocol(index));
 }
 
-extern "C" GYRF_API const char *gyrf_protocol_description(int index)
+extern "C" GYRF_API const char *gyrf_protocol_description(int index) noexcept
 {
     return gyrf::api::row_description(core::find_protocol(index));
 }
 
 extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
-                                                const char **format)
+                                                const char **format) noexcept
 {
     g_open_error[0] = '\0';
     try {
@@ -257,32 +259,32 @@ extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic
     }
 }
 
-extern "C" GYRF_API const char *gyrf_bag_format_name(int index)
+extern "C" GYRF_API const char *gyrf_bag_format_name(int index) noexcept
 {
     const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);
     return f ? f->name : nullptr;
 }
 
-extern "C" GYRF_API const char *gyrf_bag_format_description(int index)
+extern "C" GYRF_API const char *gyrf_bag_format_description(int index) noexcept
 {
     const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);
     return f ? f->description : nullptr;
 }
 
-extern "C" GYRF_API int gyrf_bag_format_built(int index)
+extern "C" GYRF_API int gyrf_bag_format_built(int index) noexcept
 {
     const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);
     return f ? (f->built ? 1 : 0) : -1;
 }
 
-extern "C" GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format)
+extern "C" GYRF_API gyrf_status gyrf_bag_probe(const char *path, int *format) noexcept
 {
     if (path == nullptr || format == nullptr)
         return GYRF_E_INVALID_ARG;
     return gyrf::api::guard_stateless([&] { *format = core::bag::probe_bag_path(path); });
 }
 
-extern "C" GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality)
+extern "C" GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, gyrf_stamp_quality *quality) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {
@@ -295,7 +297,7 @@ extern "C" GYRF_API gyrf_status gyrf_source_stamp_quality(const gyrf_source *s, 
 }
 
 extern "C" GYRF_API gyrf_status gyrf_source_stamp_holes(const gyrf_source *s, gyrf_stamp_hole *out, size_t capacity,
-                                                        size_t *count)
+                                                        size_t *count) noexcept
 {
     gyrf_source *h = const_cast<gyrf_source *>(s);
     return guard<kTagSource>(h, [&] {

@@ -48,16 +48,17 @@ gyrf_status fit_any(const T *t, const uint64_t *seq, size_t n, gyrf_stamp_qualit
 
 extern "C" GYRF_API gyrf_status gyrf_stamp_grid_fit(const int64_t *t_ns, const uint64_t *seq, size_t n,
                                                     gyrf_stamp_quality *quality, gyrf_stamp_hole *holes,
-                                                    size_t hole_capacity, size_t *hole_count)
+                                                    size_t hole_capacity, size_t *hole_count) noexcept
 {
     return fit_any(t_ns, seq, n, quality, holes, hole_capacity, hole_count, core::fit_stamp_grid_ns);
 }
 
 extern "C" GYRF_API gyrf_status gyrf_stamp_grid_fit_s(const double *t_s, const uint64_t *seq, size_t n,
                                                       gyrf_stamp_quality *quality, gyrf_stamp_hole *holes,
-                                                      size_t hole_capacity, size_t *hole_count)
+                                                      size_t hole_capacity, size_t *hole_count) noexcept
 {
     return fit_any(t_s, seq, n, quality, holes, hole_capacity, hole_count, core::fit_stamp_grid);
 }
 
-extern "C" GYRF_API const char *gyrf_stamp_grid_error(void) { return g_grid_error; }
+extern "C" GYRF_API const char *gyrf_stamp_grid_error(void) noexcept
+{ return g_grid_error; }
