@@ -46,7 +46,9 @@ core_sources = files(
 )
 # The JSON parameter files (core/imu/formats) are written with nlohmann-json
 # (header-only: nothing is linked, nothing reaches the installed headers).
-core_json_dep = dependency('nlohmann_json', version: '>= 3.9')
+# Its headers only: a static link of libgyrf.a needs nothing of it, so it
+# stays out of gyrf.pc's Requires.private.
+core_json_dep = dependency('nlohmann_json', version: '>= 3.9').partial_dependency(compile_args: true, includes: true)
 # A lot's limits file (core/lot) is YAML, read with yaml-cpp.
 core_yaml_dep = dependency('yaml-cpp')
 

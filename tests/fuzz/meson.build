@@ -15,8 +15,9 @@ endforeach
 # The tool's text reader: built with the tool's own sources and zlib.
 if is_variable('gyrf_exe')
   text_replay = executable('fuzz-replay-text_reader', 'fuzz_text_reader.cpp', 'replay.cpp', 'bag_input_stub.cpp',
-    meson.project_source_root() / 'tools/gyrf/input.cpp', meson.project_source_root() / 'tools/gyrf/time_grid.cpp',
-    include_directories: include_directories('../../tools/gyrf', '../../src/core'),
+    meson.project_source_root() / 'tools/gyrf/input/input.cpp', meson.project_source_root() / 'tools/gyrf/input/time_grid.cpp',
+    include_directories: include_directories('../../tools/gyrf', '../../tools/gyrf/input', '../../tools/gyrf/output',
+                                              '../../tools/gyrf/library', '../../src/core'),
     cpp_args: fast_float_args,
     dependencies: [gyrf_dep, zlib_dep, dependency('threads')])
   # (a regular file: every input goes through the reader's block pipeline, its threads)

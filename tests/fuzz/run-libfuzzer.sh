@@ -15,9 +15,9 @@ if [ "$target" = text_reader ]; then
     # those sources too, with a version header made from its template.
     mkdir -p "$out/gyrf"
     sed -e 's/@GYRF_VERSION_STRING@/"0.0.0"/' -e 's/@[A-Z_]*@/0/g' include/gyrf/gyrf-version.h.in > "$out/gyrf/gyrf-version.h"
-    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf -Isrc/core -Isrc \
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf -Itools/gyrf/input -Itools/gyrf/output -Itools/gyrf/library -Isrc/core -Isrc \
         -Iinclude -I"$out" -DGYRF_BUILDING_LIBRARY $ff -pthread \
-        tests/fuzz/fuzz_text_reader.cpp tests/fuzz/bag_input_stub.cpp tools/gyrf/input.cpp tools/gyrf/time_grid.cpp \
+        tests/fuzz/fuzz_text_reader.cpp tests/fuzz/bag_input_stub.cpp tools/gyrf/input/input.cpp tools/gyrf/input/time_grid.cpp \
         src/api/time.cpp src/api/common.cpp src/core/time/stamp_grid.cpp -lz -o "$out/fuzz"
 elif [ "$target" = mcap ] || [ "$target" = rosbag1 ] || [ "$target" = msg_decode ]; then
     max_len=65536

@@ -16,12 +16,20 @@ tool_args += fast_float_args
 tool_args += ['-DGYRF_DATA_INSTALL_DIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'gyrf')]
 
 if cli11_dep.found() and json_dep.found() and zlib_dep.found() and yaml_dep.found()
+  # A folder per concern: commands/ (one file per subcommand family), input/
+  # (text recordings, bags, time stamps), output/ (plots, file sets, JSON
+  # pieces), library/ (thin wrappers of the C API's handles and tables).
   gyrf_exe = executable('gyrf',
-    'main.cpp', 'identify.cpp', 'allan.cpp', 'estimate_cmds.cpp', 'input.cpp', 'input_options.cpp', 'bag_input.cpp', 'time_grid.cpp', 'plot.cpp', 'paper.cpp', 'demo.cpp', 'live_cmds.cpp', 'info.cpp', 'imu.cpp', 'imu_characterisation.cpp', 'batch.cpp', 'batch_lot.cpp', 'file_set.cpp',
+    'main.cpp',
+    'commands/identify.cpp', 'commands/allan.cpp', 'commands/estimate_cmds.cpp', 'commands/paper.cpp',
+    'commands/demo.cpp', 'commands/live_cmds.cpp', 'commands/info.cpp', 'commands/imu.cpp', 'commands/batch.cpp',
+    'input/input.cpp', 'input/input_options.cpp', 'input/bag_input.cpp', 'input/time_grid.cpp',
+    'output/plot.cpp', 'output/file_set.cpp',
+    'library/imu_characterisation.cpp', 'library/batch_lot.cpp',
     cpp_args: tool_args,
     # The library's header-only huge-page reserve (util/huge_pages.hpp) sizes
     # the reader's arrays; nothing else of the library's internals is used.
-    include_directories: include_directories('../../src/core'),
+    include_directories: include_directories('.', 'commands', 'input', 'output', 'library', '../../src/core'),
     dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, yaml_dep, plplot_dep, dependency('threads')],
     install: true)
 endif

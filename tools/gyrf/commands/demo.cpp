@@ -67,7 +67,7 @@ std::string bundled_recording()
     // so), and the tool sits in <build>/tools/gyrf: together they find the
     // source tree without compiling its absolute path in (a package built in
     // two folders stays bit-identical).
-    const std::string file = __FILE__, tail = "tools/gyrf/demo.cpp";
+    const std::string file = __FILE__, tail = "tools/gyrf/commands/demo.cpp";
     if (!exe_dir.empty() && file.size() >= tail.size() &&
         file.compare(file.size() - tail.size(), tail.size(), tail) == 0) {
         const std::string root = file.substr(0, file.size() - tail.size());
