@@ -46,9 +46,9 @@ core_sources = files(
 )
 # The JSON parameter files (core/imu/formats) are written with nlohmann-json
 # (header-only: nothing is linked, nothing reaches the installed headers).
-# Its headers only: a static link of libgyrf.a needs nothing of it, so it
-# stays out of gyrf.pc's Requires.private.
-core_json_dep = dependency('nlohmann_json', version: '>= 3.9').partial_dependency(compile_args: true, includes: true)
+# (Meson's pkgconfig module lists it in gyrf.pc's Requires.private although
+# only its headers are used: libgyrf-dev depends on nlohmann-json3-dev for it.)
+core_json_dep = dependency('nlohmann_json', version: '>= 3.9')
 # A lot's limits file (core/lot) is YAML, read with yaml-cpp.
 core_yaml_dep = dependency('yaml-cpp')
 
