@@ -446,58 +446,60 @@ int run_mc(const McOptions &o)
 
 } // namespace
 
-void add_estimator_commands(CLI::App &app, int *exit_status)
+void add_simulate_command(CLI::App &app, int *exit_status)
 {
-    {
-        auto o = std::make_shared<SimulateOptions>();
-        CLI::App *cmd = app.add_subcommand("simulate", "Simulate an AR drift observed in white noise (CSV t,truth,measurement)");
-        add_simulation_options(cmd, o->sim, "samples");
-        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_simulate(*o); }); });
-    }
-    {
-        auto o = std::make_shared<FilterOptions>();
-        CLI::App *cmd = app.add_subcommand("filter", "Estimate the drift of a recording (CSV t,measurement,estimate,std)");
-        add_input_options(cmd, o->in, "gaps filled by prediction steps", "for the plot");
-        add_choice_option(cmd, "--method", o->method, gyrf_method_name);
-        cmd->add_option("--model-from", o->model_from,
-                        "ar (default: AR(p) by exact ML, or --ar) or allan (random walk from K + Gauss-Markov from the "
-                        "Allan floor, white noise from N: gyrf_model_from_noise)")
-            ->check(CLI::IsMember({"ar", "allan"}));
-        cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified from FILE by ML)");
-        cmd->add_option("--q", o->q, "var(w) with --ar");
-        cmd->add_option("--r", o->r, "var(v) with --ar");
-        cmd->add_option("--identify-samples", o->identify_samples,
-                        "Identify the model on the first N samples (default 1048576; 0 = all); the filter runs on all")
-            ->check(CLI::Range(std::size_t{0}, std::numeric_limits<std::size_t>::max()))
-            ->excludes("--ar");
-        cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
-        add_seed_option(cmd, o->seed);
-        add_choice_option(cmd, "--resampler", o->resampler, gyrf_resampler_name);
-        cmd->add_option("--ess-threshold", o->ess, "resample when ESS < F N (default 0.5; 1 = every step)")
-            ->check(CLI::Range(0.0, 1.0));
-        cmd->add_option("--detrend", o->detrend, "mean (default: removed, added back to the estimate) or none")
-            ->check(CLI::IsMember({"mean", "none"}));
-        cmd->add_option("--plot", o->plot, "Write measurement, estimate and +-2 sigma band to FILE.png|.svg|.pdf");
-        cmd->add_flag("--json", o->json, "Print one JSON object (per axis: t, measurement, estimate, std) instead of CSV");
-        cmd->add_flag("--quiet", o->quiet, "No progress bar or model message on stderr");
-        cmd->add_flag("--no-collapse-guard", o->no_guard,
-                      "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior");
-        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_filter(*o); }); });
-    }
-    {
-        auto o = std::make_shared<McOptions>();
-        CLI::App *cmd = app.add_subcommand("mc", "Monte Carlo RMSE of the estimators (the method paper's Table 1)");
-        add_simulation_options(cmd, o->sim, "samples per run");
-        cmd->add_option("--runs", o->runs, "Monte Carlo runs (default 100)");
-        cmd->add_option("--particles", o->particles, "particle counts (default 50,100,200)");
-        cmd->add_option("--methods", o->methods, "methods, comma-separated (default " + all_methods() + ")");
-        cmd->add_flag("--same-data", o->same_data, "one truth/measurement sequence for every run (filters reseeded)");
-        cmd->add_flag("--no-collapse-guard", o->no_guard,
-                      "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior (the paper's PF)");
-        cmd->add_flag("--json", o->json, "Print one JSON object");
-        cmd->add_flag("--quiet", o->quiet, "No progress bar");
-        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_mc(*o); }); });
-    }
+    auto o = std::make_shared<SimulateOptions>();
+    CLI::App *cmd = app.add_subcommand("simulate", "Simulate an AR drift observed in white noise (CSV t,truth,measurement)");
+    add_simulation_options(cmd, o->sim, "samples");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_simulate(*o); }); });
+}
+
+void add_filter_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<FilterOptions>();
+    CLI::App *cmd = app.add_subcommand("filter", "Estimate the drift of a recording (CSV t,measurement,estimate,std)");
+    add_input_options(cmd, o->in, "gaps filled by prediction steps", "for the plot");
+    add_choice_option(cmd, "--method", o->method, gyrf_method_name);
+    cmd->add_option("--model-from", o->model_from,
+                    "ar (default: AR(p) by exact ML, or --ar) or allan (random walk from K + Gauss-Markov from the "
+                    "Allan floor, white noise from N: gyrf_model_from_noise)")
+        ->check(CLI::IsMember({"ar", "allan"}));
+    cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified from FILE by ML)");
+    cmd->add_option("--q", o->q, "var(w) with --ar");
+    cmd->add_option("--r", o->r, "var(v) with --ar");
+    cmd->add_option("--identify-samples", o->identify_samples,
+                    "Identify the model on the first N samples (default 1048576; 0 = all); the filter runs on all")
+        ->check(CLI::Range(std::size_t{0}, std::numeric_limits<std::size_t>::max()))
+        ->excludes("--ar");
+    cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
+    add_seed_option(cmd, o->seed);
+    add_choice_option(cmd, "--resampler", o->resampler, gyrf_resampler_name);
+    cmd->add_option("--ess-threshold", o->ess, "resample when ESS < F N (default 0.5; 1 = every step)")
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--detrend", o->detrend, "mean (default: removed, added back to the estimate) or none")
+        ->check(CLI::IsMember({"mean", "none"}));
+    cmd->add_option("--plot", o->plot, "Write measurement, estimate and +-2 sigma band to FILE.png|.svg|.pdf");
+    cmd->add_flag("--json", o->json, "Print one JSON object (per axis: t, measurement, estimate, std) instead of CSV");
+    cmd->add_flag("--quiet", o->quiet, "No progress bar or model message on stderr");
+    cmd->add_flag("--no-collapse-guard", o->no_guard,
+                  "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_filter(*o); }); });
+}
+
+void add_mc_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<McOptions>();
+    CLI::App *cmd = app.add_subcommand("mc", "Monte Carlo RMSE of the estimators (the method paper's Table 1)");
+    add_simulation_options(cmd, o->sim, "samples per run");
+    cmd->add_option("--runs", o->runs, "Monte Carlo runs (default 100)");
+    cmd->add_option("--particles", o->particles, "particle counts (default 50,100,200)");
+    cmd->add_option("--methods", o->methods, "methods, comma-separated (default " + all_methods() + ")");
+    cmd->add_flag("--same-data", o->same_data, "one truth/measurement sequence for every run (filters reseeded)");
+    cmd->add_flag("--no-collapse-guard", o->no_guard,
+                  "PF/RPF: the textbook SIR proposal even when the likelihood is sharper than the prior (the paper's PF)");
+    cmd->add_flag("--json", o->json, "Print one JSON object");
+    cmd->add_flag("--quiet", o->quiet, "No progress bar");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_mc(*o); }); });
 }
 
 } // namespace gyrf_tool

@@ -498,45 +498,47 @@ static std::string source_help()
     return "iio:NAME|N, serial:PATH?baud=B&proto=" + protos + ", bag:FILE?topic=T, or a recording";
 }
 
-void add_live_commands(CLI::App &app, int *exit_status)
+void add_devices_command(CLI::App &app, int *exit_status)
 {
-    {
-        auto o = std::make_shared<DevicesOptions>();
-        CLI::App *cmd = app.add_subcommand("devices", "List the IIO gyros the kernel exposes");
-        cmd->add_option("--sysfs", o->sysfs, "IIO devices folder (default /sys/bus/iio/devices)")
-            ->each([o](const std::string &) { o->sysfs_given = true; });
-        cmd->add_flag("--json", o->json, "Print a JSON array");
-        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_devices(*o); }); });
-    }
-    {
-        auto o = std::make_shared<RecordOptions>();
-        CLI::App *cmd = app.add_subcommand("record", "Record a gyro (iio:, serial:, or a file replayed) to CSV(.gz)");
-        cmd->add_option("SOURCE", o->source, source_help())->required();
-        cmd->add_option("--duration", o->duration,
-                        "How long: 2h, 30m, 90s of wall-clock time (a replayed file: of its time line; default 1h; "
-                        "Ctrl-C or SIGTERM end it cleanly)");
-        cmd->add_option("--out", o->out, "Output file; .gz compresses (gzip)")->required();
-        add_replay_options(cmd, o->replay);
-        cmd->add_flag("--quiet", o->quiet, "No summary on stderr");
-        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_record(*o); }); });
-    }
-    {
-        auto o = std::make_shared<LiveOptions>();
-        CLI::App *cmd = app.add_subcommand("live", "Filter a gyro's drift live (CSV on stdout)");
-        cmd->add_option("SOURCE", o->source, source_help())->required();
-        add_choice_option(cmd, "--method", o->method, gyrf_method_name);
-        cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified on --calibrate)");
-        cmd->add_option("--q", o->q, "var(w) with --ar");
-        cmd->add_option("--r", o->r, "var(v) with --ar");
-        cmd->add_option("--calibrate", o->calibrate, "Still stretch the model is identified on (default 30s)");
-        cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
-        add_seed_option(cmd, o->seed);
-        cmd->add_option("--every", o->every, "print every N-th sample (default 1)")->check(CLI::Range(1, 1000000));
-        cmd->add_flag("--fast", o->fast, "Replay a file as fast as possible (not at its own rate)");
-        add_replay_options(cmd, o->replay);
-        cmd->add_flag("--quiet", o->quiet, "No messages on stderr");
-        cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_live(*o); }); });
-    }
+    auto o = std::make_shared<DevicesOptions>();
+    CLI::App *cmd = app.add_subcommand("devices", "List the IIO gyros the kernel exposes");
+    cmd->add_option("--sysfs", o->sysfs, "IIO devices folder (default /sys/bus/iio/devices)")
+        ->each([o](const std::string &) { o->sysfs_given = true; });
+    cmd->add_flag("--json", o->json, "Print a JSON array");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_devices(*o); }); });
+}
+
+void add_record_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<RecordOptions>();
+    CLI::App *cmd = app.add_subcommand("record", "Record a gyro (iio:, serial:, or a file replayed) to CSV(.gz)");
+    cmd->add_option("SOURCE", o->source, source_help())->required();
+    cmd->add_option("--duration", o->duration,
+                    "How long: 2h, 30m, 90s of wall-clock time (a replayed file: of its time line; default 1h; "
+                    "Ctrl-C or SIGTERM end it cleanly)");
+    cmd->add_option("--out", o->out, "Output file; .gz compresses (gzip)")->required();
+    add_replay_options(cmd, o->replay);
+    cmd->add_flag("--quiet", o->quiet, "No summary on stderr");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_record(*o); }); });
+}
+
+void add_live_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<LiveOptions>();
+    CLI::App *cmd = app.add_subcommand("live", "Filter a gyro's drift live (CSV on stdout)");
+    cmd->add_option("SOURCE", o->source, source_help())->required();
+    add_choice_option(cmd, "--method", o->method, gyrf_method_name);
+    cmd->add_option("--ar", o->ar, "AR coefficients a1,a2,... (default: identified on --calibrate)");
+    cmd->add_option("--q", o->q, "var(w) with --ar");
+    cmd->add_option("--r", o->r, "var(v) with --ar");
+    cmd->add_option("--calibrate", o->calibrate, "Still stretch the model is identified on (default 30s)");
+    cmd->add_option("--particles", o->particles, "particles (default 200)")->check(CLI::Range(1, 10000000));
+    add_seed_option(cmd, o->seed);
+    cmd->add_option("--every", o->every, "print every N-th sample (default 1)")->check(CLI::Range(1, 1000000));
+    cmd->add_flag("--fast", o->fast, "Replay a file as fast as possible (not at its own rate)");
+    add_replay_options(cmd, o->replay);
+    cmd->add_flag("--quiet", o->quiet, "No messages on stderr");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_live(*o); }); });
 }
 
 } // namespace gyrf_tool
