@@ -27,7 +27,6 @@ import numpy as np
 from . import capi
 
 _TERMS = ("noise_density", "bias_instability", "random_walk")
-_DEG = math.pi / 180.0
 
 #: The table's columns, in order (those of ``gyrf batch --out FILE.csv``).
 COLUMNS = [
@@ -235,33 +234,6 @@ def _read_bag(path, o: Options):
     return series, rate, int(rec.gaps)
 
 
-def _hours_needed(K, K_sigma, K_resolved, K_upper, N, B, rate, n, to_si):
-    """The record length K's +-20 % needs, as ``gyrf imu`` reports it: (hours
-    or NaN when long enough, whether it is a lower bound)."""
-    T_h = n / rate / 3600.0
-    if K_resolved and K > 0:
-        rel = K_sigma / K
-        return (T_h * (rel / 0.2) * (rel / 0.2) if rel > 0.2 else float("nan")), False
-    Kb = K_upper / to_si if math.isfinite(K_upper) else K / to_si
-    if not Kb > 0:
-        return float("nan"), False
-    qa, qb, qc = Kb * Kb / 3.0, -(2.0 * math.log(2.0) / math.pi) * B * B, -N * N
-    tau_k = (-qb + math.sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa)
-    m = int(max(1.0, math.floor(tau_k * rate + 0.5)))  # std::round, as the tool
-    hours = T_h
-    while hours < 1e6:
-        samples = int(hours * 3600.0 * rate)
-        if samples > 10 * m:
-            try:
-                edf = capi.gyrf_allan_edf(capi.GYRF_ALLAN_OADEV, -2, m, samples + 1)
-            except Exception:  # noqa: BLE001 (no EDF there: try longer)
-                edf = 0.0
-            if edf >= 12.5:
-                return (hours if hours > T_h * 1.0001 else float("nan")), True
-        hours *= 1.1
-    return float("inf"), True
-
-
 def _nan_none(v):
     return None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
 
@@ -271,7 +243,7 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
     "curves": [{"axis", "sensor", "tau", "dev"}]}. Never raises for a bad
     recording: its failure is one row with the reason. Runs where it is
     called (a thread, or a Dask worker)."""
-    from . import Error, allan
+    from . import Error
     o = options or Options()
     name = name if name is not None else _strip_ext(os.path.basename(os.fspath(path)))
     path = os.fspath(path)
@@ -285,39 +257,46 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
             raise UnitError(f"{path}: unknown format: not a text recording (a binary byte at offset "
                             f"{_binary_offset(path)}) nor a bag (MCAP, ROS 1 .bag, ROS 2 .db3 or folder)")
         series, rate, gaps = _read_bag(path, o) if bag else _read_text(path, o)
-        rows, curves = [], []
+        # The library's characterisation (gyrf-imu.h), as gyrf batch runs it:
+        # no closed loop, seed 0.
+        imu = capi.imu_new(capi.GYRF_IMU_WORST, 1.0, 0.0, 0)
+        capi.imu_set_record(imu, path, "", float(rate), 0, 0.0, np.zeros(0))
+        n = 0
         for axis_name, x, unit in series:
             unit = unit if unit in ("m/s^2", "rad/s") else (o.units or unit)
             if unit not in ("rad/s", "deg/s", "m/s^2"):
                 raise UnitError(f"{path}: {axis_name}: unit unknown: give units='deg/s' or 'rad/s'")
-            to_si = _DEG if unit == "deg/s" else 1.0
-            r = allan(np.ascontiguousarray(x, dtype=np.float64), rate, ci=0.683)
-            (Nv, Ns), (Bv, Bs), (Kv, Ks) = r.noise["N"], r.noise["B"], r.noise["K"]
-            (Nr, Nu), (Br, _), (Kr, Ku) = r.noise_bounds["N"], r.noise_bounds["B"], r.noise_bounds["K"]
-            bi = r.bias_instability
-            hours_needed, lower = _hours_needed(Kv * to_si, Ks * to_si, Kr, Ku * to_si, Nv, Bv, rate, x.size, to_si)
-            accel = unit == "m/s^2"
+            code = {"deg/s": capi.GYRF_IMU_DEG_S, "rad/s": capi.GYRF_IMU_RAD_S, "m/s^2": capi.GYRF_IMU_M_S2}[unit]
+            capi.imu_add_axis(imu, axis_name, code, np.ascontiguousarray(x, dtype=np.float64))
+            n = x.size
+        rows, curves = [], []
+        for a in capi.imu_axes(imu):
+            nd, rw, b = a["noise_density"], a["random_walk"], a["b_coefficient"]
+            accel = a["accelerometer"]
+            hours_needed = a["hours_for_random_walk_20pct"]
             rows.append({
-                "unit": name, "file": path, "status": "ok", "reason": "", "axis": axis_name,
+                "unit": name, "file": path, "status": "ok", "reason": "", "axis": a["name"],
                 "sensor": "accelerometer" if accel else "gyroscope", "si_unit": "m/s^2" if accel else "rad/s",
-                "samples": int(x.size), "rate_hz": float(rate), "hours": x.size / rate / 3600.0, "gaps": gaps,
-                "noise_density": _nan_none(Nv * to_si), "noise_density_sigma": _nan_none(Ns * to_si if Nr else None),
-                "noise_density_resolved": bool(Nr), "noise_density_upper": _nan_none(None if Nr else Nu * to_si),
-                "bias_instability": _nan_none(bi["value"] * to_si),
-                "bias_instability_low": _nan_none(bi["ci_low"] * to_si),
-                "bias_instability_high": _nan_none(bi["ci_high"] * to_si),
-                "bias_instability_tau": _nan_none(bi["tau"]), "bias_instability_resolved": bool(bi["resolved"]),
-                "b_coefficient": _nan_none(Bv * to_si), "b_coefficient_sigma": _nan_none(Bs * to_si if Br else None),
-                "b_coefficient_resolved": bool(Br),
-                "random_walk": _nan_none(Kv * to_si), "random_walk_sigma": _nan_none(Ks * to_si if Kr else None),
-                "random_walk_resolved": bool(Kr), "random_walk_upper": _nan_none(None if Kr else Ku * to_si),
-                "fit_median_rel_error": _nan_none(r.fit["median_rel_error"]),
-                "fit_worst_ratio": _nan_none(r.fit["worst_ratio"]), "fit_chi2_per_dof": _nan_none(r.fit["chi2_per_dof"]),
-                "fit_tau_min": _nan_none(r.fit["tau_min"]), "fit_tau_max": _nan_none(r.fit["tau_max"]),
-                "record_long_enough": not math.isfinite(hours_needed) and not lower,
+                "samples": int(n), "rate_hz": float(rate), "hours": n / rate / 3600.0, "gaps": gaps,
+                "noise_density": _nan_none(nd["value"]),
+                "noise_density_sigma": _nan_none(nd["sigma"] if nd["resolved"] else None),
+                "noise_density_resolved": nd["resolved"], "noise_density_upper": _nan_none(None if nd["resolved"] else nd["upper"]),
+                "bias_instability": _nan_none(a["bias_instability"]),
+                "bias_instability_low": _nan_none(a["bias_instability_low"]),
+                "bias_instability_high": _nan_none(a["bias_instability_high"]),
+                "bias_instability_tau": _nan_none(a["bias_instability_tau"]),
+                "bias_instability_resolved": a["bias_instability_resolved"],
+                "b_coefficient": _nan_none(b["value"]), "b_coefficient_sigma": _nan_none(b["sigma"] if b["resolved"] else None),
+                "b_coefficient_resolved": b["resolved"],
+                "random_walk": _nan_none(rw["value"]), "random_walk_sigma": _nan_none(rw["sigma"] if rw["resolved"] else None),
+                "random_walk_resolved": rw["resolved"], "random_walk_upper": _nan_none(None if rw["resolved"] else rw["upper"]),
+                "fit_median_rel_error": _nan_none(a["fit_median_rel_error"]),
+                "fit_worst_ratio": _nan_none(a["fit_worst_ratio"]), "fit_chi2_per_dof": _nan_none(a["fit_chi2_per_dof"]),
+                "fit_tau_min": _nan_none(a["fit_tau_min"]), "fit_tau_max": _nan_none(a["fit_tau_max"]),
+                "record_long_enough": not math.isfinite(hours_needed) and not a["hours_is_lower_bound"],
                 "hours_for_random_walk_20pct": _nan_none(hours_needed), "warnings": ""})
-            curves.append({"axis": axis_name, "sensor": rows[-1]["sensor"], "tau": r.tau.tolist(),
-                           "dev": (r.dev * to_si).tolist()})
+            curves.append({"axis": a["name"], "sensor": rows[-1]["sensor"], "tau": a["tau"].tolist(),
+                           "dev": a["dev"].tolist()})
         return {"status": "ok", "rows": rows, "curves": curves}
     except Exception as e:  # noqa: BLE001 (any failure of one unit is its row, never the lot's end)
         known = isinstance(e, (UnitError, Error, ValueError, OSError, MemoryError))
