@@ -43,6 +43,7 @@ core_sources = files(
   'core/lot/lot_limits.cpp',
   'core/lot/lot_analysis.cpp',
   'core/bag/bag_formats.cpp',
+  'core/text/text_recording.cpp',
 )
 # The JSON parameter files (core/imu/formats) are written with nlohmann-json
 # (header-only: nothing is linked, nothing reaches the installed headers).
@@ -56,8 +57,10 @@ core_yaml_dep = dependency('yaml-cpp')
 # these dependencies. The MCAP and ROS 1 parsers are pure code over bytes.
 bag_deps = []
 bag_args = []
-zlib_lib = dependency('zlib', required: get_option('mcap'))
-have_mcap = get_option('mcap').allowed() and zlib_lib.found()
+# zlib inflates gzip text recordings (core/text) in every build, and MCAP's
+# compressed chunks where that reader is built.
+zlib_lib = dependency('zlib')
+have_mcap = get_option('mcap').allowed()
 sqlite_dep = dependency('sqlite3', required: get_option('rosbag2'))
 have_rosbag2 = get_option('rosbag2').allowed() and sqlite_dep.found()
 have_rosbag1 = get_option('rosbag1').allowed()
@@ -82,7 +85,7 @@ if any_bag
   if have_rosbag2
     core_sources += files('core/bag/rosbag2_sqlite.cpp')
   endif
-  foreach d : [zlib_lib, sqlite_dep, zstd_dep, lz4_dep, bz2_dep]
+  foreach d : [sqlite_dep, zstd_dep, lz4_dep, bz2_dep]
     if d.found()
       bag_deps += d
     endif
@@ -96,12 +99,17 @@ summary({'MCAP': have_mcap, 'ROS 1 bags': have_rosbag1, 'ROS 2 SQLite bags': hav
 # -fno-trapping-math: FP traps are never enabled here; without it GCC will not
 # if-convert the compares in those loops (the particle weight pass stayed scalar).
 core_args = cxx.get_supported_arguments('-fopenmp-simd', '-fno-trapping-math') + bag_args
+# fast_float (header-only, libfast-float-dev) parses the numbers of text
+# recordings (core/text); without it the reader falls back to strtod.
+if cxx.has_header('fast_float/fast_float.h')
+  core_args += ['-DGYRF_HAVE_FAST_FLOAT']
+endif
 # The exact likelihood runs a long record's steady filter as two halves in two threads.
 threads_dep = dependency('threads')
 gyrf_core = static_library('gyrf-core', core_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: core_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep, zlib_lib] + bag_deps,
   pic: true,
   gnu_symbol_visibility: 'hidden',
   install: false)
@@ -110,16 +118,16 @@ gyrf_core_dep = declare_dependency(
   include_directories: [inc, core_inc],
   compile_args: bag_args,
   sources: version_h,
-  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep] + bag_deps)
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep, zlib_lib] + bag_deps)
 
 api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp', 'api/time.cpp',
-  'api/imu.cpp', 'api/lot.cpp')
+  'api/imu.cpp', 'api/lot.cpp', 'api/recording.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,
   include_directories: [inc, core_inc],
   cpp_args: ['-DGYRF_BUILDING_LIBRARY'] + bag_args,
-  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep] + bag_deps,
+  dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep, zlib_lib] + bag_deps,
   link_whole: gyrf_core,
   gnu_symbol_visibility: 'hidden',
   link_args: cxx.get_supported_link_arguments('-Wl,--version-script=' + map_file, '-Wl,--no-undefined'),

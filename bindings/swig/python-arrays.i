@@ -30,7 +30,13 @@ static void gyrf_py_raise(gyrf_status st, const char *message)
     case GYRF_E_NOT_ENOUGH_DATA: cls = gyrf_py_data_error; break;
     default: break;
     }
-    PyObject *exc = PyObject_CallFunction(cls, "s", message);
+    /* A message naming a file whose name is not UTF-8 keeps its bytes as
+     * Python keeps such names (os.fsdecode: surrogateescape). */
+    PyObject *text = PyUnicode_DecodeUTF8(message, (Py_ssize_t)strlen(message), "surrogateescape");
+    if (text == NULL)
+        return;
+    PyObject *exc = PyObject_CallFunctionObjArgs(cls, text, NULL);
+    Py_DECREF(text);
     if (exc == NULL)
         return; /* the call's own error stands */
     PyObject *code = PyLong_FromLong((long)st);
@@ -235,22 +241,197 @@ static PyArrayObject *gyrf_py_new_vector(size_t n, int typenum)
 %typemap(in, numinputs=0) gyrf_method *method (gyrf_method temp) { temp = GYRF_METHOD_KF; $1 = &temp; }
 %typemap(argout) gyrf_method *method { $result = SWIG_Python_AppendOutput($result, PyLong_FromLong((long)*$1)); }
 
+/* gyrf.capi.read_text(path, columns, time_column, accel_columns, scale,
+ * accel_scale, regular_file_only): a text recording through the library's
+ * reader (gyrf-recording.h) as a dict: "columns" (names), "accel" (flags),
+ * "values" (float64 [rows, columns]), "t" (float64 [rows] or None), "time_column",
+ * "rate_hz" (the preamble's, 0 none), "quality" (the stamp grid's dict, or
+ * None), "header", "preamble" ([(key, value)]), "notes". path: str, bytes or
+ * os.PathLike (PyUnicode_FSConverter: a name that is not UTF-8 keeps its
+ * bytes; a NUL in it is a ValueError). Reads with the GIL released; a
+ * failure raises the class of its status with the library's message. */
+/* gyrf.capi.bag_probe(path): gyrf_bag_probe's format index (GYRF_BAG_NONE,
+ * GYRF_BAG_FOLDER or a row of the bag format table) for a str, bytes or
+ * os.PathLike path (its bytes as the file system has them). */
+%nothread bag_probe;
+%inline %{
+static PyObject *bag_probe(PyObject *path)
+{
+    PyObject *encoded = NULL;
+    if (!PyUnicode_FSConverter(path, &encoded))
+        return NULL;
+    int format = GYRF_BAG_NONE;
+    const gyrf_status st = gyrf_bag_probe(PyBytes_AS_STRING(encoded), &format);
+    Py_DECREF(encoded);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, "gyrf_bag_probe failed");
+        return NULL;
+    }
+    return PyLong_FromLong(format);
+}
+%}
+
+%nothread read_text;
+%inline %{
+static PyObject *gyrf_py_text(const char *s)
+{
+    return PyUnicode_DecodeUTF8(s, (Py_ssize_t)strlen(s), "surrogateescape");
+}
+
+static PyObject *read_text(PyObject *path, const char *columns, const char *time_column, const char *accel_columns,
+                           double scale, double accel_scale, int regular_file_only)
+{
+    PyObject *encoded = NULL;
+    if (!PyUnicode_FSConverter(path, &encoded))
+        return NULL;
+    gyrf_recording_options o;
+    memset(&o, 0, sizeof o);
+    o.struct_size = sizeof o;
+    o.columns = columns;
+    o.time_column = time_column;
+    o.accel_columns = accel_columns;
+    o.scale = scale;
+    o.accel_scale = accel_scale;
+    o.regular_file_only = regular_file_only;
+    gyrf_recording *r = NULL;
+    gyrf_status st;
+    const char *bytes = PyBytes_AS_STRING(encoded);
+    Py_BEGIN_ALLOW_THREADS
+    st = gyrf_recording_open(&r, bytes, &o);
+    Py_END_ALLOW_THREADS
+    Py_DECREF(encoded);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_recording_open_error());
+        return NULL;
+    }
+    size_t rows = 0, ncol = 0;
+    double rate = 0.0;
+    int has_time = 0;
+    gyrf_recording_info(r, &rows, &ncol, &rate, &has_time);
+    PyObject *out = PyDict_New();
+    npy_intp dims[2] = {(npy_intp)rows, (npy_intp)ncol};
+    PyObject *values = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    PyObject *names = PyList_New((Py_ssize_t)ncol), *accel = PyList_New((Py_ssize_t)ncol);
+    if (!out || !values || !names || !accel)
+        goto fail;
+    for (size_t k = 0; k < ncol; ++k) {
+        const char *name = "";
+        int is_accel = 0;
+        const double *v = NULL;
+        gyrf_recording_column(r, k, &name, &is_accel, &v);
+        double *dst = (double *)PyArray_DATA((PyArrayObject *)values);
+        for (size_t i = 0; i < rows; ++i)
+            dst[i * ncol + k] = v[i];
+        PyList_SET_ITEM(names, (Py_ssize_t)k, gyrf_py_text(name));
+        PyList_SET_ITEM(accel, (Py_ssize_t)k, PyBool_FromLong(is_accel));
+    }
+    PyDict_SetItemString(out, "columns", names);
+    PyDict_SetItemString(out, "accel", accel);
+    PyDict_SetItemString(out, "values", values);
+    {
+        const double *t = NULL;
+        const char *tname = "";
+        gyrf_recording_time(r, &t, &tname);
+        PyObject *tn = gyrf_py_text(tname);
+        if (tn) { PyDict_SetItemString(out, "time_column", tn); Py_DECREF(tn); }
+        if (t) {
+            npy_intp dt[1] = {(npy_intp)rows};
+            PyObject *ta = PyArray_SimpleNew(1, dt, NPY_DOUBLE);
+            if (!ta)
+                goto fail;
+            memcpy(PyArray_DATA((PyArrayObject *)ta), t, rows * sizeof *t);
+            PyDict_SetItemString(out, "t", ta);
+            Py_DECREF(ta);
+        } else {
+            PyDict_SetItemString(out, "t", Py_None);
+        }
+        gyrf_stamp_quality q;
+        memset(&q, 0, sizeof q);
+        q.struct_size = sizeof q;
+        if (gyrf_recording_stamp_quality(r, &q, NULL, 0, NULL) == GYRF_OK) {
+            PyObject *qd = Py_BuildValue("{s:d,s:K,s:K,s:K,s:d,s:d}", "rate_hz", q.rate_hz, "gaps",
+                                         (unsigned long long)q.gaps, "missing_samples", (unsigned long long)q.missing,
+                                         "stalls", (unsigned long long)q.stalls, "jitter_max_s", q.jitter_max_s,
+                                         "jitter_rms_periods", q.jitter_rms);
+            if (!qd)
+                goto fail;
+            PyDict_SetItemString(out, "quality", qd);
+            Py_DECREF(qd);
+        } else {
+            PyDict_SetItemString(out, "quality", Py_None);
+        }
+    }
+    {
+        PyObject *rate_o = PyFloat_FromDouble(rate);
+        PyDict_SetItemString(out, "rate_hz", rate_o);
+        Py_XDECREF(rate_o);
+        size_t cells = 0;
+        gyrf_recording_header(r, 0, NULL, &cells);
+        PyObject *header = PyList_New((Py_ssize_t)cells);
+        for (size_t i = 0; header && i < cells; ++i) {
+            const char *name = "";
+            gyrf_recording_header(r, i, &name, NULL);
+            PyList_SET_ITEM(header, (Py_ssize_t)i, gyrf_py_text(name));
+        }
+        PyObject *pre = PyList_New(0);
+        for (size_t i = 0; pre; ++i) {
+            const char *key = NULL, *value = NULL;
+            if (gyrf_recording_preamble(r, i, &key, &value) != GYRF_OK)
+                break;
+            PyObject *kv = Py_BuildValue("(NN)", gyrf_py_text(key), gyrf_py_text(value));
+            if (kv) { PyList_Append(pre, kv); Py_DECREF(kv); }
+        }
+        const char *notes = "";
+        gyrf_recording_notes(r, &notes);
+        PyObject *no = gyrf_py_text(notes);
+        if (!header || !pre || !no) {
+            Py_XDECREF(header); Py_XDECREF(pre); Py_XDECREF(no);
+            goto fail;
+        }
+        PyDict_SetItemString(out, "header", header);
+        PyDict_SetItemString(out, "preamble", pre);
+        PyDict_SetItemString(out, "notes", no);
+        Py_DECREF(header); Py_DECREF(pre); Py_DECREF(no);
+    }
+    Py_DECREF(names);
+    Py_DECREF(accel);
+    Py_DECREF(values);
+    gyrf_recording_close(r);
+    return out;
+fail:
+    Py_XDECREF(out);
+    Py_XDECREF(values);
+    Py_XDECREF(names);
+    Py_XDECREF(accel);
+    gyrf_recording_close(r);
+    if (!PyErr_Occurred())
+        PyErr_NoMemory();
+    return NULL;
+}
+%}
+
 /* gyrf.capi.read_source(uri): every sample of a "bag:" source (or any source
  * that ends) as (t_ns int64[n], values float64[n, axes], channel names,
  * channel units, (gaps, lost, stamps back, stamps repeated, the stamp grid's
  * rate in Hz, its stalls), the source's notes (gyrf_source_notes: lines
  * where the bag's index disagreed with what was read)). Reads in blocks
  * through gyrf_source_read_ns with the GIL released; an error raises with the
- * source's message. (It releases the GIL itself: SWIG must not.) */
+ * source's message. uri: str (a path that is not UTF-8 kept as os.fsdecode
+ * keeps it) or bytes. (It releases the GIL itself: SWIG must not.) */
 %nothread read_source;
 %inline %{
-static PyObject *read_source(const char *uri)
+static PyObject *read_source(PyObject *uri_object)
 {
     gyrf_source *s = NULL;
     gyrf_status st;
+    PyObject *encoded = NULL; /* str (a path's bytes kept: surrogateescape) or bytes */
+    if (!PyUnicode_FSConverter(uri_object, &encoded))
+        return NULL;
+    const char *uri = PyBytes_AS_STRING(encoded);
     Py_BEGIN_ALLOW_THREADS
     st = gyrf_source_open(&s, uri);
     Py_END_ALLOW_THREADS
+    Py_DECREF(encoded);
     if (st != GYRF_OK) {
         gyrf_py_raise(st, gyrf_source_open_error());
         return NULL;

@@ -12,5 +12,6 @@
 #include <gyrf/gyrf-time.h>
 #include <gyrf/gyrf-imu.h>
 #include <gyrf/gyrf-lot.h>
+#include <gyrf/gyrf-recording.h>
 
 #endif /* GYRF_H */

@@ -142,7 +142,7 @@ for c in identify allan filter; do
     expect_fail "$c: bad column" 2 "no column named \"c\" \(columns: a, b\)" "$c" "$tmp/bad.csv" --column c --rate 10
     expect_fail "$c: non-numeric cell names file:line" 2 "bad.csv:3: not a number: \"x\"" "$c" "$tmp/bad.csv" --column b --rate 10
     expect_fail "$c: empty input" 2 "empty.csv: no data rows" "$c" "$tmp/empty.csv" --rate 10
-    expect_fail "$c: time column = data column" 2 "is also the --time-column" "$c" "$tmp/bad.csv" --column a --time-column a --rate 10
+    expect_fail "$c: time column = data column" 2 "is also the time column" "$c" "$tmp/bad.csv" --column a --time-column a --rate 10
 done
 expect_fail "identify: conflicting --order and --max-order" 2 "excludes" identify "$data" --order 2 --max-order 4
 expect_fail "allan: conflicting --json and --csv" 2 "excludes" allan "$data" --json --csv

@@ -1,13 +1,14 @@
-// libFuzzer target: the tool's text recording reader (CSV/TSV/whitespace,
+// libFuzzer target: the library's text recording reader (CSV/TSV/whitespace,
 // preamble, header, gzip, time stamps) over arbitrary bytes. The first byte
 // picks the columns and time column asked for; the rest is the file, handed
 // over as a memfd so the reader takes its real path (gzopen, gzread).
-// Invariants: no crash, no read outside the input (ASan); a failure is an
-// InputError with a short message (never a cell or a line echoed whole);
+// Invariants: no crash, no read outside the input (ASan); a failure is a
+// core::Error with a short message (never a cell or a line echoed whole);
 // a success has every axis of the same length >= 1, every value finite, one
 // time stamp per row, never decreasing (host stamps within a burst may
 // repeat), when a time column was asked for.
-#include "input.hpp"
+#include "text/text_recording.hpp"
+#include "util/error.hpp"
 
 #include <sys/mman.h>
 #include <unistd.h>
@@ -38,7 +39,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     }
     const std::string path = "/proc/self/fd/" + std::to_string(fd);
     try {
-        const gyrf_tool::Recording r = gyrf_tool::read_recording(path, columns[pick], times[pick], 1.0);
+        gyrf::core::text::TextOptions o;
+        o.columns = columns[pick];
+        o.time_column = times[pick];
+        const gyrf::core::text::TextRecording r = gyrf::core::text::read_text_recording(path, o);
         if (r.axes.empty())
             std::abort();
         const std::size_t n = r.axes.front().values.size();
@@ -58,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
                 if (!(r.time_s[k] >= r.time_s[k - 1]) || !std::isfinite(r.time_s[k]))
                     std::abort();
         }
-    } catch (const gyrf_tool::InputError &e) {
+    } catch (const gyrf::core::Error &e) {
         const std::string m = e.what();
         if (m.empty() || m.size() > 600)
             std::abort();

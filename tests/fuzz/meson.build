@@ -12,15 +12,9 @@ foreach target : fuzz_targets
     suite: 'unit', timeout: 120)
 endforeach
 
-# The tool's text reader: built with the tool's own sources and zlib.
-if is_variable('gyrf_exe')
-  text_replay = executable('fuzz-replay-text_reader', 'fuzz_text_reader.cpp', 'replay.cpp', 'bag_input_stub.cpp',
-    meson.project_source_root() / 'tools/gyrf/input/input.cpp', meson.project_source_root() / 'tools/gyrf/input/time_grid.cpp',
-    include_directories: include_directories('../../tools/gyrf', '../../tools/gyrf/input', '../../tools/gyrf/output',
-                                              '../../tools/gyrf/library', '../../src/core'),
-    cpp_args: fast_float_args,
-    dependencies: [gyrf_dep, zlib_dep, dependency('threads')])
-  # (a regular file: every input goes through the reader's block pipeline, its threads)
-  test('fuzz-corpus-text_reader', text_replay, args: [meson.current_source_dir() / 'corpus' / 'text_reader'],
-    suite: ['unit', 'threads'], timeout: 120)
-endif
+# The library's text reader (core/text), over a regular file: every input
+# goes through the reader's block pipeline, its threads.
+text_replay = executable('fuzz-replay-text_reader', 'fuzz_text_reader.cpp', 'replay.cpp',
+  dependencies: [gyrf_core_dep])
+test('fuzz-corpus-text_reader', text_replay, args: [meson.current_source_dir() / 'corpus' / 'text_reader'],
+  suite: ['unit', 'threads'], timeout: 120)

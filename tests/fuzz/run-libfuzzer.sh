@@ -11,14 +11,8 @@ out=$(mktemp -d)
 max_len=4096
 if [ "$target" = text_reader ]; then
     ff=""; [ -f /usr/include/fast_float/fast_float.h ] && ff=-DGYRF_HAVE_FAST_FLOAT
-    # The reader fits its stamps through the library's C API (gyrf-time.h):
-    # those sources too, with a version header made from its template.
-    mkdir -p "$out/gyrf"
-    sed -e 's/@GYRF_VERSION_STRING@/"0.0.0"/' -e 's/@[A-Z_]*@/0/g' include/gyrf/gyrf-version.h.in > "$out/gyrf/gyrf-version.h"
-    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Itools/gyrf -Itools/gyrf/input -Itools/gyrf/output -Itools/gyrf/library -Isrc/core -Isrc \
-        -Iinclude -I"$out" -DGYRF_BUILDING_LIBRARY $ff -pthread \
-        tests/fuzz/fuzz_text_reader.cpp tests/fuzz/bag_input_stub.cpp tools/gyrf/input/input.cpp tools/gyrf/input/time_grid.cpp \
-        src/api/time.cpp src/api/common.cpp src/core/time/stamp_grid.cpp -lz -o "$out/fuzz"
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core $ff -pthread \
+        tests/fuzz/fuzz_text_reader.cpp src/core/text/text_recording.cpp src/core/time/stamp_grid.cpp -lz -o "$out/fuzz"
 elif [ "$target" = mcap ] || [ "$target" = rosbag1 ] || [ "$target" = msg_decode ]; then
     max_len=65536
     # GYRF_FUZZ_MUTATOR: the structure-aware mutation of definitions

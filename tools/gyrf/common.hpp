@@ -35,6 +35,7 @@ struct InputOptions {
     std::string topic, field; // a bag's topic and gyro field ("": automatic)
     std::string accel_column, accel_scale = "1"; // accelerometer columns (m/s^2 after accel_scale)
     double rate = 0.0; // 0: from the file
+    bool regular_file_only = false; // refuse FIFOs and devices (gyrf batch: never block on a writer)
 };
 
 inline void add_input_options(CLI::App *cmd, InputOptions &in, const std::string &time_use,

@@ -6,10 +6,6 @@ yaml_dep = dependency('yaml-cpp', required: get_option('tool'))
 # Plots are the tool's alone (the library never links PLplot).
 plplot_dep = dependency('plplot', required: get_option('plots'))
 tool_args = plplot_dep.found() ? ['-DGYRF_HAVE_PLPLOT'] : []
-# fast_float (header-only, libfast-float-dev) parses the numbers of text
-# recordings; without it the reader falls back to strtod.
-fast_float_args = cxx.has_header('fast_float/fast_float.h') ? ['-DGYRF_HAVE_FAST_FLOAT'] : []
-tool_args += fast_float_args
 # Where `gyrf demo` finds the bundled recording (installed, or the source tree).
 # (An uninstalled build finds the source tree's data/ from the executable's
 # place, demo.cpp: no absolute build path is compiled in.)
@@ -27,9 +23,8 @@ if cli11_dep.found() and json_dep.found() and zlib_dep.found() and yaml_dep.foun
     'output/plot.cpp', 'output/file_set.cpp',
     'library/imu_characterisation.cpp', 'library/batch_lot.cpp',
     cpp_args: tool_args,
-    # The library's header-only huge-page reserve (util/huge_pages.hpp) sizes
-    # the reader's arrays; nothing else of the library's internals is used.
-    include_directories: include_directories('.', 'commands', 'input', 'output', 'library', '../../src/core'),
+    # The installed headers only: nothing of the library's internals.
+    include_directories: include_directories('.', 'commands', 'input', 'output', 'library'),
     dependencies: [gyrf_dep, cli11_dep, json_dep, zlib_dep, yaml_dep, plplot_dep, dependency('threads')],
     install: true)
 endif

@@ -15,6 +15,7 @@ library's message: ValueError (bad argument), gyrf.DataError (non-finite or too
 few samples; also a ValueError), MemoryError, OSError, gyrf.Error (the rest; a
 RuntimeError). The low-level classes are in gyrf.capi.
 """
+import os
 import warnings
 from dataclasses import dataclass, field
 from typing import Dict, Optional, Tuple
@@ -444,7 +445,9 @@ def read(path, topic=None, field=None) -> BagRecording:
     the offset or message), ValueError (topic), gyrf.Error (unsupported
     compression or encoding).
     """
-    path = str(path)
+    path = os.fsdecode(os.fspath(path))  # str, bytes or PathLike; a name that is not UTF-8 keeps its bytes
+    if "\0" in path:
+        raise ValueError(f"{path!r}: a path cannot hold a NUL byte")
     for what, text in (("path", path), ("topic", topic or ""), ("field", field or "")):
         if "?" in text or "&" in text:
             raise ValueError("%s %r contains '?' or '&', which a bag source cannot carry" % (what, text))

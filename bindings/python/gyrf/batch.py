@@ -118,99 +118,27 @@ def units_of(paths) -> List[tuple]:
 
 def _is_bag(path):
     """The library's sniffer (gyrf_bag_probe): a bag file by its magic, a ROS 2 bag folder."""
-    return capi.gyrf_bag_probe(os.fspath(path)) != capi.GYRF_BAG_NONE
-
-
-def _binary_offset(path):
-    """The first byte no text recording holds (a control character other than
-    tab, newline, carriage return, form feed) in the first 64 KiB, or -1."""
-    with open(path, "rb") as f:
-        head = f.read(65536)
-    if head[:2] == b"\x1f\x8b":
-        return -1  # gzip
-    for i, c in enumerate(head):
-        if (c < 0x20 and c not in (9, 10, 13, 12)) or c == 0x7F:
-            return i
-    return -1
-
-
-def _is_number(text):
-    try:
-        float(text)
-        return True
-    except ValueError:
-        return False
+    return capi.bag_probe(path) != capi.GYRF_BAG_NONE
 
 
 def _read_text(path, o: Options):
-    """A text recording as the tool reads it: '#' comments, a key,value
-    preamble (Fs/rate/sample_rate give the rate), one optional header row,
-    comma, tab, semicolon or whitespace separated, .gz read directly. The
-    numbers are parsed by pandas' C reader (the GIL released)."""
-    import gzip
-
-    import pandas as pd
-    opener = gzip.open if path.endswith(".gz") else open
-    preamble, header, sep, skip = {}, None, None, 0
-    with opener(path, "rt", errors="replace") as f:
-        for line in f:
-            text = line.strip()
-            if not text or text.startswith("#"):
-                skip += 1
-                continue
-            sep = next((s for s in (",", "\t", ";") if s in text), None)
-            cells = [c.strip() for c in (text.split(sep) if sep else text.split())]
-            if all(_is_number(c) for c in cells if c != ""):
-                break
-            if len(cells) == 2 and _is_number(cells[1]) and header is None:
-                preamble[cells[0].lower()] = float(cells[1])
-            elif header is None:
-                header = cells
-            else:
-                raise UnitError(f"{path}:{skip + 1}: not a number: {text[:40]!r}")
-            skip += 1
-        else:
-            raise UnitError(f"{path}: no samples")
-    try:
-        frame = pd.read_csv(path, sep=sep if sep else r"\s+", header=None, skiprows=skip, comment="#",
-                            dtype=np.float64, engine="c", skip_blank_lines=True)
-    except (ValueError, pd.errors.ParserError) as e:
-        raise UnitError(f"{path}: {e}") from None
-
-    def index_of(name):
-        if isinstance(name, int) or (isinstance(name, str) and name.isdigit()):
-            return int(name)
-        if header and name in header:
-            return header.index(name)
-        raise UnitError(f"{path}: no column {name!r}" + (f" (the header has {', '.join(header)})" if header else ""))
-
-    data = frame.to_numpy()
-    if o.columns:
-        gyro = [index_of(c) for c in o.columns]
-    else:
-        t = index_of(o.time_column) if o.time_column is not None else -1
-        gyro = [next(i for i in range(data.shape[1]) if i != t)]
-    names = [header[i] if header and i < len(header) else f"column {i}" for i in gyro]
-    series = [(names[j], data[:, i] * o.scale, None) for j, i in enumerate(gyro)]
-    for c in o.accel_columns or []:
-        i = index_of(c)
-        series.append((header[i] if header and i < len(header) else f"column {i}", data[:, i] * o.accel_scale, "m/s^2"))
-    for name, x, _ in series:
-        bad = np.flatnonzero(~np.isfinite(x))
-        if bad.size:
-            raise UnitError(f"{path}: {name}: not a number at sample {bad[0]}")
-    rate = o.rate
-    if o.time_column is not None:
-        t = data[:, index_of(o.time_column)]
-        try:
-            grid = _stamp_grid(t)  # the library's grid fit, as gyrf's
-        except ValueError as e:
-            raise UnitError(f"{path}: {o.time_column}: {e}") from None
-        return series, grid["rate_hz"], int(grid["gaps"])
+    """A text recording through the library's reader (gyrf-recording.h), as
+    ``gyrf batch`` reads one: the same rows, the same refusals and messages."""
+    def spec(v):
+        return ",".join(str(c) for c in v) if v else ""
+    rec = capi.read_text(path, spec(o.columns), "" if o.time_column is None else str(o.time_column),
+                         spec(o.accel_columns), float(o.scale), float(o.accel_scale), 1)
+    for line in rec["notes"].split("\n"):
+        if line:
+            warnings.warn(line, RuntimeWarning, stacklevel=3)
+    values = rec["values"]
+    series = [(name, np.ascontiguousarray(values[:, k]), "m/s^2" if accel else None)
+              for k, (name, accel) in enumerate(zip(rec["columns"], rec["accel"]))]
+    if rec["quality"] is not None:
+        return series, rec["quality"]["rate_hz"], int(rec["quality"]["gaps"])
+    rate = o.rate if o.rate is not None else (rec["rate_hz"] or None)
     if rate is None:
-        rate = next((preamble[k] for k in ("fs", "rate", "sample_rate") if k in preamble), None)
-    if rate is None:
-        raise UnitError(f"{path}: no sample rate: give rate= (the file has no Fs preamble)")
+        raise UnitError(f"{os.fsdecode(path)}: no sample rate: give rate= (the file has no Fs preamble)")
     return series, rate, 0
 
 
@@ -245,17 +173,14 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
     called (a thread, or a Dask worker)."""
     from . import Error
     o = options or Options()
-    name = name if name is not None else _strip_ext(os.path.basename(os.fspath(path)))
-    path = os.fspath(path)
+    path = os.fsdecode(os.fspath(path))  # bytes too; a name that is not UTF-8 keeps its bytes
+    name = name if name is not None else _strip_ext(os.path.basename(path))
     try:
-        if not os.path.exists(path):
+        if "\0" in path:
+            raise ValueError(f"{path!r}: a path cannot hold a NUL byte")
+        if not os.path.lexists(path):
             raise UnitError(f"{path}: No such file or directory")
-        if os.path.isfile(path) and os.path.getsize(path) == 0:
-            raise UnitError(f"{path}: the file is empty")
         bag = _is_bag(path)
-        if not bag and os.path.isfile(path) and _binary_offset(path) >= 0:
-            raise UnitError(f"{path}: unknown format: not a text recording (a binary byte at offset "
-                            f"{_binary_offset(path)}) nor a bag (MCAP, ROS 1 .bag, ROS 2 .db3 or folder)")
         series, rate, gaps = _read_bag(path, o) if bag else _read_text(path, o)
         # The library's characterisation (gyrf-imu.h), as gyrf batch runs it:
         # no closed loop, seed 0.

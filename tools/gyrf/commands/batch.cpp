@@ -178,26 +178,6 @@ json file_identity(const std::string &path)
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// The offset of the first byte no text recording holds (a control character
-// other than tab, newline, carriage return, form feed) in the first 64 KiB,
-// or -1: a file that is neither a bag nor gzip and has one is of an unknown
-// format, which the text reader would otherwise report as a missing column.
-long binary_offset(const std::string &path)
-{
-    std::ifstream f(path, std::ios::binary);
-    std::vector<char> head(65536);
-    f.read(head.data(), static_cast<std::streamsize>(head.size()));
-    const auto n = static_cast<std::size_t>(f.gcount());
-    if (n >= 2 && static_cast<unsigned char>(head[0]) == 0x1f && static_cast<unsigned char>(head[1]) == 0x8b)
-        return -1; // gzip: the text reader inflates it
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto c = static_cast<unsigned char>(head[i]);
-        if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f') || c == 0x7f)
-            return static_cast<long>(i);
-    }
-    return -1;
-}
-
 // The rows of one unit (run in the child). Throws on failure.
 json characterise(const Unit &u, const BatchOptions &o)
 {
@@ -223,17 +203,9 @@ json characterise(const Unit &u, const BatchOptions &o)
         in.scale = in.accel_scale = "1";
         in.units = "none";
     }
-    struct stat st{};
-    if (::stat(u.path.c_str(), &st) != 0)
-        throw CommandError{2, u.path + ": " + std::strerror(errno)};
-    if (S_ISREG(st.st_mode) && st.st_size == 0)
-        throw CommandError{2, u.path + ": the file is empty"};
-    if (!bag && S_ISREG(st.st_mode)) {
-        const long at = binary_offset(u.path);
-        if (at >= 0)
-            throw CommandError{2, u.path + ": unknown format: not a text recording (a binary byte at offset " +
-                                      std::to_string(at) + ") nor a bag (MCAP, ROS 1 .bag, ROS 2 .db3 or folder)"};
-    }
+    // A text unit: the library's reader refuses an empty or binary file
+    // and, as here, anything but a regular file.
+    in.regular_file_only = true;
     Recording rec;
     try {
         rec = read_input(in, parse_scale(in.scale));

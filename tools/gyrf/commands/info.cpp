@@ -123,8 +123,8 @@ int run_info(const InfoOptions &o)
             out["topics"].push_back(j);
         }
     } else {
-        const std::vector<std::string> header = o.file == "-" ? std::vector<std::string>{} : read_header(o.file);
         const Recording r = read_recording(o.file, o.column, o.time_column, 1.0);
+        const std::vector<std::string> &header = r.header;
         out["format"] = "text";
         out["columns"] = header;
         out["rows"] = r.axes.empty() ? 0 : r.axes[0].values.size();

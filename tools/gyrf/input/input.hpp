@@ -82,6 +82,7 @@ struct Series {
 struct Recording {
     std::string file;
     std::vector<Series> axes;                    // in the order asked for
+    std::vector<std::string> header;             // a text file's header row (empty without one)
     std::map<std::string, std::string> preamble;
     std::optional<double> rate_hz;               // from the preamble
     std::string time_column;                     // "" without one
@@ -112,6 +113,17 @@ struct BagChoice {
     long topic_index = -1; // >= 0: the topic by its place in gyrf_bag_topics' list (topic "")
 };
 
+// How to read a text recording (gyrf_recording_options).
+struct TextChoice {
+    std::string columns, time_column, accel_columns;
+    double scale = 1.0, accel_scale = 1.0;
+    bool regular_file_only = false;
+};
+// A text recording through the library's reader (gyrf-recording.h); a
+// gzip stream cut short is warned about on stderr. Throws InputError with
+// the library's message.
+Recording read_text(const std::string &path, const TextChoice &choice);
+
 // columns: "" for the first numeric column, or a comma-separated list of
 // 0-based indices and header names ("gx,gy,gz"). time_column: "" or one index
 // or name. A bag (MCAP, ROS 1, ROS 2: bag_input.hpp) is read as one, with
@@ -137,8 +149,8 @@ void apply_time_grid(Recording &r, const TimeGrid &grid);
 // header name. scale multiplies every value.
 Series read_series(const std::string &path, const std::string &column, double scale);
 
-// The header row of a recording (its cells), or empty when it has none; reads
-// only up to the first row that is not a comment or preamble. Not for "-".
+// The header row of a recording (its cells), or empty when it has none
+// (the file read through the library's reader). Not for "-".
 std::vector<std::string> read_header(const std::string &path);
 
 // Parses a scale factor: a number ("0.05") or a ratio ("1/131").

@@ -1,6 +1,7 @@
 // read_input(): the common input options (input.hpp) applied to a recording.
 #include "common.hpp"
 #include "input.hpp"
+#include "bag_input.hpp"
 
 #include <sstream>
 
@@ -21,6 +22,16 @@ std::size_t count_list(const std::string &spec)
 Recording read_input(const InputOptions &in, double scale)
 {
     const BagChoice bag{in.topic, in.field};
+    if (in.file == "-" || !is_bag_path(in.file)) {
+        TextChoice choice;
+        choice.columns = in.column;
+        choice.time_column = in.time_column;
+        choice.accel_columns = in.accel_column;
+        choice.scale = scale;
+        choice.accel_scale = in.accel_column.empty() ? 1.0 : parse_scale(in.accel_scale);
+        choice.regular_file_only = in.regular_file_only;
+        return read_text(in.file, choice);
+    }
     if (in.accel_column.empty())
         return read_recording(in.file, in.column, in.time_column, scale, bag);
     const double accel_scale = parse_scale(in.accel_scale);

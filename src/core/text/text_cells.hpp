@@ -1,10 +1,11 @@
-// The cells of a text recording's row, for the text reader (input.cpp):
-// delimiter detection, splitting, trimming, number parsing (fast_float where
-// built, strtod otherwise) and the fast path of a plain numeric row. Read
-// only by input.cpp and the two headers beside it.
+// The cells of a text recording's row, for the text reader
+// (text_recording.cpp): delimiter detection, splitting, trimming, number
+// parsing (fast_float where built, strtod otherwise) and the fast path of a
+// plain numeric row. Read only by text_recording.cpp and the two headers
+// beside it.
 #pragma once
 
-#include "input.hpp"
+#include "util/error.hpp"
 
 #include <zlib.h>
 
@@ -30,7 +31,7 @@
 #include <fast_float/fast_float.h>
 #endif
 
-namespace gyrf_tool::text_input {
+namespace gyrf::core::text {
 
 // isspace() of the "C" locale (the tool never sets another), inline: the
 // library call per character was a tenth of the reading time.
@@ -257,4 +258,4 @@ inline std::string quoted(const std::string &text)
 // buffer over gzread, so that a NUL byte, an over-long line and a gzip
 // stream cut short are each seen and named (gzgets hides all three).
 
-} // namespace gyrf_tool::text_input
+} // namespace gyrf::core::text

@@ -5,6 +5,7 @@
 
 #include "text_cells.hpp"
 
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -29,7 +30,7 @@
 #include <fast_float/fast_float.h>
 #endif
 
-namespace gyrf_tool::text_input {
+namespace gyrf::core::text {
 
 class LineReader {
 public:
@@ -43,7 +44,7 @@ public:
             file_ = gzopen(path.c_str(), "rb");
         }
         if (!file_)
-            throw InputError(path + ": cannot open: " + (errno ? std::strerror(errno) : "out of memory"));
+            fail(ErrorKind::io, path + ": cannot open: " + (errno ? std::strerror(errno) : "out of memory"));
     }
     ~LineReader()
     {
@@ -56,7 +57,7 @@ public:
     // Next line without its end-of-line characters; false at end of file. A
     // UTF-8 byte-order mark at the start of the file is skipped. A gzip
     // stream that ends early (a recorder killed mid-write) ends the file at
-    // its last complete line, with a warning on stderr.
+    // its last complete line, with a note (truncated_note()).
     bool next(std::string &line)
     {
         line.clear();
@@ -72,9 +73,9 @@ public:
             const void *nl = std::memchr(start, '\n', len_ - pos_);
             const std::size_t take = nl ? static_cast<std::size_t>(static_cast<const char *>(nl) - start) : len_ - pos_;
             if (std::memchr(start, '\0', take))
-                throw InputError(path_ + ":" + std::to_string(number_ + 1) + ": a NUL byte in the line (binary data?)");
+                fail(ErrorKind::bad_data, path_ + ":" + std::to_string(number_ + 1) + ": a NUL byte in the line (binary data?)");
             if (line.size() + take > kMaxLine)
-                throw InputError(path_ + ":" + std::to_string(number_ + 1) + ": line longer than 1 MiB (not a text recording?)");
+                fail(ErrorKind::bad_data, path_ + ":" + std::to_string(number_ + 1) + ": line longer than 1 MiB (not a text recording?)");
             line.append(start, take);
             pos_ += take;
             if (nl) {
@@ -90,6 +91,8 @@ public:
         return true;
     }
     std::size_t number() const { return number_; }
+    // The warning of a gzip stream cut short during line reading ("" none).
+    const std::string &truncated_note() const { return truncated_note_; }
 
     // Uncompressed bytes consumed so far, and an estimate of the whole
     // file's (the size of a plain file; a gzip file's ISIZE trailer, the
@@ -201,11 +204,11 @@ private:
         if (n < 0 || (err != Z_OK && err != Z_STREAM_END)) {
             if (err == Z_BUF_ERROR) { // "unexpected end of file": cut short
                 truncated_ = true;
-                std::cerr << "gyrf: warning: " << path_ << ": the gzip data end early after line " << number_
-                          << " (a recording cut short?); read up to the last complete line\n";
+                truncated_note_ = path_ + ": the gzip data end early after line " + std::to_string(number_) +
+                                  " (a recording cut short?); read up to the last complete line";
                 return false;
             }
-            throw InputError(path_ + ":" + std::to_string(number_ + 1) + ": " +
+            fail(ErrorKind::bad_data, path_ + ":" + std::to_string(number_ + 1) + ": " +
                              (err == Z_ERRNO ? std::string(std::strerror(errno)) : "corrupt gzip data (" + std::string(msg) + ")"));
         }
         return false;
@@ -216,6 +219,7 @@ private:
     std::vector<char> buf_;
     std::size_t pos_ = 0, len_ = 0, number_ = 0;
     bool eof_ = false, truncated_ = false;
+    std::string truncated_note_;
 };
 
-} // namespace gyrf_tool::text_input
+} // namespace gyrf::core::text

@@ -29,7 +29,7 @@
 #include <fast_float/fast_float.h>
 #endif
 
-namespace gyrf_tool::text_input {
+namespace gyrf::core::text {
 
 // ---- The block pipeline: every row after the first data row of a regular file.
 //
@@ -43,14 +43,13 @@ namespace gyrf_tool::text_input {
 
 // What each data row holds once the header and the first data row fixed the
 // layout: the columns to read (the axes', then the time column's), their names
-// for messages, the separator, and the scale of the axes.
+// for messages, the separator, and each column's scale (1 for the time column).
 struct RowLayout {
     Delim delim = Delim::comma;
     std::vector<std::size_t> index;
     std::vector<std::string> names;
-    std::size_t needed = 0; // fields a row must have for the fast path
-    std::size_t axes = 0;   // index[0 .. axes) are scaled
-    double scale = 1.0;
+    std::vector<double> factor; // one per index
+    std::size_t needed = 0;     // fields a row must have for the fast path
 };
 
 // A row's fault, without its place: the thread that knows the line numbers adds it.
@@ -74,7 +73,7 @@ inline double general_cell(const std::vector<std::string> &cells, std::size_t i,
         throw RowFault{"not a finite number: " + quoted(cell)};
     const double scaled = v * factor;
     if (!std::isfinite(scaled))
-        throw RowFault{"value overflows after --scale: " + quoted(cell)};
+        throw RowFault{"value overflows after scaling: " + quoted(cell)};
     return scaled;
 }
 
@@ -85,19 +84,16 @@ inline void parse_row(std::string_view row, const RowLayout &layout, FastRow &fa
     if (fast.parse_direct(row, layout.delim, layout.index, layout.needed) ||
         fast.parse(row, layout.delim, layout.index, layout.needed)) {
         bool finite = true;
-        for (std::size_t k = 0; k < layout.axes; ++k) {
-            out[k] = fast.value(k) * layout.scale;
+        for (std::size_t k = 0; k < layout.index.size(); ++k) {
+            out[k] = fast.value(k) * layout.factor[k];
             finite = finite && std::isfinite(out[k]);
         }
-        if (finite) {
-            for (std::size_t k = layout.axes; k < layout.index.size(); ++k)
-                out[k] = fast.value(k);
+        if (finite)
             return;
-        }
     }
     const std::vector<std::string> cells = split(std::string(row), layout.delim);
     for (std::size_t k = 0; k < layout.index.size(); ++k)
-        out[k] = general_cell(cells, layout.index[k], layout.names[k], k < layout.axes ? layout.scale : 1.0);
+        out[k] = general_cell(cells, layout.index[k], layout.names[k], layout.factor[k]);
 }
 
 // A byte buffer that grows without zero-filling (std::string::resize writes
@@ -376,4 +372,4 @@ private:
     std::vector<std::thread> threads_;
 };
 
-} // namespace gyrf_tool::text_input
+} // namespace gyrf::core::text
