@@ -42,6 +42,7 @@ core_sources = files(
   'core/imu/formats/basalt.cpp',
   'core/lot/lot_limits.cpp',
   'core/lot/lot_analysis.cpp',
+  'core/lot/lot_units.cpp',
   'core/bag/bag_formats.cpp',
   'core/text/text_recording.cpp',
 )

@@ -250,6 +250,24 @@ static PyArrayObject *gyrf_py_new_vector(size_t n, int typenum)
  * os.PathLike (PyUnicode_FSConverter: a name that is not UTF-8 keeps its
  * bytes; a NUL in it is a ValueError). Reads with the GIL released; a
  * failure raises the class of its status with the library's message. */
+/* Text that names files and their columns (a path, a topic, a header cell):
+ * str, its bytes kept where a name is not UTF-8 (surrogateescape, as
+ * os.fsdecode gives it), or bytes. */
+%typemap(in) const char *file_fs (PyObject *fs_obj = NULL), const char *topic_fs (PyObject *fs_obj = NULL),
+             const char *name_fs (PyObject *fs_obj = NULL) {
+    if (PyUnicode_Check($input)) {
+        fs_obj = PyUnicode_AsEncodedString($input, "utf-8", "surrogateescape");
+    } else if (PyBytes_Check($input)) {
+        fs_obj = $input;
+        Py_INCREF(fs_obj);
+    } else {
+        PyErr_SetString(PyExc_TypeError, "expected str or bytes");
+    }
+    if (!fs_obj) SWIG_fail;
+    $1 = PyBytes_AS_STRING(fs_obj);
+}
+%typemap(freearg) const char *file_fs, const char *topic_fs, const char *name_fs { Py_XDECREF(fs_obj$argnum); }
+
 /* gyrf.capi.bag_probe(path): gyrf_bag_probe's format index (GYRF_BAG_NONE,
  * GYRF_BAG_FOLDER or a row of the bag format table) for a str, bytes or
  * os.PathLike path (its bytes as the file system has them). */
@@ -409,6 +427,57 @@ fail:
     return NULL;
 }
 %}
+
+/* gyrf.capi.lot_units(inputs): the units of a lot as the library finds them
+ * (gyrf_lot_units): inputs a list of (path, as_recording) with path str,
+ * bytes or os.PathLike; returns ([(path, name)], notes) with str that keep a
+ * name's bytes (surrogateescape). A failure raises the class of its status. */
+%nothread lot_units;
+%inline %{
+static PyObject *lot_units(PyObject *inputs)
+{
+    PyObject *seq = PySequence_Fast(inputs, "lot_units: a list of (path, as_recording)");
+    if (!seq)
+        return NULL;
+    gyrf_lot_units *u = NULL;
+    if (gyrf_lot_units_create(&u) != GYRF_OK) {
+        Py_DECREF(seq);
+        return PyErr_NoMemory();
+    }
+    PyObject *result = NULL;
+    for (Py_ssize_t i = 0; i < PySequence_Fast_GET_SIZE(seq); ++i) {
+        PyObject *item = PySequence_Fast_GET_ITEM(seq, i), *path = NULL, *encoded = NULL;
+        int as_recording = 0;
+        if (!PyArg_ParseTuple(item, "Op", &path, &as_recording) || !PyUnicode_FSConverter(path, &encoded))
+            goto done;
+        gyrf_status st = gyrf_lot_units_add(u, PyBytes_AS_STRING(encoded), as_recording);
+        Py_DECREF(encoded);
+        if (st != GYRF_OK) {
+            gyrf_py_raise(st, gyrf_lot_units_last_error(u));
+            goto done;
+        }
+    }
+    {
+        size_t n = 0;
+        gyrf_lot_units_count(u, &n);
+        PyObject *list = PyList_New((Py_ssize_t)n);
+        for (size_t i = 0; list && i < n; ++i) {
+            const char *path = "", *name = "";
+            gyrf_lot_units_get(u, i, &path, &name);
+            PyList_SET_ITEM(list, (Py_ssize_t)i, Py_BuildValue("(NN)", gyrf_py_text(path), gyrf_py_text(name)));
+        }
+        const char *notes = "";
+        gyrf_lot_units_notes(u, &notes);
+        if (list)
+            result = Py_BuildValue("(NN)", list, gyrf_py_text(notes));
+    }
+done:
+    gyrf_lot_units_destroy(u);
+    Py_DECREF(seq);
+    return result;
+}
+%}
+
 
 /* gyrf.capi.read_source(uri): every sample of a "bag:" source (or any source
  * that ends) as (t_ns int64[n], values float64[n, axes], channel names,
@@ -600,7 +669,7 @@ static PyObject *imu_new(int choice, double inflate, double seed, int closed_loo
     return capsule;
 }
 
-static PyObject *imu_set_record(PyObject *capsule, const char *file, const char *topic, double rate_hz,
+static PyObject *imu_set_record(PyObject *capsule, const char *file_fs, const char *topic_fs, double rate_hz,
                                 int rate_from_stamps, double sensor_rate_hz, const double *t_s, size_t n_t)
 {
     gyrf_imu *h = gyrf_py_imu(capsule);
@@ -623,8 +692,8 @@ static PyObject *imu_set_record(PyObject *capsule, const char *file, const char 
     gyrf_imu_record r;
     memset(&r, 0, sizeof r);
     r.struct_size = sizeof r;
-    r.file = file;
-    r.topic = topic;
+    r.file = file_fs;
+    r.topic = topic_fs;
     r.rate_hz = rate_hz;
     r.rate_from_stamps = rate_from_stamps;
     r.sensor_rate_hz = sensor_rate_hz;
@@ -635,14 +704,14 @@ static PyObject *imu_set_record(PyObject *capsule, const char *file, const char 
     return PyFloat_FromDouble(rate_hz);
 }
 
-static PyObject *imu_add_axis(PyObject *capsule, const char *name, int unit, const double *x, size_t n)
+static PyObject *imu_add_axis(PyObject *capsule, const char *name_fs, int unit, const double *x, size_t n)
 {
     gyrf_imu *h = gyrf_py_imu(capsule);
     if (!h)
         return NULL;
     gyrf_status st;
     Py_BEGIN_ALLOW_THREADS
-    st = gyrf_imu_add_axis(h, name, (gyrf_imu_unit)unit, x, n);
+    st = gyrf_imu_add_axis(h, name_fs, (gyrf_imu_unit)unit, x, n);
     Py_END_ALLOW_THREADS
     if (st != GYRF_OK)
         return gyrf_py_imu_fail(h, st);
@@ -671,8 +740,8 @@ static PyObject *imu_axes(PyObject *capsule)
         a.struct_size = sizeof a;
         gyrf_imu_get_axis(h, i, &a);
         PyObject *d = Py_BuildValue(
-            "{s:s,s:i,s:O,s:d,s:N,s:N,s:N,s:d,s:d,s:d,s:d,s:O,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:K,s:d,s:O}",
-            "name", a.name, "unit", (int)a.unit, "accelerometer", a.accelerometer ? Py_True : Py_False, "to_si", a.to_si,
+            "{s:N,s:i,s:O,s:d,s:N,s:N,s:N,s:d,s:d,s:d,s:d,s:O,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:K,s:d,s:O}",
+            "name", gyrf_py_text(a.name), "unit", (int)a.unit, "accelerometer", a.accelerometer ? Py_True : Py_False, "to_si", a.to_si,
             "noise_density", gyrf_py_estimate(&a.noise_density), "random_walk", gyrf_py_estimate(&a.random_walk),
             "b_coefficient", gyrf_py_estimate(&a.b_coefficient), "bias_instability", a.bias_instability,
             "bias_instability_low", a.bias_instability_low, "bias_instability_high", a.bias_instability_high,
@@ -787,8 +856,10 @@ static PyObject *lot_read_limits(PyObject *capsule, const char *path, const char
     Py_RETURN_NONE;
 }
 
-static PyObject *lot_add_row(PyObject *capsule, const char *unit, const char *axis, int sensor, int ok,
-                             const char *reason, double hours, const double *terms, size_t n_terms)
+/* unit and reason: str (a file name's bytes kept: surrogateescape, as
+ * os.fsdecode gives them) or bytes. */
+static PyObject *lot_add_row(PyObject *capsule, PyObject *unit_text, const char *axis, int sensor, int ok,
+                             PyObject *reason_text, double hours, const double *terms, size_t n_terms)
 {
     gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
     if (!h)
@@ -797,6 +868,16 @@ static PyObject *lot_add_row(PyObject *capsule, const char *unit, const char *ax
         PyErr_SetString(PyExc_ValueError, "lot_add_row: 12 term numbers");
         return NULL;
     }
+    PyObject *unit_bytes = PyUnicode_Check(unit_text) ? PyUnicode_AsEncodedString(unit_text, "utf-8", "surrogateescape")
+                                                      : PyBytes_FromObject(unit_text);
+    PyObject *reason_bytes = !unit_bytes ? NULL
+                             : PyUnicode_Check(reason_text) ? PyUnicode_AsEncodedString(reason_text, "utf-8", "surrogateescape")
+                                                            : PyBytes_FromObject(reason_text);
+    if (!unit_bytes || !reason_bytes) {
+        Py_XDECREF(unit_bytes);
+        return NULL;
+    }
+    const char *unit = PyBytes_AS_STRING(unit_bytes), *reason = PyBytes_AS_STRING(reason_bytes);
     gyrf_lot_row r;
     memset(&r, 0, sizeof r);
     r.struct_size = sizeof r;
@@ -814,6 +895,8 @@ static PyObject *lot_add_row(PyObject *capsule, const char *unit, const char *ax
         t[i]->resolved = terms[4 * i + 3] != 0.0;
     }
     gyrf_status st = gyrf_lot_add_row(h, &r);
+    Py_DECREF(unit_bytes);
+    Py_DECREF(reason_bytes);
     if (st != GYRF_OK) {
         gyrf_py_raise(st, gyrf_lot_last_error(h));
         return NULL;
@@ -832,7 +915,7 @@ static PyObject *gyrf_py_lot_text(gyrf_lot *h, size_t index, gyrf_lot_text_key k
         st = gyrf_lot_text(h, index, key, text, length + 1, &length);
     PyObject *result = NULL;
     if (st == GYRF_OK)
-        result = PyUnicode_DecodeUTF8(text, (Py_ssize_t)length, "replace");
+        result = PyUnicode_DecodeUTF8(text, (Py_ssize_t)length, "surrogateescape");
     else
         gyrf_py_raise(st, gyrf_lot_last_error(h));
     free(text);

@@ -120,6 +120,47 @@ GYRF_API const char *gyrf_lot_verdict_name(gyrf_lot_verdict verdict) GYRF_NOEXCE
 /* The message of the handle's last failure; never NULL. Since 0.9. */
 GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *lot) GYRF_NOEXCEPT;
 
+/* ---- The recordings of a lot ------------------------------------------
+ * Where a lot's units are, as gyrf batch finds them: every recording below a
+ * directory in name order (each regular file; a ROS 2 bag folder, holding
+ * metadata.yaml, as one; hidden entries left out; a directory walked once by
+ * its identity, so a symlink loop is said and not followed), the paths of a
+ * list file (one per line, '#' comments and blank lines skipped, relative
+ * paths from the list's folder; "-" standard input), or one recording. Each
+ * file once, by its real path. A unit's name: its path below the directory
+ * (or as listed) without ".gz" and then its extension. A handle is used by
+ * one thread at a time. Since 0.10. */
+typedef struct gyrf_lot_units gyrf_lot_units;
+
+/* A new, empty list. Errors: GYRF_E_INVALID_ARG (NULL), GYRF_E_NO_MEMORY. */
+GYRF_API gyrf_status gyrf_lot_units_create(gyrf_lot_units **out) GYRF_NOEXCEPT;
+GYRF_API void gyrf_lot_units_destroy(gyrf_lot_units *u) GYRF_NOEXCEPT;
+
+/* A file the walk must not take for a unit (the batch's table, journal,
+ * summary or plot); it need not exist yet. Call before gyrf_lot_units_add. */
+GYRF_API gyrf_status gyrf_lot_units_exclude(gyrf_lot_units *u, const char *path) GYRF_NOEXCEPT;
+
+/* Adds the units of `input`: a directory (walked), else with as_recording 1
+ * the one recording it is (even a missing one: it fails when read), else a
+ * list file. Errors: GYRF_E_INVALID_ARG,
+ * GYRF_E_IO (no such directory or list file, an unreadable directory),
+ * GYRF_E_BAD_DATA (a list none of whose lines names an existing file: "a
+ * recording itself is not a list"); the message in gyrf_lot_units_last_error. */
+GYRF_API gyrf_status gyrf_lot_units_add(gyrf_lot_units *u, const char *input, int as_recording) GYRF_NOEXCEPT;
+
+/* The number of units found so far, and unit i's path and name (valid until
+ * the next add or destroy). Errors: GYRF_E_INVALID_ARG (i out of range). */
+GYRF_API gyrf_status gyrf_lot_units_count(const gyrf_lot_units *u, size_t *count) GYRF_NOEXCEPT;
+GYRF_API gyrf_status gyrf_lot_units_get(const gyrf_lot_units *u, size_t i, const char **path,
+                                        const char **name) GYRF_NOEXCEPT;
+
+/* What the walk said, one line each ('\n'-separated, "" for none): a
+ * directory already walked (a symlink loop), a file found under two names.
+ * Valid until the next add or destroy. */
+GYRF_API gyrf_status gyrf_lot_units_notes(const gyrf_lot_units *u, const char **text) GYRF_NOEXCEPT;
+
+GYRF_API const char *gyrf_lot_units_last_error(const gyrf_lot_units *u) GYRF_NOEXCEPT;
+
 #ifdef __cplusplus
 }
 #endif

@@ -6,6 +6,7 @@
 #include "api/imu_handle.hpp"
 #include "imu/imu_characterisation.hpp"
 #include "lot/lot.hpp"
+#include "lot/lot_units.hpp"
 
 #include <cstring>
 #include <string>
@@ -209,4 +210,82 @@ extern "C" GYRF_API const char *gyrf_lot_last_error(const gyrf_lot *l) noexcept
     if (l->tag != kTagLot)
         return "not a live gyrf_lot handle";
     return l->message;
+}
+
+// ---- gyrf_lot_units ------------------------------------------------------
+
+namespace {
+constexpr std::uint32_t kTagLotUnits = 0x67796c75u; // "gylu"
+}
+
+struct gyrf_lot_units : gyrf::api::HandleBase {
+    gyrf_lot_units() : HandleBase(kTagLotUnits) {}
+    lot::UnitFinder finder;
+    std::string notes;
+};
+
+extern "C" GYRF_API gyrf_status gyrf_lot_units_create(gyrf_lot_units **out) noexcept
+{
+    if (out == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *out = nullptr;
+    return gyrf::api::guard_stateless([&] { *out = new gyrf_lot_units(); });
+}
+
+extern "C" GYRF_API void gyrf_lot_units_destroy(gyrf_lot_units *u) noexcept
+{
+    gyrf::api::destroy_handle<kTagLotUnits>(u);
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_units_exclude(gyrf_lot_units *u, const char *path) noexcept
+{
+    return guard<kTagLotUnits>(u, [&] {
+        require_nonnull(path, "path");
+        u->finder.exclude(path);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_units_add(gyrf_lot_units *u, const char *input, int as_recording) noexcept
+{
+    return guard<kTagLotUnits>(u, [&] {
+        require_nonnull(input, "input");
+        u->finder.add(input, as_recording != 0);
+        std::string text;
+        for (const std::string &n : u->finder.notes())
+            text += (text.empty() ? "" : "\n") + n;
+        u->notes = std::move(text);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_units_count(const gyrf_lot_units *u, size_t *count) noexcept
+{
+    if (u == nullptr || u->tag != kTagLotUnits || count == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *count = u->finder.units().size();
+    return GYRF_OK;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_units_get(const gyrf_lot_units *u, size_t i, const char **path,
+                                                   const char **name) noexcept
+{
+    if (u == nullptr || u->tag != kTagLotUnits || i >= u->finder.units().size())
+        return GYRF_E_INVALID_ARG;
+    if (path)
+        *path = u->finder.units()[i].path.c_str();
+    if (name)
+        *name = u->finder.units()[i].name.c_str();
+    return GYRF_OK;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_units_notes(const gyrf_lot_units *u, const char **text) noexcept
+{
+    if (u == nullptr || u->tag != kTagLotUnits || text == nullptr)
+        return GYRF_E_INVALID_ARG;
+    *text = u->notes.c_str();
+    return GYRF_OK;
+}
+
+extern "C" GYRF_API const char *gyrf_lot_units_last_error(const gyrf_lot_units *u) noexcept
+{
+    return u != nullptr && u->tag == kTagLotUnits ? u->message : "invalid gyrf_lot_units handle";
 }

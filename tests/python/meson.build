@@ -37,3 +37,11 @@ test('python-noise-coverage', python_binding_py,
   env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
   depends: python_binding_targets,
   protocol: 'tap', suite: 'bindings', timeout: 300)
+# gyrf batch and gyrf.batch on the files they once disagreed on (issue 36).
+if get_option('tool').allowed()
+  test('python-cli-agree', python_binding_py,
+    args: [files('test_agree.py'), gyrf_exe],
+    env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+    depends: python_binding_targets,
+    protocol: 'tap', suite: 'bindings', timeout: 300)
+endif

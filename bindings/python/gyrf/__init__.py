@@ -442,8 +442,8 @@ def read(path, topic=None, field=None) -> BagRecording:
     (e.g. "imu.angular_velocity"; default: found by name). Values are exactly
     those the bag holds; see :class:`BagRecording`. Errors: OSError (no such
     file), gyrf.DataError (not a bag, corrupt: the message names the file and
-    the offset or message), ValueError (topic), gyrf.Error (unsupported
-    compression or encoding).
+    the offset or message; a topic with no messages), ValueError (topic),
+    gyrf.Error (unsupported compression or encoding).
     """
     path = os.fsdecode(os.fspath(path))  # str, bytes or PathLike; a name that is not UTF-8 keeps its bytes
     if "\0" in path:
@@ -457,7 +457,10 @@ def read(path, topic=None, field=None) -> BagRecording:
     if field:
         options.append("field=" + field)
     uri = "bag:" + path + ("?" + "&".join(options) if options else "")
-    return BagRecording(*capi.read_source(uri))
+    rec = BagRecording(*capi.read_source(uri))
+    if len(rec) == 0:  # as gyrf reads a bag: an IMU topic without a message is no recording
+        raise DataError(f"{path}: the topic has no messages")
+    return rec
 
 
 from .imu import AxisParams, ImuParams, imu_params  # noqa: E402 (uses allan above)

@@ -64,56 +64,26 @@ class UnitError(Exception):
     """A recording that cannot be characterised; the message says why."""
 
 
-def _strip_ext(rel):
-    if rel.endswith(".gz"):
-        rel = rel[:-3]
-    base = rel.rsplit("/", 1)[-1]
-    dot = base.rfind(".")
-    return rel[: len(rel) - len(base) + dot] if dot > 0 else rel
-
-
-def _walk(root, rel, out):
-    for name in sorted(os.listdir(root)):
-        if name.startswith("."):
-            continue
-        path = os.path.join(root, name)
-        r = name if not rel else rel + "/" + name
-        if os.path.isdir(path):
-            if os.path.exists(os.path.join(path, "metadata.yaml")):
-                out.append((path, r))
-            else:
-                _walk(path, r, out)
-        else:
-            out.append((path, _strip_ext(r)))
+def _unit_name(path):
+    """A recording's unit name, as the library names units (gyrf_lot_units)."""
+    return capi.lot_units([(path, True)])[0][0][1]
 
 
 def units_of(paths) -> List[tuple]:
-    """The (path, unit name) pairs of a lot, as ``gyrf batch`` finds them: a
-    directory gives every recording below it (a ROS 2 bag folder counts as
-    one; hidden entries left out), a list file one path per line ('#'
+    """The (path, unit name) pairs of a lot, as ``gyrf batch`` finds them (the
+    library's walk, gyrf_lot_units): a directory gives every recording below
+    it (a ROS 2 bag folder counts as one; hidden entries left out; a symlink
+    loop said and not followed), a list file one path per line ('#'
     comments; relative to the list's folder), an iterable of paths each of
-    them. Each file once, in that order."""
-    items = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
-    found = []
-    for item in items:
-        p = os.fspath(item)
-        if os.path.isdir(p) and not os.path.exists(os.path.join(p, "metadata.yaml")):
-            _walk(p, "", found)
-        elif isinstance(paths, (str, os.PathLike)) and os.path.isfile(p):
-            base = os.path.dirname(p)
-            with open(p) as f:
-                for line in f:
-                    line = line.strip()
-                    if line and not line.startswith("#"):
-                        found.append((line if line.startswith("/") else os.path.join(base, line), _strip_ext(line)))
-        else:
-            found.append((p, _strip_ext(os.path.basename(p))))
-    seen, unique = set(), []
-    for path, name in found:
-        if path not in seen:
-            seen.add(path)
-            unique.append((path, name))
-    return unique
+    them (a directory walked). Each file once by its real path, in that order;
+    what the walk said comes as RuntimeWarnings."""
+    single = isinstance(paths, (str, bytes, os.PathLike))
+    items = [paths] if single else list(paths)
+    found, notes = capi.lot_units([(p, not single) for p in items])
+    for line in notes.split("\n"):
+        if line:
+            warnings.warn(line, RuntimeWarning, stacklevel=2)
+    return found
 
 
 def _is_bag(path):
@@ -128,18 +98,18 @@ def _read_text(path, o: Options):
         return ",".join(str(c) for c in v) if v else ""
     rec = capi.read_text(path, spec(o.columns), "" if o.time_column is None else str(o.time_column),
                          spec(o.accel_columns), float(o.scale), float(o.accel_scale), 1)
-    for line in rec["notes"].split("\n"):
-        if line:
-            warnings.warn(line, RuntimeWarning, stacklevel=3)
+    notes = [line for line in rec["notes"].split("\n") if line]
+    for line in notes:
+        warnings.warn(line, RuntimeWarning, stacklevel=3)
     values = rec["values"]
     series = [(name, np.ascontiguousarray(values[:, k]), "m/s^2" if accel else None)
               for k, (name, accel) in enumerate(zip(rec["columns"], rec["accel"]))]
     if rec["quality"] is not None:
-        return series, rec["quality"]["rate_hz"], int(rec["quality"]["gaps"])
+        return series, rec["quality"]["rate_hz"], int(rec["quality"]["gaps"]), notes
     rate = o.rate if o.rate is not None else (rec["rate_hz"] or None)
     if rate is None:
         raise UnitError(f"{os.fsdecode(path)}: no sample rate: give rate= (the file has no Fs preamble)")
-    return series, rate, 0
+    return series, rate, 0, notes
 
 
 def _stamp_grid(t):
@@ -159,7 +129,14 @@ def _read_bag(path, o: Options):
     series = [(rec.channels[i], np.ascontiguousarray(rec.gyro[:, i]), rec.units[i]) for i in range(3)]
     if rec.accel is not None:
         series += [(rec.channels[3 + i], np.ascontiguousarray(rec.accel[:, i]), "m/s^2") for i in range(3)]
-    return series, rate, int(rec.gaps)
+    return series, rate, int(rec.gaps), rec.notes
+
+
+def _table_text(text):
+    """Text of the table as valid UTF-8, as gyrf batch writes it: a file name's
+    bytes that are not UTF-8 become U+FFFD (the DataFrame can then be written
+    out as CSV or JSON)."""
+    return os.fsencode(text).decode("utf-8", "replace")
 
 
 def _nan_none(v):
@@ -174,14 +151,14 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
     from . import Error
     o = options or Options()
     path = os.fsdecode(os.fspath(path))  # bytes too; a name that is not UTF-8 keeps its bytes
-    name = name if name is not None else _strip_ext(os.path.basename(path))
+    name = name if name is not None else _unit_name(path)
     try:
         if "\0" in path:
             raise ValueError(f"{path!r}: a path cannot hold a NUL byte")
         if not os.path.lexists(path):
             raise UnitError(f"{path}: No such file or directory")
         bag = _is_bag(path)
-        series, rate, gaps = _read_bag(path, o) if bag else _read_text(path, o)
+        series, rate, gaps, notes = _read_bag(path, o) if bag else _read_text(path, o)
         # The library's characterisation (gyrf-imu.h), as gyrf batch runs it:
         # no closed loop, seed 0.
         imu = capi.imu_new(capi.GYRF_IMU_WORST, 1.0, 0.0, 0)
@@ -200,7 +177,7 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
             accel = a["accelerometer"]
             hours_needed = a["hours_for_random_walk_20pct"]
             rows.append({
-                "unit": name, "file": path, "status": "ok", "reason": "", "axis": a["name"],
+                "unit": _table_text(name), "file": _table_text(path), "status": "ok", "reason": "", "axis": _table_text(a["name"]),
                 "sensor": "accelerometer" if accel else "gyroscope", "si_unit": "m/s^2" if accel else "rad/s",
                 "samples": int(n), "rate_hz": float(rate), "hours": n / rate / 3600.0, "gaps": gaps,
                 "noise_density": _nan_none(nd["value"]),
@@ -219,7 +196,7 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
                 "fit_worst_ratio": _nan_none(a["fit_worst_ratio"]), "fit_chi2_per_dof": _nan_none(a["fit_chi2_per_dof"]),
                 "fit_tau_min": _nan_none(a["fit_tau_min"]), "fit_tau_max": _nan_none(a["fit_tau_max"]),
                 "record_long_enough": not math.isfinite(hours_needed) and not a["hours_is_lower_bound"],
-                "hours_for_random_walk_20pct": _nan_none(hours_needed), "warnings": ""})
+                "hours_for_random_walk_20pct": _nan_none(hours_needed), "warnings": _table_text("; ".join(notes))})
             curves.append({"axis": a["name"], "sensor": rows[-1]["sensor"], "tau": a["tau"].tolist(),
                            "dev": a["dev"].tolist()})
         return {"status": "ok", "rows": rows, "curves": curves}
@@ -227,7 +204,8 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
         known = isinstance(e, (UnitError, Error, ValueError, OSError, MemoryError))
         reason = str(e) if known else f"internal error: {type(e).__name__}: {e}"
         row = {c: None for c in COLUMNS}
-        row.update(unit=name, file=path, status="failed", reason=reason, axis="", sensor="", warnings="")
+        row.update(unit=_table_text(name), file=_table_text(path), status="failed", reason=_table_text(reason), axis="",
+                   sensor="", warnings="")
         return {"status": "failed", "rows": [row], "curves": []}
 
 

@@ -29,7 +29,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <dirent.h>
 #include <fcntl.h>
 #include <climits>
 #include <sys/file.h>
@@ -71,90 +70,36 @@ bool ends_with(const std::string &s, const std::string &tail)
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-// A unit's name: its path below the directory it was found in (or as the
-// list gives it) without the recording's extensions.
-std::string unit_name(std::string rel)
+// The units of the inputs (directories or list files), as the library finds
+// them (gyrf_lot_units, gyrf-lot.h), the batch's own outputs left out.
+std::vector<Unit> find_units(const std::vector<std::string> &inputs, const std::vector<std::string> &outputs,
+                             bool quiet)
 {
-    if (ends_with(rel, ".gz"))
-        rel.resize(rel.size() - 3);
-    const std::size_t slash = rel.find_last_of('/'), dot = rel.find_last_of('.');
-    if (dot != std::string::npos && dot != 0 && (slash == std::string::npos || dot > slash + 1))
-        rel.resize(dot);
-    return rel;
-}
-
-bool is_dir(const std::string &p)
-{
-    struct stat st{};
-    return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-// Every recording below dir, in name order: each regular file, and each
-// ROS 2 bag folder (a directory holding metadata.yaml) as one. Hidden entries
-// and the batch's own outputs are left out. A directory is walked once by
-// its identity (device, inode): a symlink back up (sub/up -> ..) is a loop,
-// said once on stderr and not followed. Entries that are neither files nor
-// directories (a FIFO, a device) are units too, and fail as what they are.
-using DirIds = std::set<std::pair<dev_t, ino_t>>;
-void walk(const std::string &dir, const std::string &rel, const std::set<std::string> &own, std::vector<Unit> &units,
-          DirIds &walked)
-{
-    struct stat ds{};
-    if (::stat(dir.c_str(), &ds) == 0 && !walked.insert({ds.st_dev, ds.st_ino}).second) {
-        std::cerr << "gyrf: warning: " << printable(dir) << ": a directory already walked (a symlink loop?): not walked again\n";
-        return;
+    gyrf_lot_units *raw = nullptr;
+    if (gyrf_lot_units_create(&raw) != GYRF_OK)
+        throw CommandError{1, "out of memory"};
+    const std::unique_ptr<gyrf_lot_units, decltype(&gyrf_lot_units_destroy)> finder(raw, gyrf_lot_units_destroy);
+    for (const std::string &p : outputs)
+        gyrf_lot_units_exclude(finder.get(), p.c_str());
+    for (const std::string &input : inputs)
+        if (gyrf_lot_units_add(finder.get(), input.c_str(), 0) != GYRF_OK)
+            throw CommandError{2, gyrf_lot_units_last_error(finder.get())};
+    const char *notes = "";
+    gyrf_lot_units_notes(finder.get(), &notes);
+    if (!quiet && *notes) {
+        std::istringstream lines(notes);
+        for (std::string line; std::getline(lines, line);)
+            std::cerr << "gyrf: warning: " << printable(line) << "\n";
     }
-    DIR *d = ::opendir(dir.c_str());
-    if (!d)
-        throw CommandError{2, dir + ": cannot read the directory: " + std::strerror(errno)};
-    std::vector<std::string> names;
-    while (const dirent *e = ::readdir(d))
-        if (e->d_name[0] != '.')
-            names.emplace_back(e->d_name);
-    ::closedir(d);
-    std::sort(names.begin(), names.end());
-    for (const std::string &n : names) {
-        const std::string path = dir + "/" + n, r = rel.empty() ? n : rel + "/" + n;
-        char real[PATH_MAX];
-        if (::realpath(path.c_str(), real) && own.count(real))
-            continue;
-        if (is_dir(path)) {
-            if (::access((path + "/metadata.yaml").c_str(), F_OK) == 0)
-                units.push_back({path, r});
-            else
-                walk(path, r, own, units, walked);
-        } else {
-            units.push_back({path, unit_name(r)});
-        }
+    std::size_t n = 0;
+    gyrf_lot_units_count(finder.get(), &n);
+    std::vector<Unit> units(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const char *path = "", *name = "";
+        gyrf_lot_units_get(finder.get(), i, &path, &name);
+        units[i] = {path, name};
     }
-}
-
-// A list: one path per line ('#' comments and blank lines skipped), relative
-// paths taken from the list's directory.
-void read_list(const std::string &list, std::vector<Unit> &units)
-{
-    std::ifstream f(list);
-    if (!f)
-        throw CommandError{2, list + ": cannot read: " + std::strerror(errno)};
-    const std::string base = list.find('/') == std::string::npos ? "" : list.substr(0, list.find_last_of('/') + 1);
-    std::string line;
-    std::size_t existing = 0, listed = 0;
-    while (std::getline(f, line)) {
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
-            line.pop_back();
-        const std::size_t start = line.find_first_not_of(" \t");
-        if (start == std::string::npos || line[start] == '#')
-            continue;
-        line = line.substr(start);
-        const std::string path = line[0] == '/' ? line : base + line;
-        existing += ::access(path.c_str(), F_OK) == 0;
-        ++listed;
-        units.push_back({path, unit_name(line)});
-    }
-    if (listed > 0 && existing == 0)
-        throw CommandError{2, list + ": none of its " + std::to_string(listed) +
-                                  " lines names an existing file: give a directory, or a list of recordings' paths "
-                                  "one per line (a recording itself is not a list)"};
+    return units;
 }
 
 // A fingerprint of what decides a unit's result besides its file: the
@@ -611,41 +556,7 @@ int run_batch(BatchOptions &o)
         o.jobs = static_cast<unsigned>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
 
     // The units, in the order given; each file once.
-    std::set<std::string> own;
-    for (const std::string &p : {o.out, o.journal, o.summary, o.plot}) {
-        char real[PATH_MAX];
-        // The outputs need not exist yet: their directory's real path and name.
-        const std::string dir = p.find('/') == std::string::npos ? "." : p.substr(0, p.find_last_of('/'));
-        if (::realpath(dir.c_str(), real))
-            own.insert(std::string(real) + "/" + p.substr(p.find_last_of('/') + 1));
-    }
-    std::vector<Unit> units;
-    DirIds walked;
-    for (const std::string &input : o.inputs) {
-        if (is_dir(input) && ::access((input + "/metadata.yaml").c_str(), F_OK) != 0)
-            walk(input, "", own, units, walked);
-        else if (::access(input.c_str(), R_OK) == 0 || input == "-")
-            read_list(input == "-" ? "/dev/stdin" : input, units);
-        else
-            throw CommandError{2, input + ": no such directory or list file"};
-    }
-    {
-        // Each file once, by its real path (two names of one file, through a
-        // symlink or "./", are one unit), said on stderr.
-        std::map<std::string, std::string> seen; // real path -> the unit's path
-        std::vector<Unit> unique;
-        for (const Unit &u : units) {
-            char real[PATH_MAX];
-            const std::string key = ::realpath(u.path.c_str(), real) ? std::string(real) : u.path;
-            const auto [it, fresh] = seen.emplace(key, u.path);
-            if (fresh)
-                unique.push_back(u);
-            else if (!o.quiet && it->second != u.path)
-                std::cerr << "gyrf: warning: " << printable(u.path) << " is " << printable(it->second)
-                          << " (the same file): characterised once\n";
-        }
-        units.swap(unique);
-    }
+    std::vector<Unit> units = find_units(o.inputs, {o.out, o.journal, o.summary, o.plot}, o.quiet);
     if (units.empty())
         throw CommandError{2, "no recordings in " + o.inputs.front()};
 
