@@ -21,6 +21,11 @@ source_test = executable('test-source', 'api/test_source.c',
   dependencies: [gyrf_dep, cmocka_dep, cc.find_library('util'), dependency('threads'),
                  cc.find_library('m', required: false)])
 test('source', source_test, env: test_env, protocol: 'tap', suite: ['api', 'threads'], timeout: 120)
+# The text reader and a lot's unit discovery, on files written here with stdio and zlib.
+recording_test = executable('test-recording', 'api/test_recording.c',
+  c_args: ['-D_GNU_SOURCE'],
+  dependencies: [gyrf_dep, cmocka_dep, dependency('zlib'), cc.find_library('m', required: false)])
+test('recording', recording_test, env: test_env, protocol: 'tap', suite: ['api', 'threads'], timeout: 120)
 
 core_test = executable('test-core', 'unit/test_core.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])

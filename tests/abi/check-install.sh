@@ -7,10 +7,10 @@
 # header mentions Eigen, and the installed library's SONAME is libgyrf.so.0.
 # The C example of the README is compiled and run the same way, and so is
 # tests/abi/imu_from_bag.c (below).
-# usage: check-install.sh BUILD_DIR CC CONSUMER.c README.md [IMU_PROGRAM.c BAG_DIR GYRF]
+# usage: check-install.sh BUILD_DIR CC CONSUMER.c README.md [IMU_PROGRAM.c BAG_DIR GYRF TEXT_PROGRAM.c SOURCE_ROOT]
 set -eu
 build=$1; cc=$2; consumer=$3; readme=$4
-imu_program=${5:-}; bag_dir=${6:-}; gyrf=${7:-}
+imu_program=${5:-}; bag_dir=${6:-}; gyrf=${7:-}; text_program=${8:-}; root=${9:-}
 dest=$(mktemp -d); trap 'rm -rf "$dest"' EXIT
 meson install -C "$build" --destdir "$dest" --no-rebuild --quiet >/dev/null
 pc=$(find "$dest" -name gyrf.pc | head -n 1)
@@ -66,4 +66,27 @@ if [ -n "${imu_program:-}" ] && [ -x "${gyrf:-}" ]; then
         cmp "$dest/c.yaml" "$dest/tool/imu.yaml" || { echo "FAIL: imu.yaml of $bag differs"; diff "$dest/c.yaml" "$dest/tool/imu.yaml"; exit 1; }
         echo "imu.yaml of $(basename "$bag"): the C program's bytes are gyrf imu's ($(wc -c < "$dest/c.yaml") bytes)"
     done
+fi
+
+# The same from text recordings through gyrf_recording (gyrf-recording.h):
+# the bundled MPU6050 file (Fs preamble, counts scaled) and the sunsided one
+# (a time column, deg/s and g).
+if [ -n "${text_program:-}" ] && [ -x "${gyrf:-}" ]; then
+    # shellcheck disable=SC2086
+    $cc -std=c99 -pedantic -Werror -Wall -Wextra -o "$dest/imu_from_text" "$text_program" $flags
+    check_text() { # FILE GYRO UNIT SCALE TIME ACCEL ACCEL_SCALE, then the tool's own options
+        file=$1; shift
+        rm -rf "$dest/tool"; mkdir -p "$dest/tool"
+        LD_LIBRARY_PATH="$(dirname "$so")" "$dest/imu_from_text" "$file" "$1" "$2" "$3" "$4" "$5" "$6" "$dest/c.yaml"
+        shift 6
+        "$gyrf" imu "$file" "$@" --format kalibr --out "$dest/tool" --quiet > /dev/null 2>&1 ||
+            { echo "FAIL: gyrf imu $file"; exit 1; }
+        cmp "$dest/c.yaml" "$dest/tool/imu.yaml" || { echo "FAIL: imu.yaml of $file differs"; diff "$dest/c.yaml" "$dest/tool/imu.yaml"; exit 1; }
+        echo "imu.yaml of $(basename "$file"): the C program's bytes are gyrf imu's ($(wc -c < "$dest/c.yaml") bytes)"
+    }
+    check_text "$root/data/mpu6050-imucal-7min.csv.gz" gx,gy,gz deg/s 0.007633587786259542 - ax,ay,az 0.0005985412597656250 \
+        --column gx,gy,gz --scale 0.007633587786259542 --units deg/s --accel-column ax,ay,az --accel-scale 0.0005985412597656250
+    check_text "$root/tests/reference/recordings/mpu6050_unmoved_x_forward_10min.csv.gz" gx_dps,gy_dps,gz_dps deg/s 1 t_s \
+        ax_g,ay_g,az_g 9.80665 --time-column t_s --column gx_dps,gy_dps,gz_dps --units deg/s --accel-column ax_g,ay_g,az_g \
+        --accel-scale 9.80665
 fi

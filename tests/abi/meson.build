@@ -18,7 +18,8 @@ if not sanitized
     args: [files('check-install.sh'), meson.project_build_root(), ' '.join(cc.cmd_array()), files('consumer.c'),
            meson.project_source_root() / 'README.md', files('imu_from_bag.c'),
            meson.project_source_root() / 'tests' / 'fixtures' / 'bags' / 'imu_tools',
-           is_variable('gyrf_exe') ? gyrf_exe.full_path() : ''],
+           is_variable('gyrf_exe') ? gyrf_exe.full_path() : '', files('imu_from_text.c'),
+           meson.project_source_root()],
     suite: 'abi',
     # `meson test` builds only what tests depend on; installing needs every
     # installed target built.

@@ -19,6 +19,7 @@ if cli11_dep.found() and json_dep.found() and zlib_dep.found() and yaml_dep.foun
     'main.cpp',
     'commands/identify.cpp', 'commands/allan.cpp', 'commands/estimate_cmds.cpp', 'commands/paper.cpp',
     'commands/demo.cpp', 'commands/live_cmds.cpp', 'commands/info.cpp', 'commands/imu.cpp', 'commands/batch.cpp',
+    'commands/batch_unit.cpp', 'commands/batch_journal.cpp',
     'input/input.cpp', 'input/input_options.cpp', 'input/bag_input.cpp', 'input/time_grid.cpp',
     'output/plot.cpp', 'output/file_set.cpp',
     'library/imu_characterisation.cpp', 'library/batch_lot.cpp',

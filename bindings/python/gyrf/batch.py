@@ -151,7 +151,8 @@ def characterize_unit(path, name=None, options: Optional[Options] = None) -> Dic
     from . import Error
     o = options or Options()
     path = os.fsdecode(os.fspath(path))  # bytes too; a name that is not UTF-8 keeps its bytes
-    name = name if name is not None else _unit_name(path)
+    if name is None:  # (a path with a NUL names no file: its row says so under its base name)
+        name = _unit_name(path) if "\0" not in path else os.path.basename(path)
     try:
         if "\0" in path:
             raise ValueError(f"{path!r}: a path cannot hold a NUL byte")

@@ -142,6 +142,25 @@ void UnitFinder::read_list(const std::string &list)
 
 void UnitFinder::add(const std::string &input, bool as_recording)
 {
+    // A failed add leaves the list as it was (a list file that turns out to
+    // be a recording, an unreadable folder deep in the tree).
+    const auto units = units_;
+    const auto seen = seen_;
+    const auto walked = walked_;
+    const auto notes = notes_;
+    try {
+        add_input(input, as_recording);
+    } catch (...) {
+        units_ = units;
+        seen_ = seen;
+        walked_ = walked;
+        notes_ = notes;
+        throw;
+    }
+}
+
+void UnitFinder::add_input(const std::string &input, bool as_recording)
+{
     if (is_dir(input) && !is_bag_folder(input)) {
         walk(input, "");
     } else if (as_recording) {

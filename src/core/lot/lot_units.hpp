@@ -30,7 +30,8 @@ public:
     // as_recording, one recording (taken as it is, even when missing: it
     // then fails when read, as a list's missing entry does). Throws Error: io
     // (no such directory or list file, an unreadable directory), bad_data (a
-    // list none of whose lines names an existing file).
+    // list none of whose lines names an existing file); the list is then as
+    // it was before the call.
     void add(const std::string &input, bool as_recording);
 
     const std::vector<LotUnit> &units() const { return units_; }
@@ -39,6 +40,7 @@ public:
     const std::vector<std::string> &notes() const { return notes_; }
 
 private:
+    void add_input(const std::string &input, bool as_recording);
     void walk(const std::string &dir, const std::string &rel);
     void read_list(const std::string &list);
     void push(const std::string &path, const std::string &name);
