@@ -29,6 +29,7 @@ core_sources = files(
   'core/source/decode/source_uri.cpp',
   'core/source/source.cpp',
   'core/time/stamp_grid.cpp',
+  'core/time/stamp_figures.cpp',
   'core/imu/closed_loop_sim.cpp',
   'core/imu/axis_characterisation.cpp',
   'core/imu/imu_characterisation.cpp',

@@ -247,6 +247,7 @@ GYRF_STATUS_OF("")
 %thread gyrf_ar_kalman_filter;
 #endif
 %include <gyrf/gyrf-version.h>
+%ignore gyrf_normals; /* C and C++ only: Python has numpy's generators */
 %include <gyrf/gyrf-common.h>
 %include <gyrf/gyrf-ar.h>
 %include <gyrf/gyrf-allan.h>

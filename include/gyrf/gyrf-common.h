@@ -66,6 +66,15 @@ GYRF_API const char *gyrf_version_string(void) GYRF_NOEXCEPT;
  * Since 0.1. */
 GYRF_API uint32_t gyrf_version_number(void) GYRF_NOEXCEPT;
 
+/* n normals N(0, 1) into out from the library's reproducible stream
+ * (splitmix64 uniforms and Box-Muller, the stream of gyrf_imu's closed loop
+ * and of the gyrf tool's simulations): *state is the seed at first and
+ * advances, so that calls in a row continue one stream; the same seed gives
+ * the same numbers on every platform and release. Errors:
+ * GYRF_E_INVALID_ARG (NULL state, or out with n > 0). Thread-safe for
+ * distinct states. Since 0.10. */
+GYRF_API gyrf_status gyrf_normals(uint64_t *state, double *out, size_t n) GYRF_NOEXCEPT;
+
 #ifdef __cplusplus
 }
 #endif

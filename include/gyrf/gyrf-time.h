@@ -83,6 +83,18 @@ GYRF_API gyrf_status gyrf_stamp_grid_fit_s(const double *t_s, const uint64_t *se
 /* Why this thread's last gyrf_stamp_grid_fit* failed, or "". Never NULL. Since 0.7. */
 GYRF_API const char *gyrf_stamp_grid_error(void) GYRF_NOEXCEPT;
 
+/* quality as the JSON object every output of the project carries under
+ * "stamps": {"gaps", "host_bursts", "jitter_max_s", "jitter_rms_periods",
+ * "largest_gap_samples", "late_stamps", "longest_stall_s", "longest_step_s",
+ * "missing_samples", "rate_hz", "sequence_counter", "stall_periods",
+ * "stalls"} (keys in this order, numbers round-trip exact). *length the
+ * text's length in bytes without the NUL; the text and a NUL are copied into
+ * out when capacity > *length (two-call idiom: out may be NULL).
+ * Errors: GYRF_E_INVALID_ARG (NULL quality or length, struct_size too small),
+ * GYRF_E_NO_MEMORY. Thread-safe. Since 0.10. */
+GYRF_API gyrf_status gyrf_stamp_quality_json(const gyrf_stamp_quality *quality, char *out, size_t capacity,
+                                             size_t *length) GYRF_NOEXCEPT;
+
 #ifdef __cplusplus
 }
 #endif

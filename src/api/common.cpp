@@ -3,6 +3,7 @@
 #include "gyrf/gyrf-version.h"
 
 #include "api/guard.hpp"
+#include "util/splitmix_noise.hpp"
 
 extern "C" GYRF_API const char *gyrf_strerror(gyrf_status status) noexcept
 {
@@ -29,4 +30,15 @@ extern "C" GYRF_API const char *gyrf_version_string(void) noexcept
 extern "C" GYRF_API uint32_t gyrf_version_number(void) noexcept
 {
     return GYRF_VERSION_NUMBER;
+}
+
+extern "C" GYRF_API gyrf_status gyrf_normals(uint64_t *state, double *out, size_t n) noexcept
+{
+    if (state == nullptr || (out == nullptr && n > 0))
+        return GYRF_E_INVALID_ARG;
+    gyrf::core::SplitMixNoise noise(*state);
+    for (size_t i = 0; i < n; ++i)
+        out[i] = noise.gauss();
+    *state = noise.state();
+    return GYRF_OK;
 }

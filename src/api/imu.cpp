@@ -4,6 +4,7 @@
 
 #include "api/guard.hpp"
 #include "api/imu_handle.hpp"
+#include "api/stamp_quality.hpp"
 #include "imu/imu_characterisation.hpp"
 #include "imu/param_formats.hpp"
 
@@ -122,21 +123,7 @@ extern "C" GYRF_API gyrf_status gyrf_imu_set_record(gyrf_imu *h, const gyrf_imu_
         if (record->stamps != nullptr) {
             const gyrf_stamp_quality &q = *record->stamps;
             require_struct(&q.struct_size, sizeof(gyrf_stamp_quality), "record->stamps");
-            imu::StampFigures f;
-            f.rate_hz = q.rate_hz;
-            f.jitter_rms = q.jitter_rms;
-            f.jitter_max_s = q.jitter_max_s;
-            f.late = q.late;
-            f.longest_step_s = q.longest_step_s;
-            f.gaps = q.gaps;
-            f.missing = q.missing;
-            f.largest_gap = q.largest_gap;
-            f.stalls = q.stalls;
-            f.stall_periods = q.stall_periods;
-            f.longest_stall_s = q.longest_stall_s;
-            f.bursts = q.bursts != 0;
-            f.sequence = q.sequence != 0;
-            r.stamps = f;
+            r.stamps = gyrf::api::figures_of(q);
         }
         r.stamps_back = record->stamps_back;
         r.stamps_repeated = record->stamps_repeated;

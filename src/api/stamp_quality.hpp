@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gyrf/gyrf-time.h"
+#include "time/stamp_figures.hpp"
 #include "time/stamp_grid.hpp"
 
 #include <cstddef>
@@ -28,6 +29,26 @@ inline void to_quality(const core::StampGrid &g, std::size_t n, gyrf_stamp_quali
     q.bursts = g.bursts ? 1 : 0;
     q.sequence = g.sequence ? 1 : 0;
     q.fault_index = 0;
+}
+
+// The figures a record keeps of q (gyrf_imu_record's stamps, gyrf_stamp_quality_json).
+inline core::StampFigures figures_of(const gyrf_stamp_quality &q)
+{
+    core::StampFigures f;
+    f.rate_hz = q.rate_hz;
+    f.jitter_rms = q.jitter_rms;
+    f.jitter_max_s = q.jitter_max_s;
+    f.late = q.late;
+    f.longest_step_s = q.longest_step_s;
+    f.gaps = q.gaps;
+    f.missing = q.missing;
+    f.largest_gap = q.largest_gap;
+    f.stalls = q.stalls;
+    f.stall_periods = q.stall_periods;
+    f.longest_stall_s = q.longest_stall_s;
+    f.bursts = q.bursts != 0;
+    f.sequence = q.sequence != 0;
+    return f;
 }
 
 } // namespace gyrf::api

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
+#include <string>
 
 using namespace gyrf;
 
@@ -62,3 +64,16 @@ extern "C" GYRF_API gyrf_status gyrf_stamp_grid_fit_s(const double *t_s, const u
 
 extern "C" GYRF_API const char *gyrf_stamp_grid_error(void) noexcept
 { return g_grid_error; }
+
+extern "C" GYRF_API gyrf_status gyrf_stamp_quality_json(const gyrf_stamp_quality *quality, char *out, size_t capacity,
+                                                        size_t *length) noexcept
+{
+    if (quality == nullptr || length == nullptr || quality->struct_size < sizeof(gyrf_stamp_quality))
+        return GYRF_E_INVALID_ARG;
+    return api::guard_stateless([&] {
+        const std::string text = core::stamp_figures_json(api::figures_of(*quality)).dump();
+        *length = text.size();
+        if (out != nullptr && capacity > text.size())
+            std::memcpy(out, text.c_str(), text.size() + 1);
+    });
+}

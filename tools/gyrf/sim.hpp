@@ -17,20 +17,17 @@
 
 namespace gyrf_tool {
 
-// The tool's own Gaussian source for simulated data (splitmix64 + Box-Muller):
-// the same seed gives the same series on every platform.
+// The library's reproducible Gaussian stream (gyrf_normals): the same seed
+// gives the same series on every platform.
 class Noise {
 public:
     explicit Noise(std::uint64_t seed) : s_(seed) {}
-    double uniform()
+    double gauss()
     {
-        std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+        double x = 0.0;
+        gyrf_normals(&s_, &x, 1);
+        return x;
     }
-    double gauss() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
 
 private:
     std::uint64_t s_;

@@ -2,34 +2,13 @@
 
 #include "allan/stream.hpp"
 #include "util/error.hpp"
+#include "util/splitmix_noise.hpp"
 
 #include <cmath>
 
 namespace gyrf::core::imu {
 
-namespace {
-
-// splitmix64 (Steele, Lea & Flood 2014) uniforms on (0, 1) and Box-Muller
-// normals: the stream every closed-loop record of libgyrf has been drawn
-// from, so that a seed keeps its record across releases.
-class SplitMixNoise {
-public:
-    explicit SplitMixNoise(std::uint64_t seed) : s_(seed) {}
-    double uniform()
-    {
-        std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
-    }
-    double gauss() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
-
-private:
-    std::uint64_t s_;
-};
-
-} // namespace
+using core::SplitMixNoise; // util/splitmix_noise.hpp
 
 SimulatedAllan simulate_allan(const std::array<double, 5> &terms, double rate_hz, std::size_t n, std::uint64_t seed,
                               std::size_t max_m)

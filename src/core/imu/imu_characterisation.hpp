@@ -6,6 +6,7 @@
 #pragma once
 
 #include "imu/axis_characterisation.hpp"
+#include "time/stamp_figures.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -15,11 +16,7 @@
 namespace gyrf::core::imu {
 
 // The time stamps' figures (the sample grid of gyrf-time.h).
-struct StampFigures {
-    double rate_hz = 0.0, jitter_rms = 0.0, jitter_max_s = 0.0, longest_step_s = 0.0, longest_stall_s = 0.0;
-    std::uint64_t late = 0, gaps = 0, missing = 0, largest_gap = 0, stalls = 0, stall_periods = 0;
-    bool bursts = false, sequence = false;
-};
+using core::StampFigures; // the stamp grid's figures (time/stamp_figures.hpp)
 
 struct RecordInfo {
     std::string file;  // names the recording in the files' provenance

@@ -92,22 +92,7 @@ json axis_json(const AxisCharacterisation &a, double rate)
 
 json stamps_json(const RecordInfo &r)
 {
-    if (!r.stamps)
-        return nullptr;
-    const StampFigures &q = *r.stamps;
-    return {{"rate_hz", q.rate_hz},
-            {"jitter_rms_periods", q.jitter_rms},
-            {"jitter_max_s", q.jitter_max_s},
-            {"late_stamps", q.late},
-            {"longest_step_s", q.longest_step_s},
-            {"gaps", q.gaps},
-            {"missing_samples", q.missing},
-            {"largest_gap_samples", q.largest_gap},
-            {"stalls", q.stalls},
-            {"stall_periods", q.stall_periods},
-            {"longest_stall_s", q.longest_stall_s},
-            {"host_bursts", q.bursts},
-            {"sequence_counter", q.sequence}};
+    return r.stamps ? stamp_figures_json(*r.stamps) : json(nullptr);
 }
 
 } // namespace
