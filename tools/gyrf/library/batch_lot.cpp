@@ -61,7 +61,8 @@ Lot::~Lot() { gyrf_lot_destroy(h_); }
 
 nlohmann::json Lot::judge(std::vector<nlohmann::json> &rows, double k)
 {
-    // A fresh lot of these rows, with the limits read once.
+    // The rows into this handle (its limits read once, by the constructor):
+    // judge() is called once per batch, so the handle holds these rows alone.
     gyrf_lot *lot = h_;
     for (const nlohmann::json &row : rows) {
         const std::string unit = row["unit"].get<std::string>();

@@ -24,7 +24,8 @@ public:
 
     // Sets each row's "verdict", "verdict_reason", "outlier" and
     // "outlier_terms"; returns the lot summary (k_sigma, groups, outliers).
-    // k <= 0: the limits' k_sigma, else 4.
+    // k <= 0: the limits' k_sigma, else 4. Once per Lot: the rows are added
+    // to its one handle.
     nlohmann::json judge(std::vector<nlohmann::json> &rows, double k);
 
     // The maximum of a sensor's term ("gyroscope", "noise_density"), NaN for none.
