@@ -90,11 +90,11 @@ struct AllanOut {
     bool bi_resolved = false;
 };
 
-AllanOut allan_of(const std::vector<double> &x, double rate)
+AllanOut allan_of(const double *x, std::size_t n, double rate)
 {
     AllanHandle h;
     gyrf_allan *a = h.h;
-    const gyrf_status st = gyrf_allan_compute(a, x.data(), x.size(), rate);
+    const gyrf_status st = gyrf_allan_compute(a, x, n, rate);
     if (st != GYRF_OK)
         throw CommandError{exit_status_of(st), std::string("Allan analysis failed: ") + gyrf_allan_last_error(a)};
     AllanOut o;
@@ -203,11 +203,11 @@ int run_demo(const DemoOptions &o)
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         r.collapsed = s.collapsed_steps;
         r.guarded = s.guarded_steps;
-        r.allan = allan_of(r.est, rate);
+        r.allan = allan_of(r.est.data(), r.est.size(), rate);
         progress.advance();
     }
     // 3. Allan analysis of the raw output.
-    const AllanOut raw = allan_of(series.values, rate);
+    const AllanOut raw = allan_of(series.values.data(), series.values.size(), rate);
     const double kf_gain = used.r > 0 ? runs[0].sd.back() * runs[0].sd.back() / model.r : 1.0;
     progress.advance();
     progress.finish();

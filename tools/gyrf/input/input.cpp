@@ -78,7 +78,7 @@ void analyse_time(Recording &r)
         return;
     TimeGrid grid;
     try {
-        grid = fit_time_grid(r.time_s);
+        grid = fit_time_grid(r.time_s.data(), r.time_s.size());
     } catch (const TimeStampError &e) {
         throw InputError(r.file + ":" + (r.row_name == "line" ? "" : " " + r.row_name + " ") +
                          std::to_string(r.axes[0].lines[e.row]) + ": " + r.time_column + ": " + e.what());
@@ -99,7 +99,9 @@ Recording read_text(const std::string &path, const TextChoice &choice)
     gyrf_recording *raw = nullptr;
     if (gyrf_recording_open(&raw, path.c_str(), &o) != GYRF_OK)
         throw InputError(gyrf_recording_open_error());
-    const std::unique_ptr<gyrf_recording, RecordingCloser> text(raw);
+    // Shared with every column viewing its samples (Samples): the handle
+    // lives as long as the last of them.
+    const std::shared_ptr<gyrf_recording> text(raw, RecordingCloser());
     std::size_t rows = 0, columns = 0;
     double rate = 0.0;
     int has_time = 0;
@@ -139,7 +141,7 @@ Recording read_text(const std::string &path, const TextChoice &choice)
         s.file = path;
         s.column = name;
         s.unit = accel ? "m/s^2" : "";
-        s.values.assign(values, values + rows);
+        s.values = Samples(text, values, rows);
         s.lines = lines;
         s.preamble = rec.preamble;
         s.rate_hz = rec.rate_hz;
@@ -157,7 +159,7 @@ Recording read_text(const std::string &path, const TextChoice &choice)
     gyrf_recording_time(text.get(), &t, &time_name);
     rec.time_column = time_name;
     if (t != nullptr) {
-        rec.time_s.assign(t, t + rows);
+        rec.time_s = Samples(text, t, rows);
         TimeGrid grid;
         grid.quality.struct_size = sizeof grid.quality;
         std::size_t count = 0;

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -64,12 +65,67 @@ private:
     std::size_t last_ = 0, count_ = 0;
 };
 
+// A column of samples: its own storage (a bag's, a simulation's) or a view
+// of a text recording's column in the library's handle (gyrf_recording),
+// kept alive by the view: a 1e7-row file is not copied once more. Read like
+// a std::vector<double>; writing to a view first copies it (copy on write).
+class Samples {
+public:
+    Samples() = default;
+    // A view of n values owned by `keep` (a gyrf_recording, for example).
+    Samples(std::shared_ptr<const void> keep, const double *view, std::size_t n)
+        : keep_(std::move(keep)), view_(view), n_(n)
+    {
+    }
+    const double *data() const { return view_ ? view_ : own_.data(); }
+    std::size_t size() const { return view_ ? n_ : own_.size(); }
+    bool empty() const { return size() == 0; }
+    double operator[](std::size_t i) const { return data()[i]; }
+    double front() const { return data()[0]; }
+    double back() const { return data()[size() - 1]; }
+    const double *begin() const { return data(); }
+    const double *end() const { return data() + size(); }
+    // Writing: a view becomes a copy first.
+    double *begin() { return owned().data(); }
+    double *end() { return owned().data() + own_.size(); }
+    double &operator[](std::size_t i) { return owned()[i]; }
+    void push_back(double v) { owned().push_back(v); }
+    void reserve(std::size_t n) { owned().reserve(n); }
+    template <class It>
+    void assign(It first, It last)
+    {
+        release();
+        own_.assign(first, last);
+    }
+    operator std::vector<double>() const { return std::vector<double>(begin(), end()); }
+
+private:
+    std::vector<double> &owned()
+    {
+        if (view_) {
+            own_.assign(view_, view_ + n_);
+            release();
+        }
+        return own_;
+    }
+    void release()
+    {
+        keep_.reset();
+        view_ = nullptr;
+        n_ = 0;
+    }
+    std::shared_ptr<const void> keep_;
+    const double *view_ = nullptr;
+    std::size_t n_ = 0;
+    std::vector<double> own_;
+};
+
 struct Series {
     std::string file;                          // as given ("-" for stdin)
     std::string unit;                          // "" (the --units option's), or the source's ("rad/s", "m/s^2")
     std::string column;                        // header name, or "column N"
     std::size_t column_index = 0;              // 0-based
-    std::vector<double> values;                // scaled samples, finite
+    Samples values;                            // scaled samples, finite
     LineMap lines;                             // 1-based source line of each sample
     std::map<std::string, std::string> preamble; // key -> value, in file order of keys
     std::optional<double> rate_hz;             // from an `Fs`/`rate`/`sample_rate` preamble entry
@@ -86,7 +142,7 @@ struct Recording {
     std::map<std::string, std::string> preamble;
     std::optional<double> rate_hz;               // from the preamble
     std::string time_column;                     // "" without one
-    std::vector<double> time_s;                  // one stamp per row (with a time column)
+    Samples time_s;                              // one stamp per row (with a time column)
     std::optional<double> time_rate_hz;          // 1 / the grid's least-squares period
     // Gaps: holes of the time line with samples lost (a bag's header.seq
     // tells them from stalls of the sensor; without a counter every hole).

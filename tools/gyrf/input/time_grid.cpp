@@ -2,16 +2,16 @@
 
 namespace gyrf_tool {
 
-TimeGrid fit_time_grid(const std::vector<double> &t, const std::vector<std::uint64_t> &seq)
+TimeGrid fit_time_grid(const double *t, std::size_t n, const std::vector<std::uint64_t> &seq)
 {
     TimeGrid grid;
     grid.quality.struct_size = sizeof grid.quality;
-    const std::uint64_t *s = seq.size() == t.size() ? seq.data() : nullptr;
+    const std::uint64_t *s = seq.size() == n ? seq.data() : nullptr;
     std::size_t count = 0;
-    gyrf_status st = gyrf_stamp_grid_fit_s(t.data(), s, t.size(), &grid.quality, nullptr, 0, &count);
+    gyrf_status st = gyrf_stamp_grid_fit_s(t, s, n, &grid.quality, nullptr, 0, &count);
     std::vector<gyrf_stamp_hole> holes(count);
     if (st == GYRF_OK && count > 0)
-        st = gyrf_stamp_grid_fit_s(t.data(), s, t.size(), &grid.quality, holes.data(), holes.size(), &count);
+        st = gyrf_stamp_grid_fit_s(t, s, n, &grid.quality, holes.data(), holes.size(), &count);
     if (st != GYRF_OK)
         throw TimeStampError(static_cast<std::size_t>(grid.quality.fault_index), gyrf_stamp_grid_error());
     grid.period_s = 1.0 / grid.quality.rate_hz;

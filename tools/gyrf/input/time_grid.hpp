@@ -31,9 +31,9 @@ public:
     std::size_t row;
 };
 
-// Fits the grid to stamps in seconds (non-decreasing; equal stamps allowed),
+// Fits the grid to the n stamps t in seconds (non-decreasing; equal stamps allowed),
 // seq (may be empty) a message counter per stamp. Throws TimeStampError for
 // a stamp that goes back, a series spanning no time and a rate change.
-TimeGrid fit_time_grid(const std::vector<double> &t, const std::vector<std::uint64_t> &seq = {});
+TimeGrid fit_time_grid(const double *t, std::size_t n, const std::vector<std::uint64_t> &seq = {});
 
 } // namespace gyrf_tool
