@@ -7,7 +7,7 @@ Each file below was read one way by the tool and another by Python before
 both went through the library's one reader (gyrf-recording.h): a UTF-8 BOM,
 `rate_hz` and `sampling_frequency` preambles, hex floats, a whitespace file
 with an `Fs 100` preamble, a trailing separator on every row, a constant
-signal, a gzip file cut short, an empty file, a binary file, a file name that
+signal, a time column with a gap (Python never reported gaps), a gzip file cut short, an empty file, a binary file, a file name that
 is not UTF-8, a ROS 2 bag whose IMU topic has no messages (made here with
 SQLite's own library, the rosbag2 schema), a missing file, no sample rate, a
 bad column name. For every unit the CLI's table (`gyrf batch --out x.csv`)
@@ -185,6 +185,19 @@ def main():
         py2 = gyrf.batch.characterize(one, units="rad/s", columns=["gz"], jobs=1)
         check(cli2[0]["reason"] == py2.reason.iloc[0] and "no column named \"gz\" (columns: gx)" in cli2[0]["reason"],
               f"a bad column: {cli2[0]['reason']!r} in both")
+
+        # A time column with 5 samples lost: the rate and the gap from the one grid, in both.
+        gap = os.path.join(tmp, "gap")
+        os.mkdir(gap)
+        t = np.arange(6000) / 100.0
+        t[3000:] += 0.05
+        x = samples(6000, 36)
+        write(os.path.join(gap, "gappy.csv"), "t,gx\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t, x)))
+        cli3, _ = cli_table(gyrf_exe, gap, tmp, ["--time-column", "t", "--column", "gx"])
+        py3 = gyrf.batch.characterize(gap, units="rad/s", columns=["gx"], time_column="t", jobs=1)
+        check(cli3[0]["gaps"] == "1" and int(py3.gaps.iloc[0]) == 1
+              and all(same_number(cli3[0][k], py3[k].iloc[0]) for k in NUMBERS),
+              f"a time column with a gap: {cli3[0]['gaps']} gap at {cli3[0]['rate_hz']} Hz in both")
 
         # The reader's statuses: one exception class each.
         def raises(what, cls, fn, text):
