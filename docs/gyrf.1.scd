@@ -50,9 +50,12 @@ prints the version.
 
 A recording is CSV, TSV, semicolon- or whitespace-separated text; lines
 starting with *#* are comments; a header row names the columns; a *key,value*
-preamble before it is read (*Fs,100* gives the rate in Hz). Files ending in
-*.gz* (any gzip data) are read directly; *-* reads standard input. Every
-error names the file and the line.
+preamble before it is read (*Fs,100*, or *Fs 100* in a whitespace file, gives
+the rate in Hz); a row may end in its separator. Files ending in *.gz* (any
+gzip data) are read directly; *-* reads standard input. A file with a binary
+byte in its first 64 KiB is refused as of an unknown format. Every error names
+the file and the line (or offset). The library reads the file
+(gyrf-recording.h), as it does for the Python binding and for a C program.
 
 A recording may also be a ROS bag, read with no ROS installation: an MCAP
 file (chunks uncompressed, zstd or lz4), a ROS 1 bag (format 2.0; chunks
