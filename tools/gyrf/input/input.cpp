@@ -116,22 +116,7 @@ Recording read_text(const std::string &path, const TextChoice &choice)
     }
     if (rate > 0.0)
         rec.rate_hz = rate;
-    // The sample lines as runs of consecutive lines (a regular file: one run).
-    LineMap lines;
-    for (std::size_t row = 0; row < rows;) {
-        std::size_t first = 0;
-        gyrf_recording_line(text.get(), row, &first);
-        // The run's end: the last row whose line is first + (row' - row).
-        std::size_t lo = row, hi = rows; // lo in the run, hi past it or unknown
-        while (hi - lo > 1) {
-            const std::size_t mid = lo + (hi - lo) / 2;
-            std::size_t line = 0;
-            gyrf_recording_line(text.get(), mid, &line);
-            (line == first + (mid - row) ? lo : hi) = mid;
-        }
-        lines.push_run(first, lo - row + 1);
-        row = lo + 1;
-    }
+    const LineMap lines(text, rows);
     for (std::size_t k = 0; k < columns; ++k) {
         const char *name = nullptr;
         int accel = 0;

@@ -23,11 +23,16 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// The source line of each sample, stored as runs of samples on consecutive
-// lines (a regular file is one run: a few words instead of one per sample).
-// lines[i] is the 1-based line of sample i.
+// The source line of each sample: for a bag, runs of samples on
+// consecutive message numbers (a few words instead of one per sample); for
+// a text recording, the library's handle asked (gyrf_recording_line), kept
+// alive by this map. lines[i] is the 1-based line of sample i.
 class LineMap {
 public:
+    LineMap() = default;
+    // The lines of a text recording's `rows` samples.
+    LineMap(std::shared_ptr<const gyrf_recording> text, std::size_t rows) : text_(std::move(text)), count_(rows) {}
+
     void push_back(std::size_t line)
     {
         if (runs_.empty() || line != last_ + 1)
@@ -35,18 +40,13 @@ public:
         last_ = line;
         ++count_;
     }
-    // count samples on the consecutive lines first_line, first_line + 1, ...
-    void push_run(std::size_t first_line, std::size_t count)
-    {
-        if (count == 0)
-            return;
-        if (runs_.empty() || first_line != last_ + 1)
-            runs_.push_back({count_, first_line});
-        last_ = first_line + count - 1;
-        count_ += count;
-    }
     std::size_t operator[](std::size_t sample) const
     {
+        if (text_) {
+            std::size_t line = 0;
+            gyrf_recording_line(text_.get(), sample, &line);
+            return line;
+        }
         std::size_t lo = 0, hi = runs_.size(); // last run starting at or before sample
         while (hi - lo > 1) {
             const std::size_t mid = lo + (hi - lo) / 2;
@@ -61,6 +61,7 @@ private:
     struct Run {
         std::size_t first_sample, first_line;
     };
+    std::shared_ptr<const gyrf_recording> text_;
     std::vector<Run> runs_;
     std::size_t last_ = 0, count_ = 0;
 };
