@@ -235,9 +235,11 @@ report(set(o["noise_type"]) <= tf and o["noise_type"][0] == "white FM" and set(o
        "--noise-names tf, and an angle input: time-and-frequency names")
 
 # --- Plots of long records are thinned (min/max per pixel column) ---------
+# (GYRF_TEST_SCALE=small, CI's sanitizer stage: 2e5 samples, still 170 per pixel column.)
+N_BIG = 200000 if os.environ.get("GYRF_TEST_SCALE") == "small" else 1000000
 big = os.path.join(tmp, "big.csv")
 with open(big, "w") as f:
-    f.write(gyrf("simulate", "--ar", "0.999", "--q", "1e-4", "--r", "1", "--n", "1000000", "--seed", "2").stdout)
+    f.write(gyrf("simulate", "--ar", "0.999", "--q", "1e-4", "--r", "1", "--n", str(N_BIG), "--seed", "2").stdout)
 png = os.path.join(tmp, "f.png")
 r = gyrf("filter", big, "--column", "measurement", "--rate", "100", "--method", "kf", "--ar", "0.999", "--q", "1e-4",
          "--r", "1", "--units", "deg/s", "--quiet", "--plot", png)
@@ -247,13 +249,13 @@ else:
     chk = subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "check_png.py"), png,
                           "1200", "420"], capture_output=True, text=True)
     report(r.returncode == 0 and chk.returncode == 0 and os.path.getsize(png) < 2_000_000,
-           f"filter --plot of 1e6 samples: a valid 1200x420 PNG of {os.path.getsize(png) if os.path.exists(png) else 0} bytes "
+           f"filter --plot of {N_BIG:.0e} samples: a valid 1200x420 PNG of {os.path.getsize(png) if os.path.exists(png) else 0} bytes "
            "(time measured in bench/, not here)", r.stderr + chk.stdout + chk.stderr)
     svg = os.path.join(tmp, "f.svg")
     r = gyrf("filter", big, "--column", "measurement", "--rate", "100", "--method", "kf", "--ar", "0.999", "--q", "1e-4",
              "--r", "1", "--quiet", "--plot", svg)
     report(r.returncode == 0 and os.path.getsize(svg) < 1_500_000,
-           f"filter --plot of 1e6 samples as SVG: {os.path.getsize(svg) if os.path.exists(svg) else 0} bytes (was 7.6 MB at 1e5)")
+           f"filter --plot of {N_BIG:.0e} samples as SVG: {os.path.getsize(svg) if os.path.exists(svg) else 0} bytes (was 7.6 MB at 1e5)")
 
 # --units none wherever demo takes it (allan refused it before).
 ok_none = all(gyrf(cmd, BUNDLED, "--column", "gx", "--scale", "1/131", "--units", "none", *extra_args).returncode == 0
