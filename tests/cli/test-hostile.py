@@ -243,19 +243,30 @@ lot = os.path.join(work, "lot7b")
 os.makedirs(lot)
 with open(os.path.join(lot, "long.csv"), "w") as f:
     f.write("Fs,1000\ngx\n")
-    f.write("".join("%.6f\n" % (1e-3 * ((i * 7919) % 1000 - 500)) for i in range(1_500_000)))
+    f.write("".join("%.6f\n" % (1e-3 * ((i * 7919) % 1000 - 500)) for i in range(3_000_000)))
+# The limit sits between the two units' own times (their geometric mean), each measured alone on this
+# machine, so a loaded sanitizer run moves both and the test keeps its margin; --jobs 1 keeps the
+# units from sharing the cores during the run itself.
+alone_good = os.path.join(work, "lot7b-good")
+os.makedirs(alone_good)
+shutil.copy(good_db, alone_good)
+t0 = time.monotonic()
+run("batch", alone_good, "--out", os.path.join(work, "lot7b-good.csv"), "--plot", "none", "--quiet",
+    "--units", "rad/s", "--jobs", "1", timeout=120)
+good_time = time.monotonic() - t0  # the fast unit's time, with the batch around it: an upper bound
 shutil.copy(good_db, lot)
 t0 = time.monotonic()
 run("allan", os.path.join(lot, "long.csv"), "--units", "rad/s")  # the slow unit's own time
 alone = time.monotonic() - t0
+limit = round((alone * good_time) ** 0.5, 3)
 r = run("batch", lot, "--out", os.path.join(work, "lot7b.csv"), "--plot", "none", "--quiet", "--units", "rad/s",
-        "--unit-timeout", str(round(alone / 4, 3)), timeout=120)
+        "--jobs", "1", "--unit-timeout", str(limit), timeout=120)
 rows = list(csv.DictReader(open(os.path.join(work, "lot7b.csv")))) if os.path.exists(os.path.join(work, "lot7b.csv")) else []
 slow = [x for x in rows if x["unit"] == "long"]
-report(r[0] == 1 and slow and "--unit-timeout" in slow[0]["reason"] and
+report(alone > 3 * good_time and r[0] == 1 and slow and "--unit-timeout" in slow[0]["reason"] and
        {x["status"] for x in rows if x["unit"] == "good"} == {"ok"},
-       f"7: --unit-timeout {alone / 4:.3f} (a quarter of the unit's own time): the slow unit a failed row naming the "
-       "limit, the other ok",
+       f"7: --unit-timeout {limit:.3f} (between the fast unit's {good_time:.3f} s and the slow unit's {alone:.3f} s): "
+       "the slow unit a failed row naming the limit, the other ok",
        f"rc {r[0]} {[(x['unit'], x['status'], x['reason']) for x in rows]} {r[2][-400:]}")
 r = run("batch", "--help")
 report("--unit-timeout" in r[1] and "600" in r[1], "7: --unit-timeout is documented in the help, default 600 s", r[1][-600:])
