@@ -639,26 +639,31 @@ KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, co
             for (Eigen::Index m = 0; m < p; ++m)
                 dP[static_cast<std::size_t>(m)](i, j) = d_gamma(std::abs(i - j), m);
         }
-    const Eigen::MatrixXd A = companion_matrix(a);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(p), xp(p), K(p), df(q);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(p), xp(p), K(p), df(q), de(q), aP(p), work(p);
     Eigen::MatrixXd dx = Eigen::MatrixXd::Zero(p, q), dxp(p, q), dK(p, q);
-    Eigen::MatrixXd AP(p, p), Pp(p, p), Pold(p, p);
+    Eigen::MatrixXd Pp(p, p), Pold(p, p);
     std::vector<Eigen::MatrixXd> dPp(static_cast<std::size_t>(q), Eigen::MatrixXd(p, p));
     KalmanSumsGradient out;
     out.d_e2_over_f = Eigen::VectorXd::Zero(q);
     out.d_log_f = Eigen::VectorXd::Zero(q);
     // Pp = A P A' + e0 e0' and dPp = A dP A' + (e0 u' + u e0') with u = A P e_m
-    // for the AR coefficient a_m (dA = e0 e_m').
+    // for the AR coefficient a_m (dA = e0 e_m'). Every product uses the
+    // companion structure (predict_covariance: O(p^2) per matrix, no
+    // temporaries): on a surface where the filter converges slowly (roots
+    // near the unit circle under a large measurement noise, which the
+    // optimiser visits on white data at orders 7-10) the whole record runs
+    // through this loop, and dense products made it O(p^4) per sample.
     auto predict = [&]() {
-        AP.noalias() = A * P;
-        Pp.noalias() = AP * A.transpose();
-        Pp(0, 0) += 1.0;
+        predict_covariance(a, 1.0, P, Pp, aP); // aP = P a
         for (Eigen::Index m = 0; m < q; ++m) {
             Eigen::MatrixXd &d = dPp[static_cast<std::size_t>(m)];
-            d.noalias() = A * dP[static_cast<std::size_t>(m)] * A.transpose();
-            if (m < p) {
-                d.row(0) += AP.col(m).transpose();
-                d.col(0) += AP.col(m);
+            predict_covariance(a, 0.0, dP[static_cast<std::size_t>(m)], d, work);
+            if (m < p) { // u = A P e_m = ((P a)[m], P(0, m), .., P(p - 2, m)), P symmetric
+                d(0, 0) += 2.0 * aP[m];
+                for (Eigen::Index i = 1; i < p; ++i) {
+                    d(0, i) += P(i - 1, m);
+                    d(i, 0) += P(i - 1, m);
+                }
             }
         }
     };
@@ -673,26 +678,46 @@ KalmanSumsGradient kalman_ar_gradient(const Eigen::VectorXd &a, double var_v, co
     for (std::size_t k = 0; k < n; ++k) {
         xp = x;
         predict_state(a, xp);
-        dxp.noalias() = A * dx;
+        // dxp = A dx, plus d(A)/d a_m x = x[m] e0.
+        dxp.row(0).noalias() = a.transpose() * dx;
+        if (p > 1)
+            dxp.bottomRows(p - 1) = dx.topRows(p - 1);
         for (Eigen::Index m = 0; m < p; ++m)
             dxp(0, m) += x[m];
         predict();
         double f = 0.0;
         gains(f);
         const double e = y[k] - xp[0];
-        const Eigen::VectorXd de = -dxp.row(0).transpose();
+        de = -dxp.row(0).transpose();
         x = xp + K * e;
-        dx = dxp + dK * e + K * de.transpose();
+        dx.noalias() = dxp + dK * e + K * de.transpose();
         Pold = P;
-        P = Pp - Pp.col(0) * Pp.row(0) / f;
+        // P and every dP are symmetric (predict_covariance keeps them so):
+        // the lower triangle is computed, the upper mirrored.
+        // Raw column-major pointers: this loop is the cost of a slowly
+        // converging run, and Eigen's index checks (on unless NDEBUG) doubled it.
+        const double inv_f = 1.0 / f;
+        const double *pp = Pp.data();
+        double *pm = P.data();
+        for (Eigen::Index j = 0; j < p; ++j)
+            for (Eigen::Index i = j; i < p; ++i)
+                pm[i + j * p] = pm[j + i * p] = pp[i + j * p] - pp[i] * pp[j] * inv_f;
+        // dP = dPp - (dPp e0 Pp0' + Pp0 e0' dPp) / f + Pp0 Pp0' df / f^2,
+        // with the largest change and entry for the convergence test.
         double d_change = 0.0, d_scale = 0.0;
         for (Eigen::Index m = 0; m < q; ++m) {
-            const Eigen::MatrixXd &dpp = dPp[static_cast<std::size_t>(m)];
-            const Eigen::MatrixXd next = dpp - (dpp.col(0) * Pp.row(0) + Pp.col(0) * dpp.row(0)) / f +
-                                         Pp.col(0) * Pp.row(0) * (df[m] / (f * f));
-            d_change = std::max(d_change, (next - dP[static_cast<std::size_t>(m)]).cwiseAbs().maxCoeff());
-            d_scale = std::max(d_scale, next.cwiseAbs().maxCoeff());
-            dP[static_cast<std::size_t>(m)] = next;
+            const double *dpp = dPp[static_cast<std::size_t>(m)].data();
+            double *d = dP[static_cast<std::size_t>(m)].data();
+            const double c = df[m] * inv_f * inv_f;
+            for (Eigen::Index j = 0; j < p; ++j) {
+                const double pj = pp[j], dj = dpp[j];
+                for (Eigen::Index i = j; i < p; ++i) {
+                    const double next = dpp[i + j * p] - (dpp[i] * pj + pp[i] * dj) * inv_f + pp[i] * pj * c;
+                    d_change = std::max(d_change, std::abs(next - d[i + j * p]));
+                    d_scale = std::max(d_scale, std::abs(next));
+                    d[i + j * p] = d[j + i * p] = next;
+                }
+            }
         }
         out.sums.sum_e2_over_f += e * e / f;
         out.sums.sum_log_f += std::log(f);
