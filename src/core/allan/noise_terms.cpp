@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <exception>
@@ -144,30 +145,37 @@ SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, in
     const Eigen::MatrixXd G = As.transpose() * As;
     const Eigen::VectorXd g = As.transpose() * b;
     const double bb = b.squaredNorm();
+    // The screen runs hundreds of times per analysis: matrices of at most
+    // 5 x 5 on the stack (no allocation; a 200-sample analysis spent a third
+    // of its time in malloc and free here).
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kTerms, kTerms>;
+    using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kTerms, 1>;
     int best_set = 0;
     double best_rss = std::numeric_limits<double>::infinity();
     for (int set = 1; set < (1 << kTerms); ++set) {
         if (set & ~allowed)
             continue;
-        const std::vector<int> cols = columns_of(set);
-        const auto k = static_cast<Eigen::Index>(cols.size());
-        if (k > A.rows())
-            continue;
-        Eigen::MatrixXd Gs(k, k);
-        Eigen::VectorXd gs(k);
+        std::array<int, kTerms> cols{};
+        Eigen::Index k = 0;
         bool usable = true;
+        for (int j = 0; j < kTerms; ++j)
+            if (set & (1 << j)) {
+                cols[static_cast<std::size_t>(k++)] = j;
+                usable = usable && scale[j] > 0;
+            }
+        if (k > A.rows() || !usable)
+            continue;
+        Small Gs(k, k);
+        SmallVector gs(k);
         for (Eigen::Index i = 0; i < k; ++i) {
-            usable = usable && scale[cols[static_cast<std::size_t>(i)]] > 0;
             gs[i] = g[cols[static_cast<std::size_t>(i)]];
             for (Eigen::Index j = 0; j < k; ++j)
                 Gs(i, j) = G(cols[static_cast<std::size_t>(i)], cols[static_cast<std::size_t>(j)]);
         }
-        if (!usable)
-            continue;
-        const Eigen::LDLT<Eigen::MatrixXd> ldlt(Gs);
+        const Eigen::LDLT<Small> ldlt(Gs);
         if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.rcond() > 1e-13))
             continue;
-        const Eigen::VectorXd c = ldlt.solve(gs);
+        const SmallVector c = ldlt.solve(gs);
         if ((c.array() < 0.0).any())
             continue;
         const double rss = bb - c.dot(gs);
