@@ -307,6 +307,52 @@ static size_t af_list(gyrf_allan *a, double *af, size_t cap)
     return k;
 }
 
+/* MDEV at averaging factors above 1024 (where the inner sum is slid for m
+ * steps between recomputations) against the definition summed directly,
+ * NIST SP 1065 eq. (14): Mod sigma^2 = sum_j [sum_{i=j}^{j+m-1} (x_{i+2m} -
+ * 2 x_{i+m} + x_i)]^2 / (2 m^2 tau^2 (N - 3m + 1)), x the angle (the rate's
+ * running sum times tau0, from 0), in long double. */
+static void test_mdev_long_factors_equal_direct_sums(void **state)
+{
+    (void)state;
+    enum { n = 9000 };
+    static double y[n];
+    static long double x[n + 1];
+    rng_state = 11u;
+    x[0] = 0.0L;
+    for (int i = 0; i < n; ++i) {
+        y[i] = gauss() + 0.3; /* a bias too: the slide must not drift with it */
+        x[i + 1] = x[i] + (long double)y[i];
+    }
+    const double factors[] = {700, 1100, 1500, 2000};
+    gyrf_allan *a = NULL;
+    assert_int_equal(gyrf_allan_create(&a), GYRF_OK);
+    assert_int_equal(gyrf_allan_set_param(a, GYRF_ALLAN_PARAM_STAT, GYRF_ALLAN_MDEV), GYRF_OK);
+    assert_int_equal(gyrf_allan_set_param(a, GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_EXPLICIT), GYRF_OK);
+    assert_int_equal(gyrf_allan_set_taus(a, factors, 4), GYRF_OK);
+    assert_int_equal(gyrf_allan_compute(a, y, n, 1.0), GYRF_OK);
+    double dev[4];
+    size_t k = 0;
+    assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_DEV, dev, 4, &k), GYRF_OK);
+    assert_int_equal(k, 4);
+    for (size_t f = 0; f < 4; ++f) {
+        const size_t m = (size_t)factors[f], N = n + 1, M = N - 3 * m + 1;
+        long double total = 0.0L;
+        for (size_t j = 0; j < M; ++j) {
+            long double s = 0.0L;
+            for (size_t i = j; i < j + m; ++i)
+                s += x[i + 2 * m] - 2.0L * x[i + m] + x[i];
+            total += s * s;
+        }
+        const long double tau = (long double)m;
+        const double direct = (double)sqrtl(total / (2.0L * tau * tau * tau * tau * (long double)M));
+        const double rel = fabs(dev[f] - direct) / direct;
+        printf("# mdev m = %zu: %.15g, direct %.15g, rel %.1e\n", m, dev[f], direct, rel);
+        assert_true(rel <= 1e-11);
+    }
+    gyrf_allan_destroy(a);
+}
+
 static void test_tau_sets(void **state)
 {
     (void)state;
@@ -482,6 +528,7 @@ int main(void)
         cmocka_unit_test(test_stream_equals_batch),
         cmocka_unit_test(test_fit_figures_and_bounds),
         cmocka_unit_test(test_tau_sets),
+        cmocka_unit_test(test_mdev_long_factors_equal_direct_sums),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_edf_and_interval_shape),
     };

@@ -204,8 +204,10 @@ DevPoint difference_deviation(const std::vector<double> &x, std::size_t m, doubl
 
 // MDEV (and TDEV = tau/sqrt(3) MDEV, angle units): inner sums
 // s_j = sum_{i=j}^{j+m-1} (x_{i+2m} - 2 x_{i+m} + x_i), slid along j in O(1)
-// per step, recomputed from scratch every 1024 steps so rounding cannot
-// accumulate over long records.
+// per step, recomputed from scratch every max(1024, m) steps so rounding
+// cannot accumulate over long records. (Every 1024 steps whatever m made the
+// recomputations O(N m / 1024): 14 s for the octave taus of 1e7 samples. A
+// slide of m steps adds rounding of the order of the recomputed sum's own.)
 template <bool kTime>
 DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double tau0)
 {
@@ -214,9 +216,10 @@ DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double
     const double tau = static_cast<double>(m) * tau0;
     const std::size_t M = N - 3 * m + 1;
     auto second_diff = [&](std::size_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; };
+    const std::size_t period = std::max<std::size_t>(1024, m);
     double s = 0.0, total = 0.0;
     for (std::size_t j = 0; j < M; ++j) {
-        if (j % 1024 == 0) {
+        if (j % period == 0) {
             s = 0.0;
             for (std::size_t i = j; i < j + m; ++i)
                 s += second_diff(i);
