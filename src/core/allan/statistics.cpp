@@ -204,10 +204,13 @@ DevPoint difference_deviation(const std::vector<double> &x, std::size_t m, doubl
 
 // MDEV (and TDEV = tau/sqrt(3) MDEV, angle units): inner sums
 // s_j = sum_{i=j}^{j+m-1} (x_{i+2m} - 2 x_{i+m} + x_i), slid along j in O(1)
-// per step, recomputed from scratch every max(1024, m) steps so rounding
-// cannot accumulate over long records. (Every 1024 steps whatever m made the
-// recomputations O(N m / 1024): 14 s for the octave taus of 1e7 samples. A
-// slide of m steps adds rounding of the order of the recomputed sum's own.)
+// per step, recomputed from scratch at the start of every chunk of
+// max(1024, m) steps so rounding cannot accumulate over long records. (A
+// chunk of 1024 steps whatever m made the recomputations O(N m / 1024): 14 s
+// for the octave taus of 1e7 samples. A slide of m steps adds rounding of the
+// order of the recomputed sum's own.) The chunks are independent, so four
+// are slid at once: one chain of dependent additions per chunk, four chains
+// in flight.
 template <bool kTime>
 DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double tau0)
 {
@@ -216,17 +219,40 @@ DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double
     const double tau = static_cast<double>(m) * tau0;
     const std::size_t M = N - 3 * m + 1;
     auto second_diff = [&](std::size_t i) { return x[i + 2 * m] - 2.0 * x[i + m] + x[i]; };
+    auto start_sum = [&](std::size_t j) {
+        double s = 0.0;
+        for (std::size_t i = j; i < j + m; ++i)
+            s += second_diff(i);
+        return s;
+    };
     const std::size_t period = std::max<std::size_t>(1024, m);
-    double s = 0.0, total = 0.0;
-    for (std::size_t j = 0; j < M; ++j) {
-        if (j % period == 0) {
-            s = 0.0;
-            for (std::size_t i = j; i < j + m; ++i)
-                s += second_diff(i);
-        } else {
-            s += second_diff(j + m - 1) - second_diff(j - 1);
+    const std::size_t chunks = (M + period - 1) / period;
+    double total = 0.0;
+    std::size_t c = 0;
+    for (; c + 4 <= chunks && (c + 4) * period <= M; c += 4) {
+        const std::size_t j0 = c * period, j1 = j0 + period, j2 = j1 + period, j3 = j2 + period;
+        double s0 = start_sum(j0), s1 = start_sum(j1), s2 = start_sum(j2), s3 = start_sum(j3);
+        double t0 = s0 * s0, t1 = s1 * s1, t2 = s2 * s2, t3 = s3 * s3;
+        for (std::size_t k = 1; k < period; ++k) {
+            s0 += second_diff(j0 + k + m - 1) - second_diff(j0 + k - 1);
+            s1 += second_diff(j1 + k + m - 1) - second_diff(j1 + k - 1);
+            s2 += second_diff(j2 + k + m - 1) - second_diff(j2 + k - 1);
+            s3 += second_diff(j3 + k + m - 1) - second_diff(j3 + k - 1);
+            t0 += s0 * s0;
+            t1 += s1 * s1;
+            t2 += s2 * s2;
+            t3 += s3 * s3;
         }
-        total += s * s;
+        total += (t0 + t1) + (t2 + t3);
+    }
+    for (; c < chunks; ++c) { // the remaining chunks, the last one possibly short
+        const std::size_t j0 = c * period, len = std::min(period, M - j0);
+        double s = start_sum(j0), t = s * s;
+        for (std::size_t k = 1; k < len; ++k) {
+            s += second_diff(j0 + k + m - 1) - second_diff(j0 + k - 1);
+            t += s * s;
+        }
+        total += t;
     }
     const double md = static_cast<double>(m);
     const double dev = std::sqrt(total / (2.0 * md * md * tau * tau * static_cast<double>(M)));
