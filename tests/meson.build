@@ -79,6 +79,9 @@ threads_test = executable('test-estimator-threads', 'api/test_estimator_threads.
   c_args: ['-DGYRF_FIXTURE_DIR="' + fixture_dir + '"'],
   dependencies: [gyrf_dep, cmocka_dep, threads_dep, cc.find_library('m', required: false)])
 test('estimator-threads', threads_test, env: test_env, protocol: 'tap', suite: 'threads', timeout: 300)
+allan_threads_test = executable('test-allan-threads', 'api/test_allan_threads.c',
+  dependencies: [gyrf_dep, cmocka_dep, cc.find_library('m', required: false)])
+test('allan-threads', allan_threads_test, env: test_env, protocol: 'tap', suite: ['api', 'threads'], timeout: 300)
 # Counting malloc interposition clashes with the sanitizers' own.
 if get_option('b_sanitize') == 'none'
   noalloc_test = executable('test-estimator-noalloc', 'api/test_estimator_noalloc.c',

@@ -75,19 +75,24 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     // lowers it to 324 and 317.
     constexpr std::size_t kMinB1Averages = 8;
     // OADEV of many taus (an all-tau run: 1e5 of them on 1e6 samples) in
-    // blocks of eight consecutive factors, on up to two more threads when
-    // the work is large (about 1e9 terms: a second or more); also what the
-    // B1 fallback of the noise identification reads.
+    // blocks of eight consecutive factors, also what the B1 fallback of the
+    // noise identification reads; the other statistics one factor at a time.
+    // Both on up to two more threads past 1e7 terms (a few ms of work or
+    // more, against about 0.1 ms to start the threads; the octave taus of
+    // 1e7 samples: OADEV 181 -> 153 ms, MDEV 465 -> 300 ms on 2 cores).
     std::vector<DevPoint> batch;
     std::map<std::size_t, std::size_t> batch_index;
+    double terms = 0.0;
+    for (std::size_t m : factors)
+        terms += static_cast<double>(N - std::min(N, static_cast<std::size_t>(allan_stat_info(stat).difference_order) * m));
+    const unsigned hw = std::max(1u, std::min(3u, std::thread::hardware_concurrency()));
+    const unsigned threads = terms > 1e7 ? hw : 1u;
     if (stat == AllanStat::oadev) {
-        double terms = 0.0;
-        for (std::size_t m : factors)
-            terms += static_cast<double>(N - 2 * m);
-        const unsigned hw = std::max(1u, std::min(3u, std::thread::hardware_concurrency()));
-        batch = oadev_many(angle, factors, tau0, terms > 1e9 ? hw : 1u);
+        batch = oadev_many(angle, factors, tau0, threads);
         for (std::size_t i = 0; i < factors.size(); ++i)
             batch_index[factors[i]] = i;
+    } else if (threads > 1) {
+        batch = deviations_many(stat, angle, factors, tau0, threads);
     }
     auto oadev_variance = [&](std::size_t m) { // for the B1 fallback
         if (const auto it = batch_index.find(m); it != batch_index.end())

@@ -1,5 +1,6 @@
 #include "allan/statistics.hpp"
 
+#include <exception>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -395,6 +396,45 @@ std::size_t max_averaging_factor(AllanStat stat, std::size_t N)
 DevPoint allan_deviation(AllanStat stat, const std::vector<double> &x, std::size_t m, double tau0)
 {
     return allan_stat_info(stat).deviation(x, m, tau0);
+}
+
+std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
+                                      const std::vector<std::size_t> &factors, double tau0, unsigned threads)
+{
+    std::vector<DevPoint> out(factors.size());
+    std::vector<std::exception_ptr> failed(std::max(1u, threads));
+    auto work = [&](std::size_t first, std::size_t step, std::size_t slot) {
+        try {
+            for (std::size_t i = first; i < factors.size(); i += step)
+                out[i] = allan_deviation(stat, x, factors[i], tau0);
+        } catch (...) {
+            failed[slot] = std::current_exception();
+        }
+    };
+    if (threads <= 1 || factors.size() < 2) {
+        work(0, 1, 0);
+    } else {
+        // Interleaved factors balance the load (the cost of a factor falls
+        // with m for most statistics, rises for MTOTDEV).
+        std::vector<std::thread> pool;
+        std::vector<std::size_t> orphaned;
+        for (unsigned t = 1; t < threads; ++t) {
+            try {
+                pool.emplace_back(work, t, threads, t);
+            } catch (const std::system_error &) {
+                orphaned.push_back(t);
+            }
+        }
+        work(0, threads, 0);
+        for (std::size_t t : orphaned)
+            work(t, threads, t);
+        for (auto &th : pool)
+            th.join();
+    }
+    for (const std::exception_ptr &e : failed)
+        if (e)
+            std::rethrow_exception(e);
+    return out;
 }
 
 std::vector<std::size_t> averaging_factors(int kind, std::size_t max_m, int per_decade)

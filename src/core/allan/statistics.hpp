@@ -88,6 +88,14 @@ DevPoint allan_deviation(AllanStat stat, const std::vector<double> &x, std::size
 std::vector<DevPoint> oadev_many(const std::vector<double> &x, const std::vector<std::size_t> &factors, double tau0,
                                  unsigned threads);
 
+// allan_deviation(stat, x, m, tau0) at every factor of `factors`, in their
+// order, the factors interleaved across `threads` worker threads (each writes
+// only its own results; the same sums as one at a time, bit for bit). A
+// worker thread that cannot start leaves its share to the calling thread;
+// an exception in a worker is rethrown here.
+std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
+                                      const std::vector<std::size_t> &factors, double tau0, unsigned threads);
+
 // Averaging-factor sets. kind: 0 octave, 1 decade (1-2-4), 2 all, 3 per decade.
 std::vector<std::size_t> averaging_factors(int kind, std::size_t max_m, int per_decade);
 
