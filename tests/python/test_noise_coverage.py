@@ -50,5 +50,16 @@ for k in z:
     check(62 <= coverage <= 74, f"{k}: value +- sigma covers the truth on {coverage:.1f} % of 300 seeds (62-74)")
     sd = v[ok].std(ddof=1)
     check(0.85 <= sd <= 1.15, f"{k}: z sd {sd:.2f} over the {ok.sum()} resolved fits (0.85-1.15)")
+# HDEV (non-overlapping Hadamard): its estimates one octave apart are far less
+# correlated than OADEV's (0.20 against 0.53 for white FM), and with OADEV's
+# correlations in the fit K's intervals covered the truth on 81 % of these seeds.
+# N and B still cover 73-75 % (too wide; docs/performance.md, issue notes).
+zk = []
+for seed in range(5000, 5300):
+    r = gyrf.allan(five_terms(lot.TRUTH, np.random.default_rng(seed), lot.SAMPLES, lot.RATE), lot.RATE, stat="hdev")
+    value, sigma = r.noise["K"]
+    zk.append((value - lot.TRUTH["K"]) / sigma)
+coverage = 100 * np.mean(np.abs(np.array(zk)) <= 1)
+check(62 <= coverage <= 74, f"hdev K: value +- sigma covers the truth on {coverage:.1f} % of 300 seeds (62-74)")
 print(f"1..{count}")
 sys.exit(1 if failed else 0)

@@ -62,6 +62,16 @@ TermResponse term_response(AllanStat stat, double tau0_s, double record_s)
     case TermFamily::hadamard:
         r.coef = {10.0 / 3.0, 1.0, (4.0 * ln2 - 1.5 * ln3) / M_PI, 1.0 / 6.0, 0.0};
         r.applies[4] = false;
+        // Third differences decorrelate neighbouring octaves far more than
+        // second ones: 1000 realisations of 2^14 samples per noise type
+        // (white and flicker PM as differenced white and 1/f-filtered
+        // noise, white FM, flicker FM, random-walk FM), the variance
+        // estimates at m and 2m for m = 4..256, correlations averaged over m
+        // (sd about 0.03 each). With the Allan table the fit on HDEV
+        // overstated the uncertainty of N, B and K (their 68 % intervals
+        // covered the truth on 75-81 % of 300 five-term records).
+        r.octave_correlation = stat == AllanStat::hdev ? std::array<double, 5>{0.44, 0.30, 0.20, 0.17, 0.16}
+                                                       : std::array<double, 5>{0.53, 0.43, 0.31, 0.28, 0.26};
         break;
     case TermFamily::total:
         r.bias = {0.0, 0.0, 1.0 / (3.0 * ln2), 0.75, 0.0};
@@ -205,12 +215,12 @@ SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, in
 // terms are fitted on) random-walk FM gave 0.87-0.92, mean 0.88, and 0.68 /
 // 0.50 two / three octaves apart (the kernel below with 0.88: 0.67 / 0.47;
 // with 0.86 it gave 0.63 / 0.42 and K's intervals were too narrow); white FM
-// 0.52 / 0.22 / 0.09, as before.
-double octave_correlation(double alpha)
+// 0.52 / 0.22 / 0.09, as before. These are TermResponse's default table; the
+// Hadamard statistics carry their own (term_response). Interpolated in alpha.
+double octave_correlation(const std::array<double, 5> &table, double alpha)
 {
     if (!std::isfinite(alpha))
-        return 0.53;
-    const double table[5] = {0.88, 0.64, 0.53, 0.42, 0.40}; // alpha -2 .. 2
+        return table[2];
     const double a = std::min(2.0, std::max(-2.0, alpha)) + 2.0;
     const int i = std::min(3, static_cast<int>(a));
     return table[i] + (a - i) * (table[i + 1] - table[i]);
@@ -486,7 +496,8 @@ NoiseFit fit_noise_model(const std::vector<double> &tau, const std::vector<doubl
         v[r] = dev[i] * dev[i];
         e[r] = e_all[q];
         log2_tau.push_back(std::log2(tau[i]));
-        decorrelation.push_back(matern_step(octave_correlation(i < alpha.size() ? alpha[i] : kNaN)));
+        decorrelation.push_back(
+            matern_step(octave_correlation(response.octave_correlation, i < alpha.size() ? alpha[i] : kNaN)));
     }
     out.tau_min = t_all[rows_of.front()];
     out.tau_max = t_all[rows_of.back()];

@@ -28,6 +28,11 @@ struct TermResponse {
     // The datasheet divisor of the deviation floor: the root of the flicker
     // coefficient of the variance the floor is read on (MVAR for TDEV).
     double floor_divisor = 0.0;
+    // Correlation of the statistic's variance estimates one octave apart, by
+    // the dominant noise's alpha = -2, -1, 0, 1, 2 (random-walk FM .. white
+    // PM): the noise-term fit's error model (noise_terms.cpp,
+    // octave_correlation). Measured by simulation, per statistic.
+    std::array<double, 5> octave_correlation{0.88, 0.64, 0.53, 0.42, 0.40};
     double at(int k, double tau) const;
 };
 
