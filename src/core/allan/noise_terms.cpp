@@ -65,7 +65,8 @@ TermResponse term_response(AllanStat stat, double tau0_s, double record_s)
         // Third differences decorrelate neighbouring octaves far more than
         // second ones: 1000 realisations of 2^14 samples per noise type
         // (white and flicker PM as differenced white and 1/f-filtered
-        // noise, white FM, flicker FM, random-walk FM), the variance
+        // noise, white FM, flicker FM, random-walk FM; tests/studies/
+        // octave_correlation.py), the variance
         // estimates at m and 2m for m = 4..256, correlations averaged over m
         // (sd about 0.03 each). With the Allan table the fit on HDEV
         // overstated the uncertainty of N, B and K (their 68 % intervals
