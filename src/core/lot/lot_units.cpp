@@ -66,13 +66,13 @@ void UnitFinder::push(const std::string &path, const std::string &name)
     // "./") are one unit.
     const std::string real = real_path(path);
     const std::string key = real.empty() ? path : real;
-    const auto it = std::find_if(seen_.begin(), seen_.end(), [&](const auto &s) { return s.first == key; });
-    if (it != seen_.end()) {
+    const auto [it, inserted] = seen_.emplace(key, path);
+    if (!inserted) {
         if (it->second != path)
             notes_.push_back(path + " is " + it->second + " (the same file): characterised once");
         return;
     }
-    seen_.emplace_back(key, path);
+    seen_now_.push_back(key);
     units_.push_back({path, name});
 }
 
@@ -85,9 +85,12 @@ void UnitFinder::push(const std::string &path, const std::string &name)
 void UnitFinder::walk(const std::string &dir, const std::string &rel)
 {
     struct stat ds {};
-    if (::stat(dir.c_str(), &ds) == 0 && !walked_.insert({ds.st_dev, ds.st_ino}).second) {
-        notes_.push_back(dir + ": a directory already walked (a symlink loop?): not walked again");
-        return;
+    if (::stat(dir.c_str(), &ds) == 0) {
+        if (!walked_.insert({ds.st_dev, ds.st_ino}).second) {
+            notes_.push_back(dir + ": a directory already walked (a symlink loop?): not walked again");
+            return;
+        }
+        walked_now_.emplace_back(ds.st_dev, ds.st_ino);
     }
     DIR *d = ::opendir(dir.c_str());
     if (!d)
@@ -144,17 +147,18 @@ void UnitFinder::add(const std::string &input, bool as_recording)
 {
     // A failed add leaves the list as it was (a list file that turns out to
     // be a recording, an unreadable folder deep in the tree).
-    const auto units = units_;
-    const auto seen = seen_;
-    const auto walked = walked_;
-    const auto notes = notes_;
+    const std::size_t units = units_.size(), notes = notes_.size();
+    walked_now_.clear();
+    seen_now_.clear();
     try {
         add_input(input, as_recording);
     } catch (...) {
-        units_ = units;
-        seen_ = seen;
-        walked_ = walked;
-        notes_ = notes;
+        units_.resize(units);
+        notes_.resize(notes);
+        for (const auto &d : walked_now_)
+            walked_.erase(d);
+        for (const std::string &k : seen_now_)
+            seen_.erase(k);
         throw;
     }
 }

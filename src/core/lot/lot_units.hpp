@@ -8,6 +8,7 @@
 #include <sys/types.h>
 
 #include <cstddef>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -47,9 +48,13 @@ private:
 
     std::set<std::string> own_;
     std::set<std::pair<dev_t, ino_t>> walked_;
-    std::vector<std::pair<std::string, std::string>> seen_; // real path, the unit's path
+    std::map<std::string, std::string> seen_; // real path -> the unit's path
     std::vector<LotUnit> units_;
     std::vector<std::string> notes_;
+    // What the add in progress inserted into walked_ and seen_, so that a
+    // failed add is undone in the time it took (not by copying the list).
+    std::vector<std::pair<dev_t, ino_t>> walked_now_;
+    std::vector<std::string> seen_now_;
 };
 
 // A unit's name from its path below the lot (or as listed): without ".gz"
