@@ -621,26 +621,53 @@ ArFit max_likelihood_fit(const double *x, std::size_t n, const MlOptimum &opt)
     fit.residuals.resize(n);
     fit.loglik = kalman_ar(fit.a, fit.var_w, fit.var_v, x, n, nullptr, nullptr, fit.residuals.data()).loglik;
 
-    // Standard errors: inverse of the observed information, the numerical
-    // Hessian of -lnL in (a, ln var_w, ln var_v), mapped to (a, var_w, var_v) by
+    // Standard errors: inverse of the observed information, the Hessian of
+    // -lnL in psi = (a, ln var_w, ln var_v), mapped to (a, var_w, var_v) by
     // the delta method (Jacobian diag(1, .., 1, var_w, var_v)). Log variances
     // keep the finite-difference steps inside the domain and scaled to the
-    // parameter whatever its size; steps of 1e-3 keep the rounding noise of lnL
-    // (about 1e-13 n) far below the curvature being measured.
-    Eigen::VectorXd psi(ip + 2), h = Eigen::VectorXd::Constant(ip + 2, 1e-3);
+    // parameter whatever its size. The Hessian is the central difference of
+    // the filter's exact gradient (kalman_ar_gradient), steps of 1e-3: 2(p + 2)
+    // passes with derivatives instead of the 2(p + 2)^2 or so likelihood
+    // passes of second differences of lnL (289 at AR(10), half the time of a
+    // 6e6-sample identification). The two agree to 1.3-1.9e-5 relative (an
+    // AR(4) + noise record of 2e4 samples), within either one's O(h^2) error.
+    Eigen::VectorXd psi(ip + 2);
+    const double h = 1e-3;
     psi.head(ip) = fit.a;
     psi[ip] = std::log(fit.var_w);
     psi[ip + 1] = std::log(std::max(fit.var_v, 1e-300));
-    auto negloglik = [&](const Eigen::VectorXd &v) {
+    // -lnL = (n ln 2 pi + n u + L + S / var_w) / 2 with u = ln var_w, S and L
+    // the filter's sums at unit var_w and ratio lambda = var_v / var_w =
+    // exp(w - u), w = ln var_v; false where psi leaves the stationary region.
+    auto gradient = [&](const Eigen::VectorXd &v, Eigen::VectorXd &g) {
         if (!ar_is_stationary(v.head(ip)))
-            return std::numeric_limits<double>::infinity();
-        return -kalman_ar(v.head(ip), std::exp(v[ip]), std::exp(v[ip + 1]), x, n, nullptr, nullptr, nullptr).loglik;
+            return false;
+        const double var_w = std::exp(v[ip]), lambda = std::exp(v[ip + 1] - v[ip]);
+        const KalmanSumsGradient kg = kalman_ar_gradient(v.head(ip), lambda, x, n);
+        const Eigen::VectorXd d = 0.5 * (kg.d_log_f + kg.d_e2_over_f / var_w); // by (a, lambda)
+        g.resize(ip + 2);
+        g.head(ip) = d.head(ip);
+        g[ip] = 0.5 * (static_cast<double>(n) - kg.sums.sum_e2_over_f / var_w) - lambda * d[ip];
+        g[ip + 1] = lambda * d[ip];
+        return g.allFinite();
     };
     fit.a_se = Eigen::VectorXd::Constant(ip, kNaN);
     fit.var_w_se = fit.var_v_se = kNaN;
     if (fit.var_v > 0.0) {
-        const Eigen::MatrixXd H = numerical_hessian(negloglik, psi, h);
-        if (H.allFinite()) {
+        Eigen::MatrixXd H(ip + 2, ip + 2);
+        bool finite = true;
+        Eigen::VectorXd v = psi, gp, gm;
+        for (Eigen::Index i = 0; i < ip + 2 && finite; ++i) {
+            v[i] = psi[i] + h;
+            finite = gradient(v, gp);
+            v[i] = psi[i] - h;
+            finite = finite && gradient(v, gm);
+            v[i] = psi[i];
+            if (finite)
+                H.col(i) = (gp - gm) / (2.0 * h);
+        }
+        if (finite) {
+            H = (0.5 * (H + H.transpose())).eval();
             Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
             if (ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all()) {
                 const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(ip + 2, ip + 2));
