@@ -238,6 +238,18 @@ static void test_ml_recovers_noisy_ar2(void **state)
     assert_true(close_rel(rv, fixture_scalar(E, "sm_ml_var_v"), 1e-3));
     assert_true(get(ar, GYRF_AR_LOGLIK) >= fixture_scalar(E, "sm_ml_loglik") - 1e-6);
     assert_true(get(ar, GYRF_AR_LOGLIK) - fixture_scalar(E, "sm_ml_loglik") < 1e-3);
+    /* (3) the standard errors equal the observed information's of statsmodels'
+     * likelihood (its central-difference Hessian at its optimum, inverted): to
+     * 1e-3 relative (1e-4 seen; the two optima are 1e-3 apart). */
+    double sm_se[2];
+    fixture_expected(E, "sm_ml_coef_se", sm_se, 2);
+    const double ref_se[4] = {sm_se[0], sm_se[1], fixture_scalar(E, "sm_ml_var_w_se"), fixture_scalar(E, "sm_ml_var_v_se")};
+    const double our_se[4] = {se[0], se[1], qw_se, rv_se};
+    for (int i = 0; i < 4; ++i) {
+        printf("# se %d: %.6g, statsmodels' likelihood %.6g (rel %.1e)\n", i, our_se[i], ref_se[i],
+               fabs(our_se[i] - ref_se[i]) / ref_se[i]);
+        assert_true(close_rel(our_se[i], ref_se[i], 1e-3));
+    }
     gyrf_ar_destroy(ar);
     free(y);
 }
