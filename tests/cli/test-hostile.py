@@ -241,33 +241,51 @@ report(r[0] == 1 and fifo_row and "a FIFO" in fifo_row[0]["reason"],
        "7: a FIFO named unit.csv in a lot: a failed row, the batch finishes", f"rc {r[0]} {rows[:1]} {r[2][-400:]}")
 lot = os.path.join(work, "lot7b")
 os.makedirs(lot)
-with open(os.path.join(lot, "long.csv"), "w") as f:
-    f.write("Fs,1000\ngx\n")
-    f.write("".join("%.6f\n" % (1e-3 * ((i * 7919) % 1000 - 500)) for i in range(3_000_000)))
-# The limit sits between the two units' own times (their geometric mean), each measured alone on this
-# machine, so a loaded sanitizer run moves both and the test keeps its margin; --jobs 1 keeps the
-# units from sharing the cores during the run itself.
+# Timing on a loaded sanitizer run moves by 2x or more, so the limit keeps a
+# wide margin on both sides: 2.5x the fast unit's own time (measured alone
+# through a one-unit batch, an upper bound), at least 0.5 s; the slow unit a
+# text file sized, from the per-line cost measured here on two smaller files,
+# to take 2.5x the limit or more. --jobs 1: the units do not share the cores.
 alone_good = os.path.join(work, "lot7b-good")
 os.makedirs(alone_good)
 shutil.copy(good_db, alone_good)
 t0 = time.monotonic()
 run("batch", alone_good, "--out", os.path.join(work, "lot7b-good.csv"), "--plot", "none", "--quiet",
     "--units", "rad/s", "--jobs", "1", timeout=120)
-good_time = time.monotonic() - t0  # the fast unit's time, with the batch around it: an upper bound
+good_time = time.monotonic() - t0
+limit = round(max(2.5 * good_time, 0.5), 3)
+chunk = "".join("%.6f\n" % (1e-3 * ((i * 7919) % 1000 - 500)) for i in range(10_000))
+
+
+def text_unit(path, lines):
+    with open(path, "w") as f:
+        f.write("Fs,1000\ngx\n")
+        f.write(chunk * (lines // 10_000))
+
+
+cost = []
+for lines in (200_000, 1_000_000):
+    text_unit(os.path.join(work, "calibrate.csv"), lines)
+    t0 = time.monotonic()
+    run("allan", os.path.join(work, "calibrate.csv"), "--units", "rad/s")
+    cost.append(time.monotonic() - t0)
+per_line = max((cost[1] - cost[0]) / 800_000, 1e-9)
+start = max(cost[0] - 200_000 * per_line, 0.0)
+lines = int(min(max((2.5 * limit - start) / per_line, 1e6), 3e7)) // 10_000 * 10_000
+text_unit(os.path.join(lot, "long.csv"), lines)
+expected = start + lines * per_line
 shutil.copy(good_db, lot)
-t0 = time.monotonic()
-run("allan", os.path.join(lot, "long.csv"), "--units", "rad/s")  # the slow unit's own time
-alone = time.monotonic() - t0
-limit = round((alone * good_time) ** 0.5, 3)
 r = run("batch", lot, "--out", os.path.join(work, "lot7b.csv"), "--plot", "none", "--quiet", "--units", "rad/s",
-        "--jobs", "1", "--unit-timeout", str(limit), timeout=120)
+        "--jobs", "1", "--unit-timeout", str(limit), timeout=300)
 rows = list(csv.DictReader(open(os.path.join(work, "lot7b.csv")))) if os.path.exists(os.path.join(work, "lot7b.csv")) else []
 slow = [x for x in rows if x["unit"] == "long"]
-report(alone > 3 * good_time and r[0] == 1 and slow and "--unit-timeout" in slow[0]["reason"] and
+report(r[0] == 1 and slow and "--unit-timeout" in slow[0]["reason"] and
        {x["status"] for x in rows if x["unit"] == "good"} == {"ok"},
-       f"7: --unit-timeout {limit:.3f} (between the fast unit's {good_time:.3f} s and the slow unit's {alone:.3f} s): "
-       "the slow unit a failed row naming the limit, the other ok",
+       f"7: --unit-timeout {limit:.3f} (the fast unit alone {good_time:.3f} s, the slow one of {lines} lines about "
+       f"{expected:.1f} s): the slow unit a failed row naming the limit, the other ok",
        f"rc {r[0]} {[(x['unit'], x['status'], x['reason']) for x in rows]} {r[2][-400:]}")
+os.remove(os.path.join(lot, "long.csv"))
+os.remove(os.path.join(work, "calibrate.csv"))
 r = run("batch", "--help")
 report("--unit-timeout" in r[1] and "600" in r[1], "7: --unit-timeout is documented in the help, default 600 s", r[1][-600:])
 
