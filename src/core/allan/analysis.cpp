@@ -82,16 +82,17 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     // 1e7 samples: OADEV 181 -> 153 ms, MDEV 465 -> 300 ms on 2 cores).
     std::vector<DevPoint> batch;
     std::map<std::size_t, std::size_t> batch_index;
+    const auto order = static_cast<std::size_t>(allan_stat_info(stat).difference_order);
     double terms = 0.0;
     for (std::size_t m : factors)
-        terms += static_cast<double>(N - std::min(N, static_cast<std::size_t>(allan_stat_info(stat).difference_order) * m));
+        terms += static_cast<double>(N - std::min(N, order * m));
     const unsigned hw = std::max(1u, std::min(3u, std::thread::hardware_concurrency()));
     const unsigned threads = terms > 1e7 ? hw : 1u;
     if (stat == AllanStat::oadev) {
         batch = oadev_many(angle, factors, tau0, threads);
         for (std::size_t i = 0; i < factors.size(); ++i)
             batch_index[factors[i]] = i;
-    } else if (threads > 1) {
+    } else {
         batch = deviations_many(stat, angle, factors, tau0, threads);
     }
     auto oadev_variance = [&](std::size_t m) { // for the B1 fallback
@@ -122,7 +123,7 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     }
     for (std::size_t fi = 0; fi < factors.size(); ++fi) {
         const std::size_t m = factors[fi];
-        const DevPoint p = batch.empty() ? allan_deviation(stat, angle, m, tau0) : batch[fi];
+        const DevPoint &p = batch[fi];
         const int alpha = alpha_of[m];
         double edf = kNaN, lo = kNaN, hi = kNaN;
         try {

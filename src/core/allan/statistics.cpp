@@ -121,6 +121,46 @@ void sum_sq_second_8(const double *x, std::size_t m, std::size_t count, double *
 
 } // namespace
 
+namespace {
+// work(first, step) over `threads` threads, first = 0 .. threads - 1, step =
+// threads (work interleaves its items by them); in this thread alone when
+// threads <= 1 or items < 2. A worker thread that cannot start leaves its
+// share to this thread; an exception in any share is rethrown here.
+template <class Work>
+void run_interleaved(unsigned threads, std::size_t items, Work work)
+{
+    if (threads <= 1 || items < 2) {
+        work(0, 1);
+        return;
+    }
+    std::vector<std::exception_ptr> failed(threads);
+    auto guarded = [&](std::size_t first) {
+        try {
+            work(first, threads);
+        } catch (...) {
+            failed[first] = std::current_exception();
+        }
+    };
+    std::vector<std::thread> pool;
+    std::vector<std::size_t> orphaned;
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(guarded, t);
+        } catch (const std::system_error &) {
+            orphaned.push_back(t);
+        }
+    }
+    guarded(0);
+    for (std::size_t t : orphaned)
+        guarded(t);
+    for (auto &th : pool)
+        th.join();
+    for (const std::exception_ptr &e : failed)
+        if (e)
+            std::rethrow_exception(e);
+}
+} // namespace
+
 std::vector<DevPoint> oadev_many(const std::vector<double> &xv, const std::vector<std::size_t> &factors, double tau0,
                                  unsigned threads)
 {
@@ -164,26 +204,8 @@ std::vector<DevPoint> oadev_many(const std::vector<double> &xv, const std::vecto
             }
         }
     };
-    if (threads <= 1 || items.size() < 2) {
-        work(0, 1);
-        return out;
-    }
-    // Interleaved items balance the load (cost falls with m). A worker that
-    // cannot start leaves its share to this thread.
-    std::vector<std::thread> pool;
-    std::vector<std::size_t> orphaned;
-    for (unsigned t = 1; t < threads; ++t) {
-        try {
-            pool.emplace_back(work, t, threads);
-        } catch (const std::system_error &) {
-            orphaned.push_back(t);
-        }
-    }
-    work(0, threads);
-    for (std::size_t t : orphaned)
-        work(t, threads);
-    for (auto &th : pool)
-        th.join();
+    // Interleaved items balance the load (cost falls with m).
+    run_interleaved(threads, items.size(), work);
     return out;
 }
 
@@ -230,7 +252,7 @@ DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double
     const std::size_t chunks = (M + period - 1) / period;
     double total = 0.0;
     std::size_t c = 0;
-    for (; c + 4 <= chunks && (c + 4) * period <= M; c += 4) {
+    for (; (c + 4) * period <= M; c += 4) {
         const std::size_t j0 = c * period, j1 = j0 + period, j2 = j1 + period, j3 = j2 + period;
         double s0 = start_sum(j0), s1 = start_sum(j1), s2 = start_sum(j2), s3 = start_sum(j3);
         double t0 = s0 * s0, t1 = s1 * s1, t2 = s2 * s2, t3 = s3 * s3;
@@ -402,38 +424,12 @@ std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> 
                                       const std::vector<std::size_t> &factors, double tau0, unsigned threads)
 {
     std::vector<DevPoint> out(factors.size());
-    std::vector<std::exception_ptr> failed(std::max(1u, threads));
-    auto work = [&](std::size_t first, std::size_t step, std::size_t slot) {
-        try {
-            for (std::size_t i = first; i < factors.size(); i += step)
-                out[i] = allan_deviation(stat, x, factors[i], tau0);
-        } catch (...) {
-            failed[slot] = std::current_exception();
-        }
-    };
-    if (threads <= 1 || factors.size() < 2) {
-        work(0, 1, 0);
-    } else {
-        // Interleaved factors balance the load (the cost of a factor falls
-        // with m for most statistics, rises for MTOTDEV).
-        std::vector<std::thread> pool;
-        std::vector<std::size_t> orphaned;
-        for (unsigned t = 1; t < threads; ++t) {
-            try {
-                pool.emplace_back(work, t, threads, t);
-            } catch (const std::system_error &) {
-                orphaned.push_back(t);
-            }
-        }
-        work(0, threads, 0);
-        for (std::size_t t : orphaned)
-            work(t, threads, t);
-        for (auto &th : pool)
-            th.join();
-    }
-    for (const std::exception_ptr &e : failed)
-        if (e)
-            std::rethrow_exception(e);
+    // Interleaved factors balance the load (the cost of a factor falls with m
+    // for most statistics, rises for MTOTDEV).
+    run_interleaved(threads, factors.size(), [&](std::size_t first, std::size_t step) {
+        for (std::size_t i = first; i < factors.size(); i += step)
+            out[i] = allan_deviation(stat, x, factors[i], tau0);
+    });
     return out;
 }
 

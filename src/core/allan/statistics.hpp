@@ -89,10 +89,10 @@ std::vector<DevPoint> oadev_many(const std::vector<double> &x, const std::vector
                                  unsigned threads);
 
 // allan_deviation(stat, x, m, tau0) at every factor of `factors`, in their
-// order, the factors interleaved across `threads` worker threads (each writes
-// only its own results; the same sums as one at a time, bit for bit). A
-// worker thread that cannot start leaves its share to the calling thread;
-// an exception in a worker is rethrown here.
+// order, the factors interleaved across `threads` threads (each writes only
+// its own results; the same sums as one at a time, bit for bit; threads <= 1:
+// in the calling thread). A worker thread that cannot start leaves its share
+// to the calling thread; an exception in a worker is rethrown here.
 std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
                                       const std::vector<std::size_t> &factors, double tau0, unsigned threads);
 
