@@ -52,6 +52,24 @@ void BM_oadev_octave_with_ci(benchmark::State &state)
 }
 BENCHMARK(BM_oadev_octave_with_ci)->Arg(100000)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
+// One octave analysis of a short record (deviations, intervals, noise
+// identification, the IEEE 952 noise-term fit), per call over 10,000 calls
+// on one handle: what a lot of thousands of short records, or an on-line
+// check after every window, pays per call.
+void BM_octave_small_record(benchmark::State &state)
+{
+    const auto n = static_cast<std::size_t>(state.range(0));
+    const std::vector<double> &y = data(n);
+    gyrf_allan *a = nullptr;
+    gyrf_allan_create(&a);
+    for (auto _ : state) {
+        if (gyrf_allan_compute(a, y.data(), n, 100.0) != GYRF_OK)
+            state.SkipWithError(gyrf_allan_last_error(a));
+    }
+    gyrf_allan_destroy(a);
+}
+BENCHMARK(BM_octave_small_record)->Arg(200)->Arg(20000)->Unit(benchmark::kMicrosecond)->Iterations(10000);
+
 // Every averaging factor up to T/10 (the default range, m = 1..n/10) on 1e5
 // and 1e6 samples (the latter ~1e5 taus, 9e10 squared differences: 74 s
 // before the eight-factor blocks and the shared B1 deviations, 8.4 s with

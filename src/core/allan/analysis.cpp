@@ -2,6 +2,7 @@
 
 #include "allan/confidence.hpp"
 #include "util/error.hpp"
+#include "util/hot_loops.hpp"
 #include "util/huge_pages.hpp"
 
 #include <algorithm>
@@ -16,6 +17,20 @@ namespace gyrf::core {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Whether every one of y[0..n) is finite and within +-limit (a NaN fails the
+// comparison): one vectorised pass; the element-by-element loop that names
+// the first bad sample runs only when this fails (it cost 6-9 % of a 1e7
+// analysis).
+GYRF_HOT_CLONES
+bool all_within(const double *y, std::size_t n, double limit)
+{
+    int bad = 0;
+#pragma omp simd reduction(| : bad)
+    for (std::size_t i = 0; i < n; ++i)
+        bad |= !(std::abs(y[i]) <= limit);
+    return bad == 0;
+}
 } // namespace
 
 std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, double rate_hz)
@@ -26,7 +41,8 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     // 1e150 (and with the rate's 1/tau0) they overflow to inf and every
     // deviation and noise type would be invented.
     constexpr double kLargest = 1e150;
-    for (size_t i = 0; i < n; ++i) {
+    const bool checked_all = all_within(x, n, kLargest);
+    for (size_t i = 0; !checked_all && i < n; ++i) {
         if (!std::isfinite(x[i]))
             fail(ErrorKind::bad_data, "sample " + std::to_string(i) + " is not finite");
         if (std::abs(x[i]) > kLargest) {
@@ -88,12 +104,27 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
         terms += static_cast<double>(N - std::min(N, order * m));
     const unsigned hw = std::max(1u, std::min(3u, std::thread::hardware_concurrency()));
     const unsigned threads = terms > 1e7 ? hw : 1u;
+    // The lag-1 noise identifications need no deviation: the same threads
+    // take them beside the deviations' passes (at 1e7 samples their factor-1
+    // and factor-2 passes are a third of the analysis), in increasing m, the
+    // order of decreasing cost.
+    std::vector<std::size_t> ascending(factors);
+    std::sort(ascending.begin(), ascending.end());
+    ascending.erase(std::unique(ascending.begin(), ascending.end()), ascending.end());
+    std::vector<std::size_t> lag1_factors;
+    for (std::size_t m : ascending)
+        if (lag1_identifiable(N, m))
+            lag1_factors.push_back(m);
+    std::vector<int> lag1_alpha(lag1_factors.size());
+    const SideWork noise_ids{lag1_factors.size(), [&](std::size_t k) {
+                                 lag1_alpha[k] = identify_noise(angle, lag1_factors[k], tau0, hadamard, kNaN);
+                             }};
     if (stat == AllanStat::oadev) {
-        batch = oadev_many(angle, factors, tau0, threads);
+        batch = oadev_many(angle, factors, tau0, threads, noise_ids);
         for (std::size_t i = 0; i < factors.size(); ++i)
             batch_index[factors[i]] = i;
     } else {
-        batch = deviations_many(stat, angle, factors, tau0, threads);
+        batch = deviations_many(stat, angle, factors, tau0, threads, noise_ids);
     }
     auto oadev_variance = [&](std::size_t m) { // for the B1 fallback
         if (const auto it = batch_index.find(m); it != batch_index.end())
@@ -102,16 +133,15 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
         const double d = allan_deviation(AllanStat::oadev, angle, mo, tau0).dev;
         return d * d;
     };
-    std::vector<std::size_t> ascending(factors);
-    std::sort(ascending.begin(), ascending.end());
     std::map<std::size_t, int> alpha_of, fit_alpha_of;
     int previous_alpha = 0, previous_lag1_alpha = 0;
+    std::size_t next_lag1 = 0;
     for (std::size_t m : ascending) {
-        if (alpha_of.count(m))
-            continue;
         const bool lag1 = lag1_identifiable(N, m);
-        if (lag1 || alpha_of.empty() || (N + m - 1) / m >= kMinB1Averages)
-            previous_alpha = identify_noise(angle, m, tau0, hadamard, lag1 ? kNaN : oadev_variance(m));
+        if (lag1)
+            previous_alpha = lag1_alpha[next_lag1++]; // lag1_factors is this loop's lag-1 part, in order
+        else if (alpha_of.empty() || (N + m - 1) / m >= kMinB1Averages)
+            previous_alpha = identify_noise(angle, m, tau0, hadamard, oadev_variance(m));
         alpha_of[m] = previous_alpha;
         // The noise-term fit models each point's variance from its EDF, so it
         // takes the noise type only from the lag-1 ACF and carries the last

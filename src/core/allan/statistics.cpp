@@ -1,6 +1,9 @@
 #include "allan/statistics.hpp"
 
+#include <array>
+#include <atomic>
 #include <exception>
+#include <mutex>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -24,19 +27,39 @@ void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<doub
     mean += (ya - mean).sum() / static_cast<double>(n);
     x.resize(n + 1);
     x[0] = 0.0;
-    // Prefix sum in blocks: within a block a plain running sum (short chains,
+    // Prefix sum in blocks: within a block plain running sums (short chains,
     // little rounding), each block started from an offset kept in
     // Neumaier-compensated form, so the rounding does not grow with n. The
-    // stored x_k still carries one rounding of its own, eps |x_k|.
-    constexpr std::size_t kBlock = 256;
+    // stored x_k still carries one rounding of its own, eps |x_k|, and one of
+    // its place in the block. A block runs as four quarters at once (four
+    // independent chains of additions: one serial chain was 12 % of a 1e7
+    // analysis, waiting on each addition's latency), each quarter then moved
+    // by the sum of the quarters before it.
+    constexpr std::size_t kLanes = 4, kQuarter = 64, kBlock = kLanes * kQuarter;
     double offset = 0.0, comp = 0.0;
+    double *out = x.data() + 1;
     for (std::size_t b = 0; b < n; b += kBlock) {
         const std::size_t e = std::min(n, b + kBlock);
         const double start = offset + comp;
         double local = 0.0;
-        for (std::size_t i = b; i < e; ++i) {
-            local += (y[i] - mean) * tau0;
-            x[i + 1] = start + local;
+        if (e - b == kBlock) {
+            double acc[kLanes] = {0.0, 0.0, 0.0, 0.0};
+            for (std::size_t j = 0; j < kQuarter; ++j)
+                for (std::size_t c = 0; c < kLanes; ++c) {
+                    acc[c] += (y[b + c * kQuarter + j] - mean) * tau0;
+                    out[b + c * kQuarter + j] = acc[c];
+                }
+            for (std::size_t c = 0; c < kLanes; ++c) {
+                double *q = out + b + c * kQuarter;
+                for (std::size_t j = 0; j < kQuarter; ++j)
+                    q[j] = start + (local + q[j]);
+                local += acc[c];
+            }
+        } else {
+            for (std::size_t i = b; i < e; ++i) {
+                local += (y[i] - mean) * tau0;
+                out[i] = start + local;
+            }
         }
         const double t = offset + local;
         if (std::abs(offset) >= std::abs(local))
@@ -53,19 +76,8 @@ using Strided = Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<>>;
 
 // Sums of squared second (third) differences x_{i+2m} - 2 x_{i+m} + x_i over
 // i = 0, s, 2s, ... (count terms): contiguous ones as hot loops (see
-// util/hot_loops.hpp), strided ones through Eigen maps.
-GYRF_HOT_CLONES
-double sum_sq_second_contiguous(const double *x, std::size_t m, std::size_t count)
-{
-    double s = 0.0;
-#pragma omp simd reduction(+ : s)
-    for (std::size_t i = 0; i < count; ++i) {
-        const double d = x[i + 2 * m] - 2.0 * x[i + m] + x[i];
-        s += d * d;
-    }
-    return s;
-}
-
+// util/hot_loops.hpp), strided ones through Eigen maps; the second
+// differences' contiguous sums are second_sums_chain's below.
 GYRF_HOT_CLONES
 double sum_sq_third_contiguous(const double *x, std::size_t m, std::size_t count)
 {
@@ -78,13 +90,134 @@ double sum_sq_third_contiguous(const double *x, std::size_t m, std::size_t count
     return s;
 }
 
+// OADEV sums of a chain of factors m_0 < m_1 = 2 m_0 < ... (the octave
+// taus): the term of m_k reads x_i, x_{i+m_k} and x_{i+2m_k} = x_{i+m_{k+1}},
+// so K factors summed side by side load K + 2 values per i instead of 3 K
+// (the sums are bound by the loads: 3 per term took 1.8 ms per 1e7 terms
+// from the cache, and beyond it each factor streamed x from memory three
+// times). Summed in blocks of kChainBlock terms whose sums are added in
+// order, each block's sum one vectorised reduction of the same shape for
+// every K, so that a factor's sum rounds the same in a chain as alone
+// (allan-threads checks an octave analysis against each factor alone, bit
+// for bit).
+constexpr std::size_t kChainBlock = 4096, kMaxChain = 4;
+
+template <std::size_t K>
+inline __attribute__((always_inline)) void chain_block_impl(const double *x, const std::size_t *m, std::size_t n,
+                                                            double *s)
+{
+    static_assert(K >= 1 && K <= 4, "chains of 1 to 4 factors");
+    const double *p0 = x + m[0], *p1 = x + (K > 1 ? m[1] : 2 * m[0]), *p2 = x + (K > 2 ? m[2] : 2 * m[K - 1]);
+    const double *p3 = x + (K > 3 ? m[3] : 2 * m[K - 1]), *p4 = x + 2 * m[K - 1];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+    for (std::size_t i = 0; i < n; ++i) {
+        const double xi = x[i], v0 = p0[i], v1 = p1[i];
+        const double d0 = v1 - 2.0 * v0 + xi;
+        s0 += d0 * d0;
+        if constexpr (K > 1) {
+            const double v2 = p2[i];
+            const double d1 = v2 - 2.0 * v1 + xi;
+            s1 += d1 * d1;
+            if constexpr (K > 2) {
+                const double v3 = p3[i];
+                const double d2 = v3 - 2.0 * v2 + xi;
+                s2 += d2 * d2;
+                if constexpr (K > 3) {
+                    const double d3 = p4[i] - 2.0 * v3 + xi;
+                    s3 += d3 * d3;
+                }
+            }
+        }
+    }
+    s[0] += s0;
+    if constexpr (K > 1)
+        s[1] += s1;
+    if constexpr (K > 2)
+        s[2] += s2;
+    if constexpr (K > 3)
+        s[3] += s3;
+}
+
+GYRF_HOT_CLONES
+void chain_block_1(const double *x, const std::size_t *m, std::size_t n, double *s)
+{
+    chain_block_impl<1>(x, m, n, s);
+}
+GYRF_HOT_CLONES
+void chain_block_2(const double *x, const std::size_t *m, std::size_t n, double *s)
+{
+    chain_block_impl<2>(x, m, n, s);
+}
+GYRF_HOT_CLONES
+void chain_block_3(const double *x, const std::size_t *m, std::size_t n, double *s)
+{
+    chain_block_impl<3>(x, m, n, s);
+}
+GYRF_HOT_CLONES
+void chain_block_4(const double *x, const std::size_t *m, std::size_t n, double *s)
+{
+    chain_block_impl<4>(x, m, n, s);
+}
+
+// Adds to s[0..K) the terms of the chain m[0..K) at i in [b, b + n).
+void chain_block(std::size_t K, const double *x, const std::size_t *m, std::size_t b, std::size_t n, double *s)
+{
+    switch (K) {
+    case 1: chain_block_1(x + b, m, n, s); break;
+    case 2: chain_block_2(x + b, m, n, s); break;
+    case 3: chain_block_3(x + b, m, n, s); break;
+    default: chain_block_4(x + b, m, n, s); break;
+    }
+}
+
+// s[k] = sum over i < N - 2 m[k] of (x_{i+2m_k} - 2 x_{i+m_k} + x_i)^2 for a
+// chain m[0..K) (K <= kMaxChain, m[k+1] = 2 m[k]) over N angles.
+void second_sums_chain(const double *x, std::size_t N, const std::size_t *m, std::size_t K, double *s)
+{
+    std::size_t count[kMaxChain];
+    for (std::size_t k = 0; k < K; ++k) {
+        count[k] = N - 2 * m[k];
+        s[k] = 0.0;
+    }
+    // Counts fall along the chain: the first `active` factors have terms at
+    // b, the first `full` a whole block of them; the others end in it.
+    std::size_t active = K;
+    for (std::size_t b = 0; active > 0; b += kChainBlock) {
+        while (active > 0 && count[active - 1] <= b)
+            --active;
+        std::size_t full = active;
+        while (full > 0 && count[full - 1] < b + kChainBlock)
+            --full;
+        if (full > 0) {
+            double part[kMaxChain] = {};
+            chain_block(full, x, m, b, kChainBlock, part);
+            for (std::size_t k = 0; k < full; ++k)
+                s[k] += part[k];
+        }
+        for (std::size_t k = full; k < active; ++k) {
+            double part = 0.0;
+            chain_block(1, x, m + k, b, count[k] - b, &part);
+            s[k] += part;
+        }
+    }
+}
+
+// One factor: a chain of one (the same sum, bit for bit, as in any chain).
+double sum_sq_second_lanes(const double *x, std::size_t N, std::size_t m)
+{
+    double s = 0.0;
+    second_sums_chain(x, N, &m, 1, &s);
+    return s;
+}
+
 // Sum of squared differences of order 2 or 3 at factor m over i = 0, s, 2s,
 // ... (count terms): the contiguous ones as the hot loops above, strided
 // ones through Eigen maps.
 double sum_sq_difference(int order, const double *x, std::size_t m, std::size_t stride, std::size_t count)
 {
     if (stride == 1)
-        return order == 2 ? sum_sq_second_contiguous(x, m, count) : sum_sq_third_contiguous(x, m, count);
+        return order == 2 ? sum_sq_second_lanes(x, count + 2 * m, m) : sum_sq_third_contiguous(x, m, count);
     const auto n = static_cast<Eigen::Index>(count);
     const Eigen::InnerStride<> st(static_cast<Eigen::Index>(stride));
     const Strided a(x + order * m, n, st), b(x + (order - 1) * m, n, st), c(x + (order - 2) * m, n, st);
@@ -122,59 +255,108 @@ void sum_sq_second_8(const double *x, std::size_t m, std::size_t count, double *
 } // namespace
 
 namespace {
-// work(first, step) over `threads` threads, first = 0 .. threads - 1, step =
-// threads (work interleaves its items by them); in this thread alone when
-// threads <= 1 or items < 2. A worker thread that cannot start leaves its
-// share to this thread; an exception in any share is rethrown here.
-template <class Work>
-void run_interleaved(unsigned threads, std::size_t items, Work work)
+// One deviation item or one item of the side work.
+struct Task {
+    bool side;
+    std::size_t index;
+};
+
+// The deviation items (in decreasing cost) and the side work's (in the order
+// given, also decreasing for the analysis's noise identifications) taken
+// alternately, so that the two kinds share the threads from the start.
+std::vector<Task> merged_tasks(std::size_t deviation_items, std::size_t side_items)
 {
-    if (threads <= 1 || items < 2) {
-        work(0, 1);
+    std::vector<Task> tasks;
+    tasks.reserve(deviation_items + side_items);
+    for (std::size_t i = 0; i < std::max(deviation_items, side_items); ++i) {
+        if (i < deviation_items)
+            tasks.push_back({false, i});
+        if (i < side_items)
+            tasks.push_back({true, i});
+    }
+    return tasks;
+}
+
+// Runs deviation(i) and side.run(k) for every task, on `threads` threads
+// that each take the next task not yet taken (items of very different
+// cost: a factor-1 pass over 1e7 angles against a factor-2^20 one); in this
+// thread alone when threads <= 1 or there are fewer than two tasks. Each task
+// writes only its own results, so which thread ran it changes nothing. A
+// worker thread that cannot start leaves its tasks to the others; an
+// exception in any task is rethrown here (the first one; the other threads
+// stop taking tasks).
+template <class Deviation>
+void run_tasks(unsigned threads, std::size_t deviation_items, const SideWork &side, Deviation deviation)
+{
+    const std::vector<Task> tasks = merged_tasks(deviation_items, side.count);
+    auto run_one = [&](const Task &t) {
+        if (t.side)
+            side.run(t.index);
+        else
+            deviation(t.index);
+    };
+    if (threads <= 1 || tasks.size() < 2) {
+        for (const Task &t : tasks)
+            run_one(t);
         return;
     }
-    std::vector<std::exception_ptr> failed(threads);
-    auto guarded = [&](std::size_t first) {
-        try {
-            work(first, threads);
-        } catch (...) {
-            failed[first] = std::current_exception();
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> stop{false};
+    std::exception_ptr failed;
+    std::mutex failed_lock;
+    auto worker = [&]() {
+        for (std::size_t k; !stop.load(std::memory_order_relaxed) &&
+                            (k = next.fetch_add(1, std::memory_order_relaxed)) < tasks.size();) {
+            try {
+                run_one(tasks[k]);
+            } catch (...) {
+                const std::lock_guard<std::mutex> hold(failed_lock);
+                if (!failed)
+                    failed = std::current_exception();
+                stop = true;
+            }
         }
     };
     std::vector<std::thread> pool;
-    std::vector<std::size_t> orphaned;
     for (unsigned t = 1; t < threads; ++t) {
         try {
-            pool.emplace_back(guarded, t);
+            pool.emplace_back(worker);
         } catch (const std::system_error &) {
-            orphaned.push_back(t);
+            break; // fewer helpers: the tasks are shared among those that started
         }
     }
-    guarded(0);
-    for (std::size_t t : orphaned)
-        guarded(t);
+    worker();
     for (auto &th : pool)
         th.join();
-    for (const std::exception_ptr &e : failed)
-        if (e)
-            std::rethrow_exception(e);
+    if (failed)
+        std::rethrow_exception(failed);
 }
 } // namespace
 
 std::vector<DevPoint> oadev_many(const std::vector<double> &xv, const std::vector<std::size_t> &factors, double tau0,
-                                 unsigned threads)
+                                 unsigned threads, const SideWork &side)
 {
     const double *x = xv.data();
     const std::size_t N = xv.size();
     std::vector<DevPoint> out(factors.size());
-    // Work items: runs of eight consecutive factors, or single factors.
-    std::vector<std::pair<std::size_t, std::size_t>> items; // (first index, length 1 or 8)
+    // Work items: runs of eight consecutive factors (an all-tau set) and
+    // chains of up to kMaxChain factors each twice the one before (the
+    // octave taus; a factor in no such chain is a chain of one). The
+    // costliest first: runs and chains in increasing m.
+    struct Item {
+        std::size_t first = 0, len = 1; // factors[first .. first + len)
+        bool run = false;                // eight consecutive factors, else a chain
+    };
+    std::vector<Item> items;
     for (std::size_t i = 0; i < factors.size();) {
         bool run = i + 8 <= factors.size();
         for (std::size_t j = 1; run && j < 8; ++j)
             run = factors[i + j] == factors[i] + j;
-        items.emplace_back(i, run ? 8 : 1);
-        i += run ? 8 : 1;
+        std::size_t len = run ? 8 : 1;
+        while (!run && len < kMaxChain && i + len < factors.size() && factors[i + len] == 2 * factors[i + len - 1])
+            ++len;
+        items.push_back({i, len, run});
+        i += len;
     }
     auto finish = [&](std::size_t idx, double s) {
         const std::size_t m = factors[idx], M = N - 2 * m;
@@ -182,30 +364,31 @@ std::vector<DevPoint> oadev_many(const std::vector<double> &xv, const std::vecto
         out[idx].count = static_cast<double>(M);
         out[idx].dev = std::sqrt(s / (2.0 * static_cast<double>(M) * tau * tau));
     };
-    auto work = [&](std::size_t first_item, std::size_t step) {
-        for (std::size_t w = first_item; w < items.size(); w += step) {
-            const auto [i, len] = items[w];
-            const std::size_t m = factors[i];
-            if (len == 1) {
-                finish(i, sum_sq_second_contiguous(x, m, N - 2 * m));
-                continue;
+    auto item = [&](std::size_t w) {
+        const Item &it = items[w];
+        const std::size_t i = it.first;
+        const std::size_t m = factors[i];
+        if (!it.run) {
+            double sums[kMaxChain];
+            second_sums_chain(x, N, factors.data() + i, it.len, sums);
+            for (std::size_t j = 0; j < it.len; ++j)
+                finish(i + j, sums[j]);
+            return;
+        }
+        // The common terms (i < N - 2(m+7)), then each factor's own tail.
+        const std::size_t common = N - 2 * (m + 7);
+        double s[8];
+        sum_sq_second_8(x, m, common, s);
+        for (std::size_t j = 0; j < 8; ++j) {
+            const std::size_t mj = m + j;
+            for (std::size_t k = common; k < N - 2 * mj; ++k) {
+                const double d = x[k + 2 * mj] - 2.0 * x[k + mj] + x[k];
+                s[j] += d * d;
             }
-            // The common terms (i < N - 2(m+7)), then each factor's own tail.
-            const std::size_t common = N - 2 * (m + 7);
-            double s[8];
-            sum_sq_second_8(x, m, common, s);
-            for (std::size_t j = 0; j < 8; ++j) {
-                const std::size_t mj = m + j;
-                for (std::size_t k = common; k < N - 2 * mj; ++k) {
-                    const double d = x[k + 2 * mj] - 2.0 * x[k + mj] + x[k];
-                    s[j] += d * d;
-                }
-                finish(i + j, s[j]);
-            }
+            finish(i + j, s[j]);
         }
     };
-    // Interleaved items balance the load (cost falls with m).
-    run_interleaved(threads, items.size(), work);
+    run_tasks(threads, items.size(), side, item);
     return out;
 }
 
@@ -421,15 +604,13 @@ DevPoint allan_deviation(AllanStat stat, const std::vector<double> &x, std::size
 }
 
 std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
-                                      const std::vector<std::size_t> &factors, double tau0, unsigned threads)
+                                      const std::vector<std::size_t> &factors, double tau0, unsigned threads,
+                                      const SideWork &side)
 {
     std::vector<DevPoint> out(factors.size());
-    // Interleaved factors balance the load (the cost of a factor falls with m
-    // for most statistics, rises for MTOTDEV).
-    run_interleaved(threads, factors.size(), [&](std::size_t first, std::size_t step) {
-        for (std::size_t i = first; i < factors.size(); i += step)
-            out[i] = allan_deviation(stat, x, factors[i], tau0);
-    });
+    // Tasks in the factors' order: the cost of a factor falls with m for most
+    // statistics (rises for MTOTDEV, whose last factors then finish late).
+    run_tasks(threads, factors.size(), side, [&](std::size_t i) { out[i] = allan_deviation(stat, x, factors[i], tau0); });
     return out;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace gyrf::core {
@@ -78,23 +79,36 @@ std::size_t max_averaging_factor(AllanStat stat, std::size_t N);
 // samples x[0..N-1] with sample period tau0. Rate units (TDEV: angle units).
 DevPoint allan_deviation(AllanStat stat, const std::vector<double> &x, std::size_t m, double tau0);
 
+// Work of another kind that the threads computing the deviations also take
+// (the analysis's noise identifications, which need no deviation): run(k)
+// for k = 0 .. count - 1, once each, in any thread and any order; each k must
+// write only its own results. Given in decreasing cost.
+struct SideWork {
+    std::size_t count = 0;
+    std::function<void(std::size_t)> run;
+};
+
 // OADEV at every factor of `factors` (each 1 <= m <= max_averaging_factor),
 // in their order: the same sums as allan_deviation, computed eight
 // consecutive factors per pass over x (x[i] loaded once for all eight, the
 // shifted windows shared), so that an all-tau analysis reads x from memory
-// an eighth as often; with `threads` > 1 the passes are split across that
-// many worker threads (each writes only its own results). Results agree with
-// allan_deviation to rounding (the sums run in another order).
+// an eighth as often; with `threads` > 1 the passes (and the side work) are
+// shared by that many worker threads, each taking the next task not yet
+// taken (each writes only its own results). Results agree with
+// allan_deviation to rounding (the sums run in another order), whatever the
+// threads.
 std::vector<DevPoint> oadev_many(const std::vector<double> &x, const std::vector<std::size_t> &factors, double tau0,
-                                 unsigned threads);
+                                 unsigned threads, const SideWork &side = {});
 
 // allan_deviation(stat, x, m, tau0) at every factor of `factors`, in their
-// order, the factors interleaved across `threads` threads (each writes only
-// its own results; the same sums as one at a time, bit for bit; threads <= 1:
-// in the calling thread). A worker thread that cannot start leaves its share
-// to the calling thread; an exception in a worker is rethrown here.
+// order, the factors (and the side work) shared by `threads` threads, each
+// taking the next task not yet taken (each writes only its own results; the
+// same sums as one at a time, bit for bit; threads <= 1: in the calling
+// thread). A worker thread that cannot start leaves its tasks to the others;
+// an exception in any task is rethrown here.
 std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
-                                      const std::vector<std::size_t> &factors, double tau0, unsigned threads);
+                                      const std::vector<std::size_t> &factors, double tau0, unsigned threads,
+                                      const SideWork &side = {});
 
 // Averaging-factor sets. kind: 0 octave, 1 decade (1-2-4), 2 all, 3 per decade.
 std::vector<std::size_t> averaging_factors(int kind, std::size_t max_m, int per_decade);
