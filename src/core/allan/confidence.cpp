@@ -7,8 +7,10 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -322,6 +324,14 @@ namespace {
 // identification costs a few reads of the series per tau instead of copies and
 // an L-by-3 least-squares problem.
 
+// The abscissa t = (i - c) / h from the index i as a double: a block's first
+// index (exact) plus a 32-bit offset (exact), the same double as i converted
+// whole, but one instruction per vector (AVX2 converts no 64-bit integer;
+// that emulation was a third of the identification's time). The contiguous
+// series (m = 1, the costliest) has loops of their own, without the strided
+// index arithmetic.
+constexpr std::size_t kIndexBlock = std::size_t{1} << 20;
+
 // sum v, sum t v, sum t^2 v over v_i = x[i m], t_i = (i - c) / h: one of the hot
 // loops (util/hot_loops.hpp).
 GYRF_HOT_CLONES
@@ -329,27 +339,55 @@ void data_moments(const double *x, std::size_t m, std::size_t L, double c, doubl
                   double &r2)
 {
     double s0 = 0, s1 = 0, s2 = 0;
+    for (std::size_t b = 0; b < L; b += kIndexBlock) {
+        const auto len = static_cast<std::int32_t>(std::min(kIndexBlock, L - b));
+        const double first = static_cast<double>(b);
+        const double *p = x + b * m;
+        if (m == 1) {
 #pragma omp simd reduction(+ : s0, s1, s2)
-    for (std::size_t i = 0; i < L; ++i) {
-        const double t = (static_cast<double>(i) - c) * inv_h, v = x[i * m];
-        s0 += v;
-        s1 += t * v;
-        s2 += t * t * v;
+            for (std::int32_t j = 0; j < len; ++j) {
+                const double t = ((first + static_cast<double>(j)) - c) * inv_h, v = p[j];
+                s0 += v;
+                s1 += t * v;
+                s2 += t * t * v;
+            }
+        } else {
+#pragma omp simd reduction(+ : s0, s1, s2)
+            for (std::int32_t j = 0; j < len; ++j) {
+                const double t = ((first + static_cast<double>(j)) - c) * inv_h;
+                const double v = p[static_cast<std::size_t>(j) * m];
+                s0 += v;
+                s1 += t * v;
+                s2 += t * t * v;
+            }
+        }
     }
     r0 = s0;
     r1 = s1;
     r2 = s2;
 }
 
-// r[j] = x[(i0 + j) m] - (c0 + t (c1 + t c2)), t = (i0 + j - c) / h, j < n.
+// r[j] = x[(i0 + j) m] - (c0 + t (c1 + t c2)), t = (i0 + j - c) / h, j < n
+// (n < 2^31).
 GYRF_HOT_CLONES
 void residual_block(const double *x, std::size_t m, std::size_t i0, std::size_t n, double c, double inv_h,
                     double c0, double c1, double c2, double *r)
 {
+    const double first = static_cast<double>(i0);
+    const double *p = x + i0 * m;
+    const auto len = static_cast<std::int32_t>(n);
+    if (m == 1) {
 #pragma omp simd
-    for (std::size_t j = 0; j < n; ++j) {
-        const double t = (static_cast<double>(i0 + j) - c) * inv_h;
-        r[j] = x[(i0 + j) * m] - (c0 + t * (c1 + t * c2));
+        for (std::int32_t j = 0; j < len; ++j) {
+            const double t = ((first + static_cast<double>(j)) - c) * inv_h;
+            r[j] = p[j] - (c0 + t * (c1 + t * c2));
+        }
+        return;
+    }
+#pragma omp simd
+    for (std::int32_t j = 0; j < len; ++j) {
+        const double t = ((first + static_cast<double>(j)) - c) * inv_h;
+        r[j] = p[static_cast<std::size_t>(j) * m] - (c0 + t * (c1 + t * c2));
     }
 }
 

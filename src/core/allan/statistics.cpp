@@ -19,39 +19,67 @@
 
 namespace gyrf::core {
 
-void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &x)
+namespace {
+// fn(0, half) and fn(half, n), the second on a thread of its own where one
+// starts (else after the first, here); an exception in either is rethrown.
+template <class Fn>
+void in_two_halves(std::size_t half, std::size_t n, Fn fn)
 {
-    const Eigen::Map<const Eigen::ArrayXd> ya(y, static_cast<Eigen::Index>(n));
-    double mean = ya.sum() / static_cast<double>(n);
-    // Second pass: the mean of the residuals, so a large bias leaves nothing behind.
-    mean += (ya - mean).sum() / static_cast<double>(n);
-    x.resize(n + 1);
-    x[0] = 0.0;
-    // Prefix sum in blocks: within a block plain running sums (short chains,
-    // little rounding), each block started from an offset kept in
-    // Neumaier-compensated form, so the rounding does not grow with n. The
-    // stored x_k still carries one rounding of its own, eps |x_k|, and one of
-    // its place in the block. A block runs as four quarters at once (four
-    // independent chains of additions: one serial chain was 12 % of a 1e7
-    // analysis, waiting on each addition's latency), each quarter then moved
-    // by the sum of the quarters before it.
-    constexpr std::size_t kLanes = 4, kQuarter = 64, kBlock = kLanes * kQuarter;
-    double offset = 0.0, comp = 0.0;
-    double *out = x.data() + 1;
-    for (std::size_t b = 0; b < n; b += kBlock) {
-        const std::size_t e = std::min(n, b + kBlock);
+    std::exception_ptr failed;
+    std::thread second;
+    try {
+        second = std::thread([&] {
+            try {
+                fn(half, n);
+            } catch (...) {
+                failed = std::current_exception();
+            }
+        });
+    } catch (const std::system_error &) {
+        fn(0, half);
+        fn(half, n);
+        return;
+    }
+    try {
+        fn(0, half);
+    } catch (...) {
+        second.join();
+        throw;
+    }
+    second.join();
+    if (failed)
+        std::rethrow_exception(failed);
+}
+
+// Prefix sum of (y_i - mean) tau0 over [b, e) into out[b..e), starting from
+// `start`, in blocks: within a block plain running sums (short chains,
+// little rounding), each block started from an offset kept in
+// Neumaier-compensated form, so the rounding does not grow with n. The
+// stored x_k still carries one rounding of its own, eps |x_k|, and one of its
+// place in the block. A block runs as four quarters at once (four
+// independent chains of additions: one serial chain was 12 % of a 1e7
+// analysis, waiting on each addition's latency), each quarter then moved by
+// the sum of the quarters before it.
+constexpr std::size_t kPrefixLanes = 4, kPrefixQuarter = 64, kPrefixBlock = kPrefixLanes * kPrefixQuarter;
+
+void compensated_prefix(const double *y, std::size_t b0, std::size_t e0, double mean, double tau0, double start_at,
+                        double *out)
+{
+    double offset = start_at, comp = 0.0;
+    for (std::size_t b = b0; b < e0; b += kPrefixBlock) {
+        const std::size_t e = std::min(e0, b + kPrefixBlock);
         const double start = offset + comp;
         double local = 0.0;
-        if (e - b == kBlock) {
-            double acc[kLanes] = {0.0, 0.0, 0.0, 0.0};
-            for (std::size_t j = 0; j < kQuarter; ++j)
-                for (std::size_t c = 0; c < kLanes; ++c) {
-                    acc[c] += (y[b + c * kQuarter + j] - mean) * tau0;
-                    out[b + c * kQuarter + j] = acc[c];
+        if (e - b == kPrefixBlock) {
+            double acc[kPrefixLanes] = {0.0, 0.0, 0.0, 0.0};
+            for (std::size_t j = 0; j < kPrefixQuarter; ++j)
+                for (std::size_t c = 0; c < kPrefixLanes; ++c) {
+                    acc[c] += (y[b + c * kPrefixQuarter + j] - mean) * tau0;
+                    out[b + c * kPrefixQuarter + j] = acc[c];
                 }
-            for (std::size_t c = 0; c < kLanes; ++c) {
-                double *q = out + b + c * kQuarter;
-                for (std::size_t j = 0; j < kQuarter; ++j)
+            for (std::size_t c = 0; c < kPrefixLanes; ++c) {
+                double *q = out + b + c * kPrefixQuarter;
+                for (std::size_t j = 0; j < kPrefixQuarter; ++j)
                     q[j] = start + (local + q[j]);
                 local += acc[c];
             }
@@ -68,6 +96,41 @@ void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<doub
             comp += (local - t) + offset;
         offset = t;
     }
+}
+} // namespace
+
+void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &x)
+{
+    // A record of 2^20 samples or more runs as two halves (on two threads
+    // where a second starts): three passes over 8 MB or more each, bound by
+    // memory, a fifth of a 1e7 analysis in one thread. The split depends on
+    // n alone, so the angles do not depend on the threads.
+    constexpr std::size_t kSplitAt = std::size_t{1} << 20;
+    const std::size_t half = n >= kSplitAt ? (n / 2) / kPrefixBlock * kPrefixBlock : n;
+    auto sum_of = [&](std::size_t b, std::size_t e, double shift) {
+        const Eigen::Map<const Eigen::ArrayXd> ya(y + b, static_cast<Eigen::Index>(e - b));
+        return (ya - shift).sum();
+    };
+    double sums[2] = {0.0, 0.0};
+    auto each_half = [&](auto fn) {
+        if (half == n)
+            fn(0, n);
+        else
+            in_two_halves(half, n, fn);
+    };
+    each_half([&](std::size_t b, std::size_t e) { sums[b == 0 ? 0 : 1] = sum_of(b, e, 0.0); });
+    const double first_mean = (sums[0] + sums[1]) / static_cast<double>(n);
+    // Second pass: the mean of the residuals, so a large bias leaves nothing behind.
+    each_half([&](std::size_t b, std::size_t e) { sums[b == 0 ? 0 : 1] = sum_of(b, e, first_mean); });
+    const double shift = (sums[0] + sums[1]) / static_cast<double>(n);
+    const double mean = first_mean + shift;
+    // The second half starts where the first ends: sum_{i < half} (y_i - mean) tau0.
+    const double second_start = (sums[0] - static_cast<double>(half) * shift) * tau0;
+    x.resize(n + 1);
+    x[0] = 0.0;
+    each_half([&](std::size_t b, std::size_t e) {
+        compensated_prefix(y, b, e, mean, tau0, b == 0 ? 0.0 : second_start, x.data() + 1);
+    });
 }
 
 namespace {
