@@ -1,5 +1,7 @@
 #include "allan/stream.hpp"
 
+#include "util/huge_pages.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,6 +11,9 @@ namespace gyrf::core {
 AllanStream::AllanStream(double rate_hz, unsigned max_octave) : tau0_(1.0 / rate_hz)
 {
     const std::size_t size = std::size_t{1} << (max_octave + 1);
+    // Huge pages for the ring (256 MiB at 24 octaves): its 4 KiB page faults
+    // were an eighth of a 1e8-sample stream's time.
+    reserve_huge(ring_, size);
     ring_.assign(size, 0.0);
     mask_ = size - 1;
     for (unsigned k = 0; k <= max_octave; ++k)
@@ -59,6 +64,67 @@ double second_difference_sq(const double *ring, std::size_t mask, std::size_t m,
     }
     return acc;
 }
+
+// The same for a chain of K octaves m[0..K), each twice the one before
+// (K = 2..4), side by side: P(i - 2 m_k) is P(i - m_{k+1}), so the chain
+// reads K + 2 streams instead of 3 K (the streaming pass is bound by the
+// ring's traffic). Adds octave k's sum to out[k].
+template <std::size_t K>
+void chain_difference_sq(const double *ring, std::size_t mask, const std::size_t *m, std::size_t i0, std::size_t len,
+                         double *out)
+{
+    static_assert(K >= 2 && K <= 4, "chains of 2 to 4 octaves");
+    const std::size_t size = mask + 1;
+    double acc[K] = {};
+    while (len > 0) {
+        // Streams: P(i), P(i - m_0), P(i - m_1), ..., P(i - m_{K-1}), P(i - 2 m_{K-1}).
+        std::size_t at[K + 2];
+        at[0] = i0 & mask;
+        for (std::size_t k = 0; k < K; ++k)
+            at[k + 1] = (i0 - m[k]) & mask;
+        at[K + 1] = (i0 - 2 * m[K - 1]) & mask;
+        std::size_t run = len;
+        for (std::size_t j = 0; j < K + 2; ++j)
+            run = std::min(run, size - at[j]);
+        const double *p0 = ring + at[0], *p1 = ring + at[1], *p2 = ring + at[2], *p3 = ring + at[K > 2 ? 3 : 2];
+        const double *p4 = ring + at[K > 3 ? 4 : K + 1], *p5 = ring + at[K + 1];
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+        for (std::size_t i = 0; i < run; ++i) {
+            const double now = p0[i], v1 = p1[i], v2 = p2[i];
+            const double d0 = now - 2.0 * v1 + v2;
+            s0 += d0 * d0;
+            if constexpr (K == 2) {
+                const double d1 = now - 2.0 * v2 + p5[i];
+                s1 += d1 * d1;
+            } else {
+                const double v3 = p3[i];
+                const double d1 = now - 2.0 * v2 + v3;
+                s1 += d1 * d1;
+                if constexpr (K == 3) {
+                    const double d2 = now - 2.0 * v3 + p5[i];
+                    s2 += d2 * d2;
+                } else {
+                    const double v4 = p4[i];
+                    const double d2 = now - 2.0 * v3 + v4;
+                    const double d3 = now - 2.0 * v4 + p5[i];
+                    s2 += d2 * d2;
+                    s3 += d3 * d3;
+                }
+            }
+        }
+        acc[0] += s0;
+        acc[1] += s1;
+        if constexpr (K > 2)
+            acc[2] += s2;
+        if constexpr (K > 3)
+            acc[3] += s3;
+        i0 += run;
+        len -= run;
+    }
+    for (std::size_t k = 0; k < K; ++k)
+        out[k] += acc[k];
+}
 } // namespace
 
 // The ring holds the angle P(s) = sum_{i < s} (y_i - ref) at slot s & mask
@@ -83,9 +149,26 @@ void AllanStream::push(const double *y, std::size_t n)
         // The block's angles P(t0+1 .. t0+len), from the compensated P(t0).
         double *fresh = fresh_.data();
         const double start = angle_ + angle_comp_;
+        // As four quarters at once (four chains of additions instead of one
+        // waiting on each addition's latency), each quarter then moved by the
+        // sum of the quarters before it.
         double local = 0.0;
-        for (std::size_t i = 0; i < len; ++i) {
-            local += y[done + i] - ref_;
+        const std::size_t q = len / 4;
+        const double *yb = y + done;
+        double acc[4] = {0.0, 0.0, 0.0, 0.0};
+        for (std::size_t j = 0; j < q; ++j)
+            for (std::size_t c = 0; c < 4; ++c) {
+                acc[c] += yb[c * q + j] - ref_;
+                fresh[c * q + j] = acc[c];
+            }
+        for (std::size_t c = 0; c < 4; ++c) {
+            double *f = fresh + c * q;
+            for (std::size_t j = 0; j < q; ++j)
+                f[j] = start + (local + f[j]);
+            local += acc[c];
+        }
+        for (std::size_t i = 4 * q; i < len; ++i) {
+            local += yb[i] - ref_;
             fresh[i] = start + local;
         }
         // The largest octave: P(t+1) from the block, the others from the ring.
@@ -101,12 +184,25 @@ void AllanStream::push(const double *y, std::size_t n)
         }
         for (std::size_t i = 0; i < len; ++i)
             ring[(t0 + 1 + i) & mask_] = fresh[i];
-        for (std::size_t k = 0; k + 1 < K; ++k) {
+        for (std::size_t k = 0; k + 1 < K;) {
             const std::size_t m = m_[k];
             if (t0 + len < 2 * m)
                 break; // no term yet here, nor at any larger octave
-            const std::size_t first = t0 + 1 >= 2 * m ? 0 : 2 * m - 1 - t0;
-            block_[k] += second_difference_sq(ring, mask_, m, t0 + 1 + first, len - first);
+            // Up to four octaves below the largest whose terms cover the whole block: as one chain.
+            std::size_t c = 0;
+            while (c < 4 && k + c + 1 < K && t0 + 1 >= 2 * m_[k + c])
+                ++c;
+            switch (c) {
+            case 4: chain_difference_sq<4>(ring, mask_, &m_[k], t0 + 1, len, &block_[k]); break;
+            case 3: chain_difference_sq<3>(ring, mask_, &m_[k], t0 + 1, len, &block_[k]); break;
+            case 2: chain_difference_sq<2>(ring, mask_, &m_[k], t0 + 1, len, &block_[k]); break;
+            default: {
+                const std::size_t first = t0 + 1 >= 2 * m ? 0 : 2 * m - 1 - t0;
+                block_[k] += second_difference_sq(ring, mask_, m, t0 + 1 + first, len - first);
+                c = 1;
+            }
+            }
+            k += c;
         }
         // P(t0 + len) kept as a compensated sum: its rounding does not grow with the count.
         const double t = angle_ + local;
