@@ -353,6 +353,59 @@ static void test_mdev_long_factors_equal_direct_sums(void **state)
     gyrf_allan_destroy(a);
 }
 
+/* OADEV of a record past 2^20 samples (where the angle is formed in two
+ * halves, on two threads) with a large bias, at every octave factor (summed
+ * in chains of four), against the definition summed directly in long double
+ * from the mean-removed rate: NIST SP 1065 eq. (10), sigma^2 = sum_i
+ * (x_{i+2m} - 2 x_{i+m} + x_i)^2 / (2 m^2 tau0^2 (N - 2m)). */
+static void test_oadev_large_record_equals_direct_sums(void **state)
+{
+    (void)state;
+    enum { n = 3 << 20 };
+    double *y = malloc(n * sizeof *y);
+    long double *x = malloc((n + 1) * sizeof *x);
+    assert_non_null(y);
+    assert_non_null(x);
+    rng_state = 5u;
+    long double mean = 0.0L;
+    for (int i = 0; i < n; ++i) {
+        y[i] = gauss() + 250.0;
+        mean += y[i];
+    }
+    mean /= n;
+    x[0] = 0.0L;
+    for (int i = 0; i < n; ++i)
+        x[i + 1] = x[i] + ((long double)y[i] - mean);
+    gyrf_allan *a = NULL;
+    assert_int_equal(gyrf_allan_create(&a), GYRF_OK);
+    assert_int_equal(gyrf_allan_compute(a, y, n, 1.0), GYRF_OK);
+    double af[64], dev[64];
+    size_t k = 0, k2 = 0;
+    assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_AF, af, 64, &k), GYRF_OK);
+    assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_DEV, dev, 64, &k2), GYRF_OK);
+    assert_int_equal(k, k2);
+    assert_true(k >= 15); /* octaves of the default range */
+    double worst = 0.0;
+    for (size_t f = 0; f < k; ++f) {
+        const size_t m = (size_t)af[f], N = n + 1, M = N - 2 * m;
+        long double total = 0.0L;
+        for (size_t i = 0; i < M; ++i) {
+            const long double d = x[i + 2 * m] - 2.0L * x[i + m] + x[i];
+            total += d * d;
+        }
+        const long double tau = (long double)m;
+        const double direct = (double)sqrtl(total / (2.0L * tau * tau * (long double)M));
+        const double rel = fabs(dev[f] - direct) / direct;
+        worst = rel > worst ? rel : worst;
+        assert_true(rel <= 1e-11);
+    }
+    printf("# oadev of %d samples (bias 250), %zu octaves: largest relative difference from the direct sums %.1e\n", n, k,
+           worst);
+    gyrf_allan_destroy(a);
+    free(x);
+    free(y);
+}
+
 static void test_tau_sets(void **state)
 {
     (void)state;
@@ -529,6 +582,7 @@ int main(void)
         cmocka_unit_test(test_fit_figures_and_bounds),
         cmocka_unit_test(test_tau_sets),
         cmocka_unit_test(test_mdev_long_factors_equal_direct_sums),
+        cmocka_unit_test(test_oadev_large_record_equals_direct_sums),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_edf_and_interval_shape),
     };

@@ -54,7 +54,7 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     }
     const double tau0 = 1.0 / rate_hz;
     const AllanStat stat = settings.stat;
-    std::vector<double> &angle = angle_;
+    AngleSeries &angle = angle_;
     reserve_huge(angle, n + 1);
     if (!settings.angle_input)
         rate_to_angle(x, n, tau0, angle);

@@ -47,7 +47,7 @@ public:
     std::unique_ptr<AllanResult> run(const double *x, std::size_t n, double rate_hz);
 
 private:
-    std::vector<double> angle_;
+    AngleSeries angle_; // written in full before it is read: not zeroed on growth
 };
 
 // The stream's current octave OADEV as a full result: intervals at `level`,

@@ -25,15 +25,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // F = infinity limit, which uses sw(t, alpha + 2)).
 double sw(double t, int alpha)
 {
-    const double a = std::abs(t);
+    // Integer powers as products: std::pow's general path was a third of a
+    // short record's analysis (this kernel is evaluated thousands of times
+    // per analysis by the EDFs and the estimates' correlations).
+    const double a = std::abs(t), a2 = a * a, a4 = a2 * a2;
     switch (alpha) {
     case 2: return -a;
-    case 1: return t == 0.0 ? 0.0 : t * t * std::log(a);
-    case 0: return a * a * a;
-    case -1: return t == 0.0 ? 0.0 : std::pow(t, 4) * std::log(a);
-    case -2: return std::pow(a, 5);
-    case -3: return t == 0.0 ? 0.0 : std::pow(t, 6) * std::log(a);
-    case -4: return std::pow(a, 7);
+    case 1: return t == 0.0 ? 0.0 : a2 * std::log(a);
+    case 0: return a2 * a;
+    case -1: return t == 0.0 ? 0.0 : a4 * std::log(a);
+    case -2: return a4 * a;
+    case -3: return t == 0.0 ? 0.0 : a4 * a2 * std::log(a);
+    case -4: return a4 * a2 * a;
     default: break;
     }
     fail(ErrorKind::invalid_argument, "noise exponent out of range: " + std::to_string(alpha));
@@ -452,7 +455,7 @@ void difference_sums(const double *r, int d, std::size_t len, std::size_t pairs,
 
 class DecimatedResiduals {
 public:
-    DecimatedResiduals(const std::vector<double> &x, std::size_t m) : x_(x.data()), m_(m), L_((x.size() + m - 1) / m)
+    DecimatedResiduals(const AngleSeries &x, std::size_t m) : x_(x.data()), m_(m), L_((x.size() + m - 1) / m)
     {
         // Centred, scaled abscissa t_i = (i - c) / h keeps the 3x3 normal
         // equations well conditioned; its power sums have closed forms
@@ -548,7 +551,7 @@ double b1_theory(double M, int mu)
 
 } // namespace
 
-int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, bool hadamard, double avar_m)
+int identify_noise(const AngleSeries &x, std::size_t m, double tau0, bool hadamard, double avar_m)
 {
     const int dmax = hadamard ? 3 : 2;
     // Decimate the angle series by m, remove a quadratic (frequency offset and

@@ -32,7 +32,7 @@ void chi2_interval(double dev, double edf, double level, double &low, double &hi
 // with d_max = 2 (3 for Hadamard statistics). Where fewer than 30 decimated
 // points remain it falls back to the B1 ratio (Barnes 1969) against the
 // overlapping Allan variance avar_m; returns 0 (white FM) if neither applies.
-int identify_noise(const std::vector<double> &x, std::size_t m, double tau0, bool hadamard, double avar_m);
+int identify_noise(const AngleSeries &x, std::size_t m, double tau0, bool hadamard, double avar_m);
 
 // Whether identify_noise can use the lag-1 ACF at factor m on n angle samples
 // (at least 30 decimated points); otherwise it falls back to the B1 ratio.

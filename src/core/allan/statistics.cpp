@@ -99,7 +99,7 @@ void compensated_prefix(const double *y, std::size_t b0, std::size_t e0, double 
 }
 } // namespace
 
-void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &x)
+void rate_to_angle(const double *y, std::size_t n, double tau0, AngleSeries &x)
 {
     // A record of 2^20 samples or more runs as two halves (on two threads
     // where a second starts): three passes over 8 MB or more each, bound by
@@ -396,7 +396,7 @@ void run_tasks(unsigned threads, std::size_t deviation_items, const SideWork &si
 }
 } // namespace
 
-std::vector<DevPoint> oadev_many(const std::vector<double> &xv, const std::vector<std::size_t> &factors, double tau0,
+std::vector<DevPoint> oadev_many(const AngleSeries &xv, const std::vector<std::size_t> &factors, double tau0,
                                  unsigned threads, const SideWork &side)
 {
     const double *x = xv.data();
@@ -461,7 +461,7 @@ namespace {
 // differences of order d at factor m, over every sample (overlapping) or at
 // multiples of m, divided by 2 (AVAR) or 6 (HVAR) tau^2.
 template <int kOrder, bool kOverlapping>
-DevPoint difference_deviation(const std::vector<double> &x, std::size_t m, double tau0)
+DevPoint difference_deviation(const AngleSeries &x, std::size_t m, double tau0)
 {
     const std::size_t N = x.size();
     const std::size_t M = kOverlapping ? N - kOrder * m : (N - 1) / m - (kOrder - 1);
@@ -481,7 +481,7 @@ DevPoint difference_deviation(const std::vector<double> &x, std::size_t m, doubl
 // are slid at once: one chain of dependent additions per chunk, four chains
 // in flight.
 template <bool kTime>
-DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double tau0)
+DevPoint modified_deviation(const AngleSeries &xv, std::size_t m, double tau0)
 {
     const double *x = xv.data();
     const std::size_t N = xv.size();
@@ -531,7 +531,7 @@ DevPoint modified_deviation(const std::vector<double> &xv, std::size_t m, double
 // TOTDEV, SP 1065 eq. (25): the series reflected about both ends,
 // x*_{-j} = 2 x_0 - x_j and x*_{N-1+j} = 2 x_{N-1} - x_{N-1-j}, and the
 // second differences summed at i = 1..N-2.
-DevPoint total_deviation(const std::vector<double> &xv, std::size_t m, double tau0)
+DevPoint total_deviation(const AngleSeries &xv, std::size_t m, double tau0)
 {
     const double *x = xv.data();
     const std::size_t N = xv.size();
@@ -561,7 +561,7 @@ DevPoint total_deviation(const std::vector<double> &xv, std::size_t m, double ta
 // (uninverted) reflection at both ends, and contributes the mean of the 6m
 // squared inner sums of m second differences there, as in MVAR. O(9m) per
 // subsequence: O(N m) per tau, with one 9m-point workspace.
-DevPoint modified_total_deviation(const std::vector<double> &xv, std::size_t m, double tau0)
+DevPoint modified_total_deviation(const AngleSeries &xv, std::size_t m, double tau0)
 {
     const std::size_t N = xv.size(), len = 3 * m, M = N - len + 1, half = len / 2;
     const double tau = static_cast<double>(m) * tau0;
@@ -661,12 +661,12 @@ std::size_t max_averaging_factor(AllanStat stat, std::size_t N)
     return N < 3 ? 0 : allan_stat_info(stat).max_factor(N);
 }
 
-DevPoint allan_deviation(AllanStat stat, const std::vector<double> &x, std::size_t m, double tau0)
+DevPoint allan_deviation(AllanStat stat, const AngleSeries &x, std::size_t m, double tau0)
 {
     return allan_stat_info(stat).deviation(x, m, tau0);
 }
 
-std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
+std::vector<DevPoint> deviations_many(AllanStat stat, const AngleSeries &x,
                                       const std::vector<std::size_t> &factors, double tau0, unsigned threads,
                                       const SideWork &side)
 {

@@ -7,7 +7,13 @@
 #include <functional>
 #include <vector>
 
+#include "util/default_init.hpp"
+
 namespace gyrf::core {
+
+// An analysis's angle series x_0 .. x_{N-1}: written in full before it is
+// read, so growing it zeroes nothing (util/default_init.hpp).
+using AngleSeries = UninitDoubles;
 
 // Values pinned to gyrf_allan_stat's.
 enum class AllanStat { oadev = 0, adev = 1, mdev = 2, hdev = 3, ohdev = 4, tdev = 5, totdev = 6, mtotdev = 7 };
@@ -50,7 +56,7 @@ struct AllanStatInfo {
                              // identification takes (lag-1 ACF d_max) and the EDF's order
     std::size_t (*max_factor)(std::size_t N); // largest m for N angle samples (0: none)
     // Deviation at factor m (1 <= m <= max_factor) of angle samples x, period tau0.
-    DevPoint (*deviation)(const std::vector<double> &x, std::size_t m, double tau0);
+    DevPoint (*deviation)(const AngleSeries &x, std::size_t m, double tau0);
     EdfRule edf;
     TermFamily response;
     // Bit k (Q, N, B, K, R = 0..4) set: term k is not read from this
@@ -70,14 +76,14 @@ const AllanStatInfo &allan_stat_info(AllanStat stat);
 // rounding of each x_k.
 // Writes into out (resized to n + 1; reusing its capacity, so repeated calls
 // on one handle allocate and touch no new memory).
-void rate_to_angle(const double *y, std::size_t n, double tau0, std::vector<double> &out);
+void rate_to_angle(const double *y, std::size_t n, double tau0, AngleSeries &out);
 
 // Largest averaging factor the statistic accepts for N angle samples (0: none).
 std::size_t max_averaging_factor(AllanStat stat, std::size_t N);
 
 // Deviation at averaging factor m (1 <= m <= max_averaging_factor) of angle
 // samples x[0..N-1] with sample period tau0. Rate units (TDEV: angle units).
-DevPoint allan_deviation(AllanStat stat, const std::vector<double> &x, std::size_t m, double tau0);
+DevPoint allan_deviation(AllanStat stat, const AngleSeries &x, std::size_t m, double tau0);
 
 // Work of another kind that the threads computing the deviations also take
 // (the analysis's noise identifications, which need no deviation): run(k)
@@ -97,7 +103,7 @@ struct SideWork {
 // taken (each writes only its own results). Results agree with
 // allan_deviation to rounding (the sums run in another order), whatever the
 // threads.
-std::vector<DevPoint> oadev_many(const std::vector<double> &x, const std::vector<std::size_t> &factors, double tau0,
+std::vector<DevPoint> oadev_many(const AngleSeries &x, const std::vector<std::size_t> &factors, double tau0,
                                  unsigned threads, const SideWork &side = {});
 
 // allan_deviation(stat, x, m, tau0) at every factor of `factors`, in their
@@ -106,7 +112,7 @@ std::vector<DevPoint> oadev_many(const std::vector<double> &x, const std::vector
 // same sums as one at a time, bit for bit; threads <= 1: in the calling
 // thread). A worker thread that cannot start leaves its tasks to the others;
 // an exception in any task is rethrown here.
-std::vector<DevPoint> deviations_many(AllanStat stat, const std::vector<double> &x,
+std::vector<DevPoint> deviations_many(AllanStat stat, const AngleSeries &x,
                                       const std::vector<std::size_t> &factors, double tau0, unsigned threads,
                                       const SideWork &side = {});
 

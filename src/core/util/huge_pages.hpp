@@ -17,11 +17,12 @@ namespace gyrf::core {
 
 // Makes v's capacity at least n doubles, advising huge pages for the new
 // block before anything touches it. Contents are not kept when it grows.
-inline void reserve_huge(std::vector<double> &v, std::size_t n)
+template <class Alloc>
+void reserve_huge(std::vector<double, Alloc> &v, std::size_t n)
 {
     if (v.capacity() >= n)
         return;
-    std::vector<double>().swap(v);
+    std::vector<double, Alloc>().swap(v);
     v.reserve(n);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     constexpr std::size_t kHuge = std::size_t{2} << 20;
