@@ -37,9 +37,9 @@ const std::vector<double> &data(std::size_t n)
 
 // OADEV with confidence intervals (noise identification + Greenhall EDF) at
 // octave taus, as `gyrf allan` computes by default.
-void BM_oadev_octave_with_ci(benchmark::State &state)
+// The default analysis of the first n samples, once per iteration, on one handle.
+void octave_analyses(benchmark::State &state, std::size_t n)
 {
-    const auto n = static_cast<std::size_t>(state.range(0));
     const std::vector<double> &y = data(n);
     gyrf_allan *a = nullptr;
     gyrf_allan_create(&a);
@@ -50,6 +50,11 @@ void BM_oadev_octave_with_ci(benchmark::State &state)
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(n));
     gyrf_allan_destroy(a);
 }
+
+void BM_oadev_octave_with_ci(benchmark::State &state)
+{
+    octave_analyses(state, static_cast<std::size_t>(state.range(0)));
+}
 BENCHMARK(BM_oadev_octave_with_ci)->Arg(100000)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // One octave analysis of a short record (deviations, intervals, noise
@@ -58,15 +63,7 @@ BENCHMARK(BM_oadev_octave_with_ci)->Arg(100000)->Arg(1000000)->Arg(10000000)->Un
 // check after every window, pays per call.
 void BM_octave_small_record(benchmark::State &state)
 {
-    const auto n = static_cast<std::size_t>(state.range(0));
-    const std::vector<double> &y = data(n);
-    gyrf_allan *a = nullptr;
-    gyrf_allan_create(&a);
-    for (auto _ : state) {
-        if (gyrf_allan_compute(a, y.data(), n, 100.0) != GYRF_OK)
-            state.SkipWithError(gyrf_allan_last_error(a));
-    }
-    gyrf_allan_destroy(a);
+    octave_analyses(state, static_cast<std::size_t>(state.range(0)));
 }
 BENCHMARK(BM_octave_small_record)->Arg(200)->Arg(20000)->Unit(benchmark::kMicrosecond)->Iterations(10000);
 

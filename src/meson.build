@@ -12,6 +12,7 @@ core_sources = files(
   'core/ar/diagnostics.cpp',
   'core/ar/identify.cpp',
   'core/ar/ar_families.cpp',
+  'core/allan/octave_chain.cpp',
   'core/allan/statistics.cpp',
   'core/allan/confidence.cpp',
   'core/allan/noise_terms.cpp',

@@ -8,6 +8,7 @@
 #include <thread>
 #include <utility>
 
+#include "allan/octave_chain.hpp"
 #include "util/hot_loops.hpp"
 #include "util/name_table.hpp"
 
@@ -153,85 +154,21 @@ double sum_sq_third_contiguous(const double *x, std::size_t m, std::size_t count
     return s;
 }
 
-// OADEV sums of a chain of factors m_0 < m_1 = 2 m_0 < ... (the octave
-// taus): the term of m_k reads x_i, x_{i+m_k} and x_{i+2m_k} = x_{i+m_{k+1}},
-// so K factors summed side by side load K + 2 values per i instead of 3 K
-// (the sums are bound by the loads: 3 per term took 1.8 ms per 1e7 terms
-// from the cache, and beyond it each factor streamed x from memory three
-// times). Summed in blocks of kChainBlock terms whose sums are added in
-// order, each block's sum one vectorised reduction of the same shape for
-// every K, so that a factor's sum rounds the same in a chain as alone
-// (allan-threads checks an octave analysis against each factor alone, bit
-// for bit).
-constexpr std::size_t kChainBlock = 4096, kMaxChain = 4;
-
-template <std::size_t K>
-inline __attribute__((always_inline)) void chain_block_impl(const double *x, const std::size_t *m, std::size_t n,
-                                                            double *s)
-{
-    static_assert(K >= 1 && K <= 4, "chains of 1 to 4 factors");
-    const double *p0 = x + m[0], *p1 = x + (K > 1 ? m[1] : 2 * m[0]), *p2 = x + (K > 2 ? m[2] : 2 * m[K - 1]);
-    const double *p3 = x + (K > 3 ? m[3] : 2 * m[K - 1]), *p4 = x + 2 * m[K - 1];
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-#pragma omp simd reduction(+ : s0, s1, s2, s3)
-    for (std::size_t i = 0; i < n; ++i) {
-        const double xi = x[i], v0 = p0[i], v1 = p1[i];
-        const double d0 = v1 - 2.0 * v0 + xi;
-        s0 += d0 * d0;
-        if constexpr (K > 1) {
-            const double v2 = p2[i];
-            const double d1 = v2 - 2.0 * v1 + xi;
-            s1 += d1 * d1;
-            if constexpr (K > 2) {
-                const double v3 = p3[i];
-                const double d2 = v3 - 2.0 * v2 + xi;
-                s2 += d2 * d2;
-                if constexpr (K > 3) {
-                    const double d3 = p4[i] - 2.0 * v3 + xi;
-                    s3 += d3 * d3;
-                }
-            }
-        }
-    }
-    s[0] += s0;
-    if constexpr (K > 1)
-        s[1] += s1;
-    if constexpr (K > 2)
-        s[2] += s2;
-    if constexpr (K > 3)
-        s[3] += s3;
-}
-
-GYRF_HOT_CLONES
-void chain_block_1(const double *x, const std::size_t *m, std::size_t n, double *s)
-{
-    chain_block_impl<1>(x, m, n, s);
-}
-GYRF_HOT_CLONES
-void chain_block_2(const double *x, const std::size_t *m, std::size_t n, double *s)
-{
-    chain_block_impl<2>(x, m, n, s);
-}
-GYRF_HOT_CLONES
-void chain_block_3(const double *x, const std::size_t *m, std::size_t n, double *s)
-{
-    chain_block_impl<3>(x, m, n, s);
-}
-GYRF_HOT_CLONES
-void chain_block_4(const double *x, const std::size_t *m, std::size_t n, double *s)
-{
-    chain_block_impl<4>(x, m, n, s);
-}
+// OADEV sums of the octave chains (allan/octave_chain.hpp), in blocks of
+// kChainBlock terms whose sums are added in order: a factor's sum rounds the
+// same in a chain as alone (allan-threads checks an octave analysis against
+// each factor alone, bit for bit).
+constexpr std::size_t kChainBlock = 4096;
 
 // Adds to s[0..K) the terms of the chain m[0..K) at i in [b, b + n).
 void chain_block(std::size_t K, const double *x, const std::size_t *m, std::size_t b, std::size_t n, double *s)
 {
-    switch (K) {
-    case 1: chain_block_1(x + b, m, n, s); break;
-    case 2: chain_block_2(x + b, m, n, s); break;
-    case 3: chain_block_3(x + b, m, n, s); break;
-    default: chain_block_4(x + b, m, n, s); break;
-    }
+    const double *q[kMaxChain + 2];
+    q[0] = x + b;
+    for (std::size_t k = 0; k < K; ++k)
+        q[k + 1] = x + b + m[k];
+    q[K + 1] = x + b + 2 * m[K - 1];
+    chain_sums(K, q, n, s);
 }
 
 // s[k] = sum over i < N - 2 m[k] of (x_{i+2m_k} - 2 x_{i+m_k} + x_i)^2 for a

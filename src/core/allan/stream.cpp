@@ -1,5 +1,6 @@
 #include "allan/stream.hpp"
 
+#include "allan/octave_chain.hpp"
 #include "util/huge_pages.hpp"
 
 #include <algorithm>
@@ -65,65 +66,31 @@ double second_difference_sq(const double *ring, std::size_t mask, std::size_t m,
     return acc;
 }
 
-// The same for a chain of K octaves m[0..K), each twice the one before
-// (K = 2..4), side by side: P(i - 2 m_k) is P(i - m_{k+1}), so the chain
-// reads K + 2 streams instead of 3 K (the streaming pass is bound by the
-// ring's traffic). Adds octave k's sum to out[k].
-template <std::size_t K>
-void chain_difference_sq(const double *ring, std::size_t mask, const std::size_t *m, std::size_t i0, std::size_t len,
-                         double *out)
+// The same for a chain of K octaves m[0..K), each twice the one before,
+// side by side (allan/octave_chain.hpp: P(i - 2 m_k) is P(i - m_{k+1}), K + 2
+// ring streams instead of 3 K; the streaming pass is bound by the ring's
+// traffic), in runs where no stream wraps. Adds octave k's sum to out[k].
+void chain_difference_sq(std::size_t K, const double *ring, std::size_t mask, const std::size_t *m, std::size_t i0,
+                         std::size_t len, double *out)
 {
-    static_assert(K >= 2 && K <= 4, "chains of 2 to 4 octaves");
     const std::size_t size = mask + 1;
-    double acc[K] = {};
     while (len > 0) {
         // Streams: P(i), P(i - m_0), P(i - m_1), ..., P(i - m_{K-1}), P(i - 2 m_{K-1}).
-        std::size_t at[K + 2];
+        std::size_t at[kMaxChain + 2];
         at[0] = i0 & mask;
         for (std::size_t k = 0; k < K; ++k)
             at[k + 1] = (i0 - m[k]) & mask;
         at[K + 1] = (i0 - 2 * m[K - 1]) & mask;
         std::size_t run = len;
-        for (std::size_t j = 0; j < K + 2; ++j)
+        const double *q[kMaxChain + 2];
+        for (std::size_t j = 0; j < K + 2; ++j) {
             run = std::min(run, size - at[j]);
-        const double *p0 = ring + at[0], *p1 = ring + at[1], *p2 = ring + at[2], *p3 = ring + at[K > 2 ? 3 : 2];
-        const double *p4 = ring + at[K > 3 ? 4 : K + 1], *p5 = ring + at[K + 1];
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-#pragma omp simd reduction(+ : s0, s1, s2, s3)
-        for (std::size_t i = 0; i < run; ++i) {
-            const double now = p0[i], v1 = p1[i], v2 = p2[i];
-            const double d0 = now - 2.0 * v1 + v2;
-            s0 += d0 * d0;
-            if constexpr (K == 2) {
-                const double d1 = now - 2.0 * v2 + p5[i];
-                s1 += d1 * d1;
-            } else {
-                const double v3 = p3[i];
-                const double d1 = now - 2.0 * v2 + v3;
-                s1 += d1 * d1;
-                if constexpr (K == 3) {
-                    const double d2 = now - 2.0 * v3 + p5[i];
-                    s2 += d2 * d2;
-                } else {
-                    const double v4 = p4[i];
-                    const double d2 = now - 2.0 * v3 + v4;
-                    const double d3 = now - 2.0 * v4 + p5[i];
-                    s2 += d2 * d2;
-                    s3 += d3 * d3;
-                }
-            }
+            q[j] = ring + at[j];
         }
-        acc[0] += s0;
-        acc[1] += s1;
-        if constexpr (K > 2)
-            acc[2] += s2;
-        if constexpr (K > 3)
-            acc[3] += s3;
+        chain_sums(K, q, run, out);
         i0 += run;
         len -= run;
     }
-    for (std::size_t k = 0; k < K; ++k)
-        out[k] += acc[k];
 }
 } // namespace
 
@@ -192,15 +159,12 @@ void AllanStream::push(const double *y, std::size_t n)
             std::size_t c = 0;
             while (c < 4 && k + c + 1 < K && t0 + 1 >= 2 * m_[k + c])
                 ++c;
-            switch (c) {
-            case 4: chain_difference_sq<4>(ring, mask_, &m_[k], t0 + 1, len, &block_[k]); break;
-            case 3: chain_difference_sq<3>(ring, mask_, &m_[k], t0 + 1, len, &block_[k]); break;
-            case 2: chain_difference_sq<2>(ring, mask_, &m_[k], t0 + 1, len, &block_[k]); break;
-            default: {
+            if (c >= 2) {
+                chain_difference_sq(c, ring, mask_, &m_[k], t0 + 1, len, &block_[k]);
+            } else {
                 const std::size_t first = t0 + 1 >= 2 * m ? 0 : 2 * m - 1 - t0;
                 block_[k] += second_difference_sq(ring, mask_, m, t0 + 1 + first, len - first);
                 c = 1;
-            }
             }
             k += c;
         }
