@@ -184,13 +184,15 @@ SubsetFit nnls_by_subsets(const Eigen::MatrixXd &A, const Eigen::VectorXd &b, in
                 Gs(i, j) = G(cols[static_cast<std::size_t>(i)], cols[static_cast<std::size_t>(j)]);
         }
         const Eigen::LDLT<Small> ldlt(Gs);
-        if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.rcond() > 1e-13))
+        if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
             continue;
         const SmallVector c = ldlt.solve(gs);
         if ((c.array() < 0.0).any())
             continue;
         const double rss = bb - c.dot(gs);
-        if (rss < best_rss) {
+        // The condition estimate (the costliest test) only for a set that
+        // would otherwise win: the same set wins as with it tested first.
+        if (rss < best_rss && ldlt.rcond() > 1e-13) {
             best_rss = rss;
             best_set = set;
         }

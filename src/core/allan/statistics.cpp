@@ -435,15 +435,19 @@ DevPoint modified_deviation(const AngleSeries &xv, std::size_t m, double tau0)
     const std::size_t chunks = (M + period - 1) / period;
     double total = 0.0;
     std::size_t c = 0;
+    // One step of the slide adds d_{j+m} - d_j, d the second difference:
+    // the third difference x_{j+3m} - 3 x_{j+2m} + 3 x_{j+m} - x_j (four
+    // loads, not six).
+    auto slide = [&](std::size_t j) { return (x[j + 3 * m] - 3.0 * x[j + 2 * m]) + (3.0 * x[j + m] - x[j]); };
     for (; (c + 4) * period <= M; c += 4) {
         const std::size_t j0 = c * period, j1 = j0 + period, j2 = j1 + period, j3 = j2 + period;
         double s0 = start_sum(j0), s1 = start_sum(j1), s2 = start_sum(j2), s3 = start_sum(j3);
         double t0 = s0 * s0, t1 = s1 * s1, t2 = s2 * s2, t3 = s3 * s3;
         for (std::size_t k = 1; k < period; ++k) {
-            s0 += second_diff(j0 + k + m - 1) - second_diff(j0 + k - 1);
-            s1 += second_diff(j1 + k + m - 1) - second_diff(j1 + k - 1);
-            s2 += second_diff(j2 + k + m - 1) - second_diff(j2 + k - 1);
-            s3 += second_diff(j3 + k + m - 1) - second_diff(j3 + k - 1);
+            s0 += slide(j0 + k - 1);
+            s1 += slide(j1 + k - 1);
+            s2 += slide(j2 + k - 1);
+            s3 += slide(j3 + k - 1);
             t0 += s0 * s0;
             t1 += s1 * s1;
             t2 += s2 * s2;
@@ -455,7 +459,7 @@ DevPoint modified_deviation(const AngleSeries &xv, std::size_t m, double tau0)
         const std::size_t j0 = c * period, len = std::min(period, M - j0);
         double s = start_sum(j0), t = s * s;
         for (std::size_t k = 1; k < len; ++k) {
-            s += second_diff(j0 + k + m - 1) - second_diff(j0 + k - 1);
+            s += slide(j0 + k - 1);
             t += s * s;
         }
         total += t;
