@@ -35,6 +35,7 @@ core_sources = files(
   'core/imu/axis_characterisation.cpp',
   'core/imu/imu_characterisation.cpp',
   'core/imu/param_formats.cpp',
+  'core/imu/sensor_axis.cpp',
   'core/imu/formats/file_text.cpp',
   'core/imu/formats/kalibr.cpp',
   'core/imu/formats/vins.cpp',

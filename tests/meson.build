@@ -9,6 +9,7 @@ api_tests = {
   'estimator': 'api/test_estimator.c',
   'state-space': 'api/test_state_space.c',
   'stamp-grid': 'api/test_stamp_grid.c',
+  'lot': 'api/test_lot.c',
 }
 foreach name, src : api_tests
   exe = executable('test-' + name, src,

@@ -281,6 +281,7 @@ GYRF_STATUS_OF("")
 %ignore gyrf_lot_add_row;
 %ignore gyrf_lot_add_imu;
 %ignore gyrf_lot_judge;
+%ignore gyrf_lot_map_axis;
 %ignore gyrf_lot_get_verdict;
 %ignore gyrf_lot_text;
 %ignore gyrf_lot_last_error;

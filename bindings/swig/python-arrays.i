@@ -825,6 +825,7 @@ static PyObject *imu_warnings(PyObject *capsule)
 %nothread lot_read_limits;
 %nothread lot_add_row;
 %nothread lot_judge;
+%nothread lot_map_axis;
 %nothread lot_row;
 %inline %{
 static void gyrf_py_lot_free(PyObject *capsule)
@@ -920,6 +921,21 @@ static PyObject *gyrf_py_lot_text(gyrf_lot *h, size_t index, gyrf_lot_text_key k
         gyrf_py_raise(st, gyrf_lot_last_error(h));
     free(text);
     return result;
+}
+
+/* A channel name's sensor axis in the lot statistics ("x", "y", "z", or ""
+ * for a group of its own). */
+static PyObject *lot_map_axis(PyObject *capsule, const char *name, const char *axis)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    gyrf_status st = gyrf_lot_map_axis(h, name, axis);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+        return NULL;
+    }
+    Py_RETURN_NONE;
 }
 
 /* Judge the rows; the summary as JSON text. */

@@ -206,6 +206,18 @@ GYRF_API const char *gyrf_imu_format_file_name(int index) GYRF_NOEXCEPT;
 GYRF_API gyrf_status gyrf_imu_write(const gyrf_imu *h, const char *format, char *out, size_t capacity,
                                     size_t *length) GYRF_NOEXCEPT;
 
+/* Which axis of `sensor` a channel's name names: 0, 1, 2 for x, y, z, or -1
+ * when the name does not name one unambiguously (NULL included). The name is
+ * cut into words at characters that are not letters or digits and at
+ * lower-to-upper case changes; a word names an axis when it is the letter
+ * alone ("gyro_x", "angular_velocity.x", "GyX") or the letter after or before
+ * a prefix of the sensor (gyro: g gy gyr gyro w omega rate angvel; accel: a
+ * ac acc accel f acceleration linacc; "gx_dps", "xgyro", "ax_g", "accz").
+ * Letters standing alone outrank letters inside words; two different letters
+ * of the ranking kind, or none, give -1. The lot statistics (gyrf-lot.h) and
+ * the tool's plots use this rule. Thread-safe. Since 0.11. */
+GYRF_API int gyrf_imu_axis_index(const char *name, gyrf_imu_sensor sensor) GYRF_NOEXCEPT;
+
 /* The message of the handle's last failure ("" for none); never NULL; valid
  * until the next call on h. Since 0.9. */
 GYRF_API const char *gyrf_imu_last_error(const gyrf_imu *h) GYRF_NOEXCEPT;

@@ -89,6 +89,16 @@ GYRF_API gyrf_status gyrf_lot_limit(const gyrf_lot *lot, gyrf_imu_sensor sensor,
 GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *lot, const gyrf_lot_row *row) GYRF_NOEXCEPT;
 GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *lot, const char *unit, const gyrf_imu *imu) GYRF_NOEXCEPT;
 
+/* Put the rows whose axis is called `name` in the group of sensor axis
+ * `axis` ("x", "y", "z"), or keep them in a group of their own name ("").
+ * Without a call for a name, the lot groups by gyrf_imu_axis_index()'s rule
+ * (a bag's "gyro_x" and a text file's "gx_dps" are both x) and a name the
+ * rule cannot read is a group of its own. The summary's groups name their
+ * sensor axis and list the rows' own names ("channels"). Takes effect at the
+ * next gyrf_lot_judge. Errors: GYRF_E_INVALID_ARG (NULL, another axis).
+ * Since 0.11. */
+GYRF_API gyrf_status gyrf_lot_map_axis(gyrf_lot *lot, const char *name, const char *axis) GYRF_NOEXCEPT;
+
 /* Judge the rows: verdicts, lot statistics, outliers; k > 0 the outlier
  * rule's k, else the limits' k_sigma, else 4. Call again after adding rows.
  * Errors: GYRF_E_INVALID_ARG (k not finite). Since 0.9. */
@@ -103,7 +113,7 @@ GYRF_API gyrf_status gyrf_lot_get_verdict(const gyrf_lot *lot, size_t index, gyr
 typedef enum gyrf_lot_text_key {
     GYRF_LOT_VERDICT_REASON = 0, /* why (each limit crossed, "; "-separated; a failed unit's reason) */
     GYRF_LOT_OUTLIER_TERMS = 1,  /* "random_walk(z=5.2) noise_density(z=-4.4)", "" when none */
-    GYRF_LOT_SUMMARY_JSON = 2    /* the lot (index ignored): {"k_sigma", "groups": [{sensor, axis, term, count,
+    GYRF_LOT_SUMMARY_JSON = 2    /* the lot (index ignored): {"k_sigma", "groups": [{sensor, axis, channels, term, count,
                                     median, spread_log10, spread_factor, min, max, outlier_test, low_limit,
                                     high_limit}], "outliers": [{unit, axis, sensor, term, value, z}]} */
 } gyrf_lot_text_key;

@@ -7,6 +7,7 @@
 #include "api/stamp_quality.hpp"
 #include "imu/imu_characterisation.hpp"
 #include "imu/param_formats.hpp"
+#include "imu/sensor_axis.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -244,6 +245,13 @@ extern "C" GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, 
             text += (text.empty() ? "" : "\n") + w;
         copy_text(text, out, capacity, length);
     });
+}
+
+extern "C" GYRF_API int gyrf_imu_axis_index(const char *name, gyrf_imu_sensor sensor) noexcept
+{
+    if (!name || (sensor != GYRF_IMU_GYROSCOPE && sensor != GYRF_IMU_ACCELEROMETER))
+        return -1;
+    return imu::sensor_axis_of_name(name, sensor == GYRF_IMU_ACCELEROMETER);
 }
 
 extern "C" GYRF_API const char *gyrf_imu_format_name(int index) noexcept

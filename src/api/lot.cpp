@@ -41,6 +41,7 @@ struct gyrf_lot : gyrf::api::HandleBase {
     lot::Limits limits;
     std::vector<lot::Row> rows;
     lot::Summary summary;
+    lot::AxisMap axis_map;
     bool judged = false;
 };
 
@@ -142,12 +143,25 @@ extern "C" GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *l, const char *unit, 
     });
 }
 
+extern "C" GYRF_API gyrf_status gyrf_lot_map_axis(gyrf_lot *l, const char *name, const char *axis) noexcept
+{
+    return guard<kTagLot>(l, [&] {
+        require_nonnull(name, "name");
+        require_nonnull(axis, "axis");
+        const std::string a = axis;
+        if (a != "x" && a != "y" && a != "z" && !a.empty())
+            invalid("axis \"" + a + "\" for channel \"" + name + "\": give x, y, z or \"\" (a group of its own)");
+        l->axis_map[name] = a;
+        l->judged = false;
+    });
+}
+
 extern "C" GYRF_API gyrf_status gyrf_lot_judge(gyrf_lot *l, double k) noexcept
 {
     return guard<kTagLot>(l, [&] {
         if (!std::isfinite(k))
             invalid("k must be finite (<= 0: the limits' k_sigma, else 4)");
-        l->summary = lot::judge(l->rows, l->limits, k);
+        l->summary = lot::judge(l->rows, l->limits, k, l->axis_map);
         l->judged = true;
     });
 }

@@ -235,6 +235,48 @@ try:
     r = run([a_csv, "--out", os.path.join(out_dir, "z.csv")])
     check(r.returncode == 2 and "not a list" in r.stderr, f"a recording given as the list: {r.stderr.strip()[:160]}")
 
+    # A lot mixing real driver bags (channels gyro_x.., accel_x..) and text
+    # units (gx, gy, gz): one statistics group per sensor axis, not one per
+    # channel name; --axis-map keeps a name apart when the user says so.
+    mixed = os.path.join(tmp, "mixed")
+    os.mkdir(mixed)
+    bags = [os.path.join(FIXTURES, "bags", "drivers", "usb_250hz.bag"),
+            os.path.join(FIXTURES, "bags", "drivers", "drone_50hz.bag"),
+            os.path.join(FIXTURES, "bags", "imu_tools", "phidgets_imu_upside_down.bag"),
+            os.path.join(FIXTURES, "bags", "imu_tools", "sparkfun_razor.bag")]
+    for b in bags:
+        shutil.copy(b, mixed)
+    for i in range(6):
+        shutil.copy(os.path.join(lot_dir, "unit_%03d.csv" % (180 + i)), mixed)
+    msum = os.path.join(out_dir, "mixed.lot.json")
+    r = run([mixed, "--out", os.path.join(out_dir, "mixed.csv"), "--summary", msum, "--plot", "none"] + common)
+    summary = json.load(open(msum)) if r.returncode == 0 else {"groups": []}
+    mrows = read_rows(os.path.join(out_dir, "mixed.csv")) if r.returncode == 0 else []
+
+    def resolved(sensor, names):  # rows the lot's statistics take: resolved noise densities
+        return sum(1 for row in mrows if row["sensor"] == sensor and row["axis"] in names
+                   and row["noise_density_resolved"] == "true")
+
+    gyro_nd = [g for g in summary["groups"] if g["sensor"] == "gyroscope" and g["term"] == "noise_density"]
+    accel_nd = [g for g in summary["groups"] if g["sensor"] == "accelerometer" and g["term"] == "noise_density"]
+    check(r.returncode == 0 and sorted(g["axis"] for g in gyro_nd) == ["x", "y", "z"]
+          and all(g["count"] == resolved("gyroscope", ("g" + g["axis"], "gyro_" + g["axis"])) > 6
+                  and g["channels"] == sorted(["g" + g["axis"], "gyro_" + g["axis"]]) for g in gyro_nd)
+          and sorted(g["axis"] for g in accel_nd) == ["x", "y", "z"]
+          and all(g["count"] == resolved("accelerometer", ("accel_" + g["axis"],)) for g in accel_nd),
+          "mixed lot (4 real bags, 6 text units): one gyro group per sensor axis holding the bags' gyro_x and the "
+          f"text units' gx, accelerometer x, y, z: {[(g['axis'], g['count'], g['channels']) for g in gyro_nd + accel_nd]} "
+          f"{r.stderr.strip()[-200:]}")
+    r = run([mixed, "--out", os.path.join(out_dir, "mixed2.csv"), "--summary", msum, "--plot", "none",
+             "--axis-map", "gx=none"] + common)
+    summary = json.load(open(msum)) if r.returncode == 0 else {"groups": []}
+    gyro_nd = {g["axis"]: g["count"] for g in summary["groups"]
+               if g["sensor"] == "gyroscope" and g["term"] == "noise_density"}
+    check(gyro_nd == {"gx": 6, "x": resolved("gyroscope", ("gyro_x",)), "y": resolved("gyroscope", ("gy", "gyro_y")),
+                      "z": resolved("gyroscope", ("gz", "gyro_z"))}, f"--axis-map gx=none: gx a group of its own: {gyro_nd}")
+    r = run([mixed, "--out", os.path.join(out_dir, "mixed3.csv"), "--plot", "none", "--axis-map", "gx=w"] + common)
+    check(r.returncode == 2 and "--axis-map gx=w" in r.stderr, f"--axis-map gx=w refused: {r.stderr.strip()}")
+
     # Real recordings: the batch's numbers are those of gyrf imu.
     def imu_axes(path, extra):
         out = subprocess.run([GYRF, "imu", path, "--format", "json", "--json", "--quiet"] + extra,

@@ -258,8 +258,13 @@ with tempfile.TemporaryDirectory() as tmp:
     # Bad input: a clear message, exit 2, nothing written.
     r = run(path, "--time-column", "t", "--column", "gx", "--out", out)
     check(r.returncode == 2 and "--units" in r.stderr, f"no unit: refused ({r.stderr.strip()})")
-    r = run(path, *COLUMNS, "--out", f"{tmp}/missing")
-    check(r.returncode == 2 and "not a directory" in r.stderr, f"--out missing: refused ({r.stderr.strip()})")
+    # A folder that does not exist yet is made (parents too); a file in the way is refused.
+    r = run(path, *COLUMNS, "--out", f"{tmp}/missing/deeper", "--format", "kalibr")
+    check(r.returncode == 0 and os.path.isfile(f"{tmp}/missing/deeper/imu.yaml"),
+          f"--out a new folder: made and written ({r.stderr.strip()})")
+    open(f"{tmp}/a_file", "w").close()
+    r = run(path, *COLUMNS, "--out", f"{tmp}/a_file")
+    check(r.returncode == 2 and "not a directory" in r.stderr, f"--out a file: refused ({r.stderr.strip()})")
     r = run(path, *COLUMNS, "--inflate", "0.5", "--out", out)
     check(r.returncode == 2 and "--inflate" in r.stderr, "--inflate < 1 refused")
 

@@ -68,10 +68,23 @@ def main():
               and "empty" in failed_rows[failed_rows.unit == "unit_empty"].reason.iloc[0],
               f"failed units with their reasons: {failed_rows[['unit', 'reason']].values.tolist()}")
         flagged = sorted(set(threads[threads.outlier == True].unit))  # noqa: E712 (a column of bools and None)
-        check(flagged == ["unit_005", "unit_017"], f"outliers flagged: {flagged}")
+        # The bag is another sensor (its gyro_x.. meet the text units' gx.. in
+        # one group per sensor axis), its noise far from the lot's: flagged too.
+        bag_z = [o["z"] for o in threads.attrs["lot"]["outliers"] if o["unit"] == "unit_bag"]
+        check(flagged == ["unit_005", "unit_017", "unit_bag"] and all(abs(z) > 10 for z in bag_z),
+              f"outliers flagged: {flagged} (the bag's z: {[round(z, 1) for z in bag_z]})")
         bag = threads[threads.unit == "unit_bag"]
         check(list(bag.sensor) == ["gyroscope"] * 3 + ["accelerometer"] * 3 and abs(bag.rate_hz.iloc[0] - 200) < 1e-3,
               f"the bag: six axes at {bag.rate_hz.iloc[0]:.9g} Hz")
+        # The bag's gyro_x and the text units' gx in one group per sensor axis.
+        nd = [g for g in threads.attrs["lot"]["groups"] if g["sensor"] == "gyroscope" and g["term"] == "noise_density"]
+        check(sorted((g["axis"], tuple(g["channels"])) for g in nd)
+              == [("x", ("gx", "gyro_x")), ("y", ("gy", "gyro_y")), ("z", ("gyro_z", "gz"))],
+              f"mixed lot: one gyro group per sensor axis: {[(g['axis'], g['count'], g['channels']) for g in nd]}")
+        rows = threads.to_dict("records")
+        apart = gyrf.batch.judge_lot(rows, axis_map={"gyro_x": None})
+        axes = sorted(g["axis"] for g in apart["groups"] if g["sensor"] == "gyroscope" and g["term"] == "noise_density")
+        check(axes == ["gyro_x", "x", "y", "z"], f"axis_map gyro_x=None: a group of its own: {axes}")
 
         # Workers without MALLOC_TRIM_THRESHOLD_ (docs/fleet.md): Dask's default sets it.
         import dask

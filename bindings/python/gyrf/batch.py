@@ -247,11 +247,16 @@ def _term_numbers(row, term):
     return [v, lo, hi, 1.0 if resolved else 0.0]
 
 
-def judge_lot(rows, limits=None, k=None) -> Dict:
+def judge_lot(rows, limits=None, k=None, axis_map=None) -> Dict:
     """Sets each row's verdict, verdict_reason, outlier and outlier_terms by the
     library's lot (gyrf-lot.h: the rules of docs/fleet.md); returns the lot
-    summary (k_sigma, groups, outliers), as gyrf batch's FILE.lot.json."""
+    summary (k_sigma, groups, outliers), as gyrf batch's FILE.lot.json.
+    axis_map: {channel name: "x" | "y" | "z" | None}, which sensor axis a
+    channel is in the lot statistics (None: a group of its own); without an
+    entry, a name that names its axis (gyro_x, gx_dps) is that axis."""
     lot = _lot(limits)
+    for name, axis in (axis_map or {}).items():
+        capi.lot_map_axis(lot, str(name), "" if axis is None else str(axis))
     for row in rows:
         terms = np.array(sum((_term_numbers(row, t) for t in _TERMS), []), dtype=np.float64)
         capi.lot_add_row(lot, str(row["unit"]), row.get("axis") or "",
@@ -269,7 +274,7 @@ def _malloc_trim_threshold():
 
 
 def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Optional[Options] = None,
-                 **option_fields):
+                 axis_map=None, **option_fields):
     """The lot table as a pandas DataFrame (columns :data:`COLUMNS`, one row per
     unit and axis, a failed unit one row with its reason), in the order of
     :func:`units_of`. Its ``attrs["lot"]`` holds the lot summary and
@@ -278,7 +283,8 @@ def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Op
     paths: a directory, a list file or an iterable of paths; client: None (a
     thread pool of ``jobs`` threads, default the machine's cores) or a
     dask.distributed.Client; limits: a YAML file or a mapping (docs/fleet.md);
-    k: the outlier rule's threshold (None: the limits' k_sigma, else 4); options or option_fields: how to read each file (:class:`Options`).
+    k: the outlier rule's threshold (None: the limits' k_sigma, else 4); options or option_fields: how to read each file (:class:`Options`);
+    axis_map: which sensor axis a channel is in the lot statistics (:func:`judge_lot`).
     """
     import pandas as pd
     o = options or Options(**option_fields)
@@ -303,7 +309,7 @@ def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Op
                              [o] * len(units), pure=False)
         results = client.gather(futures)
     rows = [r for res in results for r in res["rows"]]
-    lot = judge_lot(rows, limits, k)
+    lot = judge_lot(rows, limits, k, axis_map)
     lot["units"] = len(units)
     lot["failed"] = sum(res["status"] != "ok" for res in results)
     lot["failures"] = [{"unit": r["unit"], "file": r["file"], "reason": r["reason"]} for r in rows

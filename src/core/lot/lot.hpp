@@ -61,6 +61,7 @@ Limits read_limits_text(const std::string &text, const std::string &name);
 // One group of the lot's statistics.
 struct Group {
     std::string sensor, axis, term;
+    std::vector<std::string> channels; // the rows' own axis names in the group, sorted
     std::size_t count = 0;
     double median = NAN, spread_log10 = NAN, min = NAN, max = NAN;
     bool outlier_test = false;
@@ -84,7 +85,15 @@ struct Summary {
 // own 68 % half-interval where that is the wider) is an outlier. Groups of
 // fewer than 8 values are reported without an outlier test. k <= 0: the
 // limits' k_sigma, else 4.
-Summary judge(std::vector<Row> &rows, const Limits &limits, double k);
+//
+// Rows are grouped by sensor axis: a row's axis name maps to "x", "y" or "z"
+// through `axis_map` (the caller's word; "" there keeps the name apart), else
+// through the naming rule of imu/sensor_axis.hpp, else it is its own group.
+using AxisMap = std::map<std::string, std::string>;
+Summary judge(std::vector<Row> &rows, const Limits &limits, double k, const AxisMap &axis_map = {});
+
+// The group axis of a row's axis name, as judge() forms the groups.
+std::string group_axis(const std::string &axis, bool accelerometer, const AxisMap &axis_map);
 
 // The summary as the JSON object of docs/fleet.md ("k_sigma", "groups",
 // "outliers"), without the final newline.

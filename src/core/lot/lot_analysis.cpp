@@ -1,12 +1,15 @@
 // Verdicts and lot statistics (lot.hpp).
 #include "lot/lot.hpp"
 
+#include "imu/sensor_axis.hpp"
+
 #include "util/median.hpp"
 #include "util/number_text.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <set>
 #include <tuple>
 
 namespace gyrf::core::lot {
@@ -88,7 +91,15 @@ const char *verdict_name(Verdict v)
 
 const char *sensor_name(bool accelerometer) { return accelerometer ? "accelerometer" : "gyroscope"; }
 
-Summary judge(std::vector<Row> &rows, const Limits &limits, double k)
+std::string group_axis(const std::string &axis, bool accelerometer, const AxisMap &axis_map)
+{
+    if (const auto it = axis_map.find(axis); it != axis_map.end())
+        return it->second.empty() ? axis : it->second;
+    const int a = imu::sensor_axis_of_name(axis, accelerometer);
+    return a < 0 ? axis : std::string(1, static_cast<char>('x' + a));
+}
+
+Summary judge(std::vector<Row> &rows, const Limits &limits, double k, const AxisMap &axis_map)
 {
     Summary summary;
     summary.k = k > 0.0 ? k : limits.k_sigma > 0.0 ? limits.k_sigma : 4.0;
@@ -98,6 +109,7 @@ Summary judge(std::vector<Row> &rows, const Limits &limits, double k)
     };
     // (sensor, axis, term) -> members, in the rows' order.
     std::map<std::tuple<std::string, std::string, std::string>, std::vector<Member>> groups;
+    std::map<std::string, std::set<std::string>> channels; // group axis -> the rows' axis names
     for (std::size_t i = 0; i < rows.size(); ++i) {
         Row &row = rows[i];
         apply_limits(row, limits);
@@ -109,7 +121,9 @@ Summary judge(std::vector<Row> &rows, const Limits &limits, double k)
             const TermValue &v = row.terms[t];
             if (v.resolved && v.value > 0.0 && std::isfinite(v.value)) {
                 const double half = 0.5 * (v.high - v.low) / v.value / std::log(10.0);
-                groups[{sensor_name(row.accelerometer), row.axis, kTerms[t]}].push_back(
+                const std::string axis = group_axis(row.axis, row.accelerometer, axis_map);
+                channels[std::string(sensor_name(row.accelerometer)) + "/" + axis].insert(row.axis);
+                groups[{sensor_name(row.accelerometer), axis, kTerms[t]}].push_back(
                     {i, std::log10(v.value), std::isfinite(half) ? half : 0.0});
             }
         }
@@ -129,6 +143,8 @@ Summary judge(std::vector<Row> &rows, const Limits &limits, double k)
         grp.sensor = sensor;
         grp.axis = axis;
         grp.term = term;
+        const std::set<std::string> &names = channels[sensor + "/" + axis];
+        grp.channels.assign(names.begin(), names.end());
         grp.count = members.size();
         grp.median = std::pow(10.0, med);
         grp.spread_log10 = spread;
@@ -152,7 +168,7 @@ Summary judge(std::vector<Row> &rows, const Limits &limits, double k)
             row.outlier = true;
             row.outlier_terms += (row.outlier_terms.empty() ? "" : " ") + term + "(z=" +
                                  (std::isfinite(z) ? fixed(z, 1) : "-") + ")";
-            summary.outliers.push_back({row.unit, axis, sensor, term, std::pow(10.0, m.log_value), z});
+            summary.outliers.push_back({row.unit, row.axis, sensor, term, std::pow(10.0, m.log_value), z});
         }
     }
     return summary;
@@ -168,6 +184,7 @@ std::string summary_json(const Summary &s)
     for (const Group &g : s.groups)
         j["groups"].push_back({{"sensor", g.sensor},
                                {"axis", g.axis},
+                               {"channels", g.channels},
                                {"term", g.term},
                                {"count", g.count},
                                {"median", g.median},

@@ -457,7 +457,7 @@ int run_batch(BatchOptions &o)
         for (const json &r : e["rows"])
             rows.push_back(r);
     }
-    json lot = lot_of_units.judge(rows, o.k);
+    json lot = lot_of_units.judge(rows, o.k, o.axis_map);
     lot["units"] = units.size();
     lot["failed"] = failed;
     lot["limits"] = o.limits.empty() ? json(nullptr) : json(o.limits);
@@ -512,6 +512,11 @@ void add_batch_command(CLI::App &app, int *exit_status)
     cmd->add_option("--limits", o->limits, "Limits to judge each axis against: a YAML file (docs/fleet.md)");
     cmd->add_option("--k", o->k, "Outlier rule: beyond k robust spreads of the lot's median (default: the limits' k_sigma, else 4)")
         ->check(kPositiveFinite);
+    cmd->add_option("--axis-map", o->axis_map,
+                    "Which sensor axis a channel is in the lot statistics: NAME=AXIS (x, y, z, or none: a group of "
+                    "its own), comma-separated; by default a name that names its axis (gyro_x, gx_dps, GyX) is that "
+                    "axis (docs/fleet.md)")
+        ->delimiter(',');
     cmd->add_option("--summary", o->summary, "The lot summary (JSON; default FILE.lot.json beside --out)");
     cmd->add_option("--plot", o->plot,
                     "The lot plot, every unit's Allan curve with the limits: FILE.png|.svg|.pdf (default FILE.lot.png "

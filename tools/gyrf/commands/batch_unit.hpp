@@ -14,7 +14,8 @@ namespace gyrf_tool::batch {
 
 struct BatchOptions {
     std::vector<std::string> inputs;
-    std::string out, limits, summary, plot, journal;
+    std::string out, limits, summary, plot, journal, report;
+    std::vector<std::string> axis_map; // NAME=AXIS (x, y, z, or none: a group of its own)
     InputOptions in; // in.file unused: each unit's path
     unsigned jobs = 0;
     double k = 0.0;              // 0: not given (the limits' k_sigma, else 4)

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -142,30 +143,59 @@ void print_table(const ImuCharacterisation &c, const std::vector<AxisView> &axes
     }
 }
 
-void write_plot(const std::string &path, const std::string &file, const std::vector<AxisView> &axes)
+// The recording's name for a title: its base name, a long one shortened in the middle.
+std::string title_name(const std::string &file)
 {
-    AllanPlot plot;
-    plot.stat = "oadev";
-    bool has_accel = false;
-    for (const AxisView &v : axes)
-        has_accel = has_accel || v.a.accelerometer;
-    plot.unit = has_accel ? "rad/s, m/s^2" : "rad/s";
-    plot.title = "oadev of " + file.substr(file.find_last_of('/') + 1) + ", fitted model and closed-loop simulation";
-    for (bool accelerometer : {false, true})
+    std::string base = file.substr(file.find_last_of('/') + 1);
+    if (base.size() > 60)
+        base = base.substr(0, 28) + "..." + base.substr(base.size() - 28);
+    return base;
+}
+
+void write_plot(const std::string &path, const std::string &file, const std::vector<AxisView> &axes, double rate)
+{
+    ImuPlot plot;
+    char hz[32];
+    std::snprintf(hz, sizeof hz, "%.6g Hz", rate);
+    plot.title = title_name(file) + " at " + hz;
+    for (bool accelerometer : {false, true}) {
+        ImuPlotPanel panel;
+        panel.sensor = accelerometer ? "accelerometer" : "gyroscope";
+        panel.unit = accelerometer ? "m/s^2" : "rad/s";
+        panel.n_unit = accelerometer ? "m/s^2/sqrt(Hz)" : "rad/s/sqrt(Hz)";
+        panel.k_unit = accelerometer ? "m/s^3/sqrt(Hz)" : "rad/s^2/sqrt(Hz)";
+        const gyrf_imu_sensor sensor = accelerometer ? GYRF_IMU_ACCELEROMETER : GYRF_IMU_GYROSCOPE;
         for (const AxisView &v : axes) {
             if ((v.a.accelerometer != 0) != accelerometer)
                 continue;
-            AllanCurve c;
-            c.label = v.a.name;
-            c.tau = v.tau;
-            c.dev = v.dev;
-            c.lo = v.lo;
-            c.hi = v.hi;
-            c.model = v.model;
-            c.simulated = v.simulated;
-            plot.curves.push_back(std::move(c));
+            ImuPlotAxis a;
+            a.name = v.a.name;
+            a.axis = gyrf_imu_axis_index(v.a.name, sensor);
+            a.tau = v.tau;
+            a.dev = v.dev;
+            a.lo = v.lo;
+            a.hi = v.hi;
+            a.model = v.model;
+            a.simulated = v.simulated;
+            a.n_resolved = v.a.noise_density.resolved != 0;
+            a.n = a.n_resolved ? v.a.noise_density.value : v.a.noise_density.upper;
+            a.k_resolved = v.a.random_walk.resolved != 0;
+            a.k = a.k_resolved ? v.a.random_walk.value : v.a.random_walk.upper;
+            panel.axes.push_back(std::move(a));
         }
-    write_allan_plot(path, plot);
+        // Colours by sensor axis when every channel names a different one,
+        // else by order (a recording of two x channels keeps two colours).
+        std::vector<int> seen(3, 0);
+        bool distinct = true;
+        for (const ImuPlotAxis &a : panel.axes)
+            distinct = distinct && a.axis >= 0 && seen[static_cast<std::size_t>(a.axis)]++ == 0;
+        if (!distinct)
+            for (std::size_t i = 0; i < panel.axes.size(); ++i)
+                panel.axes[i].axis = static_cast<int>(i);
+        if (!panel.axes.empty())
+            plot.panels.push_back(std::move(panel));
+    }
+    write_imu_plot(path, plot);
 }
 
 int run_imu(const ImuOptions &o)
@@ -173,10 +203,16 @@ int run_imu(const ImuOptions &o)
     check_plot_target(o.plot);
     if (!(o.inflate >= 1.0) || !std::isfinite(o.inflate))
         throw CommandError{2, "--inflate must be a finite factor >= 1"};
-    struct stat st{};
     if (o.format != "json" || !o.json) {
+        // A folder that does not exist yet is made (with its parents), as
+        // gyrf demo --out does; a path that is something else is refused
+        // before any work.
+        std::error_code ec;
+        std::filesystem::create_directories(o.out, ec);
+        struct stat st{};
         if (::stat(o.out.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-            throw CommandError{2, "--out " + o.out + ": not a directory"};
+            throw CommandError{2, "--out " + o.out + ": not a directory" +
+                                      (ec ? " (cannot create it: " + ec.message() + ")" : std::string())};
     }
     const bool bag = is_bag_path(o.in.file);
     InputOptions in = o.in;
@@ -243,7 +279,7 @@ int run_imu(const ImuOptions &o)
     else
         print_table(c, axes, o, o.in.file, rec.axes.front().values.size(), rate);
     if (!o.plot.empty())
-        write_plot(o.plot, o.in.file, axes);
+        write_plot(o.plot, o.in.file, axes, rate);
     return 0;
 }
 

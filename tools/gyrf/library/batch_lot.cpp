@@ -59,7 +59,7 @@ Lot::Lot(const std::string &limits)
 
 Lot::~Lot() { gyrf_lot_destroy(h_); }
 
-nlohmann::json Lot::judge(std::vector<nlohmann::json> &rows, double k)
+nlohmann::json Lot::judge(std::vector<nlohmann::json> &rows, double k, const std::vector<std::string> &axis_map)
 {
     // The rows into this handle (its limits read once, by the constructor):
     // judge() is called once per batch, so the handle holds these rows alone.
@@ -81,6 +81,18 @@ nlohmann::json Lot::judge(std::vector<nlohmann::json> &rows, double k)
         r.random_walk = term_of(row, "random_walk");
         if (gyrf_lot_add_row(lot, &r) != GYRF_OK)
             throw CommandError{1, gyrf_lot_last_error(lot)};
+    }
+    for (const std::string &entry : axis_map) {
+        const std::size_t eq = entry.rfind('=');
+        if (eq == std::string::npos || eq == 0)
+            throw CommandError{2, "--axis-map " + entry + ": give NAME=AXIS (AXIS x, y, z or none)"};
+        std::string axis = entry.substr(eq + 1);
+        if (axis == "none")
+            axis.clear();
+        else if (axis.empty())
+            throw CommandError{2, "--axis-map " + entry + ": give NAME=AXIS (AXIS x, y, z or none)"};
+        if (gyrf_lot_map_axis(lot, entry.substr(0, eq).c_str(), axis.c_str()) != GYRF_OK)
+            throw CommandError{2, "--axis-map " + entry + ": " + gyrf_lot_last_error(lot)};
     }
     if (gyrf_lot_judge(lot, k) != GYRF_OK)
         throw CommandError{2, gyrf_lot_last_error(lot)};

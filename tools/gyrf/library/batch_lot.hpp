@@ -25,8 +25,10 @@ public:
     // Sets each row's "verdict", "verdict_reason", "outlier" and
     // "outlier_terms"; returns the lot summary (k_sigma, groups, outliers).
     // k <= 0: the limits' k_sigma, else 4. Once per Lot: the rows are added
-    // to its one handle.
-    nlohmann::json judge(std::vector<nlohmann::json> &rows, double k);
+    // to its one handle. axis_map: NAME=AXIS entries (x, y, z, or none for a
+    // group of its own name) before the library's naming rule; a bad entry is
+    // a CommandError (status 2).
+    nlohmann::json judge(std::vector<nlohmann::json> &rows, double k, const std::vector<std::string> &axis_map = {});
 
     // The maximum of a sensor's term ("gyroscope", "noise_density"), NaN for none.
     double limit_max(const char *sensor, const char *term) const;

@@ -42,6 +42,7 @@ void check_plot_target(const std::string &file)
 bool plots_available() { return false; }
 static void no_plplot() { throw CommandError{1, "--plot: this gyrf was built without PLplot (libplplot-dev)"}; }
 void write_allan_plot(const std::string &, const AllanPlot &) { no_plplot(); }
+void write_imu_plot(const std::string &, const ImuPlot &) { no_plplot(); }
 void write_filter_plot(const std::string &, const FilterPlot &) { no_plplot(); }
 void write_identify_plot(const std::string &, const std::string &, const std::vector<IdentifyPlot> &) { no_plplot(); }
 void write_lot_plot(const std::string &, const LotPlot &) { no_plplot(); }
@@ -61,6 +62,17 @@ const int kPale[kCurveColours][3] = {{190, 210, 240}, {245, 200, 190}, {195, 230
 int strong(std::size_t i) { return kFirstCurve + 2 * static_cast<int>(i % kCurveColours); }
 int pale(std::size_t i) { return strong(i) + 1; }
 
+// The sensor axes' colours, the robotics convention (x red, y green, z
+// blue), then three for channels that name no axis; each strong and pale.
+constexpr int kFirstAxisColour = kFirstCurve + 2 * kCurveColours;
+constexpr int kAxisColours = 6;
+const int kAxisStrong[kAxisColours][3] = {{210, 40, 40}, {30, 150, 50}, {30, 80, 210},
+                                          {140, 60, 170}, {230, 130, 20}, {90, 90, 90}};
+const int kAxisPale[kAxisColours][3] = {{248, 200, 200}, {200, 236, 205}, {200, 212, 248},
+                                        {225, 205, 240}, {250, 222, 190}, {215, 215, 215}};
+int axis_strong(int i) { return kFirstAxisColour + 2 * (i % kAxisColours); }
+int axis_pale(int i) { return axis_strong(i) + 1; }
+
 // Device and output file from the extension; pixel size (PNG) or points.
 struct Page {
     Page(const std::string &file, int nx, int ny, int width, int height)
@@ -76,13 +88,17 @@ struct Page {
         plsdev(dev);
         plsfnam(file.c_str());
         plspage(png ? 0.0 : 90.0, png ? 0.0 : 90.0, width, height, 0, 0);
-        plscmap0n(kFirstCurve + 2 * kCurveColours);
+        plscmap0n(kFirstAxisColour + 2 * kAxisColours);
         plscol0(kBackground, 255, 255, 255);
         plscol0(kInk, 0, 0, 0);
         plscol0(kGrey, 150, 150, 150);
         for (int i = 0; i < kCurveColours; ++i) {
             plscol0(kFirstCurve + 2 * i, kStrong[i][0], kStrong[i][1], kStrong[i][2]);
             plscol0(kFirstCurve + 2 * i + 1, kPale[i][0], kPale[i][1], kPale[i][2]);
+        }
+        for (int i = 0; i < kAxisColours; ++i) {
+            plscol0(kFirstAxisColour + 2 * i, kAxisStrong[i][0], kAxisStrong[i][1], kAxisStrong[i][2]);
+            plscol0(kFirstAxisColour + 2 * i + 1, kAxisPale[i][0], kAxisPale[i][1], kAxisPale[i][2]);
         }
         plssub(nx, ny);
         plinit();
@@ -127,10 +143,27 @@ private:
     bool finished_ = false;
 };
 
+// Line styles beyond PLplot's eight: a clear dash and a dot (marks and
+// spaces in micrometres, PLplot's plstyl unit).
+constexpr int kDashed = -1, kDotted = -2;
+
+void set_style(int style)
+{
+    if (style == kDashed) {
+        const PLINT mark = 4500, space = 2500;
+        plstyl(1, &mark, &space);
+    } else if (style == kDotted) {
+        const PLINT mark = 700, space = 1300;
+        plstyl(1, &mark, &space);
+    } else {
+        pllsty(style);
+    }
+}
+
 void line(const std::vector<double> &x, const std::vector<double> &y, int colour, int style = 1, double width = 1.5)
 {
     plcol0(colour);
-    pllsty(style);
+    set_style(style);
     plwidth(width);
     plline(static_cast<PLINT>(x.size()), x.data(), y.data());
     pllsty(1);
@@ -160,19 +193,31 @@ void band(const std::vector<double> &x, const std::vector<double> &lo, const std
 struct LegendEntry {
     std::string text;
     int colour;
-    int style;          // line style (1 solid, 2 dashed) or 0 for a colour box
+    int style;          // line style (1 solid, 2 dashed, kDashed, kDotted) or 0 for a colour box
     int box_colour = -1; // >= 0: a colour box behind the line (a curve and its band in one entry)
+    std::string symbol = {}; // a glyph instead of a line ("" none); style -9: text alone
 };
+constexpr int kTextOnly = -9;
 
 void legend(const std::vector<LegendEntry> &entries, PLINT position)
 {
     const auto n = static_cast<PLINT>(entries.size());
-    std::vector<PLINT> opts, text_colours, box_colours, box_patterns, line_colours, line_styles;
-    std::vector<PLFLT> box_scales, box_widths, line_widths;
-    std::vector<const char *> texts;
+    std::vector<PLINT> opts, text_colours, box_colours, box_patterns, line_colours, line_styles, symbol_colours,
+        symbol_numbers;
+    std::vector<PLFLT> box_scales, box_widths, line_widths, symbol_scales;
+    std::vector<const char *> texts, symbols;
+    bool any_symbol = false;
     for (const auto &e : entries) {
-        opts.push_back(e.style == 0 ? PL_LEGEND_COLOR_BOX
-                                    : e.box_colour >= 0 ? (PL_LEGEND_LINE | PL_LEGEND_COLOR_BOX) : PL_LEGEND_LINE);
+        any_symbol = any_symbol || !e.symbol.empty();
+        opts.push_back(e.style == kTextOnly ? PL_LEGEND_NONE
+                       : !e.symbol.empty()  ? PL_LEGEND_SYMBOL
+                       : e.style == 0       ? PL_LEGEND_COLOR_BOX
+                       : e.box_colour >= 0  ? (PL_LEGEND_LINE | PL_LEGEND_COLOR_BOX)
+                                            : PL_LEGEND_LINE);
+        symbol_colours.push_back(e.colour);
+        symbol_numbers.push_back(1);
+        symbol_scales.push_back(1.0);
+        symbols.push_back(e.symbol.empty() ? "" : e.symbol.c_str());
         text_colours.push_back(kInk);
         texts.push_back(e.text.c_str());
         box_colours.push_back(e.box_colour >= 0 ? e.box_colour : e.colour);
@@ -180,7 +225,7 @@ void legend(const std::vector<LegendEntry> &entries, PLINT position)
         box_scales.push_back(0.8);
         box_widths.push_back(1.0);
         line_colours.push_back(e.colour);
-        line_styles.push_back(e.style == 0 ? 1 : e.style);
+        line_styles.push_back(e.style <= 0 ? 1 : e.style);
         line_widths.push_back(1.5);
     }
     PLFLT width = 0.0, height = 0.0;
@@ -188,7 +233,9 @@ void legend(const std::vector<LegendEntry> &entries, PLINT position)
     pllegend(&width, &height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.02, 0.01, 0.06,
              kBackground, kGrey, 1, 0, 0, n, opts.data(), 0.8, 0.65, 1.6, 0.0, text_colours.data(), texts.data(),
              box_colours.data(), box_patterns.data(), box_scales.data(), box_widths.data(), line_colours.data(),
-             line_styles.data(), line_widths.data(), nullptr, nullptr, nullptr, nullptr);
+             line_styles.data(), line_widths.data(), any_symbol ? symbol_colours.data() : nullptr,
+             any_symbol ? symbol_scales.data() : nullptr, any_symbol ? symbol_numbers.data() : nullptr,
+             any_symbol ? symbols.data() : nullptr);
 }
 
 std::vector<double> log10_of(const std::vector<double> &v)
@@ -315,6 +362,203 @@ void write_allan_plot(const std::string &file, const AllanPlot &p)
         marker(c.floor_tau, c.floor_dev, ci == 0 ? "floor: bias instability" : "");
     }
     legend(entries, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE);
+    page.finish();
+}
+
+namespace {
+
+// One row of a legend drawn by hand (pllegend knows only PLplot's eight
+// line styles, not the dash and the dot the IMU plot tells apart): a line
+// sample in a style over an optional band box, a diamond or square marker,
+// or text alone.
+struct LegendRow {
+    std::string text;
+    int colour = kInk;
+    int style = kTextOnly; // a line style, or kTextOnly
+    int band = -1;         // >= 0: a pale box behind the line sample
+    char marker = 0;       // 'd' diamond, 's' square, 'o' an open square (an upper bound)
+};
+
+// A filled marker centred at (x, y) in world coordinates; r, ry its half sizes.
+void marker_at(double x, double y, double r, double ry, char kind, int colour)
+{
+    std::vector<double> dx, dy;
+    if (kind == 'd') {
+        dx = {x - r, x, x + r, x, x - r};
+        dy = {y, y + ry, y, y - ry, y};
+    } else {
+        const double q = 0.8 * r, qy = 0.8 * ry;
+        dx = {x - q, x + q, x + q, x - q, x - q};
+        dy = {y - qy, y - qy, y + qy, y + qy, y - qy};
+    }
+    if (kind != 'o') {
+        plcol0(colour);
+        plfill(4, dx.data(), dy.data());
+    }
+    plcol0(kind == 'o' ? colour : kInk);
+    plwidth(kind == 'o' ? 2.0 : 1.0);
+    plline(5, dx.data(), dy.data());
+    plwidth(1.0);
+}
+
+// The rows in a framed box in the normalised subpage rectangle [l, r] x [b, t].
+void hand_legend(const std::vector<LegendRow> &rows, double l, double r, double b, double t)
+{
+    plvpor(l, r, b, t);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    const double step = 1.0 / (static_cast<double>(rows.size()) + 0.6);
+    plcol0(kBackground);
+    const double bx[4] = {0, 1, 1, 0}, by[4] = {0, 0, 1, 1};
+    plfill(4, bx, by);
+    plcol0(kGrey);
+    const double fx[5] = {0, 1, 1, 0, 0}, fy[5] = {0, 0, 1, 1, 0};
+    plline(5, fx, fy);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const LegendRow &row = rows[i];
+        const double y = 1.0 - step * (static_cast<double>(i) + 0.8);
+        const bool sample = row.style != kTextOnly || row.marker;
+        if (row.band >= 0) {
+            const double px[4] = {0.03, 0.17, 0.17, 0.03}, py[4] = {y - 0.3 * step, y - 0.3 * step, y + 0.3 * step,
+                                                                   y + 0.3 * step};
+            plcol0(row.band);
+            plfill(4, px, py);
+        }
+        if (row.style != kTextOnly)
+            line({0.03, 0.17}, {y, y}, row.colour, row.style, 2.0);
+        if (row.marker)
+            marker_at(0.10, y, 0.025, 0.3 * step, row.marker, row.colour);
+        plcol0(kInk);
+        plptex(sample ? 0.2 : 0.03, y - 0.12 * step, 1.0, 0.0, 0.0, row.text.c_str());
+    }
+}
+
+// Greek tau and sigma for PLplot's text escapes; "sqrt(Hz)" as the root sign.
+std::string plot_unit(std::string unit)
+{
+    for (const auto &[from, to] : {std::pair<std::string, std::string>{"sqrt(Hz)", "#(2267)Hz"},
+                                   {"^2", "#u2#d"}, {"^3", "#u3#d"}}) {
+        for (std::size_t at = unit.find(from); at != std::string::npos; at = unit.find(from, at + to.size()))
+            unit.replace(at, from.size(), to);
+    }
+    return unit;
+}
+
+// Three digits in the shortest exponent form: 2.20e-4, not 0.00022 or 2.20e-04.
+std::string short_number(double v)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2e", v);
+    std::string t = b;
+    const std::size_t e = t.find('e');
+    if (e != std::string::npos) {
+        std::string exp = t.substr(e + 1);
+        const bool negative = !exp.empty() && exp[0] == '-';
+        if (!exp.empty() && (exp[0] == '-' || exp[0] == '+'))
+            exp.erase(0, 1);
+        while (exp.size() > 1 && exp[0] == '0')
+            exp.erase(0, 1);
+        t = t.substr(0, e) + "e" + (negative ? "-" : "") + exp;
+    }
+    return t;
+}
+
+} // namespace
+
+void write_imu_plot(const std::string &file, const ImuPlot &p)
+{
+    if (p.panels.empty())
+        throw CommandError{1, "--plot: nothing to plot (no axis)"};
+    const int panels = static_cast<int>(p.panels.size());
+    Page page(file, 1, panels, 1400, 640 * panels + 40);
+    for (std::size_t pi = 0; pi < p.panels.size(); ++pi) {
+        const ImuPlotPanel &panel = p.panels[pi];
+        double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
+        bool marks = false;
+        for (const ImuPlotAxis &a : panel.axes) {
+            for (std::size_t i = 0; i < a.tau.size(); ++i) {
+                tmin = std::min(tmin, a.tau[i]);
+                tmax = std::max(tmax, a.tau[i]);
+                for (double d : {a.dev[i], a.lo[i], a.hi[i]})
+                    if (d > 0.0 && std::isfinite(d)) {
+                        dmin = std::min(dmin, d);
+                        dmax = std::max(dmax, d);
+                    }
+            }
+            for (double v : {a.n, a.k})
+                if (v > 0.0 && std::isfinite(v)) {
+                    marks = true;
+                    dmin = std::min(dmin, v);
+                    dmax = std::max(dmax, v);
+                }
+        }
+        pladv(0);
+        if (!(tmax > tmin) || !(dmax > dmin))
+            continue;
+        if (marks) { // the reading points on the axis even for a short record
+            tmin = std::min(tmin, 1.0);
+            tmax = std::max(tmax, 3.0);
+        }
+        const double x0 = std::floor(std::log10(tmin) * 4.0) / 4.0, x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0;
+        const double y0 = std::floor(std::log10(dmin) * 4.0) / 4.0 - 0.25,
+                     y1 = std::ceil(std::log10(dmax) * 4.0) / 4.0 + 0.25;
+        // The data area on the left two thirds; the legend beside it; the
+        // title inside the canvas above the data area, left-aligned.
+        plschr(0.0, 0.9);
+        plvpor(0.08, 0.63, 0.13, 0.86);
+        plwind(x0, x1, y0, y1);
+        plcol0(kGrey);
+        plbox("ghl", 0.0, 0, "ghl", 0.0, 0);
+        plcol0(kInk);
+        plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+        pllab("averaging time #gt (s)", ("Allan deviation #gs(#gt) (" + plot_unit(panel.unit) + ")").c_str(), "");
+        plschr(0.0, 1.0);
+        plmtex("t", 1.6, 0.0, 0.0, (panel.sensor + (pi == 0 && !p.title.empty() ? ": " + p.title : "")).c_str());
+        plschr(0.0, 0.9);
+        for (const ImuPlotAxis &a : panel.axes)
+            band(log10_of(a.tau), log10_of(a.lo), log10_of(a.hi), axis_pale(a.axis));
+        const double r = 0.012 * (x1 - x0), ry = 0.012 * (y1 - y0) * 2.0;
+        for (const ImuPlotAxis &a : panel.axes) {
+            const int colour = axis_strong(a.axis);
+            line(log10_of(a.tau), log10_of(a.dev), colour, 1, 2.0);
+            if (std::any_of(a.model.begin(), a.model.end(), [](double v) { return v > 0.0; }))
+                line(log10_of(a.tau), log10_of(a.model), colour, kDashed, 1.6);
+            std::vector<double> st, sd; // the closed-loop simulation where it has a value
+            for (std::size_t i = 0; i < a.simulated.size() && i < a.tau.size(); ++i)
+                if (a.simulated[i] > 0.0) {
+                    st.push_back(a.tau[i]);
+                    sd.push_back(a.simulated[i]);
+                }
+            if (st.size() >= 2)
+                line(log10_of(st), log10_of(sd), colour, kDotted, 2.2);
+        }
+        // Where the terms are read (IEEE 952): N on its asymptote at 1 s, K
+        // on its asymptote at 3 s (an open square: an upper bound).
+        for (const ImuPlotAxis &a : panel.axes) {
+            if (a.n > 0.0)
+                marker_at(0.0, std::log10(a.n), r, ry, 'd', axis_strong(a.axis));
+            if (a.k > 0.0)
+                marker_at(std::log10(3.0), std::log10(a.k), r, ry, a.k_resolved ? 's' : 'o', axis_strong(a.axis));
+        }
+        // The legend: one line per axis with its two values, then the styles once.
+        std::vector<LegendRow> rows;
+        rows.push_back({"N (" + plot_unit(panel.n_unit) + "),  K (" + plot_unit(panel.k_unit) + ")"});
+        static const char *const kAxisName[] = {"x", "y", "z"};
+        for (const ImuPlotAxis &a : panel.axes) {
+            const std::string which = a.axis >= 0 && a.axis < 3 ? std::string(kAxisName[a.axis]) + "  " : "";
+            rows.push_back({which + a.name + ":  N " + (a.n_resolved ? "" : "< ") + short_number(a.n) + ",  K " +
+                                (a.k_resolved ? "" : "< ") + short_number(a.k),
+                            axis_strong(a.axis), 1, axis_pale(a.axis)});
+        }
+        rows.push_back({"measured, 68 % band", kInk, 1, kGrey});
+        rows.push_back({"fitted model", kInk, kDashed});
+        rows.push_back({"closed-loop simulation", kInk, kDotted});
+        rows.push_back({"N, read at #gt = 1 s", kInk, kTextOnly, -1, 'd'});
+        rows.push_back({"K, read at #gt = 3 s (open: bound)", kInk, kTextOnly, -1, 's'});
+        plschr(0.0, 0.78);
+        const double height = 0.06 * static_cast<double>(rows.size()) + 0.03;
+        hand_legend(rows, 0.655, 0.99, std::max(0.13, 0.86 - height), 0.86);
+        plschr(0.0, 0.9);
+    }
     page.finish();
 }
 
@@ -542,7 +786,12 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
         pladv(0);
         if (!(tmax > tmin) || !(dmax > dmin))
             continue;
-        const double x0 = std::floor(std::log10(tmin) * 4.0) / 4.0, x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0;
+        std::size_t outliers = 0;
+        for (const LotCurve &c : panel.curves)
+            outliers += c.outlier;
+        // Room at the right for the outliers' names at their curves' ends.
+        const double x0 = std::floor(std::log10(tmin) * 4.0) / 4.0,
+                     x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0 + (outliers ? 0.5 + 0.03 * (std::log10(tmax) - x0) : 0.0);
         const double y0 = std::floor(std::log10(dmin) * 4.0) / 4.0 - 0.25, y1 = std::ceil(std::log10(dmax) * 4.0) / 4.0 + 0.25;
         plvpor(0.1, 0.74, 0.16, 0.9);
         plwind(x0, x1, y0, y1);
@@ -550,9 +799,6 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
         plbox("ghl", 0.0, 0, "ghl", 0.0, 0);
         plcol0(kInk);
         plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
-        std::size_t outliers = 0;
-        for (const LotCurve &c : panel.curves)
-            outliers += c.outlier;
         pllab("averaging time #gt (s)", ("oadev #gs(#gt) (" + panel.unit + ")").c_str(),
               (p.title + ", " + panel.sensor + " (" + std::to_string(panel.curves.size()) + " axes, " +
                std::to_string(outliers) + " outliers)")
@@ -563,6 +809,41 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
             for (const LotCurve &c : panel.curves)
                 if (c.outlier == (pass == 1))
                     line(log10_of(c.tau), log10_of(c.dev), c.outlier ? strong(1) : pale(0), 1, c.outlier ? 1.6 : 0.6);
+        // Each outlier named at its curve's last point; names that would
+        // overlap are moved apart vertically, in the order of their ends.
+        std::vector<std::pair<double, const LotCurve *>> ends; // (log10 dev at the end, curve)
+        std::vector<double> end_x;
+        for (const LotCurve &c : panel.curves) {
+            if (!c.outlier)
+                continue;
+            for (std::size_t i = std::min(c.tau.size(), c.dev.size()); i-- > 0;)
+                if (c.tau[i] > 0.0 && c.dev[i] > 0.0 && std::isfinite(c.dev[i])) {
+                    ends.push_back({std::log10(c.dev[i]), &c});
+                    break;
+                }
+        }
+        std::sort(ends.begin(), ends.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
+        const double gap = 0.032 * (y1 - y0);
+        std::vector<double> label_y;
+        for (std::size_t i = 0; i < ends.size(); ++i)
+            label_y.push_back(i == 0 ? ends[i].first : std::max(ends[i].first, label_y.back() + gap));
+        if (!label_y.empty() && label_y.back() > y1 - gap) { // pushed off the top: shift the column down
+            const double shift = label_y.back() - (y1 - gap);
+            for (double &y : label_y)
+                y -= shift;
+        }
+        plschr(0.0, 0.6);
+        for (std::size_t i = 0; i < ends.size(); ++i) {
+            const LotCurve &c = *ends[i].second;
+            std::size_t last = std::min(c.tau.size(), c.dev.size());
+            while (last > 0 && !(c.dev[last - 1] > 0.0 && std::isfinite(c.dev[last - 1])))
+                --last;
+            const double lx = std::log10(c.tau[last - 1]);
+            plcol0(strong(1));
+            line({lx, lx + 0.08}, {ends[i].first, label_y[i]}, strong(1), 1, 0.6);
+            plptex(lx + 0.1, label_y[i] - 0.01 * (y1 - y0), 1.0, 0.0, 0.0, c.label.c_str());
+        }
+        plschr(0.0, 0.85);
         // The lot's median curve, at each tau the curves share.
         std::vector<double> mt, md;
         for (std::size_t i = 0;; ++i) {

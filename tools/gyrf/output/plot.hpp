@@ -28,6 +28,28 @@ struct AllanPlot {
     std::vector<AllanCurve> curves;
 };
 
+// gyrf imu: one panel per sensor, each in its own unit; x, y, z in red,
+// green, blue; measured solid with its 68 % band, fitted model dashed,
+// closed-loop simulation dotted; N marked at tau = 1 s and K at tau = 3 s
+// (where IEEE 952 reads them), their values in the legend.
+struct ImuPlotAxis {
+    std::string name;                                    // the channel, e.g. "gx_dps"
+    int axis = -1;                                       // 0, 1, 2: x, y, z (gyrf_imu_axis_index); -1 unknown
+    std::vector<double> tau, dev, lo, hi, model, simulated; // s, SI
+    double n = 0.0, k = 0.0;                             // N, K (SI); K may be an upper bound
+    bool n_resolved = false, k_resolved = false;
+};
+
+struct ImuPlotPanel {
+    std::string sensor, unit, n_unit, k_unit; // "gyroscope", "rad/s", "rad/s/sqrt(Hz)", "rad/s^2/sqrt(Hz)"
+    std::vector<ImuPlotAxis> axes;
+};
+
+struct ImuPlot {
+    std::string title; // names the recording; drawn inside the canvas
+    std::vector<ImuPlotPanel> panels;
+};
+
 // Measurement, estimate and its +-2 sigma band over time, one panel per axis.
 struct FilterSeries {
     std::string label;
@@ -74,6 +96,7 @@ bool plots_available();
 void check_plot_target(const std::string &file);
 
 void write_allan_plot(const std::string &file, const AllanPlot &plot);
+void write_imu_plot(const std::string &file, const ImuPlot &plot);
 void write_filter_plot(const std::string &file, const FilterPlot &plot);
 void write_identify_plot(const std::string &file, const std::string &source, const std::vector<IdentifyPlot> &axes);
 void write_lot_plot(const std::string &file, const LotPlot &plot);
