@@ -265,6 +265,7 @@ GYRF_STATUS_OF("")
 %ignore gyrf_imu_axis_array;
 %ignore gyrf_imu_chosen;
 %ignore gyrf_imu_warnings;
+%ignore gyrf_imu_report;
 %ignore gyrf_imu_write;
 %ignore gyrf_imu_last_error;
 %ignore gyrf_imu_record;
@@ -282,6 +283,8 @@ GYRF_STATUS_OF("")
 %ignore gyrf_lot_add_imu;
 %ignore gyrf_lot_judge;
 %ignore gyrf_lot_map_axis;
+%ignore gyrf_lot_add_curve;
+%ignore gyrf_lot_report;
 %ignore gyrf_lot_get_verdict;
 %ignore gyrf_lot_text;
 %ignore gyrf_lot_last_error;

@@ -628,6 +628,7 @@ static PyObject *stamp_grid(const double *x, size_t n)
 %nothread imu_chosen;
 %nothread imu_write;
 %nothread imu_warnings;
+%nothread imu_report;
 %inline %{
 static void gyrf_py_imu_free(PyObject *capsule)
 {
@@ -814,6 +815,25 @@ static PyObject *imu_warnings(PyObject *capsule)
     gyrf_imu *h = gyrf_py_imu(capsule);
     return h ? gyrf_py_imu_text(h, NULL) : NULL;
 }
+
+/* The report page (gyrf_imu_report) as str; title None: the library's. */
+static PyObject *imu_report(PyObject *capsule, const char *title)
+{
+    gyrf_imu *h = gyrf_py_imu(capsule);
+    if (!h)
+        return NULL;
+    size_t length = 0;
+    gyrf_status st = gyrf_imu_report(h, title, NULL, 0, &length);
+    if (st != GYRF_OK)
+        return gyrf_py_imu_fail(h, st);
+    char *text = (char *)malloc(length + 1);
+    if (!text)
+        return PyErr_NoMemory();
+    st = gyrf_imu_report(h, title, text, length + 1, &length);
+    PyObject *result = st == GYRF_OK ? PyUnicode_DecodeUTF8(text, (Py_ssize_t)length, "replace") : gyrf_py_imu_fail(h, st);
+    free(text);
+    return result;
+}
 %}
 
 /* gyrf.capi.lot_*: the lot of gyrf-lot.h for gyrf.batch (limits, verdicts,
@@ -821,11 +841,15 @@ static PyObject *imu_warnings(PyObject *capsule)
  * low, high, resolved of noise_density, bias_instability, random_walk (12
  * numbers). */
 %apply (double *IN_ARRAY1, size_t DIM1) { (const double *terms, size_t n_terms) };
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *tau, size_t n_tau) };
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *dev, size_t n_dev) };
 %nothread lot_new;
 %nothread lot_read_limits;
 %nothread lot_add_row;
 %nothread lot_judge;
 %nothread lot_map_axis;
+%nothread lot_add_curve;
+%nothread lot_report;
 %nothread lot_row;
 %inline %{
 static void gyrf_py_lot_free(PyObject *capsule)
@@ -936,6 +960,52 @@ static PyObject *lot_map_axis(PyObject *capsule, const char *name, const char *a
         return NULL;
     }
     Py_RETURN_NONE;
+}
+
+/* A unit's curve for the report: taus and deviations (SI; NaN where none). */
+static PyObject *lot_add_curve(PyObject *capsule, PyObject *unit_text, const char *axis, int sensor, const double *tau,
+                               size_t n_tau, const double *dev, size_t n_dev)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    if (n_tau != n_dev) {
+        PyErr_SetString(PyExc_ValueError, "lot_add_curve: tau and dev of different lengths");
+        return NULL;
+    }
+    PyObject *unit_bytes = PyUnicode_Check(unit_text) ? PyUnicode_AsEncodedString(unit_text, "utf-8", "surrogateescape")
+                                                      : PyBytes_FromObject(unit_text);
+    if (!unit_bytes)
+        return NULL;
+    gyrf_status st = gyrf_lot_add_curve(h, PyBytes_AS_STRING(unit_bytes), axis, (gyrf_imu_sensor)sensor, tau, dev, n_tau);
+    Py_DECREF(unit_bytes);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+        return NULL;
+    }
+    Py_RETURN_NONE;
+}
+
+/* The report page (gyrf_lot_report) as str; title None: the library's. */
+static PyObject *lot_report(PyObject *capsule, const char *title)
+{
+    gyrf_lot *h = (gyrf_lot *)PyCapsule_GetPointer(capsule, "gyrf_lot");
+    if (!h)
+        return NULL;
+    size_t length = 0;
+    gyrf_status st = gyrf_lot_report(h, title, NULL, 0, &length);
+    char *text = st == GYRF_OK ? (char *)malloc(length + 1) : NULL;
+    if (st == GYRF_OK && !text)
+        return PyErr_NoMemory();
+    if (st == GYRF_OK)
+        st = gyrf_lot_report(h, title, text, length + 1, &length);
+    PyObject *result = NULL;
+    if (st == GYRF_OK)
+        result = PyUnicode_DecodeUTF8(text, (Py_ssize_t)length, "surrogateescape");
+    else
+        gyrf_py_raise(st, gyrf_lot_last_error(h));
+    free(text);
+    return result;
 }
 
 /* Judge the rows; the summary as JSON text. */

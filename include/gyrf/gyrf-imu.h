@@ -206,6 +206,23 @@ GYRF_API const char *gyrf_imu_format_file_name(int index) GYRF_NOEXCEPT;
 GYRF_API gyrf_status gyrf_imu_write(const gyrf_imu *h, const char *format, char *out, size_t capacity,
                                     size_t *length) GYRF_NOEXCEPT;
 
+/* A report page of the axes so far: one self-contained HTML file (UTF-8; its
+ * style and script inline; a Content Security Policy that lets it fetch
+ * nothing, so it opens offline from a file) holding the record, the warnings,
+ * the Allan plots as inline SVG (one per sensor: x, y, z in red, green, blue,
+ * measured over its 68 % band, model dashed, closed loop dotted, N and K
+ * marked where they are read), per axis the terms with their intervals and
+ * verdicts, the values written and every parameter file of the format table
+ * ready to copy. Every number carries its exact value and the field of the
+ * "json" format it shows (data-value, data-json="axes.0.noise_density.value").
+ * title: the page's heading (NULL or "": "IMU noise report: <file name>").
+ * *length the text's length without the NUL; the text and a NUL are copied
+ * into out when capacity > *length (two-call idiom: out may be NULL; the page
+ * is made afresh each call, a few milliseconds). Errors: GYRF_E_INVALID_ARG
+ * (length NULL), GYRF_E_STATE (no gyro axis yet). Since 0.11. */
+GYRF_API gyrf_status gyrf_imu_report(const gyrf_imu *h, const char *title, char *out, size_t capacity,
+                                     size_t *length) GYRF_NOEXCEPT;
+
 /* Which axis of `sensor` a channel's name names: 0, 1, 2 for x, y, z, or -1
  * when the name does not name one unambiguously (NULL included). The name is
  * cut into words at characters that are not letters or digits and at

@@ -89,6 +89,29 @@ GYRF_API gyrf_status gyrf_lot_limit(const gyrf_lot *lot, gyrf_imu_sensor sensor,
 GYRF_API gyrf_status gyrf_lot_add_row(gyrf_lot *lot, const gyrf_lot_row *row) GYRF_NOEXCEPT;
 GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *lot, const char *unit, const gyrf_imu *imu) GYRF_NOEXCEPT;
 
+/* A unit's Allan curve on one axis for the report (gyrf_lot_report): n taus
+ * (s, finite, > 0) and deviations (SI; NaN where the unit has none at that
+ * tau), copied. gyrf_lot_add_imu adds each axis's curve with its band and
+ * model itself. Errors: GYRF_E_INVALID_ARG (NULL, a bad sensor or tau);
+ * nothing is added on error. Since 0.11. */
+GYRF_API gyrf_status gyrf_lot_add_curve(gyrf_lot *lot, const char *unit, const char *axis, gyrf_imu_sensor sensor,
+                                        const double *tau, const double *dev, size_t n) GYRF_NOEXCEPT;
+
+/* The lot's report page: one self-contained HTML file (UTF-8, style and
+ * script inline, a Content Security Policy that lets it fetch nothing) with
+ * the counts, a lot plot per sensor (every unit's curve, the outliers named
+ * at their ends, the median, each limit's asymptote), a table of the rows
+ * that sorts by a click on a column (outliers first, then fail, error,
+ * marginal, pass), the lot statistics, and each unit's curves and terms
+ * opened from its name. Numbers carry their exact value and the field of
+ * gyrf batch's JSON table they show (data-json="rows.3.noise_density",
+ * "lot.groups.0.median": rows in the order added). title NULL or "": "Lot
+ * report: <n> units". Two-call idiom as gyrf_lot_text. Errors:
+ * GYRF_E_INVALID_ARG (length NULL), GYRF_E_STATE (not judged since the last
+ * change). Since 0.11. */
+GYRF_API gyrf_status gyrf_lot_report(const gyrf_lot *lot, const char *title, char *out, size_t capacity,
+                                     size_t *length) GYRF_NOEXCEPT;
+
 /* Put the rows whose axis is called `name` in the group of sensor axis
  * `axis` ("x", "y", "z"), or keep them in a group of their own name ("").
  * Without a call for a name, the lot groups by gyrf_imu_axis_index()'s rule

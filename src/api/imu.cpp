@@ -8,6 +8,7 @@
 #include "imu/imu_characterisation.hpp"
 #include "imu/param_formats.hpp"
 #include "imu/sensor_axis.hpp"
+#include "report/imu_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,7 @@ using gyrf::api::raw_enum;
 using gyrf::api::require_nonnull;
 namespace core = gyrf::core;
 namespace imu = gyrf::core::imu;
+namespace report = gyrf::core::report;
 
 namespace {
 using gyrf::api::kTagImu;
@@ -286,6 +288,15 @@ extern "C" GYRF_API gyrf_status gyrf_imu_write(const gyrf_imu *h, const char *fo
             invalid("unknown format \"" + std::string(format) + "\" (" + names + ")");
         }
         copy_text(f->write(h->c), out, capacity, length);
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_imu_report(const gyrf_imu *h, const char *title, char *out, size_t capacity,
+                                                size_t *length) noexcept
+{
+    return guard<kTagImu>(const_cast<gyrf_imu *>(h), [&] {
+        require_nonnull(length, "length");
+        copy_text(report::imu_report_html(h->c, title ? title : ""), out, capacity, length);
     });
 }
 

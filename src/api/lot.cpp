@@ -7,7 +7,9 @@
 #include "imu/imu_characterisation.hpp"
 #include "lot/lot.hpp"
 #include "lot/lot_units.hpp"
+#include "report/lot_report.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -17,6 +19,7 @@ using gyrf::api::raw_enum;
 using gyrf::api::require_nonnull;
 namespace core = gyrf::core;
 namespace lot = gyrf::core::lot;
+namespace report = gyrf::core::report;
 
 namespace {
 constexpr std::uint32_t kTagLot = 0x67796c74u; // "gylt"
@@ -42,6 +45,7 @@ struct gyrf_lot : gyrf::api::HandleBase {
     std::vector<lot::Row> rows;
     lot::Summary summary;
     lot::AxisMap axis_map;
+    std::vector<lot::Curve> curves;
     bool judged = false;
 };
 
@@ -138,8 +142,49 @@ extern "C" GYRF_API gyrf_status gyrf_lot_add_imu(gyrf_lot *l, const char *unit, 
             r.terms[1] = {a.bias_instability, a.bi_low, a.bi_high, a.bi_resolved};
             r.terms[2] = from_estimate(a.K);
             l->rows.push_back(std::move(r));
+            lot::Curve curve{unit, a.name, a.accel, a.tau, a.dev, a.lo, a.hi, a.model};
+            for (std::vector<double> *v : {&curve.dev, &curve.lo, &curve.hi, &curve.model})
+                for (double &d : *v)
+                    d *= a.to_si;
+            l->curves.push_back(std::move(curve));
         }
         l->judged = false;
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_add_curve(gyrf_lot *l, const char *unit, const char *axis,
+                                                   gyrf_imu_sensor sensor, const double *tau, const double *dev,
+                                                   size_t n) noexcept
+{
+    return guard<kTagLot>(l, [&] {
+        require_nonnull(unit, "unit");
+        require_nonnull(axis, "axis");
+        if (sensor != GYRF_IMU_GYROSCOPE && sensor != GYRF_IMU_ACCELEROMETER)
+            invalid("sensor must be GYRF_IMU_GYROSCOPE or GYRF_IMU_ACCELEROMETER");
+        if (n > 0 && (tau == nullptr || dev == nullptr))
+            invalid("tau and dev must not be NULL when n > 0");
+        lot::Curve c{unit, axis, sensor == GYRF_IMU_ACCELEROMETER, {}, {}, {}, {}, {}};
+        for (size_t i = 0; i < n; ++i)
+            if (!(tau[i] > 0.0) || !std::isfinite(tau[i]))
+                invalid("tau[" + std::to_string(i) + "] must be a finite time > 0");
+        c.tau.assign(tau, tau + n);
+        c.dev.assign(dev, dev + n); // NaN where a unit has no value at that tau
+        l->curves.push_back(std::move(c));
+    });
+}
+
+extern "C" GYRF_API gyrf_status gyrf_lot_report(const gyrf_lot *l, const char *title, char *out, size_t capacity,
+                                                size_t *length) noexcept
+{
+    return guard<kTagLot>(const_cast<gyrf_lot *>(l), [&] {
+        require_nonnull(length, "length");
+        if (!l->judged)
+            core::fail(core::ErrorKind::state, "not judged since the last change: call gyrf_lot_judge");
+        const std::string text =
+            report::lot_report_html(l->rows, l->summary, l->limits, l->curves, l->axis_map, title ? title : "");
+        *length = text.size();
+        if (out != nullptr && capacity > text.size())
+            std::memcpy(out, text.c_str(), text.size() + 1);
     });
 }
 

@@ -42,7 +42,7 @@ def cli(args, out):
 
 def same_files(tag, args, params):
     with tempfile.TemporaryDirectory() as out:
-        r = cli(args, out)
+        r = cli(args + ["--report", os.path.join(out, "report.html")], out)
         check(r.returncode == 0, f"{tag}: gyrf imu exit 0 ({r.stderr.strip()[-200:]})")
         differ = []
         for fmt, name in gyrf.imu.formats().items():
@@ -51,6 +51,10 @@ def same_files(tag, args, params):
                     differ.append(fmt)
         check(not differ, f"{tag}: every format byte-identical to gyrf imu's ({', '.join(gyrf.imu.formats())}; "
                           f"differ: {differ})")
+        with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
+            page = f.read()
+        check(page == params.report(), f"{tag}: ImuParams.report() byte-identical to gyrf imu --report "
+                                       f"({len(page)} bytes)")
 
 
 bundled = os.path.join(ROOT, "data", "mpu6050-imucal-7min.csv.gz")

@@ -247,13 +247,8 @@ def _term_numbers(row, term):
     return [v, lo, hi, 1.0 if resolved else 0.0]
 
 
-def judge_lot(rows, limits=None, k=None, axis_map=None) -> Dict:
-    """Sets each row's verdict, verdict_reason, outlier and outlier_terms by the
-    library's lot (gyrf-lot.h: the rules of docs/fleet.md); returns the lot
-    summary (k_sigma, groups, outliers), as gyrf batch's FILE.lot.json.
-    axis_map: {channel name: "x" | "y" | "z" | None}, which sensor axis a
-    channel is in the lot statistics (None: a group of its own); without an
-    entry, a name that names its axis (gyro_x, gx_dps) is that axis."""
+def _judged(rows, limits, k, axis_map):
+    """A library lot holding rows, judged; and its summary."""
     lot = _lot(limits)
     for name, axis in (axis_map or {}).items():
         capi.lot_map_axis(lot, str(name), "" if axis is None else str(axis))
@@ -262,10 +257,50 @@ def judge_lot(rows, limits=None, k=None, axis_map=None) -> Dict:
         capi.lot_add_row(lot, str(row["unit"]), row.get("axis") or "",
                          capi.GYRF_IMU_ACCELEROMETER if row.get("sensor") == "accelerometer" else capi.GYRF_IMU_GYROSCOPE,
                          1 if row["status"] == "ok" else 0, row.get("reason") or "", _num(row.get("hours")), terms)
-    summary = json.loads(capi.lot_judge(lot, 0.0 if k is None else float(k)))
+    return lot, json.loads(capi.lot_judge(lot, 0.0 if k is None else float(k)))
+
+
+def judge_lot(rows, limits=None, k=None, axis_map=None) -> Dict:
+    """Sets each row's verdict, verdict_reason, outlier and outlier_terms by the
+    library's lot (gyrf-lot.h: the rules of docs/fleet.md); returns the lot
+    summary (k_sigma, groups, outliers), as gyrf batch's FILE.lot.json.
+    axis_map: {channel name: "x" | "y" | "z" | None}, which sensor axis a
+    channel is in the lot statistics (None: a group of its own); without an
+    entry, a name that names its axis (gyro_x, gx_dps) is that axis."""
+    lot, summary = _judged(rows, limits, k, axis_map)
     for i, row in enumerate(rows):
         row["verdict"], row["verdict_reason"], row["outlier"], row["outlier_terms"] = capi.lot_row(lot, i)
     return summary
+
+
+def report(frame, path=None, title=None) -> str:
+    """The lot's report page (gyrf_lot_report: one self-contained HTML file, the
+    same bytes gyrf batch --report writes for the same lot) from the DataFrame
+    :func:`characterize` returns: its rows, judged again by the same limits, k
+    and axis map (kept in its attrs), and each unit's curves. Written to path
+    when given; returned either way."""
+    rows = frame.to_dict("records")
+    for row in rows:
+        for key, value in row.items():
+            if isinstance(value, float) and np.isnan(value) and key not in ("hours",):
+                row[key] = None
+    lot, _ = _judged(rows, frame.attrs.get("limits"), frame.attrs.get("k"), frame.attrs.get("axis_map"))
+    units = []
+    for row in rows:
+        if row["unit"] not in units:
+            units.append(row["unit"])
+    curves = frame.attrs.get("curves", {})
+    for unit in units:
+        for c in curves.get(unit, []):
+            capi.lot_add_curve(lot, str(unit), c["axis"],
+                               capi.GYRF_IMU_ACCELEROMETER if c["sensor"] == "accelerometer" else capi.GYRF_IMU_GYROSCOPE,
+                               np.asarray(c["tau"], dtype=np.float64),
+                               np.asarray([np.nan if d is None else d for d in c["dev"]], dtype=np.float64))
+    text = capi.lot_report(lot, title)
+    if path is not None:
+        with open(path, "w", encoding="utf-8", errors="surrogateescape") as f:
+            f.write(text)
+    return text
 
 
 def _malloc_trim_threshold():
@@ -316,5 +351,8 @@ def characterize(paths, client=None, limits=None, k=None, jobs=None, options: Op
                        if r["status"] != "ok"]
     frame = pd.DataFrame(rows, columns=COLUMNS)
     frame.attrs["lot"] = lot
+    frame.attrs["limits"] = os.fspath(limits) if isinstance(limits, os.PathLike) else limits
+    frame.attrs["k"] = k
+    frame.attrs["axis_map"] = dict(axis_map) if axis_map else None
     frame.attrs["curves"] = {u[1]: res["curves"] for u, res in zip(units, results)}
     return frame

@@ -117,6 +117,17 @@ class ImuParams:
     def to_json(self) -> str:
         return self.write("json")
 
+    def report(self, path=None, title=None) -> str:
+        """The report page (gyrf_imu_report: one self-contained HTML file with the
+        plots, the terms with their intervals, the warnings and every parameter
+        file; the same bytes as gyrf imu --report for the same record). Written
+        to path when given; returned either way. title None: the library's."""
+        text = capi.imu_report(self._handle, title)
+        if path is not None:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+        return text
+
 
 def _axis(d, sensor):
     n, k = d["noise_density"], d["random_walk"]

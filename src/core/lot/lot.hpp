@@ -39,6 +39,13 @@ struct Row {
     std::string outlier_terms; // "random_walk(z=5.2) ..."
 };
 
+// A unit's Allan curve on one axis, for the report's plots (SI, s).
+struct Curve {
+    std::string unit, axis;
+    bool accelerometer = false;
+    std::vector<double> tau, dev, lo, hi, model; // lo, hi, model may be empty
+};
+
 // Limits of one term: above max or below min fails (NaN: none).
 struct TermLimit {
     double min = NAN, max = NAN;

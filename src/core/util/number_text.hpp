@@ -23,6 +23,14 @@ inline std::string general(double v, int precision = 6)
     const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, precision);
     return std::string(b, r.ptr);
 }
+// The shortest text that reads back as v exactly (std::to_chars without a
+// format): what a report's data attributes hold, so a reader compares exactly.
+inline std::string shortest(double v)
+{
+    char b[64];
+    const auto r = std::to_chars(b, b + sizeof b, v);
+    return std::string(b, r.ptr);
+}
 inline std::string fixed(double v, int precision)
 {
     char b[400];

@@ -294,13 +294,15 @@ int run_batch(BatchOptions &o)
         o.plot = plots_available() ? stem + ".lot.png" : "none";
     if (o.plot != "none")
         check_plot_target(o.plot);
+    if (!o.report.empty() && !ends_with(o.report, ".html"))
+        throw CommandError{2, "--report " + o.report + ": the file name must end in .html"};
     o.journal = o.out + ".journal";
     Lot lot_of_units(o.limits);
     if (o.jobs == 0)
         o.jobs = static_cast<unsigned>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
 
     // The units, in the order given; each file once.
-    std::vector<Unit> units = find_units(o.inputs, {o.out, o.journal, o.summary, o.plot}, o.quiet);
+    std::vector<Unit> units = find_units(o.inputs, {o.out, o.journal, o.summary, o.plot, o.report}, o.quiet);
     if (units.empty())
         throw CommandError{2, "no recordings in " + o.inputs.front()};
 
@@ -487,6 +489,8 @@ int run_batch(BatchOptions &o)
     write_text(o.summary, lot.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
     if (o.plot != "none")
         lot_plot(o.plot, entries, rows, lot_of_units);
+    if (!o.report.empty())
+        write_text(o.report, lot_of_units.report(entries, ""));
     print_summary(lot, rows, units.size(), failed, reused, o);
     if (failed > 0)
         std::cerr << "gyrf: batch: " << failed << " of " << units.size() << " units failed (their reasons in "
@@ -521,6 +525,9 @@ void add_batch_command(CLI::App &app, int *exit_status)
     cmd->add_option("--plot", o->plot,
                     "The lot plot, every unit's Allan curve with the limits: FILE.png|.svg|.pdf (default FILE.lot.png "
                     "beside --out), or none");
+    cmd->add_option("--report", o->report,
+                    "A report page: FILE.html, self-contained (the lot plot, a sortable table of the units, the lot "
+                    "statistics, each unit's curves and terms)");
     cmd->add_option("--unit-timeout", o->unit_timeout,
                     "Seconds one unit may take before it is stopped and becomes a failed row (default 600; 0: no limit)")
         ->check(CLI::NonNegativeNumber);

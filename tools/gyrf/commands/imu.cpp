@@ -36,11 +36,16 @@ struct ImuOptions {
     std::string format = "all";
     std::string choose = "worst";
     std::string out = ".";
-    std::string plot;
+    std::string plot, report;
     double inflate = 1.0;
     std::uint64_t seed = 1;
     bool json = false, quiet = false;
 };
+
+bool ends_with_html(const std::string &f)
+{
+    return f.size() > 5 && (f.compare(f.size() - 5, 5, ".html") == 0 || f.compare(f.size() - 5, 5, ".HTML") == 0);
+}
 
 std::string sci(double v)
 {
@@ -201,6 +206,8 @@ void write_plot(const std::string &path, const std::string &file, const std::vec
 int run_imu(const ImuOptions &o)
 {
     check_plot_target(o.plot);
+    if (!o.report.empty() && !ends_with_html(o.report))
+        throw CommandError{2, "--report " + o.report + ": the file name must end in .html"};
     if (!(o.inflate >= 1.0) || !std::isfinite(o.inflate))
         throw CommandError{2, "--inflate must be a finite factor >= 1"};
     if (o.format != "json" || !o.json) {
@@ -280,6 +287,11 @@ int run_imu(const ImuOptions &o)
         print_table(c, axes, o, o.in.file, rec.axes.front().values.size(), rate);
     if (!o.plot.empty())
         write_plot(o.plot, o.in.file, axes, rate);
+    if (!o.report.empty()) {
+        write_whole_file(o.report, c.report(""));
+        if (!o.quiet)
+            std::cerr << "gyrf: wrote " << o.report << "\n";
+    }
     return 0;
 }
 
@@ -303,6 +315,8 @@ void add_imu_command(CLI::App &app, int *exit_status)
     cmd->add_option("--inflate", o->inflate, "Multiply every written noise value by X >= 1 (recorded in the files)");
     cmd->add_option("--out", o->out, "Directory the files go to (default .)");
     cmd->add_option("--plot", o->plot, "Allan curves with the fitted model and the closed-loop simulation: FILE.png|.svg|.pdf");
+    cmd->add_option("--report", o->report,
+                    "A report page: FILE.html, self-contained (plots, terms, warnings, every parameter file)");
     add_seed_option(cmd, o->seed);
     cmd->add_flag("--json", o->json, "Print the JSON summary on stdout (with --format json, instead of writing the file)");
     cmd->add_flag("--quiet", o->quiet, "No progress indicator and no file list on stderr");

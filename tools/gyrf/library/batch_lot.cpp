@@ -108,6 +108,31 @@ nlohmann::json Lot::judge(std::vector<nlohmann::json> &rows, double k, const std
     return nlohmann::json::parse(text_of(lot, 0, GYRF_LOT_SUMMARY_JSON));
 }
 
+std::string Lot::report(const std::vector<nlohmann::json> &entries, const std::string &title)
+{
+    for (const nlohmann::json &e : entries)
+        for (const nlohmann::json &c : e["curves"]) {
+            const std::vector<double> tau = c["tau"].get<std::vector<double>>();
+            std::vector<double> dev;
+            for (const nlohmann::json &d : c["dev"])
+                dev.push_back(number_or_nan(d));
+            const std::string unit = e["unit"].get<std::string>(), axis = c["axis"].get<std::string>();
+            if (gyrf_lot_add_curve(h_, unit.c_str(), axis.c_str(),
+                                   c["sensor"] == "accelerometer" ? GYRF_IMU_ACCELEROMETER : GYRF_IMU_GYROSCOPE,
+                                   tau.data(), dev.data(), std::min(tau.size(), dev.size())) != GYRF_OK)
+                throw CommandError{1, "report: " + unit + " " + axis + ": " + gyrf_lot_last_error(h_)};
+        }
+    size_t length = 0;
+    gyrf_status st = gyrf_lot_report(h_, title.c_str(), nullptr, 0, &length);
+    std::string text(length + 1, '\0');
+    if (st == GYRF_OK)
+        st = gyrf_lot_report(h_, title.c_str(), text.data(), text.size(), &length);
+    if (st != GYRF_OK)
+        throw CommandError{1, std::string("report: ") + gyrf_lot_last_error(h_)};
+    text.resize(length);
+    return text;
+}
+
 double Lot::limit_max(const char *sensor, const char *term) const
 {
     double min = NAN, max = NAN;

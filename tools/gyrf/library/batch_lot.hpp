@@ -30,6 +30,11 @@ public:
     // a CommandError (status 2).
     nlohmann::json judge(std::vector<nlohmann::json> &rows, double k, const std::vector<std::string> &axis_map = {});
 
+    // The report page (gyrf_lot_report), after judge(): the curves of the
+    // entries (each with "unit" and "curves": axis, sensor, tau, dev) added
+    // first. A library failure is a CommandError.
+    std::string report(const std::vector<nlohmann::json> &entries, const std::string &title);
+
     // The maximum of a sensor's term ("gyroscope", "noise_density"), NaN for none.
     double limit_max(const char *sensor, const char *term) const;
 

@@ -95,6 +95,19 @@ std::vector<std::string> ImuCharacterisation::warnings() const
     return out;
 }
 
+std::string ImuCharacterisation::report(const std::string &title) const
+{
+    size_t length = 0;
+    gyrf_status st = gyrf_imu_report(h_, title.c_str(), nullptr, 0, &length);
+    std::string text(length + 1, '\0');
+    if (st == GYRF_OK)
+        st = gyrf_imu_report(h_, title.c_str(), text.data(), text.size(), &length);
+    if (st != GYRF_OK)
+        throw CommandError{exit_status_of(st), file_ + ": report: " + status_message(st, gyrf_imu_last_error(h_))};
+    text.resize(length);
+    return text;
+}
+
 std::string ImuCharacterisation::write(const char *name) const
 {
     size_t length = 0;

@@ -45,6 +45,8 @@ public:
     std::vector<std::string> warnings() const;
     // The text of format `name` (gyrf_imu_format_name).
     std::string write(const char *name) const;
+    // The report page (gyrf_imu_report); title "" for the library's.
+    std::string report(const std::string &title) const;
     const gyrf_imu *handle() const { return h_; }
 
 private:
