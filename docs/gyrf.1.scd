@@ -236,8 +236,13 @@ settings file), *basalt* (basalt_imu.json: per-axis noise and bias std) or *all*
 value, both recorded as comments in each file. With time stamps and *--rate* _HZ_
 (the sensor's output rate), a record whose stamps show a lower rate is warned
 about as decimated, with the factor its noise densities are inflated by; gaps
-and stamps that went back are warned about too. *--plot* draws each axis's
-curve with its band, the fitted model and the simulated curve. *--json* prints
+and stamps that went back are warned about too. *--plot* draws a panel per
+sensor in its own unit: x, y, z in red, green, blue, each axis's curve solid with
+its band, the fitted model dashed, the simulated curve dotted, N and K marked at
+tau = 1 s and 3 s. *--report* _FILE_.html writes one self-contained page (the
+plots, per axis the terms with intervals and verdicts, the warnings, every
+parameter file ready to copy; docs/reports.md). *--out* is made when it does not
+exist. *--json* prints
 the summary on stdout; *--seed* _S_ seeds the simulation; *--quiet*.
 Conventions, sources and worked examples: docs/imu-params.md.
 
@@ -264,7 +269,13 @@ evaluate (led by = + - @, tab or CR) are written with a leading apostrophe.
 reason); the lot summary (_FILE_.lot.json, or *--summary*) gives per axis and
 term the median and the robust spread of log10 values, and the outliers beyond
 *--k* _K_ spreads (default: the limits' k_sigma, else 4); the lot plot (_FILE_.lot.png, or *--plot*
-_FILE_|none) draws every unit's Allan curve with the limits. The input options
+_FILE_|none) draws every unit's Allan curve with the limits, the outliers named
+at their ends. The statistics are grouped by sensor axis: a channel named for
+its axis (gyro_x, gx_dps, GyX) is that axis, so bags and text files meet;
+*--axis-map* _NAME_=_AXIS_,... (x, y, z, or none: a group of its own) says it
+where the name does not. *--report* _FILE_.html writes one self-contained page
+(the lot plot, a table of the units that sorts by a click, the lot statistics,
+each unit's curves and terms a click away; docs/reports.md). The input options
 (*--column*, *--units*, *--scale*, *--accel-column*, *--accel-scale*,
 *--time-column*, *--rate*, *--topic*, *--field*) apply to every unit; a bag
 always gives its IMU. Exit status: the number of failed units (100 for 100 or

@@ -86,3 +86,8 @@ test('cli-reader', python3,
 test('cli-threads', python3,
   args: [files('test-threads.py'), gyrf_exe],
   protocol: 'tap', suite: ['cli', 'threads'], timeout: 600)
+# The report pages in a real browser (Debian's chromium, headless, through
+# chromedriver and python3-selenium); a skip with a message without them.
+test('cli-report-browser', python3,
+  args: [files('test-report-browser.py'), gyrf_exe, meson.project_source_root()],
+  protocol: 'tap', suite: 'cli', timeout: 300)
