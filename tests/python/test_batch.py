@@ -106,8 +106,10 @@ def main():
         check(threads.attrs["lot"] == dask.attrs["lot"], "the same lot summary")
 
         out = os.path.join(tmp, "cli.csv")
+        cli_page = os.path.join(tmp, "cli.html")
         r = subprocess.run([gyrf_exe, "batch", root, "--out", out, "--units", "rad/s", "--column", "gx,gy,gz",
-                            "--jobs", "2", "--quiet", "--plot", "none"], capture_output=True, text=True)
+                            "--jobs", "2", "--quiet", "--plot", "none", "--report", cli_page],
+                           capture_output=True, text=True)
         check(r.returncode == 2, f"gyrf batch: exit status 2 (two failed units): {r.stderr.strip()[-200:]}")
         cli = pd.read_csv(out, float_precision="round_trip", keep_default_na=False)
         check(list(cli.columns) == gyrf.batch.COLUMNS and list(cli.unit) == list(threads.unit)
@@ -132,6 +134,23 @@ def main():
         for col in ("verdict", "outlier_terms", "status"):
             check(list(cli[col].astype(str)) == [str(v) if v is not None else "" for v in threads[col]],
                   f"the CLI's {col} column is the Python one")
+
+        # The report page from the DataFrame is the tool's: the same page with
+        # the same numbers (the bag's to the 1e-9 its rate fit allows).
+        import re
+        page = gyrf.batch.report(threads)
+        with open(cli_page, encoding="utf-8") as f:
+            tool_page = f.read()
+        number = re.compile(r'data-value="([^"]*)"')
+        ours, theirs = number.findall(page), number.findall(tool_page)
+        same_frame = number.sub("#", page) == number.sub("#", tool_page) and len(ours) == len(theirs)
+        worst_page = max((abs(float(a) - float(b)) / max(abs(float(b)), 1e-300) for a, b in zip(ours, theirs)
+                          if a != b and "null" not in (a, b)), default=0.0)
+        nulls = all((a == "null") == (b == "null") for a, b in zip(ours, theirs))
+        check(same_frame and nulls and worst_page < 1e-9,
+              f"gyrf.batch.report(frame) is gyrf batch --report's page ({len(ours)} numbers, "
+              f"{sum(a != b for a, b in zip(ours, theirs))} differ, worst {worst_page:.2g} relative; "
+              f"byte-identical: {page == tool_page})")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"1..{count}")
