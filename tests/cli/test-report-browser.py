@@ -23,12 +23,10 @@ import json
 import math
 import os
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
 import time
-import zlib
 
 GYRF, ROOT = sys.argv[1], sys.argv[2]
 count = failed = 0
@@ -65,42 +63,11 @@ except ImportError as e:
     skip(f"{e.name} not installed (apt-get install python3-numpy)")
 
 
-def png_ink(png):
-    """Share of pixels that are not white in an 8-bit RGB(A) PNG (no third-party decoder)."""
-    w, h = struct.unpack(">II", png[16:24])
-    depth, colour = png[24], png[25]
-    channels = {2: 3, 6: 4}.get(colour)
-    if depth != 8 or channels is None:
-        return float("nan")
-    data, pos = b"", 8
-    while pos < len(png):
-        n, kind = struct.unpack(">I4s", png[pos:pos + 8])
-        if kind == b"IDAT":
-            data += png[pos + 8:pos + 8 + n]
-        pos += 12 + n
-    raw = zlib.decompress(data)
-    stride = w * channels
-    prev = bytearray(stride)
-    ink = 0
-    for y in range(h):
-        f = raw[y * (stride + 1)]
-        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):  # undo the PNG filters (RFC 2083, 6)
-            a = line[i - channels] if i >= channels else 0
-            b, c = prev[i], prev[i - channels] if i >= channels else 0
-            if f == 1:
-                line[i] = (line[i] + a) & 255
-            elif f == 2:
-                line[i] = (line[i] + b) & 255
-            elif f == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        ink += sum(1 for x in range(0, stride, channels) if line[x] < 240 or line[x + 1] < 240 or line[x + 2] < 240)
-        prev = line
-    return ink / (w * h)
+def not_blank(path, min_w, min_h):
+    """check_png.py's verdict (a valid PNG of that size, not blank) and its line."""
+    r = subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "check_png.py"), path,
+                        str(min_w), str(min_h)], capture_output=True, text=True)
+    return r.returncode == 0, r.stdout.strip().lstrip("# ")
 
 
 def field(doc, path):
@@ -178,12 +145,11 @@ def load(d, path, what, shots):
             requests.append(m["params"]["request"]["url"])
     others = [u for u in requests if u != url and not u.startswith("data:")]
     check(not others, f"{what}: no network request besides the page ({len(requests)} requests, others: {others[:3]})")
-    png = d.get_screenshot_as_png()
     shot = os.path.join(shots, os.path.basename(path).replace(".html", ".png"))
     with open(shot, "wb") as f:
-        f.write(png)
-    ink = png_ink(png)
-    check(ink > 0.02, f"{what}: the screenshot is not blank ({100 * ink:.1f} % of pixels inked; {shot})")
+        f.write(d.get_screenshot_as_png())
+    ok, line = not_blank(shot, 1000, 1000)
+    check(ok, f"{what}: the screenshot is not blank ({line})")
 
 
 def column_values(d, table, col):
@@ -281,10 +247,11 @@ try:
     svg = section.find_elements(By.CSS_SELECTOR, "svg")
     check(not was_open and opened and svg and svg[0].is_displayed() and outlier_unit in section.text,
           f"lot page: clicking {outlier_unit} opens its section with its plot ({target})")
-    png = section.screenshot_as_png
-    with open(os.path.join(shots, "lot_report_unit.png"), "wb") as f:
-        f.write(png)
-    check(png_ink(png) > 0.02, "lot page: the opened unit's section is not blank")
+    shot = os.path.join(shots, "lot_report_unit.png")
+    with open(shot, "wb") as f:
+        f.write(section.screenshot_as_png)
+    ok, line = not_blank(shot, 400, 200)
+    check(ok, f"lot page: the opened unit's section is not blank ({line})")
 finally:
     if d is not None:
         d.quit()

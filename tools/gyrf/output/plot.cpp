@@ -260,19 +260,38 @@ double asymptote(int k, double value, double tau)
 
 } // namespace
 
+namespace {
+
+// The taus and deviations a plot must hold: every curve's with its band.
+struct Extent {
+    double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
+    void take_dev(double d)
+    {
+        if (d > 0.0 && std::isfinite(d)) {
+            dmin = std::min(dmin, d);
+            dmax = std::max(dmax, d);
+        }
+    }
+    void take_curve(const std::vector<double> &tau, const std::vector<double> &dev, const std::vector<double> &lo,
+                    const std::vector<double> &hi)
+    {
+        for (std::size_t i = 0; i < tau.size(); ++i) {
+            tmin = std::min(tmin, tau[i]);
+            tmax = std::max(tmax, tau[i]);
+            for (double d : {dev[i], lo[i], hi[i]})
+                take_dev(d);
+        }
+    }
+};
+
+} // namespace
+
 void write_allan_plot(const std::string &file, const AllanPlot &p)
 {
-    double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
+    Extent e;
     for (const auto &c : p.curves)
-        for (std::size_t i = 0; i < c.tau.size(); ++i) {
-            tmin = std::min(tmin, c.tau[i]);
-            tmax = std::max(tmax, c.tau[i]);
-            for (double d : {c.dev[i], c.lo[i], c.hi[i]})
-                if (d > 0.0 && std::isfinite(d)) {
-                    dmin = std::min(dmin, d);
-                    dmax = std::max(dmax, d);
-                }
-        }
+        e.take_curve(c.tau, c.dev, c.lo, c.hi);
+    const double tmin = e.tmin, tmax = e.tmax, dmin = e.dmin, dmax = e.dmax;
     if (!(tmax > tmin) || !(dmax > dmin))
         throw CommandError{1, "--plot: nothing to plot (fewer than two taus)"};
     Page page(file, 1, 1, 1400, 800);
@@ -472,25 +491,17 @@ void write_imu_plot(const std::string &file, const ImuPlot &p)
     Page page(file, 1, panels, 1400, 640 * panels + 40);
     for (std::size_t pi = 0; pi < p.panels.size(); ++pi) {
         const ImuPlotPanel &panel = p.panels[pi];
-        double tmin = INFINITY, tmax = 0.0, dmin = INFINITY, dmax = 0.0;
+        Extent e;
         bool marks = false;
         for (const ImuPlotAxis &a : panel.axes) {
-            for (std::size_t i = 0; i < a.tau.size(); ++i) {
-                tmin = std::min(tmin, a.tau[i]);
-                tmax = std::max(tmax, a.tau[i]);
-                for (double d : {a.dev[i], a.lo[i], a.hi[i]})
-                    if (d > 0.0 && std::isfinite(d)) {
-                        dmin = std::min(dmin, d);
-                        dmax = std::max(dmax, d);
-                    }
+            e.take_curve(a.tau, a.dev, a.lo, a.hi);
+            for (double v : {a.n, a.k}) {
+                marks = marks || (v > 0.0 && std::isfinite(v));
+                e.take_dev(v);
             }
-            for (double v : {a.n, a.k})
-                if (v > 0.0 && std::isfinite(v)) {
-                    marks = true;
-                    dmin = std::min(dmin, v);
-                    dmax = std::max(dmax, v);
-                }
         }
+        double tmin = e.tmin, tmax = e.tmax;
+        const double dmin = e.dmin, dmax = e.dmax;
         pladv(0);
         if (!(tmax > tmin) || !(dmax > dmin))
             continue;
