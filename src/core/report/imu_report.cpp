@@ -91,12 +91,17 @@ void terms_table(std::string &o, const ImuCharacterisation &c, bool acceleromete
 
 void chosen_table(std::string &o, const ImuCharacterisation &c)
 {
-    o += "<table class=\"chosen\"><thead><tr><th>field</th><th>written</th><th>unit</th><th>from</th></tr></thead>"
-         "<tbody>\n";
+    o += "<table class=\"chosen\"><thead><tr><th>field</th><th>written</th><th>unit</th><th>from</th><th>worst axis</th>"
+         "<th>mean of the axes</th></tr></thead><tbody>\n";
     auto row = [&](const char *key, bool accelerometer, bool random_walk, const char *unit) {
         const imu::Chosen v = c.chosen(accelerometer, random_walk);
+        const imu::Chosen w = c.choose(accelerometer, random_walk, imu::Choice::worst);
+        const imu::Chosen m = c.choose(accelerometer, random_walk, imu::Choice::mean);
+        const std::string both = std::string("worst_and_mean.") + (accelerometer ? "accelerometer." : "gyroscope.") +
+                                 (random_walk ? "random_walk." : "noise_density.");
         o += "<tr>" + text_cell(key) + number_cell(v.value * c.inflate, std::string(key) + ".written") +
-             text_cell(unit) + text_cell(v.from + (v.resolved ? "" : " (upper bound)")) + "</tr>\n";
+             text_cell(unit) + text_cell(v.from + (v.resolved ? "" : " (upper bound)")) +
+             number_cell(w.value, both + "worst.value") + number_cell(m.value, both + "mean.value") + "</tr>\n";
     };
     row("gyroscope_noise_density", false, false, "rad/s/sqrt(Hz)");
     row("gyroscope_random_walk", false, true, "rad/s^2/sqrt(Hz)");
