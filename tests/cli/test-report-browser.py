@@ -194,6 +194,9 @@ try:
     for b in ("drivers/usb_250hz.bag", "imu_tools/sparkfun_razor.bag"):
         shutil.copy(os.path.join(ROOT, "tests", "fixtures", "bags", b), lot_dir)
     open(os.path.join(lot_dir, "unit_empty.csv"), "w").close()
+    # A name full of markup: shown as written, never parsed as HTML.
+    odd = "unit_<i>&amp;'\"<script>x"  # (no '/': a file name)
+    lot.write_csv(os.path.join(lot_dir, odd + ".csv"), lot.unit(4000, [dict(lot.TRUTH) for _ in range(3)]))
     limits = os.path.join(tmp, "limits.yaml")
     with open(limits, "w") as f:
         f.write("gyroscope:\n  noise_density: 2.0e-3\n  random_walk: {max: 1.0e-2}\n")
@@ -202,6 +205,8 @@ try:
                         "gx,gy,gz", "--jobs", "2", "--quiet", "--plot", "none",
                         "--report", os.path.join(tmp, "lot_report.html")], capture_output=True, text=True)
     check(r.returncode == 1, f"gyrf batch --report: exit 1 (one failed unit) ({r.stderr.strip()[-200:]})")
+    check(any(row["unit"] == odd for row in json.load(open(table))["rows"]) if r.returncode == 1 else False,
+          "the unit named with markup is in the table")
     lot_json = json.load(open(table))
 
     d = start_browser()
@@ -217,6 +222,11 @@ try:
 
     load(d, os.path.join(tmp, "lot_report.html"), "lot page", shots)
     numbers_match(d, lot_json, "lot page")
+    names_shown = d.execute_script("return Array.from(document.querySelectorAll('#units a.open-unit'))"
+                                   ".map(a => a.textContent);")
+    planted = d.execute_script("return document.querySelectorAll('#units i, body script').length;")
+    check(odd in names_shown and planted == 1, f"lot page: a unit's name with markup shown as written, no element made "
+                                               f"of it ({planted} script/i elements: the page's own script alone)")
     first = d.execute_script("return Array.from(document.querySelectorAll('#units tbody tr'))"
                              ".slice(0, 6).map(r => r.classList.contains('outlier'));")
     flagged = sum(1 for row in lot_json["rows"] if row["outlier"] is True)
