@@ -36,6 +36,7 @@ core_sources = files(
   'core/imu/imu_characterisation.cpp',
   'core/imu/param_formats.cpp',
   'core/imu/sensor_axis.cpp',
+  'core/bag/ulog.cpp',
   'core/report/html_page.cpp',
   'core/report/imu_report.cpp',
   'core/report/lot_report.cpp',

@@ -34,6 +34,11 @@ test('core', core_test, env: test_env, protocol: 'tap', suite: 'unit')
 particles_test = executable('test-particles', 'unit/test_particles.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('particles', particles_test, env: test_env, protocol: 'tap', suite: 'unit', timeout: 300)
+# The ULog reader against pyulog's and @foxglove/ulog's readings of PX4's own logs.
+ulog_test = executable('test-ulog', 'unit/test_ulog.cpp',
+  cpp_args: ['-DGYRF_ULOG_DIR="' + fixture_dir / 'ulog' + '"'],
+  dependencies: [gyrf_core_dep, cmocka_dep])
+test('ulog', ulog_test, env: test_env, protocol: 'tap', suite: 'unit')
 sources_test = executable('test-sources', 'unit/test_sources.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('sources', sources_test, env: test_env, protocol: 'tap', suite: 'unit')

@@ -1,0 +1,220 @@
+// The ULog reader against real PX4 logs from pyulog's own test suite
+// (tests/fixtures/ulog, BSD-3-Clause) and two independent readers of them:
+// pyulog itself (PX4's reference reader) and @foxglove/ulog (npm), whose
+// outputs were written by gen/pyulog_expected.py and gen/foxglove_expected.mjs
+// into expected/. Every subscription (name, instance, message count, first
+// and last timestamp), every dropout and every IMU field value read back must
+// equal both readers' exactly; copies cut short must read to their last
+// whole message with a note, corrupt ones fail naming the offset.
+#include "bag/ulog.hpp"
+#include "util/error.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <cstdarg>
+#include <cstddef>
+#include <cstdint>
+#include <csetjmp>
+
+extern "C" {
+#include <cmocka.h>
+}
+
+namespace bag = gyrf::core::bag;
+using gyrf::core::Error;
+using nlohmann::json;
+
+namespace {
+
+const std::string kDir = GYRF_ULOG_DIR;
+const char *const kLogs[] = {"sample_log_small", "sample_appended_multiple", "sample_logging_tagged_and_default_params"};
+
+std::vector<std::uint8_t> read_file(const std::string &path)
+{
+    std::ifstream f(path, std::ios::binary);
+    assert_true(f.good());
+    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(f), {});
+}
+
+json read_json(const std::string &path)
+{
+    std::ifstream f(path);
+    assert_true(f.good());
+    return json::parse(f);
+}
+
+// The log's subscriptions as the readers list them: [name, multi_id, count, first, last], sorted.
+json subscriptions_of(const bag::UlogLog &log)
+{
+    std::vector<json> rows;
+    for (const bag::UlogSubscription &s : log.subscriptions())
+        if (s.messages > 0) // the readers list subscriptions that logged data
+            rows.push_back(json::array({s.name, s.multi_id, s.messages, s.first_us, s.last_us}));
+    std::sort(rows.begin(), rows.end());
+    return rows;
+}
+
+void compare_with(const bag::UlogLog &log, const json &expected, const std::string &what)
+{
+    if (subscriptions_of(log) != expected["subscriptions"])
+        fail_msg("%s: subscriptions differ from %s", what.c_str(), expected["reader"].get<std::string>().c_str());
+    assert_int_equal(log.start_us(), expected["start_us"].get<std::uint64_t>());
+    std::vector<int> dropouts;
+    for (const bag::UlogDropout &d : log.dropouts())
+        dropouts.push_back(d.duration_ms);
+    if (json(dropouts) != expected["dropouts_ms"])
+        fail_msg("%s: dropouts differ", what.c_str());
+    std::size_t compared = 0;
+    for (const auto &[key, fields] : expected["topics"].items()) {
+        const std::size_t slash = key.rfind('/');
+        const bag::UlogSubscription *s =
+            log.find(key.substr(0, slash), static_cast<std::uint8_t>(std::stoi(key.substr(slash + 1))));
+        if (!s)
+            fail_msg("%s: no subscription %s", what.c_str(), key.c_str());
+        const std::vector<bag::UlogMessage> &messages = log.messages(*s);
+        for (const auto &[name, values] : fields.items()) {
+            const bag::UlogField *f = s->format->field(name);
+            if (!f)
+                fail_msg("%s: %s has no field %s", what.c_str(), key.c_str(), name.c_str());
+            assert_int_equal(values.size(), messages.size());
+            for (std::size_t i = 0; i < messages.size(); ++i) {
+                const double got = bag::UlogLog::value(*f, log.data(messages[i]));
+                if (got != values[i].get<double>())
+                    fail_msg("%s: %s.%s[%zu] = %.17g, %s reads %.17g", what.c_str(), key.c_str(), name.c_str(), i, got,
+                             expected["reader"].get<std::string>().c_str(), values[i].get<double>());
+                ++compared;
+            }
+        }
+    }
+    assert_true(compared > 1000);
+}
+
+void test_logs_equal_both_readers(void **)
+{
+    for (const char *name : kLogs) {
+        const std::vector<std::uint8_t> bytes = read_file(kDir + "/" + name + ".ulg");
+        const bag::UlogLog log({bytes.data(), bytes.size(), 0}, name);
+        for (const char *reader : {"pyulog", "foxglove"})
+            compare_with(log, read_json(kDir + "/expected/" + name + "." + reader + ".json"), name);
+        assert_true(log.notes().empty());
+    }
+}
+
+void test_info_and_flags(void **)
+{
+    const std::vector<std::uint8_t> bytes = read_file(kDir + "/sample_log_small.ulg");
+    const bag::UlogLog log({bytes.data(), bytes.size(), 0}, "small");
+    const json expected = read_json(kDir + "/expected/sample_log_small.pyulog.json");
+    for (const auto &[k, v] : expected["info"].items())
+        if (v.is_string())
+            assert_string_equal(log.info().at(k).c_str(), v.get<std::string>().c_str());
+    assert_int_equal(log.parameters().size(), expected["parameters"].get<std::size_t>());
+    for (const auto &[k, v] : expected["parameter_samples"].items())
+        assert_true(log.parameters().at(k) == v.get<double>());
+    const std::vector<std::uint8_t> appended = read_file(kDir + "/sample_appended_multiple.ulg");
+    assert_true(bag::UlogLog({appended.data(), appended.size(), 0}, "appended").appended());
+    assert_false(log.appended());
+}
+
+// Cut at many places: every cut reads to its last whole message, says so,
+// and holds the messages before the cut, the same as the whole file's.
+void test_cut_short(void **)
+{
+    const std::vector<std::uint8_t> bytes = read_file(kDir + "/sample_log_small.ulg");
+    const bag::UlogLog whole({bytes.data(), bytes.size(), 0}, "whole");
+    const bag::UlogSubscription *sc = whole.find("sensor_combined", 0);
+    assert_non_null(sc);
+    for (std::size_t cut : {bytes.size() - 1, bytes.size() - 7, bytes.size() * 3 / 4, bytes.size() / 2}) {
+        const bag::UlogLog part({bytes.data(), cut, 0}, "cut");
+        bool said = false;
+        for (const std::string &n : part.notes())
+            said = said || n.find("cut at offset") != std::string::npos;
+        assert_true(said);
+        const bag::UlogSubscription *p = part.find("sensor_combined", 0);
+        assert_non_null(p);
+        const std::vector<bag::UlogMessage> &a = whole.messages(*sc), &b = part.messages(*p);
+        assert_true(b.size() <= a.size() && b.size() > 0);
+        for (std::size_t i = 0; i < b.size(); ++i)
+            assert_int_equal(a[i].offset, b[i].offset);
+        if (cut > bytes.size() - 8)
+            assert_true(b.size() + 1 >= a.size());
+    }
+}
+
+// The real appended log with what a logger cut off mid-message leaves before
+// the first appended offset (a message header claiming 32767 bytes and a few
+// of them), the flag bits' offsets moved by as much: the data reads as the
+// original's, the torn message left out where the appended data begins.
+void test_appended_after_a_torn_message(void **)
+{
+    const std::vector<std::uint8_t> bytes = read_file(kDir + "/sample_appended_multiple.ulg");
+    const bag::UlogLog original({bytes.data(), bytes.size(), 0}, "original");
+    std::uint64_t offsets[3];
+    std::memcpy(offsets, bytes.data() + 16 + 3 + 16, sizeof offsets);
+    const std::uint8_t torn[] = {0xff, 0x7f, 'D', 1, 0, 9, 9, 9, 9, 9, 9, 9, 9};
+    std::vector<std::uint8_t> bad(bytes.begin(), bytes.begin() + static_cast<long>(offsets[0]));
+    bad.insert(bad.end(), std::begin(torn), std::end(torn));
+    bad.insert(bad.end(), bytes.begin() + static_cast<long>(offsets[0]), bytes.end());
+    for (std::uint64_t &o : offsets)
+        o += sizeof torn;
+    std::memcpy(bad.data() + 16 + 3 + 16, offsets, sizeof offsets);
+    const bag::UlogLog log({bad.data(), bad.size(), 0}, "torn");
+    assert_int_equal(subscriptions_of(log).size(), subscriptions_of(original).size());
+    assert_true(subscriptions_of(log) == subscriptions_of(original));
+    const bag::UlogSubscription *a = original.find("sensor_combined", 0), *b = log.find("sensor_combined", 0);
+    const std::vector<bag::UlogMessage> &ma = original.messages(*a), &mb = log.messages(*b);
+    assert_int_equal(ma.size(), mb.size());
+    for (std::size_t i = 0; i < ma.size(); ++i)
+        assert_memory_equal(original.data(ma[i]), log.data(mb[i]), ma[i].size);
+}
+
+std::string error_of(const std::vector<std::uint8_t> &bytes)
+{
+    try {
+        bag::UlogLog log({bytes.data(), bytes.size(), 0}, "bad.ulg");
+    } catch (const Error &e) {
+        return e.what();
+    }
+    return "";
+}
+
+void test_corrupt_named_by_offset(void **)
+{
+    const std::vector<std::uint8_t> bytes = read_file(kDir + "/sample_log_small.ulg");
+    const bag::UlogLog log({bytes.data(), bytes.size(), 0}, "small");
+    const bag::UlogMessage m = log.messages(*log.find("sensor_combined", 0))[10];
+    std::vector<std::uint8_t> bad = bytes;
+    bad[m.offset - 2] = 0xff; // the message's msg_id: never subscribed
+    bad[m.offset - 1] = 0x7f;
+    std::string e = error_of(bad);
+    assert_true(e.find("bad.ulg: offset " + std::to_string(m.offset - 5)) == 0);
+    assert_true(e.find("never subscribed") != std::string::npos);
+    bad = bytes;
+    bad[0] = 'X';
+    assert_true(error_of(bad).find("not a ULog file") != std::string::npos);
+    bad = bytes;
+    bad[m.offset - 5] = static_cast<std::uint8_t>(m.size + 2 + 9); // a data size its format cannot have
+    e = error_of(bad);
+    assert_true(e.find("bad.ulg: offset " + std::to_string(m.offset - 5)) == 0 || e.find("offset") != std::string::npos);
+}
+
+} // namespace
+
+int main()
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_logs_equal_both_readers),
+        cmocka_unit_test(test_info_and_flags),
+        cmocka_unit_test(test_cut_short),
+        cmocka_unit_test(test_appended_after_a_torn_message),
+        cmocka_unit_test(test_corrupt_named_by_offset),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
