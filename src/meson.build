@@ -37,6 +37,7 @@ core_sources = files(
   'core/imu/param_formats.cpp',
   'core/imu/sensor_axis.cpp',
   'core/bag/ulog.cpp',
+  'core/bag/ulog_imu.cpp',
   'core/report/html_page.cpp',
   'core/report/imu_report.cpp',
   'core/report/lot_report.cpp',

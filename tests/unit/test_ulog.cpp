@@ -7,6 +7,7 @@
 // equal both readers' exactly; copies cut short must read to their last
 // whole message with a note, corrupt ones fail naming the offset.
 #include "bag/ulog.hpp"
+#include "bag/ulog_imu.hpp"
 #include "util/error.hpp"
 
 #include <nlohmann/json.hpp>
@@ -175,6 +176,64 @@ void test_appended_after_a_torn_message(void **)
         assert_memory_equal(original.data(ma[i]), log.data(mb[i]), ma[i].size);
 }
 
+// The IMU topics' samples in SI with ns stamps, against the fields the two
+// readers read: sensor_combined as it is, sensor_gyro/N and sensor_accel/N
+// at timestamp_sample, vehicle_imu/N's integrals divided by their times.
+void test_imu_samples(void **)
+{
+    for (const char *name : kLogs) {
+        const std::vector<std::uint8_t> bytes = read_file(kDir + "/" + name + ".ulg");
+        const bag::UlogLog log({bytes.data(), bytes.size(), 0}, name);
+        const json expected = read_json(kDir + "/expected/" + name + ".foxglove.json");
+        const std::vector<bag::UlogImuTopic> topics = bag::ulog_imu_topics(log);
+        std::size_t checked = 0;
+        for (const auto &[key, fields] : expected["topics"].items()) {
+            const std::size_t slash = key.rfind('/');
+            const std::string base = key.substr(0, slash), instance = key.substr(slash + 1);
+            const std::string topic = instance == "0" ? base : key;
+            const bag::UlogImuTopic &t = bag::find_ulog_imu_topic(topics, topic + (instance == "0" ? "/0" : ""), name);
+            std::vector<std::int64_t> ns;
+            std::vector<double> g, a;
+            bag::read_ulog_imu(log, t, name, ns, g, a);
+            const std::size_t n = fields["timestamp"].size();
+            assert_int_equal(ns.size(), n);
+            assert_int_equal(t.samples, n);
+            for (std::size_t i = 0; i < n; ++i) {
+                double eg[3] = {0, 0, 0}, ea[3] = {0, 0, 0};
+                std::int64_t et = 0;
+                if (base == "sensor_combined") {
+                    et = fields["timestamp"][i].get<std::int64_t>() * 1000;
+                    for (int k = 0; k < 3; ++k) {
+                        eg[k] = fields["gyro_rad[" + std::to_string(k) + "]"][i].get<double>();
+                        ea[k] = fields["accelerometer_m_s2[" + std::to_string(k) + "]"][i].get<double>();
+                    }
+                } else if (base == "vehicle_imu") {
+                    et = fields["timestamp_sample"][i].get<std::int64_t>() * 1000;
+                    const double gdt = fields["delta_angle_dt"][i].get<double>() * 1e-6;
+                    const double adt = fields["delta_velocity_dt"][i].get<double>() * 1e-6;
+                    for (int k = 0; k < 3; ++k) {
+                        eg[k] = fields["delta_angle[" + std::to_string(k) + "]"][i].get<double>() / gdt;
+                        ea[k] = fields["delta_velocity[" + std::to_string(k) + "]"][i].get<double>() / adt;
+                    }
+                } else {
+                    et = fields["timestamp_sample"][i].get<std::int64_t>() * 1000;
+                    double *dst = base == "sensor_gyro" ? eg : ea;
+                    dst[0] = fields["x"][i].get<double>();
+                    dst[1] = fields["y"][i].get<double>();
+                    dst[2] = fields["z"][i].get<double>();
+                }
+                assert_int_equal(ns[i], et);
+                for (int k = 0; k < 3; ++k)
+                    if (g[3 * i + k] != eg[k] || a[3 * i + k] != ea[k])
+                        fail_msg("%s %s sample %zu axis %d: %.17g %.17g, expected %.17g %.17g", name, key.c_str(), i, k,
+                                 g[3 * i + k], a[3 * i + k], eg[k], ea[k]);
+                ++checked;
+            }
+        }
+        assert_true(checked > 1000);
+    }
+}
+
 std::string error_of(const std::vector<std::uint8_t> &bytes)
 {
     try {
@@ -214,6 +273,7 @@ int main()
         cmocka_unit_test(test_info_and_flags),
         cmocka_unit_test(test_cut_short),
         cmocka_unit_test(test_appended_after_a_torn_message),
+        cmocka_unit_test(test_imu_samples),
         cmocka_unit_test(test_corrupt_named_by_offset),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

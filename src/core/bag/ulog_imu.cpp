@@ -1,0 +1,196 @@
+#include "bag/ulog_imu.hpp"
+
+#include "util/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gyrf::core::bag {
+
+namespace {
+
+enum class Kind { combined, gyro, accel, vehicle_imu, gyro_fifo, accel_fifo, none };
+
+Kind kind_of(const std::string &name)
+{
+    return name == "sensor_combined"     ? Kind::combined
+           : name == "sensor_gyro"       ? Kind::gyro
+           : name == "sensor_accel"      ? Kind::accel
+           : name == "vehicle_imu"       ? Kind::vehicle_imu
+           : name == "sensor_gyro_fifo"  ? Kind::gyro_fifo
+           : name == "sensor_accel_fifo" ? Kind::accel_fifo
+                                         : Kind::none;
+}
+
+// The fields a kind needs, all present, or false (a format of another PX4
+// version that this reader does not know: the topic is not offered).
+struct Fields {
+    const UlogField *t = nullptr;          // the sample time
+    const UlogField *g[3] = {}, *a[3] = {}; // gyro, accel (or the delta angle / velocity)
+    const UlogField *g_dt = nullptr, *a_dt = nullptr; // vehicle_imu's integration times (us)
+    const UlogField *accel_rel = nullptr;  // sensor_combined's accelerometer_timestamp_relative
+    const UlogField *dt = nullptr, *scale = nullptr, *count = nullptr; // FIFO
+    const UlogField *device = nullptr;
+    std::size_t fifo_capacity = 0;
+};
+
+bool fields_of(const UlogFormat &f, Kind k, Fields &out)
+{
+    auto get = [&](const std::string &n) { return f.field(n); };
+    auto vec = [&](const std::string &base, const UlogField **dst, bool indexed) {
+        static const char *const kAxis[] = {"x", "y", "z"};
+        for (int i = 0; i < 3; ++i)
+            dst[i] = get(indexed ? base + "[" + std::to_string(i) + "]" : std::string(kAxis[i]));
+        return dst[0] && dst[1] && dst[2];
+    };
+    switch (k) {
+    case Kind::combined:
+        out.t = get("timestamp");
+        out.accel_rel = get("accelerometer_timestamp_relative");
+        return out.t && vec("gyro_rad", out.g, true) && vec("accelerometer_m_s2", out.a, true);
+    case Kind::gyro:
+    case Kind::accel:
+        out.t = get("timestamp_sample") ? get("timestamp_sample") : get("timestamp");
+        out.device = get("device_id");
+        return out.t && vec("", k == Kind::gyro ? out.g : out.a, false);
+    case Kind::vehicle_imu:
+        out.t = get("timestamp_sample");
+        out.g_dt = get("delta_angle_dt");
+        out.a_dt = get("delta_velocity_dt");
+        out.device = get("gyro_device_id");
+        return out.t && out.g_dt && out.a_dt && vec("delta_angle", out.g, true) && vec("delta_velocity", out.a, true);
+    case Kind::gyro_fifo:
+    case Kind::accel_fifo: {
+        out.t = get("timestamp_sample");
+        out.dt = get("dt");
+        out.scale = get("scale");
+        out.count = get("samples");
+        out.device = get("device_id");
+        const UlogField **dst = k == Kind::gyro_fifo ? out.g : out.a;
+        for (int i = 0; i < 3; ++i) // each axis's array, by its first element
+            dst[i] = get(std::string(i == 0 ? "x" : i == 1 ? "y" : "z") + "[0]");
+        if (!(out.t && out.dt && out.scale && out.count && dst[0] && dst[1] && dst[2]))
+            return false;
+        // The arrays' length: x[0] .. x[n-1] present.
+        while (get("x[" + std::to_string(out.fifo_capacity) + "]"))
+            ++out.fifo_capacity;
+        return out.fifo_capacity > 0;
+    }
+    default: return false;
+    }
+}
+
+// Stamps in us to ns: ULog's clock is the flight controller's boot time.
+std::int64_t ns_of_us(double us) { return static_cast<std::int64_t>(us) * 1000; }
+
+} // namespace
+
+std::vector<UlogImuTopic> ulog_imu_topics(const UlogLog &log)
+{
+    std::vector<UlogImuTopic> out;
+    for (const UlogSubscription &s : log.subscriptions()) {
+        const Kind k = kind_of(s.name);
+        Fields f;
+        if (k == Kind::none || s.messages == 0 || !fields_of(*s.format, k, f))
+            continue;
+        UlogImuTopic t;
+        t.name = s.multi_id == 0 ? s.name : s.name + "/" + std::to_string(s.multi_id);
+        t.subscription = &s;
+        t.gyro = k != Kind::accel && k != Kind::accel_fifo;
+        t.accel = k == Kind::combined || k == Kind::accel || k == Kind::vehicle_imu || k == Kind::accel_fifo;
+        t.fifo = k == Kind::gyro_fifo || k == Kind::accel_fifo;
+        const std::vector<UlogMessage> &m = log.messages(s);
+        const std::uint8_t *first = log.data(m.front()), *last = log.data(m.back());
+        if (f.device)
+            t.device_id = static_cast<std::uint32_t>(UlogLog::value(*f.device, first));
+        t.first_us = static_cast<std::uint64_t>(UlogLog::value(*f.t, first));
+        t.last_us = static_cast<std::uint64_t>(UlogLog::value(*f.t, last));
+        if (t.fifo) {
+            for (const UlogMessage &msg : m)
+                t.samples += static_cast<std::uint64_t>(UlogLog::value(*f.count, log.data(msg)));
+            const double n0 = UlogLog::value(*f.count, first), dt0 = UlogLog::value(*f.dt, first);
+            t.first_us = static_cast<std::uint64_t>(std::max(0.0, static_cast<double>(t.first_us) - (n0 - 1) * dt0));
+        } else {
+            t.samples = s.messages;
+        }
+        if (t.samples > 1 && t.last_us > t.first_us)
+            t.rate_hz = static_cast<double>(t.samples - 1) * 1e6 / static_cast<double>(t.last_us - t.first_us);
+        out.push_back(t);
+    }
+    return out;
+}
+
+const UlogImuTopic &find_ulog_imu_topic(const std::vector<UlogImuTopic> &topics, const std::string &name,
+                                        const std::string &file)
+{
+    for (const UlogImuTopic &t : topics)
+        if (t.name == name || (t.subscription->multi_id == 0 && name == t.name + "/0"))
+            return t;
+    std::string list;
+    for (const UlogImuTopic &t : topics)
+        list += "\n  " + t.name + "  " + std::to_string(t.samples) + " samples" +
+                (t.gyro && t.accel ? ", gyro + accel" : t.gyro ? ", gyro" : ", accel");
+    fail(ErrorKind::invalid_argument,
+         file + ": no IMU topic \"" + name + "\"" + (list.empty() ? " (the log has none)" : "; its IMU topics:" + list));
+}
+
+void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::string &file,
+                   std::vector<std::int64_t> &t_ns, std::vector<double> &gyro, std::vector<double> &accel)
+{
+    const UlogSubscription &s = *topic.subscription;
+    const Kind k = kind_of(s.name);
+    Fields f;
+    fields_of(*s.format, k, f);
+    const std::vector<UlogMessage> &msgs = log.messages(s);
+    t_ns.clear();
+    gyro.clear();
+    accel.clear();
+    t_ns.reserve(topic.samples);
+    gyro.reserve(3 * topic.samples);
+    accel.reserve(3 * topic.samples);
+    for (const UlogMessage &m : msgs) {
+        const std::uint8_t *p = log.data(m);
+        const double t = UlogLog::value(*f.t, p);
+        if (topic.fifo) {
+            const auto n = static_cast<std::size_t>(UlogLog::value(*f.count, p));
+            const double dt = UlogLog::value(*f.dt, p), scale = UlogLog::value(*f.scale, p);
+            if (n > f.fifo_capacity)
+                fail_at(file, m.offset, s.name + ": " + std::to_string(n) + " samples in arrays of " +
+                                            std::to_string(f.fifo_capacity));
+            if (!(dt > 0.0) && n > 1)
+                fail_at(file, m.offset, s.name + ": dt " + std::to_string(dt) + " us between samples");
+            const UlogField *const *axes = k == Kind::gyro_fifo ? f.g : f.a;
+            for (std::size_t i = 0; i < n; ++i) {
+                // Sample i of n: the block's stamp is its newest sample's.
+                t_ns.push_back(static_cast<std::int64_t>(std::llround((t - static_cast<double>(n - 1 - i) * dt) * 1e3)));
+                double v[3];
+                for (int a = 0; a < 3; ++a) {
+                    UlogField e = *axes[a];
+                    e.offset += i * UlogLog::type_size(e.type);
+                    v[a] = UlogLog::value(e, p) * scale;
+                }
+                for (int a = 0; a < 3; ++a) {
+                    gyro.push_back(k == Kind::gyro_fifo ? v[a] : 0.0);
+                    accel.push_back(k == Kind::accel_fifo ? v[a] : 0.0);
+                }
+            }
+            continue;
+        }
+        t_ns.push_back(ns_of_us(t));
+        double gdiv = 1.0, adiv = 1.0;
+        if (k == Kind::vehicle_imu) {
+            gdiv = UlogLog::value(*f.g_dt, p) * 1e-6;
+            adiv = UlogLog::value(*f.a_dt, p) * 1e-6;
+            if (!(gdiv > 0.0) || !(adiv > 0.0))
+                fail_at(file, m.offset, s.name + ": an integration time of 0 us (delta_angle_dt " +
+                                            std::to_string(gdiv * 1e6) + ", delta_velocity_dt " +
+                                            std::to_string(adiv * 1e6) + ")");
+        }
+        for (int a = 0; a < 3; ++a) {
+            gyro.push_back(f.g[a] ? UlogLog::value(*f.g[a], p) / gdiv : 0.0);
+            accel.push_back(f.a[a] ? UlogLog::value(*f.a[a], p) / adiv : 0.0);
+        }
+    }
+}
+
+} // namespace gyrf::core::bag
