@@ -92,6 +92,7 @@ if any_bag
     'core/bag/rosbag1.cpp',
     'core/bag/imu_reader.cpp',
     'core/bag/open_bag.cpp',
+    'core/bag/ulog_container.cpp',
   )
   if have_rosbag2
     core_sources += files('core/bag/rosbag2_sqlite.cpp')

@@ -15,6 +15,8 @@
 
 namespace gyrf::core::bag {
 
+class ImuStream; // imu_stream.hpp
+
 struct TopicInfo {
     std::string name;       // "/imu/data"
     std::string type;       // "sensor_msgs/msg/Imu", as the bag spells it
@@ -62,6 +64,10 @@ public:
     virtual const std::vector<TopicInfo> &topics() = 0;
     // Messages of one topic (one of topics()), in file order.
     virtual std::unique_ptr<MessageCursor> messages(const std::string &topic) = 0;
+    // A container whose messages are not ROS messages (a PX4 ULog) hands out
+    // its IMU samples itself; nullptr: read them through ImuReader.
+    // (The default, in open_bag.cpp, returns nullptr.)
+    virtual std::unique_ptr<ImuStream> own_imu_stream(const std::string &topic);
 };
 
 } // namespace gyrf::core::bag

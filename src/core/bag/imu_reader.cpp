@@ -19,6 +19,8 @@ std::string definition_of(const TopicInfo &t)
 
 bool holds_imu(const TopicInfo &t)
 {
+    if (t.message_encoding == "ulog") // a ULog lists its IMU topics alone
+        return true;
     if (t.message_encoding != "cdr" && t.message_encoding != "ros1")
         return false;
     const std::string def = definition_of(t);

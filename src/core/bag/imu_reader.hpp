@@ -6,6 +6,7 @@
 #pragma once
 
 #include "bag/container.hpp"
+#include "bag/imu_stream.hpp"
 
 #include <memory>
 #include <string>
@@ -25,13 +26,7 @@ bool holds_imu(const TopicInfo &t);
 // "  /imu/data  sensor_msgs/msg/Imu  12000 messages" lines, for messages.
 std::string topic_listing(Container &bag);
 
-struct ImuCounters {
-    std::uint64_t messages = 0;
-    std::uint64_t out_of_order = 0; // stamps before the previous one
-    std::uint64_t duplicates = 0;   // stamps equal to the previous one
-};
-
-class ImuReader {
+class ImuReader : public ImuStream {
 public:
     // field: "" or a dotted path (msg_decode.hpp). Throws Error(bad_data) for a
     // type without definition that is not a built-in one, an encoding other
@@ -45,22 +40,22 @@ public:
     // seq (may be null): each message's header.seq where the type has one
     // (has_seq()).
     std::size_t read(std::int64_t *t_ns, double *gyro, double *accel, std::size_t capacity,
-                     std::uint64_t *seq = nullptr);
-    bool has_seq() const { return decoder_->has_seq(); }
+                     std::uint64_t *seq = nullptr) override;
+    bool has_seq() const override { return decoder_->has_seq(); }
 
-    const TopicInfo &topic() const { return topic_; }
-    bool has_accel() const { return decoder_->has_accel(); }
+    const TopicInfo &topic() const override { return topic_; }
+    bool has_accel() const override { return decoder_->has_accel(); }
     // Where the stamps come from: "header.stamp" (or the field's path), or
     // "receive time" (no header, or the first header stamp was zero).
     const std::string &stamp_source() const { return stamp_source_; }
     const std::string &gyro_field() const { return decoder_->gyro_field(); }
     const std::string &accel_field() const { return decoder_->accel_field(); }
-    const ImuCounters &counters() const { return counters_; }
+    const ImuCounters &counters() const override { return counters_; }
     // What the reading found its bag's index or summary contradicting, one
     // line each: chunks read against the index, and at the end a count of
     // messages read that differs from the one the bag states ("the bag's
     // index says 200 messages on /imu, 100 were read").
-    std::vector<std::string> notes() const;
+    std::vector<std::string> notes() const override;
 
 private:
     Container &bag_;

@@ -1,8 +1,10 @@
 #include "bag/open_bag.hpp"
 
 #include "bag/bag_formats.hpp"
+#include "bag/imu_reader.hpp"
 #include "bag/mcap.hpp"
 #include "bag/rosbag1.hpp"
+#include "bag/ulog_container.hpp"
 #include "util/error.hpp"
 
 #if GYRF_HAVE_ROSBAG2
@@ -76,6 +78,7 @@ public:
     const std::string &path() const override { return inner_.path(); }
     const std::vector<TopicInfo> &topics() override { return inner_.topics(); }
     std::unique_ptr<MessageCursor> messages(const std::string &topic) override { return inner_.messages(topic); }
+    std::unique_ptr<ImuStream> own_imu_stream(const std::string &topic) override { return inner_.own_imu_stream(topic); }
 
 private:
     MappedFile file_;
@@ -306,6 +309,8 @@ std::unique_ptr<Container> open_file(const std::string &path, bool compressed_me
             fail(ErrorKind::unsupported,
                  path + ": " + f->a_file + ", and this libgyrf was built without " + f->feature + " support");
         const std::string name = f->name;
+        if (name == "ulog")
+            return std::make_unique<MappedContainer<UlogContainer>>(path);
 #if GYRF_HAVE_MCAP
         if (name == "mcap")
             return std::make_unique<MappedContainer<McapContainer>>(path);
@@ -327,12 +332,29 @@ std::unique_ptr<Container> open_file(const std::string &path, bool compressed_me
                                             "first (zstd -d)");
     if (head.empty())
         fail(ErrorKind::bad_data, path + ": empty file");
-    fail(ErrorKind::bad_data, path + ": not a bag (neither MCAP, ROS 1 bag 2.0 nor SQLite)");
+    fail(ErrorKind::bad_data, path + ": not a bag (neither MCAP, ROS 1 bag 2.0, SQLite nor PX4 ULog)");
 }
 
 } // namespace
 
 std::string RawMessage::where() const { return "message " + std::to_string(index); }
+
+std::unique_ptr<ImuStream> Container::own_imu_stream(const std::string &topic)
+{
+    (void)topic;
+    return nullptr;
+}
+
+std::unique_ptr<ImuStream> open_imu_stream(Container &bag, const std::string &topic, const std::string &field)
+{
+    if (std::unique_ptr<ImuStream> own = bag.own_imu_stream(topic)) {
+        if (!field.empty())
+            fail(ErrorKind::invalid_argument, bag.path() + ": field=" + field + ": a " + bag.format_name() +
+                                                  " topic has its fields fixed (choose the topic instead)");
+        return own;
+    }
+    return std::make_unique<ImuReader>(bag, topic, field);
+}
 
 std::unique_ptr<Container> open_bag(const std::string &path)
 {

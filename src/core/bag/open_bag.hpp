@@ -7,6 +7,7 @@
 #pragma once
 
 #include "bag/container.hpp"
+#include "bag/imu_stream.hpp"
 
 #include <memory>
 #include <string>
@@ -18,5 +19,10 @@ namespace gyrf::core::bag {
 // layout is read (header, index, summary), Error(unsupported) for a format or
 // compression this build lacks.
 std::unique_ptr<Container> open_bag(const std::string &path);
+
+// The IMU samples of a topic of the bag ("" for the default choice): the
+// container's own stream (a PX4 ULog) or an ImuReader over its messages
+// (field as ImuReader takes it; a ULog refuses one). Throws as ImuReader.
+std::unique_ptr<ImuStream> open_imu_stream(Container &bag, const std::string &topic, const std::string &field);
 
 } // namespace gyrf::core::bag

@@ -90,7 +90,7 @@ void Source::open_bag(const SourceUri &u)
                                                   std::to_string(topics.size()) + " - 1, and without topic=)");
         topic = topics[static_cast<std::size_t>(i)].name;
     }
-    imu_ = std::make_unique<bag::ImuReader>(*bag_, topic, get("field"));
+    imu_ = bag::open_imu_stream(*bag_, topic, get("field"));
     gyro_axes_ = 3;
     axes_ = imu_->has_accel() ? 6 : 3;
     unit_ = "rad/s";

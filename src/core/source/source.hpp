@@ -83,7 +83,7 @@ private:
 
 #if GYRF_HAVE_BAGS
     std::unique_ptr<bag::Container> bag_;
-    std::unique_ptr<bag::ImuReader> imu_;
+    std::unique_ptr<bag::ImuStream> imu_;
 #endif
     bool realtime_ = false, ended_ = false;
     std::vector<std::int64_t> bag_t_;
