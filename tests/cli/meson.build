@@ -63,6 +63,10 @@ if any_bag
   test('cli-bags', python3,
     args: [files('test-bags.py'), gyrf_exe, meson.project_source_root(), meson.project_build_root()],
     protocol: 'tap', suite: 'cli', timeout: 300)
+  # PX4 ULog logs through the commands, against pyulog's and @foxglove/ulog's readings.
+  test('cli-ulog', python3,
+    args: [files('test-ulog.py'), gyrf_exe, meson.project_source_root()],
+    protocol: 'tap', suite: 'cli', timeout: 300)
 endif
 # 203 units of a synthetic lot (about 15 s to write, 3 s per batch run).
 test('cli-batch', python3,
