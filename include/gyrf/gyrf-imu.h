@@ -62,8 +62,15 @@ typedef enum gyrf_imu_param {
     GYRF_IMU_PARAM_INFLATE = 1,     /* every written noise value x this; finite, >= 1; default 1 (the files say so) */
     GYRF_IMU_PARAM_SEED = 2,        /* the closed loop's seed, an integer in [0, 2^53]; axis i uses seed + 1000003 i;
                                        default 1 */
-    GYRF_IMU_PARAM_CLOSED_LOOP = 3  /* 1: run the closed-loop check per axis (about the analysis's cost again); 0: not;
+    GYRF_IMU_PARAM_CLOSED_LOOP = 3, /* 1: run the closed-loop check per axis (about the analysis's cost again); 0: not;
                                        default 1 */
+    GYRF_IMU_PARAM_PX4_PREDICT_US = 4,     /* PX4 EKF2_PREDICT_US the "px4" file converts at, us, 1000..20000;
+                                              default 10000 (PX4's default). Since 0.11 */
+    GYRF_IMU_PARAM_ARDUPILOT_LOOP_HZ = 5,  /* ArduPilot's main loop rate (SCHED_LOOP_RATE) the "ardupilot" file
+                                              converts at, Hz, 50..2000; default 400 (ArduCopter's). Since 0.11 */
+    GYRF_IMU_PARAM_FROM_LOG = 6            /* bit 0: the PX4 value came from the recording's log, bit 1: the
+                                              ArduPilot one did (the files say where the step came from); default 0.
+                                              Since 0.11 */
 } gyrf_imu_param;
 
 /* The record the axes come from. Size-versioned: set struct_size = sizeof. */
@@ -190,7 +197,11 @@ GYRF_API gyrf_status gyrf_imu_warnings(const gyrf_imu *h, char *out, size_t capa
 
 /* The output formats, by row 0, 1, ... up to the first NULL name: the name
  * gyrf_imu_write takes ("kalibr", "openvins", "vins", "matlab", "json",
- * "orbslam3", "basalt"), one line describing it, and the file name the gyrf
+ * "orbslam3", "basalt", and since 0.11 "px4": a QGroundControl parameter
+ * file with EKF2_GYR_NOISE, EKF2_ACC_NOISE, EKF2_GYR_B_NOISE,
+ * EKF2_ACC_B_NOISE; "ardupilot": a .parm with EK3_GYRO_P_NSE, EK3_ACC_P_NSE,
+ * EK3_GBIAS_P_NSE, EK3_ABIAS_P_NSE; both converted at the filter's step,
+ * docs/imu-params.md), one line describing it, and the file name the gyrf
  * tool writes it to ("imu.yaml", ...). Static strings; NULL past the last
  * row. Thread-safe. Since 0.9. */
 GYRF_API const char *gyrf_imu_format_name(int index) GYRF_NOEXCEPT;

@@ -172,9 +172,17 @@ typedef struct gyrf_bag_topic {
 GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size_t capacity, size_t *count,
                                      const char **format) GYRF_NOEXCEPT;
 
+/* A parameter of the flight log at path as the log first holds it (a PX4
+ * ULog's P messages of its definitions; "EKF2_PREDICT_US"): *value and
+ * *found = 1, or *found = 0 where the log has no such parameter or the file
+ * holds none (a ROS bag). Errors: as gyrf_bag_topics; GYRF_E_INVALID_ARG
+ * (NULL). Thread-safe. Since 0.11. */
+GYRF_API gyrf_status gyrf_log_parameter(const char *path, const char *name, double *value, int *found) GYRF_NOEXCEPT;
+
 /* The bag formats, one table: the name of row `index` (0, 1, ... up to the
- * first NULL: "mcap", "ros1", "ros2-sqlite"), what messages call it ("MCAP",
- * "ROS 1 bag", "ROS 2 SQLite bag"; gyrf_bag_topics' *format), and whether
+ * first NULL: "mcap", "ros1", "ros2-sqlite", since 0.11 "ulog"), what
+ * messages call it ("MCAP", "ROS 1 bag", "ROS 2 SQLite bag", "PX4 ULog";
+ * gyrf_bag_topics' *format), and whether
  * this build reads it (1) or refuses it as GYRF_E_UNSUPPORTED (0; -1 past
  * the last row). Static strings. Thread-safe. Since 0.9. */
 GYRF_API const char *gyrf_bag_format_name(int index) GYRF_NOEXCEPT;

@@ -100,6 +100,22 @@ extern "C" GYRF_API gyrf_status gyrf_imu_set_param(gyrf_imu *h, gyrf_imu_param k
                 invalid("closed_loop must be 0 or 1, got " + v);
             h->c.closed_loop = value == 1.0;
             return;
+        case GYRF_IMU_PARAM_PX4_PREDICT_US:
+            if (!(value >= 1000.0 && value <= 20000.0))
+                invalid("px4_predict_us must be in [1000, 20000] us (EKF2_PREDICT_US's range), got " + v);
+            h->c.px4_predict_us = value;
+            return;
+        case GYRF_IMU_PARAM_ARDUPILOT_LOOP_HZ:
+            if (!(value >= 50.0 && value <= 2000.0))
+                invalid("ardupilot_loop_hz must be in [50, 2000] Hz, got " + v);
+            h->c.ardupilot_loop_hz = value;
+            return;
+        case GYRF_IMU_PARAM_FROM_LOG:
+            if (!(value >= 0.0 && value <= 3.0) || value != std::floor(value))
+                invalid("from_log must be 0..3 (bit 0 PX4, bit 1 ArduPilot), got " + v);
+            h->c.px4_predict_from_log = (static_cast<int>(value) & 1) != 0;
+            h->c.ardupilot_loop_from_log = (static_cast<int>(value) & 2) != 0;
+            return;
         }
         invalid("unknown parameter key " + std::to_string(raw_enum(key)));
     });

@@ -259,6 +259,29 @@ extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic
     }
 }
 
+extern "C" GYRF_API gyrf_status gyrf_log_parameter(const char *path, const char *name, double *value, int *found) noexcept
+{
+    g_open_error[0] = '\0';
+    try {
+        if (path == nullptr || name == nullptr || value == nullptr || found == nullptr)
+            core::fail(core::ErrorKind::invalid_argument, "path, name, value and found must not be NULL");
+        *found = 0;
+#if GYRF_HAVE_BAGS
+        const auto bag = core::bag::open_bag(path);
+        double v = 0.0;
+        if (bag->parameter(name, v)) {
+            *value = v;
+            *found = 1;
+        }
+        return GYRF_OK;
+#else
+        core::fail(core::ErrorKind::unsupported, "this libgyrf was built without bag readers");
+#endif
+    } catch (...) {
+        return gyrf::api::map_current_exception(g_open_error);
+    }
+}
+
 extern "C" GYRF_API const char *gyrf_bag_format_name(int index) noexcept
 {
     const core::bag::BagFormatInfo *f = core::bag::find_bag_format(index);

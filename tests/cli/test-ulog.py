@@ -115,5 +115,63 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode == 2 and f"offset {at}" in r.stderr and "corrupt.ulg" in r.stderr,
           f"a corrupt log: exit 2 naming the file and offset {at} ({r.stderr.strip()[-160:]})")
 
+# A ULog with raw FIFO topics at 1 kHz, written by gen/write_fifo_ulog.py
+# (its format read back by pyulog and @foxglove/ulog: expected/fifo_small.*)
+# from known white noise and random walks: gyrf imu on the paired FIFOs
+# recovers the densities within 5 % and the random walks within 30 %, and the
+# PX4 and ArduPilot files hold what the documented conversion gives.
+sys.path.insert(0, os.path.join(FIX, "gen"))
+import write_fifo_ulog  # noqa: E402
+
+PX4 = {"EKF2_GYR_NOISE": (False, False, 0.0001, 0.1), "EKF2_ACC_NOISE": (True, False, 0.01, 1.0),
+       "EKF2_GYR_B_NOISE": (False, True, 0.0, 0.01), "EKF2_ACC_B_NOISE": (True, True, 0.0, 0.01)}
+ARDUPILOT = {"EK3_GYRO_P_NSE": (False, False, 0.0001, 0.1), "EK3_ACC_P_NSE": (True, False, 0.01, 1.0),
+             "EK3_GBIAS_P_NSE": (False, True, 0.00001, 0.001), "EK3_ABIAS_P_NSE": (True, True, 0.00001, 0.02)}
+with tempfile.TemporaryDirectory() as tmp:
+    seconds = 600 if os.environ.get("GYRF_TEST_SCALE") == "small" else 1200
+    log = os.path.join(tmp, "fifo.ulg")
+    truth = write_fifo_ulog.write(log, seconds)
+    out = os.path.join(tmp, "out")
+    r = run("imu", log, "--topic", "sensor_imu_fifo", "--out", out, "--quiet", "--json")
+    j = json.loads(r.stdout) if r.returncode == 0 else {"axes": [], "rate_hz": 0}
+    check(r.returncode == 0 and abs(j["rate_hz"] - 1000.0) < 1e-6 and j["samples"] == truth["samples"],
+          f"gyrf imu --topic sensor_imu_fifo: {truth['samples']} samples at 1 kHz ({r.stderr.strip()[-200:]})")
+    for a in j["axes"]:
+        s = "accel" if a["sensor"] == "accelerometer" else "gyro"
+        n, k = a["noise_density"]["value"], a["random_walk"]["value"]
+        en, ek = n / truth[s + "_N"] - 1, k / truth[s + "_K"] - 1
+        check(abs(en) <= 0.05 and abs(ek) <= 0.30 and a["random_walk"]["resolved"],
+              f"{a['axis']}: N {n:.4e} ({100 * en:+.1f} % of {truth[s + '_N']:g}), K {k:.4e} "
+              f"({100 * ek:+.1f} % of {truth[s + '_K']:g})")
+
+    def written(path, sep):
+        values = {}
+        for line in open(path):
+            if line.startswith("#") or not line.strip():
+                continue
+            parts = line.strip().split(sep)
+            name, value = (parts[2], parts[3]) if sep == "\t" else (parts[0], parts[1])
+            values[name] = float(value)
+        return values
+
+    def expected(table, dt):
+        out = {}
+        for name, (accel, walk, lo, hi) in table.items():
+            key = ("accelerometer_" if accel else "gyroscope_") + ("random_walk" if walk else "noise_density")
+            out[name] = min(max(j[key]["written"] / dt ** 0.5, lo), hi)
+        return out
+
+    def agree(got, want):
+        return set(got) == set(want) and all(abs(got[n] - want[n]) <= 1e-6 * want[n] for n in want)
+
+    if j["axes"]:
+        px4, want = written(os.path.join(out, "px4_ekf2.params"), "\t"), expected(PX4, 8000e-6)
+        check(agree(px4, want), f"px4_ekf2.params: the four EKF2 values at the log's EKF2_PREDICT_US 8000 us: {px4}")
+        ap, want = written(os.path.join(out, "ardupilot_ek3.parm"), ","), expected(ARDUPILOT, 5 / 400.0)
+        check(agree(ap, want), f"ardupilot_ek3.parm: the four EK3 values at 5 frames of 400 Hz (12.5 ms): {ap}")
+        text = open(os.path.join(out, "px4_ekf2.params")).read()
+        check("firmware default 0.015" in text and "from the log's parameters" in text,
+              "px4_ekf2.params says the firmware default beside each value and where dt came from")
+
 print(f"1..{count}")
 sys.exit(1 if failed else 0)

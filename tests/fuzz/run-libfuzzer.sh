@@ -1,7 +1,7 @@
 #!/bin/bash
 # Fuzzes a target with clang's libFuzzer (+ ASan, UBSan) and adds what it finds
 # to the committed corpus. usage: tests/fuzz/run-libfuzzer.sh TARGET SECONDS
-#   TARGET: protocols | iio_type | text_reader | mcap | rosbag1 | msg_decode
+#   TARGET: protocols | iio_type | text_reader | mcap | rosbag1 | msg_decode | ulog
 #   (needs clang from Debian: apt-get install clang; text_reader also zlib1g-dev,
 #   the bag targets libzstd-dev liblz4-dev libbz2-dev zlib1g-dev)
 set -euo pipefail
@@ -21,6 +21,10 @@ elif [ "$target" = mcap ] || [ "$target" = rosbag1 ] || [ "$target" = msg_decode
         -DGYRF_FUZZ_MUTATOR=1 -DGYRF_HAVE_MCAP=1 -DGYRF_HAVE_ROSBAG1=1 -DGYRF_HAVE_ROSBAG2=0 -DGYRF_HAVE_ZSTD=1 -DGYRF_HAVE_LZ4=1 -DGYRF_HAVE_BZIP2=1 \
         "tests/fuzz/fuzz_$target.cpp" src/core/bag/msg_schema.cpp src/core/bag/msg_decode.cpp src/core/bag/compression.cpp \
         src/core/bag/mcap.cpp src/core/bag/rosbag1.cpp src/core/bag/imu_reader.cpp -lz -lzstd -llz4 -lbz2 -o "$out/fuzz"
+elif [ "$target" = ulog ]; then
+    max_len=65536
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
+        tests/fuzz/fuzz_ulog.cpp src/core/bag/ulog.cpp src/core/bag/ulog_imu.cpp -o "$out/fuzz"
 else
     clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
         "tests/fuzz/fuzz_$target.cpp" src/core/source/decode/protocols.cpp src/core/source/decode/iio_scan.cpp -o "$out/fuzz"

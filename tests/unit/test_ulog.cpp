@@ -35,7 +35,8 @@ using nlohmann::json;
 namespace {
 
 const std::string kDir = GYRF_ULOG_DIR;
-const char *const kLogs[] = {"sample_log_small", "sample_appended_multiple", "sample_logging_tagged_and_default_params"};
+const char *const kLogs[] = {"sample_log_small", "sample_appended_multiple", "sample_logging_tagged_and_default_params",
+                             "fifo_small"};
 
 std::vector<std::uint8_t> read_file(const std::string &path)
 {
@@ -195,6 +196,29 @@ void test_imu_samples(void **)
             std::vector<std::int64_t> ns;
             std::vector<double> g, a;
             bag::read_ulog_imu(log, t, name, ns, g, a);
+            if (base == "sensor_gyro_fifo" || base == "sensor_accel_fifo") {
+                // Sample i of a block of n: x[i] scale at timestamp_sample - (n - 1 - i) dt.
+                std::size_t k = 0;
+                for (std::size_t m = 0; m < fields["timestamp"].size(); ++m) {
+                    const auto n = fields["samples"][m].get<std::size_t>();
+                    const double ts = fields["timestamp_sample"][m].get<double>(), dt = fields["dt"][m].get<double>();
+                    const double scale = fields["scale"][m].get<double>();
+                    for (std::size_t i = 0; i < n; ++i, ++k) {
+                        assert_int_equal(ns[k], std::llround((ts - static_cast<double>(n - 1 - i) * dt) * 1e3));
+                        const std::vector<double> &v = base == "sensor_gyro_fifo" ? g : a;
+                        for (int ax = 0; ax < 3; ++ax) {
+                            const double e = fields[std::string(1, "xyz"[ax]) + "[" + std::to_string(i) + "]"][m].get<double>() * scale;
+                            if (v[3 * k + static_cast<std::size_t>(ax)] != e)
+                                fail_msg("%s %s sample %zu axis %d: %.17g, expected %.17g", name, key.c_str(), k, ax,
+                                         v[3 * k + static_cast<std::size_t>(ax)], e);
+                        }
+                        ++checked;
+                    }
+                }
+                assert_int_equal(ns.size(), k);
+                assert_int_equal(t.samples, k);
+                continue;
+            }
             const std::size_t n = fields["timestamp"].size();
             assert_int_equal(ns.size(), n);
             assert_int_equal(t.samples, n);
@@ -232,6 +256,17 @@ void test_imu_samples(void **)
         }
         assert_true(checked > 1000);
     }
+    // The paired FIFOs: the gyro's stamps and values, the accelerometer's values.
+    const std::vector<std::uint8_t> bytes = read_file(kDir + "/fifo_small.ulg");
+    const bag::UlogLog log({bytes.data(), bytes.size(), 0}, "fifo_small");
+    const std::vector<bag::UlogImuTopic> topics = bag::ulog_imu_topics(log);
+    std::vector<std::int64_t> tp, tg, ta;
+    std::vector<double> gp, ap, gg, ag, ga, aa;
+    bag::read_ulog_imu(log, bag::find_ulog_imu_topic(topics, "sensor_imu_fifo", "f"), "f", tp, gp, ap);
+    bag::read_ulog_imu(log, bag::find_ulog_imu_topic(topics, "sensor_gyro_fifo", "f"), "f", tg, gg, ag);
+    bag::read_ulog_imu(log, bag::find_ulog_imu_topic(topics, "sensor_accel_fifo", "f"), "f", ta, ga, aa);
+    assert_int_equal(tp.size(), 2000);
+    assert_true(tp == tg && gp == gg && ap == aa);
 }
 
 std::string error_of(const std::vector<std::uint8_t> &bytes)

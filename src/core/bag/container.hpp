@@ -68,6 +68,13 @@ public:
     // its IMU samples itself; nullptr: read them through ImuReader.
     // (The default, in open_bag.cpp, returns nullptr.)
     virtual std::unique_ptr<ImuStream> own_imu_stream(const std::string &topic);
+    // A flight log's parameter as it first holds it; false when none (a ROS
+    // bag holds no parameters).
+    virtual bool parameter(const std::string &name, double &value) const
+    {
+        (void)name, (void)value;
+        return false;
+    }
 };
 
 } // namespace gyrf::core::bag

@@ -79,6 +79,7 @@ public:
     const std::vector<TopicInfo> &topics() override { return inner_.topics(); }
     std::unique_ptr<MessageCursor> messages(const std::string &topic) override { return inner_.messages(topic); }
     std::unique_ptr<ImuStream> own_imu_stream(const std::string &topic) override { return inner_.own_imu_stream(topic); }
+    bool parameter(const std::string &name, double &value) const override { return inner_.parameter(name, value); }
 
 private:
     MappedFile file_;

@@ -84,13 +84,22 @@ UlogContainer::UlogContainer(ByteSpan bytes, const std::string &path)
     for (const UlogImuTopic &t : imu_) {
         TopicInfo i;
         i.name = t.name;
-        i.type = "px4/" + t.subscription->name;
+        i.type = "px4/" + t.subscription->name + (t.accel_subscription ? "+" + t.accel_subscription->name : "");
         i.message_encoding = "ulog";
         i.messages = t.samples;
         i.first_ns = static_cast<std::int64_t>(t.first_us) * 1000;
         i.last_ns = static_cast<std::int64_t>(t.last_us) * 1000;
         topics_.push_back(i);
     }
+}
+
+bool UlogContainer::parameter(const std::string &name, double &value) const
+{
+    const auto it = log_.parameters().find(name);
+    if (it == log_.parameters().end())
+        return false;
+    value = it->second;
+    return true;
 }
 
 std::unique_ptr<MessageCursor> UlogContainer::messages(const std::string &)

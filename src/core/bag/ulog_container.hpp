@@ -29,6 +29,7 @@ public:
     // Error(unsupported): a ULog's topics are read through own_imu_stream.
     std::unique_ptr<MessageCursor> messages(const std::string &topic) override;
     std::unique_ptr<ImuStream> own_imu_stream(const std::string &topic) override;
+    bool parameter(const std::string &name, double &value) const override;
 
     const UlogLog &log() const { return log_; }
     const std::vector<UlogImuTopic> &imu_topics() const { return imu_; }

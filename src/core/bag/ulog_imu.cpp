@@ -117,6 +117,22 @@ std::vector<UlogImuTopic> ulog_imu_topics(const UlogLog &log)
             t.rate_hz = static_cast<double>(t.samples - 1) * 1e6 / static_cast<double>(t.last_us - t.first_us);
         out.push_back(t);
     }
+    // Each instance's gyro and accelerometer FIFOs as one six-axis topic.
+    const std::size_t singles = out.size();
+    for (std::size_t g = 0; g < singles; ++g) {
+        if (out[g].subscription->name != "sensor_gyro_fifo")
+            continue;
+        for (std::size_t a = 0; a < singles; ++a)
+            if (out[a].subscription->name == "sensor_accel_fifo" &&
+                out[a].subscription->multi_id == out[g].subscription->multi_id && out[a].samples == out[g].samples) {
+                UlogImuTopic t = out[g];
+                const std::uint8_t m = t.subscription->multi_id;
+                t.name = m == 0 ? "sensor_imu_fifo" : "sensor_imu_fifo/" + std::to_string(m);
+                t.accel_subscription = out[a].subscription;
+                t.accel = true;
+                out.push_back(t);
+            }
+    }
     return out;
 }
 
@@ -137,6 +153,28 @@ const UlogImuTopic &find_ulog_imu_topic(const std::vector<UlogImuTopic> &topics,
 void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::string &file,
                    std::vector<std::int64_t> &t_ns, std::vector<double> &gyro, std::vector<double> &accel)
 {
+    if (topic.accel_subscription) {
+        // The two FIFOs apart, then paired: the gyro's stamps, the accelerometer's values.
+        UlogImuTopic g = topic, a = topic;
+        g.accel_subscription = a.accel_subscription = nullptr;
+        a.subscription = topic.accel_subscription;
+        std::vector<std::int64_t> ta;
+        std::vector<double> unused_g, unused_a;
+        read_ulog_imu(log, g, file, t_ns, gyro, unused_a);
+        read_ulog_imu(log, a, file, ta, unused_g, accel);
+        if (ta.size() != t_ns.size())
+            fail(ErrorKind::bad_data, file + ": " + topic.name + ": " + std::to_string(t_ns.size()) + " gyro and " +
+                                          std::to_string(ta.size()) + " accelerometer FIFO samples");
+        for (std::size_t i = 1; i < t_ns.size(); ++i) {
+            const double half = 0.5 * static_cast<double>(t_ns[i] - t_ns[i - 1]);
+            if (std::abs(static_cast<double>(ta[i] - t_ns[i])) > half)
+                fail(ErrorKind::bad_data, file + ": " + topic.name + ": sample " + std::to_string(i) +
+                                              ": the gyro and accelerometer FIFOs part (stamps " +
+                                              std::to_string(t_ns[i]) + " and " + std::to_string(ta[i]) +
+                                              " ns): read them as sensor_gyro_fifo and sensor_accel_fifo");
+        }
+        return;
+    }
     const UlogSubscription &s = *topic.subscription;
     const Kind k = kind_of(s.name);
     Fields f;

@@ -14,6 +14,11 @@
 //                        timestamp_sample - (samples - 1 - n) dt (PX4 stamps a
 //                        FIFO block with its newest sample: VehicleAngularVelocity::Run
 //                        publishes the last filtered sample at timestamp_sample).
+//   sensor_imu_fifo/N    sensor_gyro_fifo/N and sensor_accel_fifo/N of one
+//                        IMU paired sample by sample (PX4 logs a chip's gyro
+//                        and accelerometer FIFOs as two topics): offered when
+//                        both hold the same number of samples; read only when
+//                        each pair's stamps agree within half a sample period.
 // Topic names: the format's name for instance 0 and "name/N" for instance N
 // ("sensor_gyro/1"); "name/0" is accepted too.
 #pragma once
@@ -30,6 +35,7 @@ namespace gyrf::core::bag {
 struct UlogImuTopic {
     std::string name;         // "sensor_combined", "sensor_gyro/1"
     const UlogSubscription *subscription = nullptr;
+    const UlogSubscription *accel_subscription = nullptr; // sensor_imu_fifo's accelerometer half
     bool gyro = false, accel = false;
     bool fifo = false;
     std::uint64_t samples = 0;      // samples (a FIFO message holds several)
@@ -49,7 +55,8 @@ const UlogImuTopic &find_ulog_imu_topic(const std::vector<UlogImuTopic> &topics,
 // The topic's samples, all at once: t_ns[i]; gyro[3i..] (zeros for an
 // accelerometer-only topic); accel[3i..] (zeros for a gyro-only one).
 // Throws Error(bad_data) naming the file and the message's offset for a FIFO
-// message with more samples than its arrays hold or a dt that is not > 0.
+// message with more samples than its arrays hold or a dt that is not > 0,
+// and for a pair of FIFOs whose stamps part.
 void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::string &file,
                    std::vector<std::int64_t> &t_ns, std::vector<double> &gyro, std::vector<double> &accel);
 

@@ -45,6 +45,13 @@ public:
     double inflate = 1.0;        // every written noise value x this (>= 1)
     std::uint64_t seed = 1;      // the closed loop's
     bool closed_loop = true;
+    // The flight controllers' filter steps the EKF parameter files convert
+    // at (formats/ekf_discrete.hpp): PX4's EKF2_PREDICT_US, ArduPilot's main
+    // loop rate (SCHED_LOOP_RATE, whose EKF3 steps are whole loops nearest
+    // 12 ms); with the flag, the value came from the recording's own log.
+    double px4_predict_us = 10000.0;
+    double ardupilot_loop_hz = 400.0;
+    bool px4_predict_from_log = false, ardupilot_loop_from_log = false;
     std::vector<AxisCharacterisation> gyro, accel; // in the order added
 
     // Characterises one axis of n samples at record.rate_hz and keeps it.

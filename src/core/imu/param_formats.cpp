@@ -13,6 +13,8 @@ std::string write_matlab(const ImuCharacterisation &c);
 std::string write_json_summary(const ImuCharacterisation &c);
 std::string write_orbslam3(const ImuCharacterisation &c);
 std::string write_basalt(const ImuCharacterisation &c);
+std::string write_px4(const ImuCharacterisation &c);
+std::string write_ardupilot(const ImuCharacterisation &c);
 
 namespace {
 
@@ -29,6 +31,10 @@ const ParamFormat kParamFormats[] = {
      "orbslam3_imu.yaml", write_orbslam3},
     {"basalt", "Basalt calibration JSON: per-axis gyro/accel noise and bias std, imu_update_rate", "basalt_imu.json",
      write_basalt},
+    {"px4", "PX4 EKF2 parameter file (QGroundControl): EKF2_GYR_NOISE, ACC_NOISE, GYR_B_NOISE, ACC_B_NOISE at the EKF2 step",
+     "px4_ekf2.params", write_px4},
+    {"ardupilot", "ArduPilot EKF3 .parm: EK3_GYRO_P_NSE, ACC_P_NSE, GBIAS_P_NSE, ABIAS_P_NSE at the EKF3 step",
+     "ardupilot_ek3.parm", write_ardupilot},
 };
 
 } // namespace
