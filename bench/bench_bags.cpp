@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <random>
 #include <vector>
 
 namespace {
@@ -291,11 +292,82 @@ void BM_csv_in_memory(benchmark::State &state)
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kMessages));
 }
 
-void read_bag(benchmark::State &state, const std::string &path)
+// PX4 ULogs (the layout of PX4's "ULog File Format"): sensor_combined, one
+// sample a message (what every log holds), or the raw FIFO topics of the
+// high-rate profile, 8 samples a message for gyro and accelerometer each,
+// read as the paired sensor_imu_fifo. kMessages samples either way.
+std::string write_ulog(bool fifo)
+{
+    const std::string path = fifo ? "/tmp/gyrf-bench-fifo.ulg" : "/tmp/gyrf-bench-combined.ulg";
+    std::string out("ULog\x01\x12\x35\x01", 8);
+    out.append(8, '\0');
+    auto msg = [&](char type, const std::string &payload) {
+        const auto n = static_cast<std::uint16_t>(payload.size());
+        out.append(reinterpret_cast<const char *>(&n), 2);
+        out.push_back(type);
+        out += payload;
+    };
+    auto u16 = [](std::uint16_t v) { return std::string(reinterpret_cast<const char *>(&v), 2); };
+    msg('B', std::string(40, '\0'));
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    if (!fifo) {
+        msg('F', "sensor_combined:uint64_t timestamp;float[3] gyro_rad;uint32_t gyro_integral_dt;"
+                 "int32_t accelerometer_timestamp_relative;float[3] accelerometer_m_s2;uint32_t accelerometer_integral_dt;");
+        msg('A', std::string(1, '\0') + u16(0) + "sensor_combined");
+        for (std::size_t i = 0; i < kMessages; ++i) {
+            std::string d = u16(0);
+            const std::uint64_t t = 1000000 + 5000 * i;
+            d.append(reinterpret_cast<const char *>(&t), 8);
+            float g[3] = {float(0.01 * noise(rng)), float(0.01 * noise(rng)), float(0.01 * noise(rng))};
+            d.append(reinterpret_cast<const char *>(g), 12);
+            const std::uint32_t dt = 5000;
+            const std::int32_t rel = 0;
+            d.append(reinterpret_cast<const char *>(&dt), 4);
+            d.append(reinterpret_cast<const char *>(&rel), 4);
+            float a[3] = {float(0.1 * noise(rng)), float(0.1 * noise(rng)), float(9.8 + 0.1 * noise(rng))};
+            d.append(reinterpret_cast<const char *>(a), 12);
+            d.append(reinterpret_cast<const char *>(&dt), 4);
+            msg('D', d);
+        }
+    } else {
+        const std::string format = "uint64_t timestamp;uint64_t timestamp_sample;uint32_t device_id;float dt;"
+                                   "float scale;uint8_t samples;int16_t[32] x;int16_t[32] y;int16_t[32] z;";
+        msg('F', "sensor_gyro_fifo:" + format);
+        msg('F', "sensor_accel_fifo:" + format);
+        msg('A', std::string(1, '\0') + u16(0) + "sensor_gyro_fifo");
+        msg('A', std::string(1, '\0') + u16(1) + "sensor_accel_fifo");
+        for (std::size_t b = 0; b < kMessages; b += 8)
+            for (std::uint16_t id = 0; id < 2; ++id) {
+                std::string d = u16(id);
+                const std::uint64_t t = 1000000 + 1000 * (b + 7);
+                d.append(reinterpret_cast<const char *>(&t), 8);
+                d.append(reinterpret_cast<const char *>(&t), 8);
+                const std::uint32_t dev = 1;
+                const float dt = 1000.0f, scale = 1e-3f;
+                d.append(reinterpret_cast<const char *>(&dev), 4);
+                d.append(reinterpret_cast<const char *>(&dt), 4);
+                d.append(reinterpret_cast<const char *>(&scale), 4);
+                d.push_back(8);
+                for (int axis = 0; axis < 3; ++axis)
+                    for (int i = 0; i < 32; ++i) {
+                        const auto v = static_cast<std::int16_t>(i < 8 ? std::lround(30.0 * noise(rng)) : 0);
+                        d.append(reinterpret_cast<const char *>(&v), 2);
+                    }
+                msg('D', d);
+            }
+    }
+    std::FILE *f = std::fopen(path.c_str(), "wb");
+    std::fwrite(out.data(), 1, out.size(), f);
+    std::fclose(f);
+    return path;
+}
+
+void read_bag(benchmark::State &state, const std::string &path, const std::string &query = "")
 {
     std::vector<std::int64_t> t(1 << 14);
     std::vector<double> v((1 << 14) * 6);
-    const std::string uri = "bag:" + path;
+    const std::string uri = "bag:" + path + query;
     for (auto _ : state) {
         gyrf_source *s = nullptr;
         if (gyrf_source_open(&s, uri.c_str()) != GYRF_OK) {
@@ -330,7 +402,20 @@ void BM_rosbag1_uncompressed(benchmark::State &state)
     read_bag(state, path);
 }
 
+void BM_ulog_sensor_combined(benchmark::State &state)
+{
+    static const std::string path = write_ulog(false);
+    read_bag(state, path, "?topic=sensor_combined");
+}
+void BM_ulog_fifo(benchmark::State &state)
+{
+    static const std::string path = write_ulog(true);
+    read_bag(state, path, "?topic=sensor_imu_fifo");
+}
+
 BENCHMARK(BM_csv_in_memory)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ulog_sensor_combined)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ulog_fifo)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_mcap_uncompressed)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_mcap_zstd)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_rosbag1_uncompressed)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -83,10 +83,11 @@ std::size_t UlogLog::type_size(UlogType t)
     }
 }
 
-double UlogLog::value(const UlogField &f, const std::uint8_t *p)
+double UlogLog::value(const UlogField &f, const std::uint8_t *p) { return value_of(f.type, p + f.offset); }
+
+double UlogLog::value_of(UlogType t, const std::uint8_t *p)
 {
-    p += f.offset;
-    switch (f.type) {
+    switch (t) {
     case UlogType::int8: return static_cast<std::int8_t>(*p);
     case UlogType::uint8:
     case UlogType::boolean:
@@ -329,6 +330,7 @@ void UlogLog::read_data(ByteReader &r, std::uint64_t until)
             if (f == formats_.end())
                 fail_at(name_, at, "subscription to \"" + s.name + "\", a format never defined");
             s.format = &f->second;
+            s.timestamp = s.format->field("timestamp");
             if (by_msg_id_.count(s.msg_id))
                 fail_at(name_, at, "a second subscription with msg_id " + std::to_string(s.msg_id));
             by_msg_id_[s.msg_id] = subscriptions_.size();
@@ -358,7 +360,7 @@ void UlogLog::read_data(ByteReader &r, std::uint64_t until)
                 fail_at(name_, at, s.name + " data of " + std::to_string(n) + " bytes (its format has " +
                                        std::to_string(s.format->size) + ")");
             messages_[it->second].push_back({at + 5, static_cast<std::uint32_t>(n)});
-            if (const UlogField *ts = s.format->field("timestamp")) {
+            if (const UlogField *ts = s.timestamp) {
                 const auto t = static_cast<std::uint64_t>(value(*ts, p + 2));
                 if (s.messages == 0)
                     s.first_us = t;

@@ -61,6 +61,7 @@ struct UlogSubscription {
     const UlogFormat *format = nullptr;
     std::uint64_t messages = 0;
     std::uint64_t first_us = 0, last_us = 0; // its messages' "timestamp" field (0, 0 when none)
+    const UlogField *timestamp = nullptr;    // that field, or nullptr
 };
 
 // One data message: where its data lies in the file.
@@ -118,6 +119,12 @@ public:
     // A field's value in a message's data, as double (an integer exactly up
     // to 2^53). data must hold the field (size() bytes of the format).
     static double value(const UlogField &f, const std::uint8_t *data);
+    // Element i of an array whose element 0 is f ("x[0]"), the same way.
+    static double value_at(const UlogField &f, const std::uint8_t *data, std::size_t i)
+    {
+        return value_of(f.type, data + f.offset + i * type_size(f.type));
+    }
+    static double value_of(UlogType t, const std::uint8_t *p);
     static std::size_t type_size(UlogType t);
 
 private:

@@ -202,11 +202,8 @@ void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::str
                 // Sample i of n: the block's stamp is its newest sample's.
                 t_ns.push_back(static_cast<std::int64_t>(std::llround((t - static_cast<double>(n - 1 - i) * dt) * 1e3)));
                 double v[3];
-                for (int a = 0; a < 3; ++a) {
-                    UlogField e = *axes[a];
-                    e.offset += i * UlogLog::type_size(e.type);
-                    v[a] = UlogLog::value(e, p) * scale;
-                }
+                for (int a = 0; a < 3; ++a) // element i of the axis's array (the reader's checks bound n)
+                    v[a] = UlogLog::value_at(*axes[a], p, i) * scale;
                 for (int a = 0; a < 3; ++a) {
                     gyro.push_back(k == Kind::gyro_fifo ? v[a] : 0.0);
                     accel.push_back(k == Kind::accel_fifo ? v[a] : 0.0);
