@@ -65,7 +65,11 @@ uncompressed, bz2 or lz4), a ROS 2 SQLite *.db3* or a ROS 2 bag folder
 definition the bag embeds. Its channels are *gyro_x*, *gyro_y*, *gyro_z*
 (rad/s) and, when the type has them, *accel_x*, *accel_y*, *accel_z* (m/s^2);
 the header stamps are the time column. Errors name the file and the offset or
-the message. See docs/bags.md.
+the message. A PX4 ULog (*.ulg*) is read the same way: its topics are the IMU
+topics of the log, *sensor_combined* (the default), *sensor_gyro/N*,
+*sensor_accel/N*, *vehicle_imu/N*, *sensor_gyro_fifo/N*, *sensor_accel_fifo/N*
+(raw FIFO samples unpacked) and *sensor_imu_fifo/N* (the two FIFOs paired); a
+dropout is a gap of known length. See docs/bags.md.
 
 Options shared by *identify*, *allan* and *filter*:
 
@@ -230,8 +234,12 @@ Files in *--out* _DIR_ (default .), *--format kalibr* (imu.yaml), *openvins*
 (kalibr_imu_chain.yaml), *vins* (vins_imu.yaml: per-sample values), *matlab*
 (imu_params.m: gyroparams, accelparams, imuSensor), *json* (imu_params.json),
 *orbslam3* (orbslam3_imu.yaml: IMU.NoiseGyro ... IMU.Frequency, to merge into the
-settings file), *basalt* (basalt_imu.json: per-axis noise and bias std) or *all*
-(default). Single-valued fields take the worst axis or the mean
+settings file), *basalt* (basalt_imu.json: per-axis noise and bias std), *px4*
+(px4_ekf2.params: EKF2_GYR_NOISE, EKF2_ACC_NOISE, EKF2_GYR_B_NOISE, EKF2_ACC_B_NOISE
+for QGroundControl, at EKF2_PREDICT_US, the log's when it has one), *ardupilot*
+(ardupilot_ek3.parm: EK3_GYRO_P_NSE, EK3_ACC_P_NSE, EK3_GBIAS_P_NSE, EK3_ABIAS_P_NSE
+at EKF3's 12.5 ms step; each value beside the firmware default, a warning where far
+below it) or *all* (default). Single-valued fields take the worst axis or the mean
 (*--choose worst|mean*, default worst); *--inflate* _X_ multiplies every written
 value, both recorded as comments in each file. With time stamps and *--rate* _HZ_
 (the sensor's output rate), a record whose stamps show a lower rate is warned

@@ -259,7 +259,7 @@ static void test_probe(void **state)
         const char *file;
         const char *format;
     } files[] = {{"imu_zstd.mcap", "mcap"}, {"imu_lz4.bag", "ros1"}, {"rosbag2_humble/rosbag2_humble_0.db3", "ros2-sqlite"},
-                 {"imu_tools/ardrone_imu.bag", "ros1"}};
+                 {"imu_tools/ardrone_imu.bag", "ros1"}, {"../ulog/sample_log_small.ulg", "ulog"}};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
         snprintf(path, sizeof path, "%s/%s", GYRF_BAG_DIR, files[i].file);
         assert_int_equal(gyrf_bag_probe(path, &f), GYRF_OK);
@@ -289,7 +289,9 @@ static void test_probe(void **state)
     assert_string_equal(gyrf_bag_format_name(f), "mcap");
     unlink(path);
     rmdir(dir);
-    assert_null(gyrf_bag_format_name(3));
+    assert_string_equal(gyrf_bag_format_name(3), "ulog");
+    assert_string_equal(gyrf_bag_format_description(3), "PX4 ULog");
+    assert_null(gyrf_bag_format_name(4));
     assert_int_equal(gyrf_bag_format_built(0), 1);
     assert_int_equal(gyrf_bag_probe(NULL, &f), GYRF_E_INVALID_ARG);
 }

@@ -33,7 +33,7 @@ details.unit > summary { cursor: pointer; font-weight: bold; }
 svg { max-width: 100%; height: auto; } button.copy { float: right; }
 footer { margin-top: 2em; font-size: 0.8em; color: #666; }
 @media print {
-  button { display: none; } details.unit:not([open]) { display: none; }
+  button { display: none; } details.unit:not([open]), details.param-file:not([open]) { display: none; }
   body { max-width: none; margin: 0; } h2 { break-after: avoid; } svg, table { break-inside: avoid; }
 }
 )css";

@@ -214,11 +214,15 @@ std::string imu_report_html(const ImuCharacterisation &c, const std::string &tit
     o += "<h2>Values written</h2>\n";
     chosen_table(o, c);
     o += "<h2>Parameter files</h2>\n";
+    // Each file in a section of its own, open but for the JSON summary (the
+    // long one, with every curve: printed only when opened).
     for (int i = 0; const imu::ParamFormat *f = imu::find_param_format(i); ++i) {
         const std::string id = std::string("file-") + f->name;
-        o += "<section class=\"param-file\"><h3>" + escape(f->file_name) + " <small>(" + escape(f->description) +
-             ")</small> <button class=\"copy\" data-target=\"" + id + "\">copy</button></h3>\n<pre id=\"" + id + "\">" +
-             escape(f->write(c)) + "</pre></section>\n";
+        const bool open = std::string(f->name) != "json";
+        o += std::string("<details class=\"param-file\"") + (open ? " open" : "") + "><summary><b>" +
+             escape(f->file_name) + "</b> <small>(" + escape(f->description) + ")</small></summary>\n<button "
+             "class=\"copy\" data-target=\"" + id + "\">copy</button>\n<pre id=\"" + id + "\">" + escape(f->write(c)) +
+             "</pre></details>\n";
     }
     o += "<footer>Written by libgyrf " GYRF_VERSION_STRING ". Conventions of each file: docs/imu-params.md; the "
          "statistics: docs/allan.md.</footer>\n";
