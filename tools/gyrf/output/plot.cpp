@@ -238,6 +238,17 @@ void legend(const std::vector<LegendEntry> &entries, PLINT position)
              any_symbol ? symbols.data() : nullptr);
 }
 
+// The world window of a log-log panel (log10 ranges) with its grid and its
+// labelled box, in the viewport set before.
+void log_log_frame(double x0, double x1, double y0, double y1)
+{
+    plwind(x0, x1, y0, y1);
+    plcol0(kGrey);
+    plbox("ghl", 0.0, 0, "ghl", 0.0, 0); // log grid
+    plcol0(kInk);
+    plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+}
+
 std::vector<double> log10_of(const std::vector<double> &v)
 {
     std::vector<double> out(v.size());
@@ -305,11 +316,7 @@ void write_allan_plot(const std::string &file, const AllanPlot &p)
     pladv(0);
     plschr(0.0, 0.85);
     plvpor(0.1, 0.74, 0.11, 0.91);
-    plwind(x0, x1, y0, y1);
-    plcol0(kGrey);
-    plbox("ghl", 0.0, 0, "ghl", 0.0, 0); // log grid
-    plcol0(kInk);
-    plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+    log_log_frame(x0, x1, y0, y1);
     pllab("averaging time #gt (s)", (p.stat + " #gs(#gt) (" + p.unit + ")").c_str(), p.title.c_str());
     std::vector<LegendEntry> entries;
     // The asymptotes are those of the Allan family (IEEE 952); other
@@ -516,11 +523,7 @@ void write_imu_plot(const std::string &file, const ImuPlot &p)
         // title inside the canvas above the data area, left-aligned.
         plschr(0.0, 0.9);
         plvpor(0.08, 0.63, 0.13, 0.86);
-        plwind(x0, x1, y0, y1);
-        plcol0(kGrey);
-        plbox("ghl", 0.0, 0, "ghl", 0.0, 0);
-        plcol0(kInk);
-        plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+        log_log_frame(x0, x1, y0, y1);
         pllab("averaging time #gt (s)", ("Allan deviation #gs(#gt) (" + plot_unit(panel.unit) + ")").c_str(), "");
         plschr(0.0, 1.0);
         plmtex("t", 1.6, 0.0, 0.0, (panel.sensor + (pi == 0 && !p.title.empty() ? ": " + p.title : "")).c_str());
@@ -805,11 +808,7 @@ void write_lot_plot(const std::string &file, const LotPlot &p)
                      x1 = std::ceil(std::log10(tmax) * 4.0) / 4.0 + (outliers ? 0.5 + 0.03 * (std::log10(tmax) - x0) : 0.0);
         const double y0 = std::floor(std::log10(dmin) * 4.0) / 4.0 - 0.25, y1 = std::ceil(std::log10(dmax) * 4.0) / 4.0 + 0.25;
         plvpor(0.1, 0.74, 0.16, 0.9);
-        plwind(x0, x1, y0, y1);
-        plcol0(kGrey);
-        plbox("ghl", 0.0, 0, "ghl", 0.0, 0);
-        plcol0(kInk);
-        plbox("bcnstl", 0.0, 0, "bcnstlv", 0.0, 0);
+        log_log_frame(x0, x1, y0, y1);
         pllab("averaging time #gt (s)", ("oadev #gs(#gt) (" + panel.unit + ")").c_str(),
               (p.title + ", " + panel.sensor + " (" + std::to_string(panel.curves.size()) + " axes, " +
                std::to_string(outliers) + " outliers)")
