@@ -246,8 +246,9 @@ try:
             os.path.join(FIXTURES, "bags", "imu_tools", "sparkfun_razor.bag")]
     for b in bags:
         shutil.copy(b, mixed)
-    for i in range(6):
-        shutil.copy(os.path.join(lot_dir, "unit_%03d.csv" % (180 + i)), mixed)
+    planted = {u for u, _, _, _ in OUTLIERS}
+    for i in [u for u in range(UNITS) if u not in planted][-6:]:  # six good units, at either scale
+        shutil.copy(os.path.join(lot_dir, "unit_%03d.csv" % i), mixed)
     msum = os.path.join(out_dir, "mixed.lot.json")
     r = run([mixed, "--out", os.path.join(out_dir, "mixed.csv"), "--summary", msum, "--plot", "none"] + common)
     summary = json.load(open(msum)) if r.returncode == 0 else {"groups": []}
