@@ -1,8 +1,9 @@
 #include "bag/ulog.hpp"
 
+#include "util/number_text.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 
 namespace gyrf::core::bag {
@@ -204,9 +205,8 @@ void UlogLog::key_value(const std::uint8_t *p, std::size_t n, std::uint64_t at, 
     }
     if (!array && vn >= type_size(t)) {
         number = value(UlogField{"", t, 0}, v);
-        char b[40];
-        std::snprintf(b, sizeof b, t == UlogType::float32 || t == UlogType::float64 ? "%.9g" : "%.0f", number);
-        text = b;
+        // The same in every locale (util/number_text.hpp), as the files are.
+        text = t == UlogType::float32 || t == UlogType::float64 ? general(number, 9) : fixed(number, 0);
     }
 }
 

@@ -259,16 +259,16 @@ std::string lot_report_html(const std::vector<Row> &rows, const lot::Summary &su
     o += "<h2>Each unit</h2>\n";
     for (std::size_t u = 0; u < units.size(); ++u) {
         const std::string &name = units[u];
-        int worst = 5;
+        const Row *worst = nullptr;
         bool out = false;
         for (const Row &r : rows)
             if (r.unit == name) {
-                worst = std::min(worst, severity(r.verdict));
+                if (!worst || severity(r.verdict) < severity(worst->verdict))
+                    worst = &r;
                 out = out || r.outlier;
             }
-        const char *worst_name = worst == 0 ? "fail" : worst == 1 ? "error" : worst == 2 ? "marginal" : worst == 3 ? "pass" : "no limits";
         o += "<details class=\"unit\" id=\"unit-" + std::to_string(u) + "\"><summary>" + escape(name) + " &mdash; " +
-             worst_name + (out ? ", outlier" : "") + "</summary>\n";
+             lot::verdict_name(worst->verdict) + (out ? ", outlier" : "") + "</summary>\n";
         for (bool accelerometer : {false, true}) {
             std::vector<const Curve *> of;
             for (const Curve &c : curves)

@@ -294,8 +294,7 @@ int run_batch(BatchOptions &o)
         o.plot = plots_available() ? stem + ".lot.png" : "none";
     if (o.plot != "none")
         check_plot_target(o.plot);
-    if (!o.report.empty() && !ends_with(o.report, ".html"))
-        throw CommandError{2, "--report " + o.report + ": the file name must end in .html"};
+    check_report_target(o.report);
     o.journal = o.out + ".journal";
     Lot lot_of_units(o.limits);
     if (o.jobs == 0)

@@ -42,11 +42,6 @@ struct ImuOptions {
     bool json = false, quiet = false;
 };
 
-bool ends_with_html(const std::string &f)
-{
-    return f.size() > 5 && (f.compare(f.size() - 5, 5, ".html") == 0 || f.compare(f.size() - 5, 5, ".HTML") == 0);
-}
-
 std::string sci(double v)
 {
     char b[40];
@@ -206,8 +201,7 @@ void write_plot(const std::string &path, const std::string &file, const std::vec
 int run_imu(const ImuOptions &o)
 {
     check_plot_target(o.plot);
-    if (!o.report.empty() && !ends_with_html(o.report))
-        throw CommandError{2, "--report " + o.report + ": the file name must end in .html"};
+    check_report_target(o.report);
     if (!(o.inflate >= 1.0) || !std::isfinite(o.inflate))
         throw CommandError{2, "--inflate must be a finite factor >= 1"};
     if (o.format != "json" || !o.json) {

@@ -87,4 +87,11 @@ void write_whole_file(const std::string &path, const std::string &text)
     set.commit();
 }
 
+void check_report_target(const std::string &file)
+{
+    const auto ends = [&](const char *tail) { return file.size() > 5 && file.compare(file.size() - 5, 5, tail) == 0; };
+    if (!file.empty() && !ends(".html") && !ends(".HTML"))
+        throw CommandError{2, "--report " + file + ": the file name must end in .html"};
+}
+
 } // namespace gyrf_tool

@@ -39,4 +39,8 @@ int write_fully(int fd, const std::string &text);
 // One file, whole or not at all (a FileSet of one).
 void write_whole_file(const std::string &path, const std::string &text);
 
+// Checks a --report target before any work: "" (no report) passes, else the
+// name must end in .html (or .HTML); CommandError (status 2) otherwise.
+void check_report_target(const std::string &file);
+
 } // namespace gyrf_tool
