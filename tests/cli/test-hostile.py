@@ -271,7 +271,9 @@ for lines in (200_000, 1_000_000):
     cost.append(time.monotonic() - t0)
 per_line = max((cost[1] - cost[0]) / 800_000, 1e-9)
 start = max(cost[0] - 200_000 * per_line, 0.0)
-lines = int(min(max((2.5 * limit - start) / per_line, 1e6), 3e7)) // 10_000 * 10_000
+# 4x the limit: the per-line cost is measured once, and a load that eases after it (the
+# package stage beside the suite in CI) makes the unit faster than measured.
+lines = int(min(max((4.0 * limit - start) / per_line, 1e6), 3e7)) // 10_000 * 10_000
 text_unit(os.path.join(lot, "long.csv"), lines)
 expected = start + lines * per_line
 shutil.copy(good_db, lot)
