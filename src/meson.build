@@ -38,6 +38,8 @@ core_sources = files(
   'core/imu/sensor_axis.cpp',
   'core/bag/ulog.cpp',
   'core/bag/ulog_imu.cpp',
+  'core/bag/dataflash.cpp',
+  'core/bag/dataflash_imu.cpp',
   'core/report/html_page.cpp',
   'core/report/imu_report.cpp',
   'core/report/lot_report.cpp',
@@ -96,6 +98,8 @@ if any_bag
     'core/bag/imu_reader.cpp',
     'core/bag/open_bag.cpp',
     'core/bag/ulog_container.cpp',
+    'core/bag/dataflash_container.cpp',
+    'core/bag/buffered_imu_stream.cpp',
   )
   if have_rosbag2
     core_sources += files('core/bag/rosbag2_sqlite.cpp')

@@ -39,6 +39,11 @@ ulog_test = executable('test-ulog', 'unit/test_ulog.cpp',
   cpp_args: ['-DGYRF_ULOG_DIR="' + fixture_dir / 'ulog' + '"'],
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('ulog', ulog_test, env: test_env, protocol: 'tap', suite: 'unit')
+# The DataFlash reader against pymavlink DFReader's readings of ArduPilot logs.
+dataflash_test = executable('test-dataflash', 'unit/test_dataflash.cpp',
+  cpp_args: ['-DGYRF_DATAFLASH_DIR="' + fixture_dir / 'dataflash' + '"'],
+  dependencies: [gyrf_core_dep, cmocka_dep])
+test('dataflash', dataflash_test, env: test_env, protocol: 'tap', suite: 'unit')
 sources_test = executable('test-sources', 'unit/test_sources.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('sources', sources_test, env: test_env, protocol: 'tap', suite: 'unit')

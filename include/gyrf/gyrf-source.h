@@ -158,12 +158,16 @@ typedef struct gyrf_bag_topic {
     int64_t first_ns;   /* receive times of the first and last message (ns since */
     int64_t last_ns;    /* the epoch); both 0 when the bag's index does not give them */
     int holds_imu;      /* 1: its type holds an IMU reading a "bag:" source can read */
+    uint32_t device_id; /* since 0.12: a flight log's sensor id (PX4 device_id, ArduPilot
+                           INS_GYR_ID ...), 0 when the file names none (in the struct's
+                           former tail padding: its size is unchanged) */
 } gyrf_bag_topic;
 
 /* The topics of the bag at path (as for "bag:" URIs), in the bag's order: up
  * to capacity into out (each out[i].struct_size set by the caller), *count
  * the number of topics (two-call idiom: out may be NULL); *format (may be
- * NULL) the format's name, "MCAP", "ROS 1 bag" or "ROS 2 SQLite bag" (static).
+ * NULL) the format's name, "MCAP", "ROS 1 bag" or "ROS 2 SQLite bag", "PX4
+ * ULog", "ArduPilot DataFlash log" (static).
  * Reads the bag's index where it has one, else the whole file. Errors:
  * GYRF_E_INVALID_ARG, GYRF_E_IO (no such file), GYRF_E_BAD_DATA (not a bag, or
  * corrupt: the message names the file and offset), GYRF_E_UNSUPPORTED (a
@@ -173,15 +177,17 @@ GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic *out, size
                                      const char **format) GYRF_NOEXCEPT;
 
 /* A parameter of the flight log at path as the log first holds it (a PX4
- * ULog's P messages of its definitions; "EKF2_PREDICT_US"): *value and
+ * ULog's P messages of its definitions; "EKF2_PREDICT_US"; since 0.12 an
+ * ArduPilot DataFlash log's first PARM of the name, "SCHED_LOOP_RATE"): *value and
  * *found = 1, or *found = 0 where the log has no such parameter or the file
  * holds none (a ROS bag). Errors: as gyrf_bag_topics; GYRF_E_INVALID_ARG
  * (NULL). Thread-safe. Since 0.11. */
 GYRF_API gyrf_status gyrf_log_parameter(const char *path, const char *name, double *value, int *found) GYRF_NOEXCEPT;
 
 /* The bag formats, one table: the name of row `index` (0, 1, ... up to the
- * first NULL: "mcap", "ros1", "ros2-sqlite", since 0.11 "ulog"), what
- * messages call it ("MCAP", "ROS 1 bag", "ROS 2 SQLite bag", "PX4 ULog";
+ * first NULL: "mcap", "ros1", "ros2-sqlite", since 0.11 "ulog", since 0.12
+ * "dataflash"), what messages call it ("MCAP", "ROS 1 bag", "ROS 2 SQLite
+ * bag", "PX4 ULog", "ArduPilot DataFlash log";
  * gyrf_bag_topics' *format), and whether
  * this build reads it (1) or refuses it as GYRF_E_UNSUPPORTED (0; -1 past
  * the last row). Static strings. Thread-safe. Since 0.9. */

@@ -245,6 +245,7 @@ extern "C" GYRF_API gyrf_status gyrf_bag_topics(const char *path, gyrf_bag_topic
             o.first_ns = t.first_ns;
             o.last_ns = t.last_ns;
             o.holds_imu = core::bag::holds_imu(t) ? 1 : 0;
+            o.device_id = t.device_id;
         }
         *count = topics.size();
         if (format)

@@ -48,7 +48,7 @@ r = run("info", small)
 listed = {}
 for line in r.stdout.splitlines():
     parts = line.split()
-    if len(parts) >= 4 and parts[1].startswith("px4/") and parts[3] == "messages":
+    if len(parts) >= 4 and parts[1].startswith("px4/") and parts[3] == "samples":
         listed[parts[0]] = int(parts[2])
 imu_kinds = ("sensor_combined", "sensor_gyro", "sensor_accel", "vehicle_imu", "sensor_gyro_fifo", "sensor_accel_fifo")
 expected = {(n if m == 0 else f"{n}/{m}"): c for n, m, c, _, _ in ref["subscriptions"] if n in imu_kinds}

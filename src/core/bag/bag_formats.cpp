@@ -35,12 +35,17 @@ bool probe_rosbag1(const std::uint8_t *h, std::size_t n) { return starts_with(h,
 bool probe_sqlite(const std::uint8_t *h, std::size_t n) { return starts_with(h, n, "SQLite format 3", 15); }
 // PX4 ULog: "ULog" 0x01 0x12 0x35 and the version byte (PX4 "ULog File Format", header).
 bool probe_ulog(const std::uint8_t *h, std::size_t n) { return starts_with(h, n, "ULog\x01\x12\x35", 7); }
+// ArduPilot DataFlash: the message header A3 95 and type 128, the FMT
+// message that opens every log (AP_Logger's LogStructure.h).
+bool probe_dataflash(const std::uint8_t *h, std::size_t n) { return starts_with(h, n, "\xA3\x95\x80", 3); }
 
 const BagFormatInfo kBagFormats[] = {
     {"mcap", "MCAP", "an MCAP file", "MCAP", ".mcap", probe_mcap, GYRF_HAVE_MCAP != 0},
     {"ros1", "ROS 1 bag", "a ROS 1 bag", "ROS 1 bag", ".bag", probe_rosbag1, GYRF_HAVE_ROSBAG1 != 0},
     {"ros2-sqlite", "ROS 2 SQLite bag", "a ROS 2 SQLite bag", "ROS 2 SQLite", ".db3", probe_sqlite, GYRF_HAVE_ROSBAG2 != 0},
     {"ulog", "PX4 ULog", "a PX4 ULog", "PX4 ULog", ".ulg", probe_ulog, GYRF_HAVE_BAGS != 0},
+    {"dataflash", "ArduPilot DataFlash log", "an ArduPilot DataFlash log", "ArduPilot DataFlash", ".bin", probe_dataflash,
+     GYRF_HAVE_BAGS != 0},
 };
 
 bool has_extension(const std::string &path, const char *ext)

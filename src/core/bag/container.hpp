@@ -26,6 +26,7 @@ struct TopicInfo {
     std::string definition; // the .msg text with its dependencies; "" when the bag has none
     std::uint64_t messages = 0;
     std::int64_t first_ns = 0, last_ns = 0; // receive (log) times; 0, 0 when not known without a scan
+    std::uint32_t device_id = 0; // a flight log's sensor id (PX4 device_id, ArduPilot INS_*_ID); 0: none
 };
 
 // One serialized message; data is valid until the cursor's next call.

@@ -19,7 +19,7 @@ std::string definition_of(const TopicInfo &t)
 
 bool holds_imu(const TopicInfo &t)
 {
-    if (t.message_encoding == "ulog") // a ULog lists its IMU topics alone
+    if (t.message_encoding == "ulog" || t.message_encoding == "dataflash") // flight logs list their IMU topics alone
         return true;
     if (t.message_encoding != "cdr" && t.message_encoding != "ros1")
         return false;

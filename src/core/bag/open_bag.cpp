@@ -5,6 +5,7 @@
 #include "bag/mcap.hpp"
 #include "bag/rosbag1.hpp"
 #include "bag/ulog_container.hpp"
+#include "bag/dataflash_container.hpp"
 #include "util/error.hpp"
 
 #if GYRF_HAVE_ROSBAG2
@@ -312,6 +313,8 @@ std::unique_ptr<Container> open_file(const std::string &path, bool compressed_me
         const std::string name = f->name;
         if (name == "ulog")
             return std::make_unique<MappedContainer<UlogContainer>>(path);
+        if (name == "dataflash")
+            return std::make_unique<MappedContainer<DataflashContainer>>(path);
 #if GYRF_HAVE_MCAP
         if (name == "mcap")
             return std::make_unique<MappedContainer<McapContainer>>(path);

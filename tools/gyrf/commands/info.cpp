@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 namespace gyrf_tool {
@@ -93,17 +94,32 @@ int run_info(const InfoOptions &o)
             if (!o.topic.empty() && o.topic != t.name)
                 continue;
             nlohmann::json j{{"name", t.name}, {"type", t.type}, {"messages", t.messages}, {"holds_imu", t.holds_imu == 1}};
+            if (t.device_id != 0)
+                j["device_id"] = t.device_id;
             if (t.last_ns > t.first_ns)
                 j["receive_span_s"] = // (unsigned: two int64 stamps can lie more than 2^63 ns apart)
                     static_cast<double>(static_cast<std::uint64_t>(t.last_ns) - static_cast<std::uint64_t>(t.first_ns)) * 1e-9;
-            if (!o.json)
-                std::printf("  %-32s %-36s %10llu messages%s\n", printable(t.name).c_str(), printable(t.type).c_str(),
-                            static_cast<unsigned long long>(t.messages), t.holds_imu ? "  (IMU)" : "");
+            // A flight log lists samples (a FIFO message or a batch block holds several).
+            const bool flight_log = std::strncmp(t.type, "px4/", 4) == 0 || std::strncmp(t.type, "ardupilot/", 10) == 0;
+            if (!o.json) {
+                std::printf("  %-32s %-36s %10llu %s%s", printable(t.name).c_str(), printable(t.type).c_str(),
+                            static_cast<unsigned long long>(t.messages), flight_log ? "samples " : "messages",
+                            t.holds_imu ? "  (IMU)" : "");
+                // Decimal as the parameter or field holds it, then its bytes:
+                // PX4 and ArduPilot pack bus type (3 bits), bus (5), address
+                // (8) and device type (8) alike (PX4 drivers/device/Device.hpp,
+                // ArduPilot AP_HAL/Device.h: DeviceStructure).
+                if (t.device_id != 0)
+                    std::printf("  device id %u (bus type %u, bus %u, address 0x%02x, devtype 0x%02x)", t.device_id,
+                                t.device_id & 7u, (t.device_id >> 3) & 31u, (t.device_id >> 8) & 255u,
+                                (t.device_id >> 16) & 255u);
+                std::printf("\n");
+            }
             if (t.holds_imu && t.messages > 0) {
                 // The stamps, read through the same path as every command.
                 // By its place in the list: the name in the struct is cut
                 // at 255 bytes and at a NUL, the topic's own is not.
-                const Recording r = read_bag_recording(o.file, "gyro_x", 1.0, BagChoice{"", "", static_cast<long>(ti)});
+                const Recording r = read_bag_recording(o.file, "gyro_x", 1.0, BagChoice{"", "", static_cast<long>(ti), true});
                 nlohmann::json s = stamp_summary(r);
                 j["channels"] = nlohmann::json::array();
                 for (const auto &[name, unit] : r.channels)

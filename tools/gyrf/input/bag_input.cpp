@@ -159,13 +159,15 @@ Recording read_bag_recording(const std::string &path, const std::string &columns
         for (std::string line; std::getline(lines, line);)
             rec.notes.push_back(line);
     }
-    for (const std::string &n : rec.notes)
-        std::fprintf(stderr, "gyrf: warning: %s\n", n.c_str());
-    std::fprintf(stderr, "gyrf: %s: %zu messages", path.c_str(), stamps.size());
-    if (back > 0 || repeated > 0)
-        std::fprintf(stderr, "; %llu stamp(s) went back, %llu repeated the previous one", static_cast<unsigned long long>(back),
-                     static_cast<unsigned long long>(repeated));
-    std::fprintf(stderr, "\n");
+    if (!bag.quiet) {
+        for (const std::string &n : rec.notes)
+            std::fprintf(stderr, "gyrf: warning: %s\n", n.c_str());
+        std::fprintf(stderr, "gyrf: %s: %zu messages", path.c_str(), stamps.size());
+        if (back > 0 || repeated > 0)
+            std::fprintf(stderr, "; %llu stamp(s) went back, %llu repeated the previous one",
+                         static_cast<unsigned long long>(back), static_cast<unsigned long long>(repeated));
+        std::fprintf(stderr, "\n");
+    }
     if (back == 0) {
         // The library's grid of the source's stamps: with header.seq where
         // the type has one (losses told from stalls); where no grid fits (a

@@ -168,6 +168,7 @@ struct Recording {
 struct BagChoice {
     std::string topic, field;
     long topic_index = -1; // >= 0: the topic by its place in gyrf_bag_topics' list (topic "")
+    bool quiet = false;    // no notes and summary line on stderr (gyrf info prints them in its listing)
 };
 
 // How to read a text recording (gyrf_recording_options).

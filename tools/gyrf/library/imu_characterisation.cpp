@@ -19,16 +19,24 @@ ImuCharacterisation::ImuCharacterisation(const Settings &settings, const Recordi
     set(GYRF_IMU_PARAM_SEED, static_cast<double>(settings.seed));
     set(GYRF_IMU_PARAM_CLOSED_LOOP, settings.closed_loop ? 1.0 : 0.0);
     // The flight controller's filter step as the recording's own log has it
-    // (a PX4 ULog's EKF2_PREDICT_US): the EKF parameter files convert at it.
+    // (a PX4 ULog's EKF2_PREDICT_US, an ArduPilot log's SCHED_LOOP_RATE):
+    // the EKF parameter files convert at it.
     int from_log = 0;
-    double value = 0.0;
-    int found = 0;
     int format = GYRF_BAG_NONE;
-    if (gyrf_bag_probe(file.c_str(), &format) == GYRF_OK && format >= 0 &&
-        gyrf_log_parameter(file.c_str(), "EKF2_PREDICT_US", &value, &found) == GYRF_OK && found &&
-        value >= 1000.0 && value <= 20000.0) {
+    const bool log = gyrf_bag_probe(file.c_str(), &format) == GYRF_OK && format >= 0;
+    auto logged = [&](const char *name, double lo, double hi, double &value) {
+        int found = 0;
+        return log && gyrf_log_parameter(file.c_str(), name, &value, &found) == GYRF_OK && found && value >= lo &&
+               value <= hi;
+    };
+    double value = 0.0;
+    if (logged("EKF2_PREDICT_US", 1000.0, 20000.0, value)) {
         set(GYRF_IMU_PARAM_PX4_PREDICT_US, value);
         from_log |= 1;
+    }
+    if (logged("SCHED_LOOP_RATE", 50.0, 2000.0, value)) {
+        set(GYRF_IMU_PARAM_ARDUPILOT_LOOP_HZ, value);
+        from_log |= 2;
     }
     set(GYRF_IMU_PARAM_FROM_LOG, from_log);
     gyrf_imu_record r{};
