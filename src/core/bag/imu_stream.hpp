@@ -1,8 +1,9 @@
 // What the sources read a recorded IMU through, whatever holds it: the
 // samples of one topic in order (t_ns, gyro rad/s, accel m/s^2), what the
 // topic is, the stamps' counters and the reading's notes. ROS bags give
-// theirs through ImuReader (imu_reader.hpp), PX4 ULogs through
-// UlogImuStream (ulog_container.hpp); open_imu_stream (open_bag.hpp) picks.
+// theirs through ImuReader (imu_reader.hpp), flight logs (PX4 ULog, ArduPilot
+// DataFlash) through BufferedImuStream (buffered_imu_stream.hpp);
+// open_imu_stream (open_bag.hpp) picks.
 #pragma once
 
 #include "bag/container.hpp"
