@@ -363,6 +363,63 @@ std::string write_ulog(bool fifo)
     return path;
 }
 
+// ArduPilot DataFlash logs (LogStructure.h's layouts): IMU, one six-axis
+// sample a message for one instance (what every log holds), or the raw GYR
+// and ACC messages, one sensor's sample each, read as the paired GYR+ACC.
+// kMessages samples either way.
+std::string write_dataflash(bool raw)
+{
+    const std::string path = raw ? "/tmp/gyrf-bench-gyracc.bin" : "/tmp/gyrf-bench-imu.bin";
+    std::string out;
+    auto put = [&](const void *p, std::size_t n) { out.append(static_cast<const char *>(p), n); };
+    auto fmt = [&](std::uint8_t type, std::uint8_t length, const char *name, const char *format, const char *columns) {
+        char rec[89] = {'\xa3', '\x95', '\x80'};
+        rec[3] = static_cast<char>(type);
+        rec[4] = static_cast<char>(length);
+        std::strncpy(rec + 5, name, 4);
+        std::strncpy(rec + 9, format, 16);
+        std::strncpy(rec + 25, columns, 64);
+        put(rec, sizeof rec);
+    };
+    fmt(128, 89, "FMT", "BBnNZ", "Type,Length,Name,Format,Columns");
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    const char head[2] = {'\xa3', '\x95'};
+    if (!raw) {
+        fmt(163, 54, "IMU", "QBffffffIIfBBHH", "TimeUS,I,GyrX,GyrY,GyrZ,AccX,AccY,AccZ,EG,EA,T,GH,AH,GHz,AHz");
+        for (std::size_t i = 0; i < kMessages; ++i) {
+            put(head, 2);
+            out.push_back(static_cast<char>(163));
+            const std::uint64_t t = 1000000 + 2500 * i;
+            put(&t, 8);
+            out.push_back(0);
+            float v[6] = {float(0.01 * noise(rng)), float(0.01 * noise(rng)), float(0.01 * noise(rng)),
+                          float(0.1 * noise(rng)),  float(0.1 * noise(rng)),  float(9.8 + 0.1 * noise(rng))};
+            put(v, sizeof v);
+            const char tail[8 + 4 + 2 + 4] = {};
+            put(tail, sizeof tail);
+        }
+    } else {
+        fmt(173, 32, "GYR", "QBQfff", "TimeUS,I,SampleUS,GyrX,GyrY,GyrZ");
+        fmt(172, 32, "ACC", "QBQfff", "TimeUS,I,SampleUS,AccX,AccY,AccZ");
+        for (std::size_t i = 0; i < kMessages; ++i)
+            for (std::uint8_t type : {std::uint8_t{173}, std::uint8_t{172}}) {
+                put(head, 2);
+                out.push_back(static_cast<char>(type));
+                const std::uint64_t sample = 1000000 + 1000 * i, t = sample + 150;
+                put(&t, 8);
+                out.push_back(0);
+                put(&sample, 8);
+                float v[3] = {float(0.01 * noise(rng)), float(0.01 * noise(rng)), float(0.01 * noise(rng))};
+                put(v, sizeof v);
+            }
+    }
+    std::FILE *f = std::fopen(path.c_str(), "wb");
+    std::fwrite(out.data(), 1, out.size(), f);
+    std::fclose(f);
+    return path;
+}
+
 void read_bag(benchmark::State &state, const std::string &path, const std::string &query = "")
 {
     std::vector<std::int64_t> t(1 << 14);
@@ -413,7 +470,20 @@ void BM_ulog_fifo(benchmark::State &state)
     read_bag(state, path, "?topic=sensor_imu_fifo");
 }
 
+void BM_dataflash_imu(benchmark::State &state)
+{
+    static const std::string path = write_dataflash(false);
+    read_bag(state, path, "?topic=IMU");
+}
+void BM_dataflash_gyr_acc(benchmark::State &state)
+{
+    static const std::string path = write_dataflash(true);
+    read_bag(state, path, "?topic=GYR+ACC");
+}
+
 BENCHMARK(BM_csv_in_memory)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_dataflash_imu)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_dataflash_gyr_acc)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ulog_sensor_combined)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ulog_fifo)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_mcap_uncompressed)->Unit(benchmark::kMillisecond)->MinTime(1.0);

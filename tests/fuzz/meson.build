@@ -1,7 +1,7 @@
 # Fuzz targets (libFuzzer entry points) and their committed corpora, replayed
 # on every build by a plain driver; tests/fuzz/run-libfuzzer.sh fuzzes them
 # with clang's libFuzzer.
-fuzz_targets = ['protocols', 'iio_type', 'ulog']
+fuzz_targets = ['protocols', 'iio_type', 'ulog', 'dataflash']
 if any_bag
   fuzz_targets += ['mcap', 'rosbag1', 'msg_decode']
 endif

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Fuzzes a target with clang's libFuzzer (+ ASan, UBSan) and adds what it finds
 # to the committed corpus. usage: tests/fuzz/run-libfuzzer.sh TARGET SECONDS
-#   TARGET: protocols | iio_type | text_reader | mcap | rosbag1 | msg_decode | ulog
+#   TARGET: protocols | iio_type | text_reader | mcap | rosbag1 | msg_decode | ulog | dataflash
 #   (needs clang from Debian: apt-get install clang; text_reader also zlib1g-dev,
 #   the bag targets libzstd-dev liblz4-dev libbz2-dev zlib1g-dev)
 set -euo pipefail
@@ -25,6 +25,10 @@ elif [ "$target" = ulog ]; then
     max_len=65536
     clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
         tests/fuzz/fuzz_ulog.cpp src/core/bag/ulog.cpp src/core/bag/ulog_imu.cpp -o "$out/fuzz"
+elif [ "$target" = dataflash ]; then
+    max_len=65536
+    clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
+        tests/fuzz/fuzz_dataflash.cpp src/core/bag/dataflash.cpp src/core/bag/dataflash_imu.cpp -o "$out/fuzz"
 else
     clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Isrc/core \
         "tests/fuzz/fuzz_$target.cpp" src/core/source/decode/protocols.cpp src/core/source/decode/iio_scan.cpp -o "$out/fuzz"

@@ -280,5 +280,33 @@ raises("imu_params: an unknown format names the known ones", ValueError, lambda:
 raises("imu_params: a non-finite sample is a DataError naming it", gyrf.DataError,
        lambda: gyrf.imu_params(None, np.r_[g6[:5000, 0], np.nan], rate=100), "sample 5000")
 
+# gyrf.read on flight logs: a PX4 ULog's sensor_combined and an ArduPilot
+# DataFlash log's GYR+ACC, bit for bit as their reference readers read them
+# (pyulog's and pymavlink DFReader's readings, committed beside the fixtures).
+import json  # noqa: E402
+import warnings  # noqa: E402
+
+fixtures = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fixtures")
+with warnings.catch_warnings(record=True) as said:
+    warnings.simplefilter("always")
+    rec = gyrf.read(os.path.join(fixtures, "ulog", "sample_log_small.ulg"))
+ref = json.load(open(os.path.join(fixtures, "ulog", "expected", "sample_log_small.pyulog.json")))["topics"]["sensor_combined/0"]
+check("gyrf.read(ULog): sensor_combined's stamps (us) and six axes as pyulog reads them",
+      np.array_equal(rec.t_ns, np.array(ref["timestamp"], dtype=np.int64) * 1000)
+      and np.array_equal(rec.gyro, np.array([ref[f"gyro_rad[{i}]"] for i in range(3)]).T)
+      and np.array_equal(rec.accel, np.array([ref[f"accelerometer_m_s2[{i}]"] for i in range(3)]).T),
+      f"{len(rec)} samples")
+check("gyrf.read(ULog): the dropout said as a warning", any("dropped data 1 times" in str(w.message) for w in said))
+with warnings.catch_warnings(record=True):
+    warnings.simplefilter("always")
+    rec = gyrf.read(os.path.join(fixtures, "dataflash", "gyr_acc_isb.bin"), topic="GYR+ACC/1")
+ref = json.load(open(os.path.join(fixtures, "dataflash", "expected", "gyr_acc_isb.bin.dfreader.json")))["topics"]
+check("gyrf.read(DataFlash, topic='GYR+ACC/1'): SampleUS and six axes as DFReader reads them",
+      np.array_equal(rec.t_ns, np.array(ref["GYR/1"]["SampleUS"], dtype=np.int64) * 1000)
+      and np.array_equal(rec.gyro, np.array(ref["GYR/1"]["gyro"])) and np.array_equal(rec.accel, np.array(ref["ACC/1"]["accel"])),
+      f"{len(rec)} samples")
+raises("gyrf.read(DataFlash): an absent topic names the log's", ValueError,
+       lambda: gyrf.read(os.path.join(fixtures, "dataflash", "pymavlink_test.BIN"), topic="GYR"), "IMU/1")
+
 print(f"1..{len(results)}")
 sys.exit(0 if all(results) else 1)

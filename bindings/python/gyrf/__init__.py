@@ -434,11 +434,14 @@ def stamp_grid(t):
 
 def read(path, topic=None, field=None) -> BagRecording:
     """Reads a bag's IMU topic: an MCAP file, a ROS 1 .bag, a ROS 2 .db3 or a
-    ROS 2 bag folder, with no ROS installation.
+    ROS 2 bag folder, with no ROS installation; or a flight log's: a PX4 ULog
+    (.ulg: "sensor_combined", "sensor_gyro/1", "sensor_imu_fifo", ...) or an
+    ArduPilot DataFlash log (.bin: "IMU", "IMU/1", "GYR+ACC", "ISB_GYR", ...;
+    docs/bags.md lists the topics).
 
-    topic: the topic (default: the only sensor_msgs/Imu topic; a bag with
-    several, or none, raises ValueError listing its topics with their types
-    and counts). field: in a vendor message type, the gyro vector's field
+    topic: the topic (default: the only sensor_msgs/Imu topic; a flight
+    log's sensor_combined or IMU; a bag with several, or none, raises
+    ValueError listing its topics with their types and counts). field: in a vendor message type, the gyro vector's field
     (e.g. "imu.angular_velocity"; default: found by name). Values are exactly
     those the bag holds; see :class:`BagRecording`. Errors: OSError (no such
     file), gyrf.DataError (not a bag, corrupt: the message names the file and

@@ -29,6 +29,16 @@ struct ByteSpan {
     fail(ErrorKind::bad_data, context + ": offset " + std::to_string(offset) + ": " + what);
 }
 
+// A flight log's stamp in us (an integer field read as double) as ns, or
+// Error(bad_data) at offset for one that no int64 ns stamp holds (negative,
+// not a number, or past 2^63 ns: about 292 years).
+inline std::int64_t us_to_ns(double us, const std::string &context, std::uint64_t offset)
+{
+    if (!(us >= 0.0 && us < 9.2e15))
+        fail_at(context, offset, "time stamp " + std::to_string(us) + " us: no ns stamp holds it");
+    return static_cast<std::int64_t>(us) * 1000;
+}
+
 class ByteReader {
 public:
     ByteReader(ByteSpan span, const std::string *context) : s_(span), context_(context) {}

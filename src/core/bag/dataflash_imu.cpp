@@ -36,8 +36,6 @@ bool columns_of(const DataflashFormat &f, Kind k, Columns &c)
     }
 }
 
-std::int64_t ns_of_us(double us) { return static_cast<std::int64_t>(us) * 1000; }
-
 // "IMU" -> (imu, -1: instance by column); "IMU2" -> (imu, 1); "GYR1" -> (gyr, 0).
 bool kind_of(const std::string &name, Kind &k, int &instance)
 {
@@ -167,7 +165,7 @@ std::vector<DataflashImuTopic> dataflash_imu_topics(const DataflashLog &log)
             const std::uint8_t *p = log.data(at);
             const int inst = by_column ? static_cast<int>(DataflashLog::value(*c.instance, p)) : std::max(named_instance, 0);
             DataflashImuTopic &t = found[inst];
-            const auto us = static_cast<std::uint64_t>(DataflashLog::value(*c.t, p));
+            const auto us = static_cast<std::uint64_t>(us_to_ns(DataflashLog::value(*c.t, p), log.name(), at - 3) / 1000);
             if (t.samples == 0)
                 t.first_us = us;
             t.last_us = us;
@@ -330,8 +328,9 @@ void read_dataflash_imu(const DataflashLog &log, const DataflashImuTopic &topic,
                     ++overflow;
                     break;
                 }
-                t_ns.push_back(static_cast<std::int64_t>(
-                    std::llround((static_cast<double>(b.sample_us) + static_cast<double>(i) * 1e6 / b.rate_hz) * 1e3)));
+                const double us = static_cast<double>(b.sample_us) + static_cast<double>(i) * 1e6 / b.rate_hz;
+                us_to_ns(us, file, at - 3); // in range, then to the ns
+                t_ns.push_back(static_cast<std::int64_t>(std::llround(us * 1e3)));
                 const double v[3] = {DataflashLog::array_value(*c.x, p, k) / b.mul,
                                      DataflashLog::array_value(*c.y, p, k) / b.mul,
                                      DataflashLog::array_value(*c.z, p, k) / b.mul};
@@ -355,7 +354,7 @@ void read_dataflash_imu(const DataflashLog &log, const DataflashImuTopic &topic,
         const std::uint8_t *p = log.data(at);
         if (topic.by_column && static_cast<int>(DataflashLog::value(*c.instance, p)) != topic.instance)
             continue;
-        t_ns.push_back(ns_of_us(DataflashLog::value(*c.t, p)));
+        t_ns.push_back(us_to_ns(DataflashLog::value(*c.t, p), file, at - 3));
         for (int a = 0; a < 3; ++a) {
             gyro.push_back(c.g[a] ? DataflashLog::value(*c.g[a], p) : 0.0);
             accel.push_back(c.a[a] ? DataflashLog::value(*c.a[a], p) : 0.0);

@@ -82,6 +82,7 @@ public:
     // Error(bad_data) as said above.
     UlogLog(ByteSpan bytes, const std::string &name);
 
+    const std::string &name() const { return name_; }
     std::uint8_t version() const { return version_; }
     std::uint64_t start_us() const { return start_us_; }
     bool appended() const { return appended_; }

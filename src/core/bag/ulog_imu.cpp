@@ -80,8 +80,6 @@ bool fields_of(const UlogFormat &f, Kind k, Fields &out)
     }
 }
 
-// Stamps in us to ns: ULog's clock is the flight controller's boot time.
-std::int64_t ns_of_us(double us) { return static_cast<std::int64_t>(us) * 1000; }
 
 } // namespace
 
@@ -103,8 +101,9 @@ std::vector<UlogImuTopic> ulog_imu_topics(const UlogLog &log)
         const std::uint8_t *first = log.data(m.front()), *last = log.data(m.back());
         if (f.device)
             t.device_id = static_cast<std::uint32_t>(UlogLog::value(*f.device, first));
-        t.first_us = static_cast<std::uint64_t>(UlogLog::value(*f.t, first));
-        t.last_us = static_cast<std::uint64_t>(UlogLog::value(*f.t, last));
+        // (us_to_ns: stamps a ns clock holds, or the log is refused at the message.)
+        t.first_us = static_cast<std::uint64_t>(us_to_ns(UlogLog::value(*f.t, first), log.name(), m.front().offset) / 1000);
+        t.last_us = static_cast<std::uint64_t>(us_to_ns(UlogLog::value(*f.t, last), log.name(), m.back().offset) / 1000);
         if (t.fifo) {
             for (const UlogMessage &msg : m)
                 t.samples += static_cast<std::uint64_t>(UlogLog::value(*f.count, log.data(msg)));
@@ -200,7 +199,9 @@ void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::str
             const UlogField *const *axes = k == Kind::gyro_fifo ? f.g : f.a;
             for (std::size_t i = 0; i < n; ++i) {
                 // Sample i of n: the block's stamp is its newest sample's.
-                t_ns.push_back(static_cast<std::int64_t>(std::llround((t - static_cast<double>(n - 1 - i) * dt) * 1e3)));
+                const double us = t - static_cast<double>(n - 1 - i) * dt;
+                us_to_ns(us, file, m.offset); // in range, then to the ns
+                t_ns.push_back(static_cast<std::int64_t>(std::llround(us * 1e3)));
                 double v[3];
                 for (int a = 0; a < 3; ++a) // element i of the axis's array (the reader's checks bound n)
                     v[a] = UlogLog::value_at(*axes[a], p, i) * scale;
@@ -211,7 +212,7 @@ void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::str
             }
             continue;
         }
-        t_ns.push_back(ns_of_us(t));
+        t_ns.push_back(us_to_ns(t, file, m.offset));
         double gdiv = 1.0, adiv = 1.0;
         if (k == Kind::vehicle_imu) {
             gdiv = UlogLog::value(*f.g_dt, p) * 1e-6;
