@@ -69,7 +69,11 @@ the message. A PX4 ULog (*.ulg*) is read the same way: its topics are the IMU
 topics of the log, *sensor_combined* (the default), *sensor_gyro/N*,
 *sensor_accel/N*, *vehicle_imu/N*, *sensor_gyro_fifo/N*, *sensor_accel_fifo/N*
 (raw FIFO samples unpacked) and *sensor_imu_fifo/N* (the two FIFOs paired); a
-dropout is a gap of known length. See docs/bags.md.
+dropout is a gap of known length. An ArduPilot DataFlash log (*.bin*) likewise:
+*IMU* (the default), *IMU/N* (older logs: *IMU2*, *IMU3*), the raw *GYR/N* and
+*ACC/N*, *GYR+ACC/N* (the two paired) and the batch sampler's *ISB_GYR/N* and
+*ISB_ACC/N* (bursts of raw samples). *gyrf info* gives each topic's device id.
+See docs/bags.md.
 
 Options shared by *identify*, *allan* and *filter*:
 

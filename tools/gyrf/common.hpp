@@ -45,7 +45,7 @@ inline void add_input_options(CLI::App *cmd, InputOptions &in, const std::string
                     "Recording: CSV/TSV/whitespace text, .gz read directly, - for stdin; or a bag: .mcap, ROS 1 .bag, "
                     "ROS 2 .db3 or bag folder")
         ->required();
-    cmd->add_option("--topic", in.topic, "Bag topic to read (default: the only sensor_msgs/Imu topic)");
+    cmd->add_option("--topic", in.topic, "Bag or flight-log topic to read (default: the only sensor_msgs/Imu topic; a PX4 ULog: sensor_combined, an ArduPilot log: IMU; an instance as NAME/N)");
     cmd->add_option("--accel-column", in.accel_column,
                     "Accelerometer column(s), after the --column ones: their values x --accel-scale are m/s^2 "
                     "(a bag: accel_x,accel_y,accel_z)");

@@ -39,6 +39,18 @@ inline std::int64_t us_to_ns(double us, const std::string &context, std::uint64_
     return static_cast<std::int64_t>(us) * 1000;
 }
 
+// A field's value (read as double) as a whole number in [0, max], or
+// Error(bad_data) at offset: a count or an instance that a definition made a
+// float, negative or past what it can be.
+inline std::uint64_t whole_number(double v, double max, const char *what, const std::string &context,
+                                  std::uint64_t offset)
+{
+    if (!(v >= 0.0 && v <= max) || v != static_cast<double>(static_cast<std::uint64_t>(v)))
+        fail_at(context, offset, std::string(what) + " " + std::to_string(v) + ": not a whole number up to " +
+                                     std::to_string(static_cast<std::uint64_t>(max)));
+    return static_cast<std::uint64_t>(v);
+}
+
 class ByteReader {
 public:
     ByteReader(ByteSpan span, const std::string *context) : s_(span), context_(context) {}

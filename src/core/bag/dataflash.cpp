@@ -203,12 +203,12 @@ void DataflashLog::define(const std::uint8_t *p, std::uint64_t at)
     by_type_[type] = &formats_[type];
 }
 
-void DataflashLog::define_units(const DataflashFormat &fmtu, const std::uint8_t *p)
+void DataflashLog::define_units(const DataflashFormat &fmtu, const std::uint8_t *p, std::uint64_t at)
 {
     const DataflashField *type = fmtu.field("FmtType"), *units = fmtu.field("UnitIds"), *mults = fmtu.field("MultIds");
     if (!type || !units)
         return;
-    const auto it = formats_.find(static_cast<std::uint8_t>(value(*type, p)));
+    const auto it = formats_.find(static_cast<std::uint8_t>(whole_number(value(*type, p), 255, "FMTU FmtType", name_, at)));
     if (it == formats_.end())
         return;
     const std::string u = text(*units, p), m = mults ? text(*mults, p) : std::string();
@@ -216,6 +216,14 @@ void DataflashLog::define_units(const DataflashFormat &fmtu, const std::uint8_t 
         it->second.fields[i].unit = i < u.size() ? u[i] : 0;
         it->second.fields[i].multiplier = i < m.size() ? m[i] : 0;
     }
+}
+
+char DataflashLog::id_char(double v, const char *what, std::uint64_t at) const
+{
+    // An int8 'b' field holding a character code (LogStructure.h: MULT and UNIT ids).
+    if (!(v >= -128.0 && v <= 255.0) || v != std::floor(v))
+        fail_at(name_, at, std::string(what) + " " + std::to_string(v) + ": no character code");
+    return static_cast<char>(static_cast<int>(v));
 }
 
 void DataflashLog::note_skip(std::uint64_t from, std::uint64_t to)
@@ -287,7 +295,7 @@ DataflashLog::DataflashLog(ByteSpan bytes, const std::string &name) : bytes_(byt
         } else {
             messages_[type].push_back(at + kHeader);
             if (&f == fmtu)
-                define_units(f, p);
+                define_units(f, p, at);
             else if (&f == parm) {
                 const DataflashField *pn = f.field("Name"), *pv = f.field("Value"), *pt = f.field("TimeUS");
                 if (pn && pv) {
@@ -297,16 +305,17 @@ DataflashLog::DataflashLog(ByteSpan bytes, const std::string &name) : bytes_(byt
                     if (old == parameters_.end())
                         parameters_[key] = v;
                     else if (!(old->second == v)) // set again in flight
-                        parameter_changes_.push_back({pt ? static_cast<std::uint64_t>(value(*pt, p)) : 0, key, v});
+                        parameter_changes_.push_back(
+                            {pt ? whole_number(value(*pt, p), 1.8e19, "PARM TimeUS", name_, at) : 0, key, v});
                 }
             } else if (&f == mult) {
                 const DataflashField *id = f.field("Id"), *m = f.field("Mult");
                 if (id && m)
-                    multipliers_[static_cast<char>(value(*id, p))] = value(*m, p);
+                    multipliers_[id_char(value(*id, p), "MULT Id", at)] = value(*m, p);
             } else if (&f == unit) {
                 const DataflashField *id = f.field("Id"), *label = f.field("Label");
                 if (id && label)
-                    units_[static_cast<char>(value(*id, p))] = text(*label, p);
+                    units_[id_char(value(*id, p), "UNIT Id", at)] = text(*label, p);
             }
         }
         pos += f.length;

@@ -100,7 +100,8 @@ public:
 
 private:
     void define(const std::uint8_t *p, std::uint64_t at);
-    void define_units(const DataflashFormat &fmtu, const std::uint8_t *p);
+    void define_units(const DataflashFormat &fmtu, const std::uint8_t *p, std::uint64_t at);
+    char id_char(double v, const char *what, std::uint64_t at) const;
     void note_skip(std::uint64_t from, std::uint64_t to);
     void finish();
 

@@ -36,6 +36,8 @@ bool columns_of(const DataflashFormat &f, Kind k, Columns &c)
     }
 }
 
+constexpr double kMaxUs = 9.2e15; // what an int64 ns stamp holds (us_to_ns)
+
 // "IMU" -> (imu, -1: instance by column); "IMU2" -> (imu, 1); "GYR1" -> (gyr, 0).
 bool kind_of(const std::string &name, Kind &k, int &instance)
 {
@@ -85,7 +87,10 @@ std::uint32_t device_id(const DataflashLog &log, bool gyro, int instance)
     const std::string name =
         std::string("INS_") + (gyro ? "GYR" : "ACC") + (instance == 0 ? "" : std::to_string(instance + 1)) + "_ID";
     const auto it = log.parameters().find(name);
-    return it == log.parameters().end() || !(it->second >= 0.0) ? 0u : static_cast<std::uint32_t>(it->second);
+    // A value no 32-bit id can be is no device id: 0, as for none.
+    return it == log.parameters().end() || !(it->second >= 0.0 && it->second <= 4294967295.0)
+               ? 0u
+               : static_cast<std::uint32_t>(it->second);
 }
 
 // A batch header (ISBH).
@@ -134,12 +139,13 @@ void read_batches(const DataflashLog &log, const BatchColumns &c, std::vector<st
     for (std::uint64_t at : log.messages(*h)) {
         const std::uint8_t *p = log.data(at);
         Batch b;
-        b.sensor = static_cast<int>(DataflashLog::value(*c.type, p));
-        b.instance = static_cast<int>(DataflashLog::value(*c.instance, p));
+        const std::string &file = log.name();
+        b.sensor = static_cast<int>(whole_number(DataflashLog::value(*c.type, p), 255, "ISBH type", file, at - 3));
+        b.instance = static_cast<int>(whole_number(DataflashLog::value(*c.instance, p), 255, "ISBH instance", file, at - 3));
         b.mul = DataflashLog::value(*c.mul, p);
         b.rate_hz = DataflashLog::value(*c.rate, p);
-        b.count = static_cast<std::uint64_t>(DataflashLog::value(*c.count, p));
-        b.sample_us = static_cast<std::uint64_t>(DataflashLog::value(*c.sample_us, p));
+        b.count = whole_number(DataflashLog::value(*c.count, p), 1e9, "ISBH smp_cnt", file, at - 3);
+        b.sample_us = whole_number(DataflashLog::value(*c.sample_us, p), kMaxUs, "ISBH SampleUS", file, at - 3);
         b.offset = at;
         out.push_back({at, b});
     }
@@ -163,7 +169,9 @@ std::vector<DataflashImuTopic> dataflash_imu_topics(const DataflashLog &log)
         std::map<int, DataflashImuTopic> found;
         for (std::uint64_t at : msgs) {
             const std::uint8_t *p = log.data(at);
-            const int inst = by_column ? static_cast<int>(DataflashLog::value(*c.instance, p)) : std::max(named_instance, 0);
+            const int inst =
+                by_column ? static_cast<int>(whole_number(DataflashLog::value(*c.instance, p), 255, "instance", log.name(), at - 3))
+                          : std::max(named_instance, 0);
             DataflashImuTopic &t = found[inst];
             const auto us = static_cast<std::uint64_t>(us_to_ns(DataflashLog::value(*c.t, p), log.name(), at - 3) / 1000);
             if (t.samples == 0)
@@ -306,11 +314,11 @@ void read_dataflash_imu(const DataflashLog &log, const DataflashImuTopic &topic,
             while (next_header < batches.size() && batches[next_header].first < at) {
                 const Batch &b = batches[next_header].second;
                 const std::uint8_t *hp = log.data(b.offset);
-                open[static_cast<std::uint64_t>(DataflashLog::value(*c.n, hp))] = &b;
+                open[whole_number(DataflashLog::value(*c.n, hp), 1e15, "ISBH N", file, b.offset - 3)] = &b;
                 ++next_header;
             }
             const std::uint8_t *p = log.data(at);
-            const auto it = open.find(static_cast<std::uint64_t>(DataflashLog::value(*c.dn, p)));
+            const auto it = open.find(whole_number(DataflashLog::value(*c.dn, p), 1e15, "ISBD N", file, at - 3));
             if (it == open.end()) {
                 ++orphans;
                 continue;
@@ -321,7 +329,7 @@ void read_dataflash_imu(const DataflashLog &log, const DataflashImuTopic &topic,
             if (!(b.mul > 0.0) || !(b.rate_hz > 0.0))
                 fail_at(file, b.offset - 3, "ISBH: batch with mul " + std::to_string(b.mul) + " and smp_rate " +
                                                 std::to_string(b.rate_hz) + " Hz: its samples cannot be scaled or stamped");
-            const auto seq = static_cast<std::uint64_t>(DataflashLog::value(*c.seq, p));
+            const std::uint64_t seq = whole_number(DataflashLog::value(*c.seq, p), 1e9, "ISBD seqno", file, at - 3);
             for (std::uint64_t k = 0; k < per_block; ++k) {
                 const std::uint64_t i = seq * step + k;
                 if (i >= b.count) {
@@ -352,7 +360,8 @@ void read_dataflash_imu(const DataflashLog &log, const DataflashImuTopic &topic,
     columns_of(*topic.format, topic.kind, c);
     for (std::uint64_t at : log.messages(*topic.format)) {
         const std::uint8_t *p = log.data(at);
-        if (topic.by_column && static_cast<int>(DataflashLog::value(*c.instance, p)) != topic.instance)
+        if (topic.by_column && static_cast<int>(whole_number(DataflashLog::value(*c.instance, p), 255, "instance", file, at - 3)) !=
+                                   topic.instance)
             continue;
         t_ns.push_back(us_to_ns(DataflashLog::value(*c.t, p), file, at - 3));
         for (int a = 0; a < 3; ++a) {

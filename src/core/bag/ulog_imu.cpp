@@ -100,15 +100,23 @@ std::vector<UlogImuTopic> ulog_imu_topics(const UlogLog &log)
         const std::vector<UlogMessage> &m = log.messages(s);
         const std::uint8_t *first = log.data(m.front()), *last = log.data(m.back());
         if (f.device)
-            t.device_id = static_cast<std::uint32_t>(UlogLog::value(*f.device, first));
+            if (const double id = UlogLog::value(*f.device, first); id >= 0.0 && id <= 4294967295.0)
+                t.device_id = static_cast<std::uint32_t>(id); // else no 32-bit id: none, 0
         // (us_to_ns: stamps a ns clock holds, or the log is refused at the message.)
         t.first_us = static_cast<std::uint64_t>(us_to_ns(UlogLog::value(*f.t, first), log.name(), m.front().offset) / 1000);
         t.last_us = static_cast<std::uint64_t>(us_to_ns(UlogLog::value(*f.t, last), log.name(), m.back().offset) / 1000);
         if (t.fifo) {
             for (const UlogMessage &msg : m)
-                t.samples += static_cast<std::uint64_t>(UlogLog::value(*f.count, log.data(msg)));
+                t.samples += whole_number(UlogLog::value(*f.count, log.data(msg)), 65535, "FIFO samples", log.name(),
+                                          msg.offset);
             const double n0 = UlogLog::value(*f.count, first), dt0 = UlogLog::value(*f.dt, first);
-            t.first_us = static_cast<std::uint64_t>(std::max(0.0, static_cast<double>(t.first_us) - (n0 - 1) * dt0));
+            // The block's first sample; 0 where its dt would put it before boot
+            // (or is no number: read_ulog_imu refuses such a block).
+            const double f0 = static_cast<double>(t.first_us) - (n0 - 1) * dt0;
+            if (!(f0 >= 0.0))
+                t.first_us = 0;
+            else if (f0 < static_cast<double>(t.first_us))
+                t.first_us = static_cast<std::uint64_t>(f0);
         } else {
             t.samples = s.messages;
         }
@@ -189,7 +197,7 @@ void read_ulog_imu(const UlogLog &log, const UlogImuTopic &topic, const std::str
         const std::uint8_t *p = log.data(m);
         const double t = UlogLog::value(*f.t, p);
         if (topic.fifo) {
-            const auto n = static_cast<std::size_t>(UlogLog::value(*f.count, p));
+            const auto n = static_cast<std::size_t>(whole_number(UlogLog::value(*f.count, p), 65535, "FIFO samples", file, m.offset));
             const double dt = UlogLog::value(*f.dt, p), scale = UlogLog::value(*f.scale, p);
             if (n > f.fifo_capacity)
                 fail_at(file, m.offset, s.name + ": " + std::to_string(n) + " samples in arrays of " +

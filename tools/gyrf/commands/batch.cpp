@@ -544,7 +544,7 @@ void add_batch_command(CLI::App &app, int *exit_status)
         ->check(CLI::IsMember({"deg/s", "rad/s", "none"}));
     cmd->add_option("--rate", in.rate, "Sample rate in Hz when a recording has neither stamps nor an Fs preamble")
         ->check(kPositiveFinite);
-    cmd->add_option("--topic", in.topic, "Bag topic (default: the only sensor_msgs/Imu topic)");
+    cmd->add_option("--topic", in.topic, "Bag or flight-log topic (default: the only sensor_msgs/Imu topic; a PX4 ULog: sensor_combined, an ArduPilot log: IMU; an instance as NAME/N)");
     cmd->add_option("--field", in.field, "Bag: the gyro vector's field in a vendor message type");
     cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_batch(*o); }); });
 }
