@@ -1,5 +1,5 @@
 project('libgyrf', ['c', 'cpp'],
-  version: '0.11.0',
+  version: '0.12.0',
   license: 'MIT',
   meson_version: '>= 1.0.0',
   default_options: [
@@ -15,9 +15,9 @@ project('libgyrf', ['c', 'cpp'],
 #  - interfaces removed or changed:             current+1, revision=0, age=0
 #  - only the implementation changed:           revision+1
 # The SONAME major is current - age; it stays 0 until the first ABI break.
-abi_current = 10
+abi_current = 11
 abi_revision = 0
-abi_age = 10
+abi_age = 11
 abi_major = abi_current - abi_age
 lib_version = '@0@.@1@.@2@'.format(abi_major, abi_age, abi_revision)
 

@@ -132,6 +132,10 @@ int run_info(const InfoOptions &o)
                 j["notes"] = r.notes;
                 if (!o.json) {
                     print_stamps(s);
+                    std::printf("    channels:");
+                    for (const auto &[name, unit] : r.channels)
+                        std::printf(" %s (%s)", name.c_str(), unit.c_str());
+                    std::printf("\n");
                     for (const std::string &n : r.notes)
                         std::printf("    warning: %s\n", printable(n).c_str());
                 }
