@@ -291,7 +291,9 @@ static void test_probe(void **state)
     rmdir(dir);
     assert_string_equal(gyrf_bag_format_name(3), "ulog");
     assert_string_equal(gyrf_bag_format_description(3), "PX4 ULog");
-    assert_null(gyrf_bag_format_name(4));
+    assert_string_equal(gyrf_bag_format_name(4), "dataflash");
+    assert_string_equal(gyrf_bag_format_description(4), "ArduPilot DataFlash log");
+    assert_null(gyrf_bag_format_name(5));
     assert_int_equal(gyrf_bag_format_built(0), 1);
     assert_int_equal(gyrf_bag_probe(NULL, &f), GYRF_E_INVALID_ARG);
 }
