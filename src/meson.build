@@ -45,6 +45,9 @@ core_sources = files(
   'core/report/lot_report.cpp',
   'core/report/markup.cpp',
   'core/report/svg_plot.cpp',
+  'core/monitor/baseline.cpp',
+  'core/monitor/term_test.cpp',
+  'core/monitor/monitor.cpp',
   'core/imu/formats/file_text.cpp',
   'core/imu/formats/kalibr.cpp',
   'core/imu/formats/vins.cpp',
@@ -140,7 +143,7 @@ gyrf_core_dep = declare_dependency(
   dependencies: [eigen_dep, boost_dep, threads_dep, core_json_dep, core_yaml_dep, zlib_lib] + bag_deps)
 
 api_sources = files('api/common.cpp', 'api/ar.cpp', 'api/allan.cpp', 'api/estimator.cpp', 'api/source.cpp', 'api/time.cpp',
-  'api/imu.cpp', 'api/lot.cpp', 'api/recording.cpp')
+  'api/imu.cpp', 'api/lot.cpp', 'api/recording.cpp', 'api/monitor.cpp')
 map_file = meson.current_source_dir() / 'libgyrf.map'
 
 libgyrf = both_libraries('gyrf', api_sources, version_h,

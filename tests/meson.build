@@ -85,6 +85,11 @@ if run_command('sh', '-c', 'test -n "$GYRF_EXTRA_DATA"', check: false).returncod
   message('allan-adis16405 will be skipped: GYRF_EXTRA_DATA (the folder holding adis16405-calgary/, non-free data) is not set')
 endif
 
+# The health monitor measured by simulation (false alarms over 100 h, detection times).
+monitor_test = executable('test-monitor', 'api/test_monitor.cpp',
+  dependencies: [gyrf_dep, cmocka_dep])
+test('monitor', monitor_test, env: test_env, protocol: 'tap', suite: 'api', timeout: 600)
+
 threads_dep = dependency('threads')
 threads_test = executable('test-estimator-threads', 'api/test_estimator_threads.c',
   c_args: ['-DGYRF_FIXTURE_DIR="' + fixture_dir + '"'],

@@ -13,5 +13,6 @@
 #include <gyrf/gyrf-imu.h>
 #include <gyrf/gyrf-lot.h>
 #include <gyrf/gyrf-recording.h>
+#include <gyrf/gyrf-monitor.h>
 
 #endif /* GYRF_H */
