@@ -87,6 +87,8 @@ typedef struct gyrf_monitor_config {
     double horizon_s;             /* the sliding horizon of the N and B tests; default 3600 s */
     double random_walk_horizon_s; /* the K test's (a random walk shows at long taus); default 21600 s */
     double motion_factor;         /* standard deviations that mean motion; default 10; < 0: never */
+    double tolerance;             /* a term may grow by this factor and stay consistent (a change that
+                                     small is no degradation); default 1.1, in [1, 10] */
 } gyrf_monitor_config;
 
 /* A monitor over n axes (each axes[i].struct_size set). Errors:

@@ -46,6 +46,8 @@ mon::MonitorConfig config_of(const gyrf_monitor_config *c, double file_rate)
         out.random_walk_horizon_s = c->random_walk_horizon_s;
     else if (out.random_walk_horizon_s < out.horizon_s)
         out.random_walk_horizon_s = 6.0 * out.horizon_s;
+    if (c->tolerance != 0.0)
+        out.tolerance = c->tolerance;
     if (c->motion_factor != 0.0)
         out.motion_factor = c->motion_factor < 0.0 ? 0.0 : c->motion_factor;
     return out;

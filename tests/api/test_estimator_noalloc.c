@@ -108,10 +108,65 @@ static void test_no_allocation_per_sample(void **state)
     }
 }
 
+/* The health monitor's push (gyrf-monitor.h): window ends, verdicts, events
+ * and faults included, over 2 h of a two-axis stream with a stuck stretch. */
+static void test_monitor_push_allocates_nothing(void **state)
+{
+    (void)state;
+    gyrf_monitor_config c;
+    memset(&c, 0, sizeof c);
+    c.struct_size = sizeof c;
+    c.rate_hz = 100.0;
+    gyrf_monitor_axis a[2];
+    memset(a, 0, sizeof a);
+    for (int i = 0; i < 2; ++i) {
+        a[i].struct_size = sizeof a[i];
+        a[i].noise_density = 1e-3;
+        a[i].bias_instability = 2e-4;
+        a[i].random_walk = 1e-4;
+        a[i].full_scale = 1.0;
+    }
+    gyrf_monitor *m = NULL;
+    assert_int_equal(gyrf_monitor_create(&m, &c, a, 2), GYRF_OK);
+    uint64_t x = 12345;
+    gyrf_monitor_event ev[8];
+    size_t count = 0;
+    gyrf_monitor_axis_report r;
+    memset(&r, 0, sizeof r);
+    r.struct_size = sizeof r;
+    allocations = 0;
+    counting = 1;
+    for (long i = 0; i < 720000; ++i) {
+        double v[2];
+        for (int k = 0; k < 2; ++k) {
+            x = x * 6364136223846793005ull + 1442695040888963407ull;
+            v[k] = ((double)(x >> 11) * 0x1.0p-53 - 0.5) * 0.03; /* sd 0.0087: about N sqrt(rate) */
+        }
+        if (i >= 360000 && i < 360200)
+            v[0] = 0.25; /* stuck, then a step back */
+        if (i == 500000)
+            v[1] = 1.5; /* past the full scale */
+        gyrf_monitor_push(m, i * 10000000LL, v);
+        if (i % 100 == 99) {
+            gyrf_monitor_take_events(m, ev, 8, &count, NULL);
+            gyrf_monitor_report(m, 0, &r);
+        }
+    }
+    counting = 0;
+    unsigned faults = 0;
+    int worst = 0;
+    gyrf_monitor_worst(m, &worst, &faults);
+    assert_true(faults & GYRF_MONITOR_STUCK);
+    assert_true(faults & GYRF_MONITOR_SATURATED);
+    assert_int_equal(allocations, 0);
+    gyrf_monitor_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_allocation_per_sample),
+        cmocka_unit_test(test_monitor_push_allocates_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -67,6 +67,10 @@ if any_bag
   test('cli-ulog', python3,
     args: [files('test-ulog.py'), gyrf_exe, meson.project_source_root()],
     protocol: 'tap', suite: 'cli', timeout: 300)
+  # gyrf monitor on real recordings (halves) and a replayed flight log.
+  test('cli-monitor', python3,
+    args: [files('test-monitor.py'), gyrf_exe, meson.project_source_root()],
+    protocol: 'tap', suite: 'cli', timeout: 300)
   # ArduPilot DataFlash logs through the commands, against pymavlink DFReader's readings.
   test('cli-dataflash', python3,
     args: [files('test-dataflash.py'), gyrf_exe, meson.project_source_root()],

@@ -21,6 +21,7 @@ void add_demo_command(CLI::App &app, int *exit_status);       // demo.cpp
 void add_devices_command(CLI::App &app, int *exit_status);    // live_cmds.cpp
 void add_record_command(CLI::App &app, int *exit_status);     // live_cmds.cpp
 void add_live_command(CLI::App &app, int *exit_status);       // live_cmds.cpp
+void add_monitor_command(CLI::App &app, int *exit_status);    // live_cmds.cpp
 void add_info_command(CLI::App &app, int *exit_status);       // info.cpp
 void add_imu_command(CLI::App &app, int *exit_status);        // imu.cpp
 void add_batch_command(CLI::App &app, int *exit_status);      // batch.cpp
@@ -28,7 +29,7 @@ void add_batch_command(CLI::App &app, int *exit_status);      // batch.cpp
 inline constexpr AddCommands kCommands[] = {
     add_identify_command, add_allan_command, add_simulate_command, add_filter_command, add_mc_command,
     add_imu_command,      add_batch_command, add_paper_command,    add_demo_command,   add_devices_command,
-    add_record_command,   add_live_command,  add_info_command,
+    add_record_command,   add_live_command,  add_monitor_command, add_info_command,
 };
 
 } // namespace gyrf_tool

@@ -24,9 +24,16 @@ void term_shares(const AxisBaseline &b, double tau, double share[3])
         share[i] = total > 0.0 ? parts[i] / total : 0.0;
 }
 
-void baseline_avar(const AxisBaseline &b, double tau, bool use_measured, double &avar, double &edf)
+void baseline_avar(const AxisBaseline &b, double tau_asked, bool use_measured, double &avar, double &edf)
 {
+    double tau = tau_asked;
     const std::vector<double> &t = b.taus;
+    // A rate a little off the baseline's (stamps measured on another stretch)
+    // still reads the curve's end points.
+    if (use_measured && t.size() >= 2 && tau >= t.front() / 1.05 && tau < t.front())
+        tau = t.front();
+    if (use_measured && t.size() >= 2 && tau <= t.back() * 1.05 && tau > t.back())
+        tau = t.back();
     if (use_measured && t.size() >= 2 && tau >= t.front() && tau <= t.back()) {
         std::size_t i = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), tau) - t.begin());
         i = std::min(std::max<std::size_t>(i, 1), t.size() - 1);

@@ -40,7 +40,8 @@ void term_shares(const AxisBaseline &b, double tau, double share[3]);
 
 // The baseline's AVAR at tau and its EDF: the measured curve's (log-log
 // interpolation between its points, the smaller EDF of the two) when tau
-// lies within it and use_measured, else the model's, its EDF from the
+// lies within it (or within 5 % of its ends: a rate measured on another
+// stretch) and use_measured, else the model's, its EDF from the
 // terms' relative errors (2 / (relative sd of the AVAR)^2; 1e9 when exact).
 void baseline_avar(const AxisBaseline &b, double tau, bool use_measured, double &avar, double &edf);
 

@@ -17,7 +17,9 @@ constexpr std::size_t kEventRing = 4096;
 // changes the monitor is sized for (a noise density up by half, a bias
 // instability or a random walk doubled).
 constexpr double kRho[3] = {1.5, 2.0, 2.0};
-constexpr double kMinShare = 0.1; // a term below this share of the AVAR at every tau is not testable
+constexpr double kMinShare = 0.1;
+constexpr double kMinChange_s = 60.0; // the shortest stretch a degradation is judged on
+constexpr double kMinMeasuredEdf = 30.0; // below it, the model's AVAR (its fit pools every tau) // a term below this share of the AVAR at every tau is not testable
 
 double z_upper(double tail)
 {
@@ -47,6 +49,8 @@ Monitor::Monitor(const MonitorConfig &config, std::vector<AxisBaseline> axes) : 
     if (!(c.random_walk_horizon_s >= c.horizon_s) || !std::isfinite(c.random_walk_horizon_s))
         fail(ErrorKind::invalid_argument, "the random walk's horizon must be at least the horizon, got " +
                                               number_text(c.random_walk_horizon_s) + " s");
+    if (!(c.tolerance >= 1.0 && c.tolerance <= 10.0))
+        fail(ErrorKind::invalid_argument, "the tolerance must be a factor in [1, 10], got " + number_text(c.tolerance));
     if (!(c.motion_factor >= 0.0))
         fail(ErrorKind::invalid_argument, "motion_factor must be >= 0, got " + number_text(c.motion_factor));
     if (axes.empty())
@@ -109,17 +113,18 @@ void Monitor::choose_terms(AxisState &a)
             s.rho = kRho[t];
             s.horizon = horizon;
             s.alpha = c.false_alarms_per_hour * std::max(c.window_s, 2.0 * tau) / 3600.0;
-            // The measured curve where it is known better than the model.
+            s.tolerance = c.tolerance;
+            s.min_length = static_cast<std::size_t>(std::ceil(kMinChange_s / (2.0 * tau)));
+            // The measured curve wherever it reaches with a usable EDF: the
+            // model's terms miss what the fit left out (a quantisation or a
+            // filter at the shortest taus); the model beyond it.
             double measured, measured_edf, model, model_edf;
             baseline_avar(a.base, tau, true, measured, measured_edf);
             baseline_avar(a.base, tau, false, model, model_edf);
-            if (measured_edf >= model_edf) {
-                s.sigma2 = measured;
-                s.nu0 = measured_edf;
-            } else {
-                s.sigma2 = model;
-                s.nu0 = model_edf;
-            }
+            const bool use_measured = !a.base.taus.empty() && tau >= a.base.taus.front() / 1.05 &&
+                                      tau <= a.base.taus.back() * 1.05 && measured_edf >= kMinMeasuredEdf;
+            s.sigma2 = use_measured ? measured : model;
+            s.nu0 = use_measured ? measured_edf : model_edf;
             TermTest trial;
             trial.configure(s);
             if (trial.needed() > horizon)
@@ -194,12 +199,23 @@ void Monitor::push(std::int64_t t_ns, const double *values)
                 time_stopped_ = false;
                 event(t_s, -1, EventKind::time_resumed);
             }
-            // More than 1.5 periods: samples were lost; no cluster may span it.
-            if (static_cast<double>(t_ns - last_ns_) * 1e-9 * config_.rate_hz > 1.5)
-                gap_ = true;
+            // Samples lost: the stamps run ahead of the samples counted by
+            // more than 1.5 periods plus four times the stamps' usual
+            // wander (host stamps of buffered bursts wander by tens of
+            // periods and lose nothing); no cluster may span it.
+            const double lag = static_cast<double>(t_ns - t0_ns_) * 1e-9 * config_.rate_hz - static_cast<double>(count_);
+            const double dev = lag - lag_ref_;
+            if (std::abs(dev) > 1.5 + 4.0 * wander_) {
+                if (dev > 0.0)
+                    gap_ = true;
+                lag_ref_ = lag; // counted from here on
+            } else {
+                wander_ += (std::abs(dev) - wander_) * 1e-3;
+            }
             last_ns_ = t_ns;
         }
     }
+    ++count_;
     moving_in_window_ = moving_in_window_ || moving_;
     const double t_s = static_cast<double>(t_ns - t0_ns_) * 1e-9;
     for (std::size_t i = 0; i < axes_.size(); ++i) {
@@ -279,7 +295,19 @@ void Monitor::end_window()
         const double mean = a.win_sum / n;
         if (!motion && a.have_prev_mean && !(a.win_faults & (kFaultStuck | kFaultSaturated))) {
             const double step = mean - a.prev_mean;
-            if (std::abs(step) > z_step_ * a.step_sigma) {
+            // Against the noise the sensor has now: a white noise raised
+            // (this window's sample-to-sample AVAR says so at once, before
+            // the N test decides) widens the window means' spread, 2 N^2 / tau.
+            double sigma = a.step_sigma;
+            const double tau0 = 1.0 / config_.rate_hz, tw = n / config_.rate_hz;
+            // (The larger of this window's and the recent windows' level:
+            // one window's is known to only sqrt(2 / n).)
+            const double avar0_now = a.win_dd / (2.0 * (n - 1.0));
+            a.avar0_recent = a.avar0_recent > 0.0 ? a.avar0_recent + 0.1 * (avar0_now - a.avar0_recent) : avar0_now;
+            const double n_now2 = std::max(avar0_now, a.avar0_recent) * tau0, n02 = a.sigma2_tau0 * tau0;
+            if (n_now2 > n02)
+                sigma = std::sqrt(sigma * sigma + 2.0 * (n_now2 - n02) / tw);
+            if (std::abs(step) > z_step_ * sigma) {
                 a.win_faults |= kFaultBiasStep;
                 event(window_end_s_, static_cast<int>(i), EventKind::bias_step, -1, Verdict::undecided, step);
                 faults_seen_ |= kFaultBiasStep;

@@ -33,6 +33,7 @@ struct MonitorConfig {
     double horizon_s = 3600.0;            // the sliding horizon of the N and B tests
     double random_walk_horizon_s = 21600.0; // the K test's (a random walk shows at long taus)
     double motion_factor = 10.0;          // standard deviations that mean motion; 0: never (the caller says)
+    double tolerance = 1.1;               // a term may grow by this factor and stay consistent
 };
 
 enum class Term : int { noise_density = 0, bias_instability = 1, random_walk = 2 };
@@ -118,6 +119,7 @@ private:
         std::size_t run = 0, stuck_needed = 3;
         bool stuck = false, saturated = false;
         double win_sum = 0.0, win_dd = 0.0, prev_mean = 0.0;
+        double avar0_recent = 0.0; // the windows' sample-to-sample AVAR, smoothed over about ten
         bool have_prev_mean = false;
         unsigned win_faults = 0;
         std::vector<double> pending; // the window's samples, fed to the tests at its end
@@ -132,6 +134,8 @@ private:
     std::size_t window_n_ = 0, in_window_ = 0;
     double alpha_window_ = 0.0, z_step_ = 0.0;
     std::int64_t t0_ns_ = 0, last_ns_ = 0;
+    std::uint64_t count_ = 0;         // samples after the first
+    double lag_ref_ = 0.0, wander_ = 0.0; // the stamps' lag on the count, and its usual wander (periods)
     bool started_ = false, time_stopped_ = false, moving_ = false, moving_in_window_ = false, gap_ = false,
          motion_ = false;
     std::uint64_t windows_ = 0;

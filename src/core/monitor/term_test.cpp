@@ -56,7 +56,8 @@ void TermTest::configure(const TermSettings &s)
     if (!enabled_)
         return;
     std::vector<std::size_t> lengths;
-    for (double l = static_cast<double>(s.horizon); l >= kMinSegment; l *= kGridStep) {
+    const double shortest = static_cast<double>(std::max(kMinSegment, s.min_length));
+    for (double l = static_cast<double>(s.horizon); l >= shortest; l *= kGridStep) {
         const auto L = static_cast<std::size_t>(l);
         if (lengths.empty() || L < lengths.back())
             lengths.push_back(L);
@@ -64,9 +65,13 @@ void TermTest::configure(const TermSettings &s)
     std::reverse(lengths.begin(), lengths.end());
     const double per_segment = s.alpha / static_cast<double>(lengths.size());
     const double target = 1.0 + (s.rho * s.rho - 1.0) * s.share; // the AVAR ratio a change of rho makes
+    // The null: the term grown by at most the tolerance (its AVAR ratio
+    // tol_ratio); the quantiles of a sensor exactly at that margin.
+    const double tol_ratio = 1.0 + (s.tolerance * s.tolerance - 1.0) * s.share;
     for (std::size_t L : lengths) {
-        GridRow r{L, upper(L, s.nu0, per_segment), upper(L, s.nu0, kRelease / static_cast<double>(lengths.size())),
-                  lower(L, s.nu0, 0.025), upper(L, s.nu0, 0.025)};
+        GridRow r{L, tol_ratio * upper(L, s.nu0, per_segment),
+                  tol_ratio * upper(L, s.nu0, kRelease / static_cast<double>(lengths.size())), lower(L, s.nu0, 0.025),
+                  upper(L, s.nu0, 0.025)};
         grid_.push_back(r);
         // Decidable once a change of rho would pass the alarm with kPower.
         if (needed_ == std::numeric_limits<std::size_t>::max() &&

@@ -6,9 +6,12 @@
 // the baseline's AVAR at tau = m / rate. For white and random-walk noise the
 // pairs are independent and, the sensor unchanged, u ~ chi^2_1, so the mean
 // of L of them over the baseline's own estimate (EDF nu0) is F(L, nu0)
-// distributed. The last `horizon` values of u are kept (a ring of cumulative
+// distributed. A sensor whose term grew by at most `tolerance` (its AVAR
+// ratio 1 + (tolerance^2 - 1) share) is the null: small real changes (a
+// temperature's) are no alarm. The last `horizon` values of u are kept (a ring of cumulative
 // sums); at each window end the mean over the last L, for L on a geometric
-// grid up to the horizon (a change in the last L observations), is tested
+// grid from min_length (a change lasting at least that long: a disturbance
+// of seconds is no degradation) up to the horizon, is tested
 // against its F quantile at alpha / (grid size): the false-alarm probability
 // per window is at most alpha (Bonferroni over the grid). The reported
 // factor is the change segment's (the grid length whose log-likelihood ratio
@@ -33,7 +36,9 @@ struct TermSettings {
     double share = 1.0;       // the term's share of it (model)
     double rho = 2.0;         // the coefficient factor a verdict must be able to see
     std::size_t horizon = 0;  // observations kept
-    double alpha = 1e-6;      // false-alarm probability per window
+    double alpha = 1e-6;      // false-alarm probability per evaluation
+    double tolerance = 1.1;   // the coefficient may grow by this factor and stay consistent
+    std::size_t min_length = 8; // the shortest change segment tested (pairs)
 };
 
 struct TermResult {

@@ -1,6 +1,9 @@
-// `gyrf devices`, `gyrf record`, `gyrf live`: live gyros through the C API's
-// gyrf_source_* (IIO, serial), or a recording replayed at its own rate.
+// `gyrf devices`, `gyrf record`, `gyrf live`, `gyrf monitor`: live gyros
+// through the C API's gyrf_source_* (IIO, serial, bags and flight logs), or a
+// recording replayed at its own rate.
 #include "commands.hpp"
+
+#include "bag_input.hpp"
 
 #include "choices.hpp"
 #include "common.hpp"
@@ -473,6 +476,206 @@ int run_live(const LiveOptions &o)
     return 0;
 }
 
+
+// ---------------------------------------------------------------- monitor
+struct MonitorOptions {
+    std::string source, baseline, sensor = "gyroscope", units = "rad/s", topic;
+    ReplayOptions replay;
+    double false_alarms = 0.01, window = 1.0, horizon = 3600.0;
+    bool json = false, fast = false, quiet = false;
+};
+
+const char *verdict_word(int v)
+{
+    return v == GYRF_MONITOR_DEGRADED ? "degraded" : v == GYRF_MONITOR_CONSISTENT ? "consistent" : "undecided";
+}
+
+std::string fault_words(unsigned f)
+{
+    std::string out;
+    const struct {
+        unsigned bit;
+        const char *word;
+    } kWords[] = {{GYRF_MONITOR_STUCK, "stuck"},        {GYRF_MONITOR_SATURATED, "saturated"},
+                  {GYRF_MONITOR_BIAS_STEP, "bias-step"}, {GYRF_MONITOR_TIME_STOPPED, "time-stopped"},
+                  {GYRF_MONITOR_MOTION, "motion"},       {GYRF_MONITOR_GAP, "gap"}};
+    for (const auto &w : kWords)
+        if (f & w.bit)
+            out += (out.empty() ? "" : ",") + std::string(w.word);
+    return out.empty() ? "-" : out;
+}
+
+const char *const kTermNames[3] = {"N", "B", "K"};
+
+std::string three_digits(double v)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+int run_monitor(const MonitorOptions &o)
+{
+    // The baseline: gyrf imu's JSON file, its axes of the sensor asked.
+    std::FILE *f = std::fopen(o.baseline.c_str(), "rb");
+    if (!f)
+        throw CommandError{2, o.baseline + ": " + std::strerror(errno)};
+    std::string text;
+    char buf[65536];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;)
+        text.append(buf, n);
+    std::fclose(f);
+    // A bag or flight log by its path, as every command takes one.
+    std::string spec = o.source;
+    if (spec.rfind("iio:", 0) != 0 && spec.rfind("serial:", 0) != 0 && spec.rfind("bag:", 0) != 0 && is_bag_path(spec))
+        spec = "bag:" + spec;
+    if (!o.topic.empty()) {
+        if (spec.rfind("bag:", 0) != 0)
+            throw CommandError{2, "--topic " + o.topic + ": " + o.source + " is not a bag or flight log"};
+        spec += (spec.find('?') == std::string::npos ? "?topic=" : "&topic=") + o.topic;
+    }
+    Source src(spec, !o.fast, o.replay);
+    gyrf_monitor_config c{};
+    c.struct_size = sizeof c;
+    c.rate_hz = src.rate() > 0.0 ? src.rate() : 0.0; // 0: the baseline's
+    c.false_alarms_per_hour = o.false_alarms;
+    c.window_s = o.window;
+    c.horizon_s = o.horizon;
+    gyrf_monitor *m = nullptr;
+    if (gyrf_monitor_create_json(&m, &c, text.c_str(), o.sensor == "all" ? "" : o.sensor.c_str()) != GYRF_OK)
+        throw CommandError{2, o.baseline + ": " + gyrf_monitor_open_error()};
+    std::unique_ptr<gyrf_monitor, void (*)(gyrf_monitor *)> hold(m, gyrf_monitor_destroy);
+    std::size_t axes = 0;
+    gyrf_monitor_axes(m, &axes);
+    // The source's channels the baseline's axes name (gyro_x = gyro_x), else in order.
+    const std::vector<std::string> &names = src.names();
+    std::vector<std::size_t> column(axes);
+    for (std::size_t a = 0; a < axes; ++a) {
+        const std::string want = gyrf_monitor_axis_name(m, a);
+        std::size_t found = names.size();
+        for (std::size_t k = 0; k < names.size(); ++k)
+            if (names[k] == want)
+                found = k;
+        if (found == names.size()) {
+            if (names.size() < axes)
+                throw CommandError{2, o.source + ": " + std::to_string(names.size()) + " channel(s) for the baseline's " +
+                                          std::to_string(axes) + " " + o.sensor + " axes"};
+            found = a;
+        }
+        column[a] = found;
+    }
+    const double to_si = o.units == "deg/s" ? M_PI / 180.0 : 1.0;
+    g_stop = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    std::vector<double> t, v, row(axes);
+    std::vector<gyrf_monitor_event> events(256);
+    std::uint64_t seen_windows = 0;
+    gyrf_monitor_axis_report r{};
+    r.struct_size = sizeof r;
+    auto print_events = [&] {
+        size_t count = 0;
+        do {
+            gyrf_monitor_take_events(m, events.data(), events.size(), &count, nullptr);
+            for (size_t i = 0; i < count; ++i) {
+                const gyrf_monitor_event &e = events[i];
+                const std::string axis = e.axis < 0 ? "all" : gyrf_monitor_axis_name(m, static_cast<std::size_t>(e.axis));
+                static const char *const kKinds[] = {"verdict",   "stuck",     "stuck-end",    "saturation",
+                                                     "saturation-end", "bias-step", "time-stopped", "time-resumed",
+                                                     "motion",    "motion-end"};
+                if (o.json) {
+                    nlohmann::json j{{"type", "event"}, {"t_s", e.t_s}, {"axis", axis}, {"kind", kKinds[e.kind]}};
+                    if (e.kind == GYRF_MONITOR_EVENT_VERDICT) {
+                        j["term"] = kTermNames[e.term];
+                        j["verdict"] = verdict_word(e.verdict);
+                        j["factor"] = e.value;
+                    } else if (e.kind == GYRF_MONITOR_EVENT_BIAS_STEP || e.kind == GYRF_MONITOR_EVENT_SATURATION_START) {
+                        j["value"] = e.value;
+                    }
+                    std::printf("%s\n", j.dump().c_str());
+                } else if (e.kind == GYRF_MONITOR_EVENT_VERDICT) {
+                    std::printf("event t=%.1f s %s %s %s (x%.3g)\n", e.t_s, axis.c_str(), kTermNames[e.term],
+                                verdict_word(e.verdict), e.value);
+                } else {
+                        if (e.kind == GYRF_MONITOR_EVENT_BIAS_STEP || e.kind == GYRF_MONITOR_EVENT_SATURATION_START)
+                        std::printf("event t=%.1f s %s %s %.4g\n", e.t_s, axis.c_str(), kKinds[e.kind], e.value);
+                    else
+                        std::printf("event t=%.1f s %s %s\n", e.t_s, axis.c_str(), kKinds[e.kind]);
+                }
+            }
+        } while (count == events.size());
+    };
+    auto print_window = [&](double end_s) {
+        if (o.json) {
+            nlohmann::json j{{"type", "window"}, {"t_s", end_s}, {"axes", nlohmann::json::array()}};
+            for (std::size_t a = 0; a < axes; ++a) {
+                gyrf_monitor_report(m, a, &r);
+                nlohmann::json x{{"axis", gyrf_monitor_axis_name(m, a)}, {"faults", fault_words(r.faults)}};
+                for (int k = 0; k < 3; ++k) {
+                    nlohmann::json term{{"verdict", verdict_word(r.verdict[k])}, {"tau_s", r.tau_s[k]}};
+                    if (r.tau_s[k] > 0.0) {
+                        term["estimate"] = r.estimate[k];
+                        term["ci95"] = {r.low[k], r.high[k]};
+                        term["factor"] = r.factor[k];
+                        term["factor_ci95"] = {r.factor_low[k], r.factor_high[k]};
+                        term["decidable_in_s"] = std::isfinite(r.decidable_in_s[k]) ? nlohmann::json(r.decidable_in_s[k])
+                                                                                     : nlohmann::json(nullptr);
+                    }
+                    x[kTermNames[k]] = term;
+                }
+                j["axes"].push_back(x);
+            }
+            std::printf("%s\n", j.dump().c_str());
+            return;
+        }
+        std::string line = "t=" + shortest(end_s) + " s";
+        for (std::size_t a = 0; a < axes; ++a) {
+            gyrf_monitor_report(m, a, &r);
+            line += std::string(" | ") + gyrf_monitor_axis_name(m, a);
+            for (int k = 0; k < 3; ++k) {
+                if (!(r.tau_s[k] > 0.0))
+                    continue;
+                line += std::string(" ") + kTermNames[k] + " " +
+                        (r.verdict[k] == GYRF_MONITOR_DEGRADED ? "DEGRADED x" + three_digits(r.factor[k])
+                         : r.verdict[k] == GYRF_MONITOR_CONSISTENT ? "ok"
+                                                                   : "? (" + shortest(std::round(r.decidable_in_s[k])) + " s)");
+            }
+            if (r.faults)
+                line += " [" + fault_words(r.faults) + "]";
+        }
+        std::printf("%s\n", line.c_str());
+    };
+    while (!g_stop && src.read(t, v)) {
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            for (std::size_t a = 0; a < axes; ++a)
+                row[a] = v[k * src.axes() + column[a]] * to_si;
+            gyrf_monitor_push(m, static_cast<std::int64_t>(std::llround(t[k] * 1e9)), row.data());
+            std::uint64_t windows = 0;
+            double end_s = 0.0;
+            gyrf_monitor_windows(m, &windows, &end_s);
+            if (windows != seen_windows) {
+                seen_windows = windows;
+                print_events();
+                print_window(end_s);
+            }
+        }
+        std::fflush(stdout);
+    }
+    print_events();
+    std::fflush(stdout);
+    int worst = 0;
+    unsigned faults = 0;
+    gyrf_monitor_worst(m, &worst, &faults);
+    if (!o.quiet)
+        std::cerr << "gyrf: monitor: " << seen_windows << " windows; worst: "
+                  << (worst == 2 ? "a fault (" + fault_words(faults) + ")" : worst == 1 ? std::string("a term degraded")
+                                                                                        : std::string("none"))
+                  << "\n";
+    return worst == 2 ? 4 : worst == 1 ? 3 : 0;
+}
+
 // --column/--time-column/--scale/--rate for a replayed file, as every
 // file-reading command takes them.
 void add_replay_options(CLI::App *cmd, ReplayOptions &r)
@@ -539,6 +742,29 @@ void add_live_command(CLI::App &app, int *exit_status)
     add_replay_options(cmd, o->replay);
     cmd->add_flag("--quiet", o->quiet, "No messages on stderr");
     cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_live(*o); }); });
+}
+
+void add_monitor_command(CLI::App &app, int *exit_status)
+{
+    auto o = std::make_shared<MonitorOptions>();
+    CLI::App *cmd = app.add_subcommand("monitor", "Check a running IMU against its characterisation (exit 3: a term "
+                                                  "degraded, 4: a fault)");
+    cmd->add_option("SOURCE", o->source, source_help() + ", or a bag or flight log by its path")->required();
+    cmd->add_option("--baseline", o->baseline, "gyrf imu's JSON parameter file (imu_params.json)")->required();
+    cmd->add_option("--topic", o->topic, "A bag's or flight log's IMU topic (as for every command)");
+    cmd->add_option("--sensor", o->sensor, "Baseline axes to monitor: gyroscope (default), accelerometer or all")
+        ->check(CLI::IsMember({"gyroscope", "accelerometer", "all"}));
+    cmd->add_option("--units", o->units, "Unit of the source's gyro values: rad/s (default) or deg/s")
+        ->check(CLI::IsMember({"rad/s", "deg/s"}));
+    cmd->add_option("--false-alarms", o->false_alarms, "False alarms per hour of data, per term and axis (default 0.01)")
+        ->check(kPositiveFinite);
+    cmd->add_option("--window", o->window, "A status line per window of data, s (default 1)")->check(kPositiveFinite);
+    cmd->add_option("--horizon", o->horizon, "The tests' sliding horizon, s (default 3600)")->check(kPositiveFinite);
+    cmd->add_flag("--json", o->json, "JSON lines: a window object per window, an event object per event");
+    cmd->add_flag("--fast", o->fast, "Replay a file or bag as fast as it reads (not at its own rate)");
+    add_replay_options(cmd, o->replay);
+    cmd->add_flag("--quiet", o->quiet, "No summary on stderr");
+    cmd->callback([o, exit_status] { *exit_status = run_command([&] { return run_monitor(*o); }); });
 }
 
 } // namespace gyrf_tool
