@@ -291,6 +291,26 @@ GYRF_STATUS_OF("")
 %ignore gyrf_lot_row;
 %ignore gyrf_lot_term;
 %include <gyrf/gyrf-lot.h>
+/* gyrf-monitor.h: Python's gyrf.Monitor over capi.monitor_* (python-arrays.i). */
+%ignore gyrf_monitor_create;
+%ignore gyrf_monitor_create_json;
+%ignore gyrf_monitor_open_error;
+%ignore gyrf_monitor_axes;
+%ignore gyrf_monitor_axis_name;
+%ignore gyrf_monitor_push;
+%ignore gyrf_monitor_push_block;
+%ignore gyrf_monitor_set_moving;
+%ignore gyrf_monitor_windows;
+%ignore gyrf_monitor_report;
+%ignore gyrf_monitor_take_events;
+%ignore gyrf_monitor_worst;
+%ignore gyrf_monitor_last_error;
+%ignore gyrf_monitor_destroy;
+%ignore gyrf_monitor_axis;
+%ignore gyrf_monitor_config;
+%ignore gyrf_monitor_axis_report;
+%ignore gyrf_monitor_event;
+%include <gyrf/gyrf-monitor.h>
 /* gyrf-source.h's bag format table and sniffer (the rest of the sources is
  * read through capi.read_source). */
 %apply int *OUTPUT { int *format };

@@ -1044,3 +1044,125 @@ static PyObject *lot_row(PyObject *capsule, size_t index)
     return Py_BuildValue("(sNON)", gyrf_lot_verdict_name(v), reason, outlier ? Py_True : Py_False, terms);
 }
 %}
+
+/* gyrf.capi.monitor_*: the health monitor (gyrf-monitor.h) for
+ * gyrf.Monitor. A capsule owns the handle. monitor_new(json_text, sensor,
+ * settings) with settings (rate_hz, false_alarms_per_hour, window_s,
+ * horizon_s, random_walk_horizon_s, motion_factor, tolerance), 0 = the
+ * default; monitor_push(capsule, t_s[n], x[n * axes]) pushes every sample
+ * and returns the windows it completed, each (end_s, [report per axis]),
+ * and the events it raised, each (t_s, axis, kind, term, verdict, value); a
+ * report is (verdicts[3], estimates[3], lows[3], highs[3], factors[3],
+ * factor lows[3], factor highs[3], decidable_in_s[3], taus[3], faults). */
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *settings, size_t n_settings) };
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *t_s, size_t n_t) };
+%apply (double *IN_ARRAY1, size_t DIM1) { (const double *x, size_t n_x) };
+%nothread monitor_new;
+%nothread monitor_push;
+%nothread monitor_axes;
+%inline %{
+static void gyrf_py_monitor_free(PyObject *capsule)
+{
+    gyrf_monitor_destroy((gyrf_monitor *)PyCapsule_GetPointer(capsule, "gyrf_monitor"));
+}
+
+static PyObject *monitor_new(const char *json_text, const char *sensor, const double *settings, size_t n_settings)
+{
+    gyrf_monitor_config c;
+    memset(&c, 0, sizeof c);
+    c.struct_size = sizeof c;
+    double *f[7] = {&c.rate_hz, &c.false_alarms_per_hour, &c.window_s, &c.horizon_s, &c.random_walk_horizon_s,
+                    &c.motion_factor, &c.tolerance};
+    for (size_t i = 0; i < n_settings && i < 7; ++i)
+        *f[i] = settings[i];
+    gyrf_monitor *h = NULL;
+    gyrf_status st = gyrf_monitor_create_json(&h, &c, json_text, sensor);
+    if (st != GYRF_OK) {
+        gyrf_py_raise(st, gyrf_monitor_open_error());
+        return NULL;
+    }
+    PyObject *capsule = PyCapsule_New(h, "gyrf_monitor", gyrf_py_monitor_free);
+    if (!capsule)
+        gyrf_monitor_destroy(h);
+    return capsule;
+}
+
+static PyObject *monitor_axes(PyObject *capsule)
+{
+    gyrf_monitor *h = (gyrf_monitor *)PyCapsule_GetPointer(capsule, "gyrf_monitor");
+    if (!h)
+        return NULL;
+    size_t n = 0;
+    gyrf_monitor_axes(h, &n);
+    PyObject *names = PyList_New((Py_ssize_t)n);
+    for (size_t a = 0; a < n; ++a)
+        PyList_SET_ITEM(names, (Py_ssize_t)a, PyUnicode_FromString(gyrf_monitor_axis_name(h, a)));
+    return names;
+}
+
+static PyObject *gyrf_py_triple(const double *v)
+{
+    return Py_BuildValue("(ddd)", v[0], v[1], v[2]);
+}
+
+static PyObject *gyrf_py_monitor_reports(gyrf_monitor *h)
+{
+    size_t n = 0;
+    gyrf_monitor_axes(h, &n);
+    PyObject *out = PyList_New((Py_ssize_t)n);
+    for (size_t a = 0; a < n; ++a) {
+        gyrf_monitor_axis_report r;
+        memset(&r, 0, sizeof r);
+        r.struct_size = sizeof r;
+        gyrf_monitor_report(h, a, &r);
+        PyList_SET_ITEM(out, (Py_ssize_t)a,
+                        Py_BuildValue("((iii)NNNNNNNNI)", r.verdict[0], r.verdict[1], r.verdict[2], gyrf_py_triple(r.estimate),
+                                      gyrf_py_triple(r.low), gyrf_py_triple(r.high), gyrf_py_triple(r.factor),
+                                      gyrf_py_triple(r.factor_low), gyrf_py_triple(r.factor_high),
+                                      gyrf_py_triple(r.decidable_in_s), gyrf_py_triple(r.tau_s), r.faults));
+    }
+    return out;
+}
+
+static PyObject *monitor_push(PyObject *capsule, const double *t_s, size_t n_t, const double *x, size_t n_x)
+{
+    gyrf_monitor *h = (gyrf_monitor *)PyCapsule_GetPointer(capsule, "gyrf_monitor");
+    if (!h)
+        return NULL;
+    size_t axes = 0;
+    gyrf_monitor_axes(h, &axes);
+    if (n_x != n_t * axes) {
+        gyrf_py_raise(GYRF_E_INVALID_ARG, "values must hold one row of every axis per time stamp");
+        return NULL;
+    }
+    PyObject *windows = PyList_New(0), *events = PyList_New(0);
+    uint64_t seen = 0;
+    gyrf_monitor_windows(h, &seen, NULL);
+    gyrf_monitor_event ev[64];
+    for (size_t i = 0; i < n_t; ++i) {
+        gyrf_monitor_push(h, (int64_t)llround(t_s[i] * 1e9), x + i * axes);
+        uint64_t w = 0;
+        double end_s = 0.0;
+        gyrf_monitor_windows(h, &w, &end_s);
+        size_t count = 0;
+        do {
+            gyrf_monitor_take_events(h, ev, 64, &count, NULL);
+            for (size_t k = 0; k < count; ++k) {
+                PyObject *e = Py_BuildValue("(diiiid)", ev[k].t_s, ev[k].axis, ev[k].kind, ev[k].term, ev[k].verdict,
+                                            ev[k].value);
+                PyList_Append(events, e);
+                Py_DECREF(e);
+            }
+        } while (count == 64);
+        if (w != seen) {
+            seen = w;
+            PyObject *row = Py_BuildValue("(dN)", end_s, gyrf_py_monitor_reports(h));
+            PyList_Append(windows, row);
+            Py_DECREF(row);
+        }
+    }
+    int worst = 0;
+    gyrf_monitor_worst(h, &worst, NULL);
+    return Py_BuildValue("(NNi)", windows, events, worst);
+}
+%}

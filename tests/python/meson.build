@@ -23,6 +23,14 @@ if get_option('tool').allowed()
     depends: python_binding_targets,
     protocol: 'tap', suite: 'bindings', timeout: 300)
 endif
+# gyrf.Monitor and gyrf monitor: the same windows and events.
+if get_option('tool').allowed()
+  test('python-monitor-cli', python_binding_py,
+    args: [files('test_monitor_cli.py'), gyrf_exe, meson.project_source_root()],
+    env: ['PYTHONPATH=' + python_binding_dir, 'LD_LIBRARY_PATH=' + meson.project_build_root() / 'src'],
+    depends: python_binding_targets,
+    protocol: 'tap', suite: 'bindings', timeout: 300)
+endif
 # One stamp grid: Python and the tool agree on every simulated class.
 if get_option('tool').allowed()
   test('python-stamp-grid', python_binding_py,

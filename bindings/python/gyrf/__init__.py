@@ -468,3 +468,4 @@ def read(path, topic=None, field=None) -> BagRecording:
 
 from .imu import AxisParams, ImuParams, imu_params  # noqa: E402 (uses allan above)
 from . import batch  # noqa: E402 (gyrf.batch.characterize; pandas imported when used)
+from .monitor import Monitor  # noqa: E402 (the health monitor)

@@ -23,8 +23,8 @@ if py.found() and not get_option('python').disabled()
                '-DNPY_NO_DEPRECATED_API=NPY_1_7_API_VERSION'],
       install: true, subdir: 'gyrf')
     fs = import('fs')
-    python_init = [fs.copyfile('__init__.py'), fs.copyfile('imu.py'), fs.copyfile('batch.py')]
-    py.install_sources('__init__.py', 'imu.py', 'batch.py', subdir: 'gyrf')
+    python_init = [fs.copyfile('__init__.py'), fs.copyfile('imu.py'), fs.copyfile('batch.py'), fs.copyfile('monitor.py')]
+    py.install_sources('__init__.py', 'imu.py', 'batch.py', 'monitor.py', subdir: 'gyrf')
     python_binding_dir = meson.current_build_dir() / '..'
     python_binding_py = py
     python_binding_targets = [python_ext, capi_wrap] + python_init

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <zlib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -534,7 +535,25 @@ int run_monitor(const MonitorOptions &o)
             throw CommandError{2, "--topic " + o.topic + ": " + o.source + " is not a bag or flight log"};
         spec += (spec.find('?') == std::string::npos ? "?topic=" : "&topic=") + o.topic;
     }
-    Source src(spec, !o.fast, o.replay);
+    // A text recording without --column: the columns the baseline's axes name, when it has them all.
+    ReplayOptions replay = o.replay;
+    if (replay.column.empty() && spec.rfind("iio:", 0) != 0 && spec.rfind("serial:", 0) != 0 &&
+        spec.rfind("bag:", 0) != 0 && spec != "-") {
+        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+        const std::vector<std::string> header = read_header(spec);
+        std::string list;
+        bool all = j.is_object() && j.contains("axes") && j["axes"].is_array() && !j["axes"].empty();
+        for (const auto &a : all ? j["axes"] : nlohmann::json::array()) {
+            if (o.sensor != "all" && a.value("sensor", std::string()) != o.sensor)
+                continue;
+            const std::string name = a.value("axis", std::string());
+            all = all && std::find(header.begin(), header.end(), name) != header.end();
+            list += (list.empty() ? "" : ",") + name;
+        }
+        if (all && !list.empty())
+            replay.column = list;
+    }
+    Source src(spec, !o.fast, replay);
     gyrf_monitor_config c{};
     c.struct_size = sizeof c;
     c.rate_hz = src.rate() > 0.0 ? src.rate() : 0.0; // 0: the baseline's
