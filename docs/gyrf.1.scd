@@ -32,6 +32,8 @@ gyrf - model, filter and characterise the random drift of MEMS gyroscopes
 
 *gyrf live* _SOURCE_ [*--method* _M_] [_OPTIONS_]
 
+*gyrf monitor* _SOURCE_ *--baseline* _FILE_ [*--json*] [*--fast*] [_OPTIONS_]
+
 *gyrf info* _FILE_ [*--topic* _T_] [*--json*]
 
 # DESCRIPTION
@@ -74,6 +76,16 @@ dropout is a gap of known length. An ArduPilot DataFlash log (*.bin*) likewise:
 *ACC/N*, *GYR+ACC/N* (the two paired) and the batch sampler's *ISB_GYR/N* and
 *ISB_ACC/N* (bursts of raw samples). *gyrf info* gives each topic's device id.
 See docs/bags.md.
+
+*gyrf monitor* checks a running IMU (a live source, a bag or flight log with
+*--topic*, or a recording replayed) against the parameter file *gyrf imu*
+wrote (*--baseline* imu_params.json): per window of data (*--window*, 1 s) a
+status line with each axis's N, B and K verdicts (consistent, degraded by a
+factor, or not yet decidable with the data it still needs), an event line per
+verdict change or fault (stuck output, saturation, bias step, a stopped time
+line), *--json* for JSON lines. *--false-alarms* sets the rate per hour of
+data (0.01), *--horizon* the tests' sliding horizon (3600 s). Exit status 0
+consistent or undecided, 3 a term degraded, 4 a fault. See docs/monitor.md.
 
 Options shared by *identify*, *allan* and *filter*:
 

@@ -90,6 +90,11 @@ monitor_test = executable('test-monitor', 'api/test_monitor.cpp',
   dependencies: [gyrf_dep, cmocka_dep])
 test('monitor', monitor_test, env: test_env, protocol: 'tap', suite: 'api', timeout: 600)
 
+# docs/monitor.md's C example, built and run: the monitor beside an estimator.
+example_monitor = executable('example-monitor', '../docs/examples/monitor_beside_estimator.c',
+  dependencies: [gyrf_dep, cc.find_library('m', required: false)])
+test('example-monitor', example_monitor, env: test_env, suite: 'api')
+
 threads_dep = dependency('threads')
 threads_test = executable('test-estimator-threads', 'api/test_estimator_threads.c',
   c_args: ['-DGYRF_FIXTURE_DIR="' + fixture_dir + '"'],
