@@ -583,7 +583,19 @@ int run_monitor(const MonitorOptions &o)
         }
         column[a] = found;
     }
-    const double to_si = o.units == "deg/s" ? M_PI / 180.0 : 1.0;
+    // --units deg/s scales the gyro axes only (an accelerometer's are m/s^2 as the baseline's).
+    std::vector<double> to_si(axes, 1.0);
+    if (o.units == "deg/s") {
+        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+        for (std::size_t a = 0; a < axes; ++a) {
+            bool gyro = true;
+            if (j.is_object() && j.contains("axes") && j["axes"].is_array())
+                for (const auto &x : j["axes"])
+                    if (x.value("axis", std::string()) == gyrf_monitor_axis_name(m, a))
+                        gyro = x.value("sensor", std::string("gyroscope")) == "gyroscope";
+            to_si[a] = gyro ? M_PI / 180.0 : 1.0;
+        }
+    }
     g_stop = false;
     struct sigaction sa {};
     sa.sa_handler = on_signal;
@@ -669,7 +681,7 @@ int run_monitor(const MonitorOptions &o)
     while (!g_stop && src.read(t, v)) {
         for (std::size_t k = 0; k < t.size(); ++k) {
             for (std::size_t a = 0; a < axes; ++a)
-                row[a] = v[k * src.axes() + column[a]] * to_si;
+                row[a] = v[k * src.axes() + column[a]] * to_si[a];
             gyrf_monitor_push(m, static_cast<std::int64_t>(std::llround(t[k] * 1e9)), row.data());
             std::uint64_t windows = 0;
             double end_s = 0.0;
