@@ -377,6 +377,29 @@ whose time stamp is not after the previous one is left out of the filter
 
 Example: *gyrf live "serial:/dev/ttyUSB0?baud=115200&proto=witmotion" --method rpf --every 10*
 
+## monitor
+
+Checks _SOURCE_ (a live source, a bag or flight log by its path with
+*--topic* _T_, or a recording replayed) against *--baseline* _FILE_, the JSON
+parameter file *gyrf imu* wrote. *--sensor gyroscope|accelerometer|all*
+(default gyroscope) picks the baseline's axes; a recording's columns are the
+axes' names unless *--column* says otherwise; *--units rad/s|deg/s* is the
+source's gyro unit. After each window of data (*--window* _S_, default 1) a
+status line: per axis each tested term's verdict (*ok*, *DEGRADED x*_factor_,
+or *?* with the data a verdict still needs) and the window's faults; an
+*event* line per verdict change and per fault (stuck, saturation, bias-step,
+time-stopped, motion). *--json* prints JSON lines instead (a window object
+with each term's verdict, estimate, 95 % interval, factor and
+decidable_in_s; an event object). *--false-alarms* _R_ (per hour of data, per
+term and axis; default 0.01), *--horizon* _S_ (the sliding horizon; default
+3600), *--fast* (replay without waiting), *--column*, *--time-column*,
+*--scale*, *--rate* for a replayed file and *--no-data-timeout* (as
+*record*), *--quiet* (no summary on stderr). Exit status 0 when every term is
+consistent or undecided, 3 when a term degraded, 4 after a fault. See
+docs/monitor.md.
+
+Example: *gyrf monitor iio:bmi160 --baseline imu_params.json --json*
+
 ## info
 
 What a recording holds. A bag: its format, its topics with their types and
@@ -397,7 +420,7 @@ terminal; never in pipes or with *--quiet*.
 
 *0* success; *2* bad input or usage (missing file, bad column, a non-numeric
 cell, empty input, conflicting options: the message names the file and line);
-*1* any other failure.
+*1* any other failure. *gyrf monitor*: *3* a term degraded, *4* a fault.
 
 # FILES
 
@@ -407,4 +430,5 @@ _<prefix>_/share/gyrf/mpu6050-imucal-7min.csv.gz
 # SEE ALSO
 
 libgyrf's guides in _<prefix>_/share/doc/libgyrf: method.md, identify.md,
-allan.md, estimators.md, cli.md, paper.md, bindings.md, imu-params.md.
+allan.md, estimators.md, cli.md, paper.md, bindings.md, imu-params.md,
+monitor.md.

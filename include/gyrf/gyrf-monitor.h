@@ -16,9 +16,10 @@
  * Only standstill data feed the noise tests: the caller says when the
  * vehicle moves (gyrf_monitor_set_moving: its own detector, e.g. the
  * estimator's), and a built-in detector leaves out windows whose
- * sample-to-sample variance or mean step, on any axis, is past
- * motion_factor standard deviations of the baseline's (pushing the
- * accelerometer axes too lets them say so).
+ * sample-to-sample variance on any axis, or an accelerometer axis's mean
+ * step, is past motion_factor standard deviations of the baseline's (push
+ * the accelerometer axes too: a turn moves gravity's projection; a gyro's
+ * mean step alone is reported as a bias step).
  *
  * Use: gyrf_monitor_create (the terms) or gyrf_monitor_create_json (the
  * file's text), gyrf_monitor_push per sample (RT-safe: no allocation, lock
@@ -67,7 +68,8 @@ typedef enum gyrf_monitor_verdict {
  * (rad/s for a gyro, m/s^2 for an accelerometer). */
 typedef struct gyrf_monitor_axis {
     size_t struct_size;
-    const char *name;             /* "gyro_x" (copied); may be NULL */
+    const char *name;             /* "gyro_x" (copied); may be NULL; a name starting "acc" is an
+                                     accelerometer axis (its mean step means motion) */
     double noise_density;         /* N, > 0 */
     double bias_instability;      /* B; 0: not tested */
     double random_walk;           /* K; 0: not tested */

@@ -95,6 +95,7 @@ extern "C" GYRF_API gyrf_status gyrf_monitor_create(gyrf_monitor **out, const gy
                                                           "finite and >= 0");
             mon::AxisBaseline b;
             b.name = a.name ? a.name : "axis_" + std::to_string(i);
+            b.accelerometer = b.name.rfind("acc", 0) == 0; // "accel_x", "acc_x": an accelerometer axis
             b.noise_density = a.noise_density;
             b.bias_instability = a.bias_instability;
             b.random_walk = a.random_walk;

@@ -9,7 +9,8 @@
 //   30 min on; B doubled: within 1 h; K doubled: "not yet decidable" until
 //   the time the monitor gave at the start, then degraded within the time a
 //   decision takes (decidable_in_s at the start: the doc's formula, exact);
-// - a stuck output and a saturation episode: reported within 1 s of data.
+// - a stuck output and a saturation episode: reported within 1 s of data;
+//   a bias step, a stopped time line and lost samples: said as they happen.
 #include <gyrf/gyrf.h>
 
 #include "../unit/imu_noise_sim.hpp"
@@ -261,6 +262,55 @@ void test_stuck_and_saturation(void **)
     gyrf_monitor_destroy(m);
 }
 
+// A bias step of 0.05 rad/s (about 35 sd of a 1 s window mean), a time
+// line that stops (a stamp repeated for 3 s) and resumes, and a gap of 50
+// lost samples: each said once, as it happens.
+void test_bias_step_time_line_and_gap(void **)
+{
+    gyrf_monitor *m = monitor_for(baseline_json(kFlickerSensor, 41));
+    ImuNoiseSim sim(kRate, kFlickerSensor.n, kFlickerSensor.b, kFlickerSensor.k, 42);
+    gyrf_monitor_event ev[64];
+    double step_at = -1.0, stopped_at = -1.0, resumed_at = -1.0;
+    int steps = 0;
+    bool gap_window = false;
+    for (long long i = 0; i < 3000LL * 100; ++i) {
+        double v = sim.next() + (i >= 100000 ? 0.05 : 0.0);
+        long long stamp = i;
+        if (i >= 150000 && i < 150300)
+            stamp = 150000; // the stamps stop for 3 s
+        if (i >= 200000)
+            stamp = i + 50; // 50 samples lost
+        assert_int_equal(gyrf_monitor_push(m, stamp * 10000000LL, &v), GYRF_OK);
+        size_t count = 0;
+        gyrf_monitor_take_events(m, ev, 64, &count, nullptr);
+        for (size_t k = 0; k < count; ++k) {
+            if (ev[k].kind == GYRF_MONITOR_EVENT_BIAS_STEP) {
+                ++steps;
+                if (step_at < 0.0)
+                    step_at = ev[k].t_s;
+            }
+            if (ev[k].kind == GYRF_MONITOR_EVENT_TIME_STOPPED && stopped_at < 0.0)
+                stopped_at = ev[k].t_s;
+            if (ev[k].kind == GYRF_MONITOR_EVENT_TIME_RESUMED && resumed_at < 0.0)
+                resumed_at = ev[k].t_s;
+        }
+        if (i == 200099)
+            gap_window = (report_of(m).faults & GYRF_MONITOR_GAP) != 0;
+    }
+    std::printf("# bias step at 1000 s: said at %.1f s (%d step events); stamps stopped at 1500 s: said at %.2f s, "
+                "resumed at %.2f s; 50 samples lost at 2000 s: the window flagged %d\n",
+                step_at, steps, stopped_at, resumed_at, gap_window ? 1 : 0);
+    assert_true(step_at >= 1000.0 && step_at <= 1002.0 && steps <= 2);
+    assert_true(stopped_at >= 1500.0 && stopped_at <= 1500.02);
+    assert_true(resumed_at >= 1500.0 && resumed_at <= 1503.1);
+    assert_true(gap_window);
+    unsigned faults = 0;
+    int worst = 0;
+    gyrf_monitor_worst(m, &worst, &faults);
+    assert_true((faults & GYRF_MONITOR_BIAS_STEP) && (faults & GYRF_MONITOR_TIME_STOPPED) && worst == 2);
+    gyrf_monitor_destroy(m);
+}
+
 void test_errors(void **)
 {
     gyrf_monitor *m = nullptr;
@@ -298,6 +348,7 @@ int main()
         cmocka_unit_test(test_bias_instability_doubled),
         cmocka_unit_test(test_random_walk_doubled),
         cmocka_unit_test(test_stuck_and_saturation),
+        cmocka_unit_test(test_bias_step_time_line_and_gap),
         cmocka_unit_test(test_unchanged_flicker_sensor),
         cmocka_unit_test(test_unchanged_walk_sensor),
     };

@@ -104,6 +104,7 @@ std::vector<AxisBaseline> baselines_from_json(const std::string &text, const std
             continue;
         AxisBaseline b;
         b.name = a["axis"].get<std::string>();
+        b.accelerometer = a.value("sensor", std::string()) == "accelerometer";
         bool resolved = false;
         term(a, "noise_density", where, b.noise_density, b.noise_density_rel, resolved);
         if (!(b.noise_density > 0.0))

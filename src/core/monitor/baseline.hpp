@@ -17,6 +17,7 @@ namespace gyrf::core::monitor {
 
 struct AxisBaseline {
     std::string name;                // "gyro_x"
+    bool accelerometer = false;      // an accelerometer axis (its mean moves with attitude: motion)
     double noise_density = 0.0;      // N, unit/sqrt(Hz) (rad/s/sqrt(Hz) for a gyro)
     double noise_density_rel = 0.0;  // its relative standard error (0: exact)
     double bias_instability = 0.0;   // B, unit; 0: not monitored

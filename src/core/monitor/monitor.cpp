@@ -278,8 +278,10 @@ void Monitor::end_window()
         for (AxisState &a : axes_) {
             const double avar0 = a.win_dd / (2.0 * (n - 1.0)); // AVAR at one sample, this window
             const double mean = a.win_sum / n;
-            if (avar0 > k2 * a.sigma2_tau0 ||
-                (a.have_prev_mean && std::abs(mean - a.prev_mean) > config_.motion_factor * a.step_sigma))
+            // A gyro's mean step may be a bias step (a fault) or a turn;
+            // an accelerometer's is the attitude moving: motion.
+            if (avar0 > k2 * a.sigma2_tau0 || (a.base.accelerometer && a.have_prev_mean &&
+                                               std::abs(mean - a.prev_mean) > config_.motion_factor * a.step_sigma))
                 motion = true;
         }
     }
