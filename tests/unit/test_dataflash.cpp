@@ -30,28 +30,18 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "fixture_files.hpp"
+
 namespace bag = gyrf::core::bag;
 using gyrf::core::Error;
+using gyrf_test::read_file;
+using gyrf_test::read_json;
 using nlohmann::json;
 
 namespace {
 
 const std::string kDir = GYRF_DATAFLASH_DIR;
 const char *const kLogs[] = {"pymavlink_test.BIN", "methodic_backend_log_80k.bin", "gyr_acc_isb.bin"};
-
-std::vector<std::uint8_t> read_file(const std::string &path)
-{
-    std::ifstream f(path, std::ios::binary);
-    assert_true(f.good());
-    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(f), {});
-}
-
-json read_json(const std::string &path)
-{
-    std::ifstream f(path);
-    assert_true(f.good());
-    return json::parse(f);
-}
 
 std::string error_of(const std::vector<std::uint8_t> &bytes)
 {

@@ -28,8 +28,12 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "fixture_files.hpp"
+
 namespace bag = gyrf::core::bag;
 using gyrf::core::Error;
+using gyrf_test::read_file;
+using gyrf_test::read_json;
 using nlohmann::json;
 
 namespace {
@@ -37,20 +41,6 @@ namespace {
 const std::string kDir = GYRF_ULOG_DIR;
 const char *const kLogs[] = {"sample_log_small", "sample_appended_multiple", "sample_logging_tagged_and_default_params",
                              "fifo_small"};
-
-std::vector<std::uint8_t> read_file(const std::string &path)
-{
-    std::ifstream f(path, std::ios::binary);
-    assert_true(f.good());
-    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(f), {});
-}
-
-json read_json(const std::string &path)
-{
-    std::ifstream f(path);
-    assert_true(f.good());
-    return json::parse(f);
-}
 
 // The log's subscriptions as the readers list them: [name, multi_id, count, first, last], sorted.
 json subscriptions_of(const bag::UlogLog &log)

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -77,5 +78,16 @@ public:
         return false;
     }
 };
+
+// A flight log's parameter from its table (Container::parameter of the ULog
+// and DataFlash containers): false when the table has no such name.
+inline bool find_parameter(const std::map<std::string, double> &table, const std::string &name, double &value)
+{
+    const auto it = table.find(name);
+    if (it == table.end())
+        return false;
+    value = it->second;
+    return true;
+}
 
 } // namespace gyrf::core::bag

@@ -23,11 +23,7 @@ DataflashContainer::DataflashContainer(ByteSpan bytes, const std::string &path)
 
 bool DataflashContainer::parameter(const std::string &name, double &value) const
 {
-    const auto it = log_.parameters().find(name);
-    if (it == log_.parameters().end())
-        return false;
-    value = it->second;
-    return true;
+    return find_parameter(log_.parameters(), name, value);
 }
 
 std::unique_ptr<MessageCursor> DataflashContainer::messages(const std::string &)

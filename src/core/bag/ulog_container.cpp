@@ -49,11 +49,7 @@ UlogContainer::UlogContainer(ByteSpan bytes, const std::string &path)
 
 bool UlogContainer::parameter(const std::string &name, double &value) const
 {
-    const auto it = log_.parameters().find(name);
-    if (it == log_.parameters().end())
-        return false;
-    value = it->second;
-    return true;
+    return find_parameter(log_.parameters(), name, value);
 }
 
 std::unique_ptr<MessageCursor> UlogContainer::messages(const std::string &)

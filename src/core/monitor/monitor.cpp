@@ -184,8 +184,9 @@ void Monitor::push(std::int64_t t_ns, const double *values)
     if (!started_) {
         started_ = true;
         t0_ns_ = last_ns_ = t_ns;
-    } else {
-        const double t_s = static_cast<double>(t_ns - t0_ns_) * 1e-9;
+    }
+    const double t_s = static_cast<double>(t_ns - t0_ns_) * 1e-9;
+    if (count_ > 0) { // not the first sample
         if (t_ns <= last_ns_) {
             if (!time_stopped_) {
                 time_stopped_ = true;
@@ -217,7 +218,6 @@ void Monitor::push(std::int64_t t_ns, const double *values)
     }
     ++count_;
     moving_in_window_ = moving_in_window_ || moving_;
-    const double t_s = static_cast<double>(t_ns - t0_ns_) * 1e-9;
     for (std::size_t i = 0; i < axes_.size(); ++i) {
         AxisState &a = axes_[i];
         const double v = values[i];

@@ -535,22 +535,31 @@ int run_monitor(const MonitorOptions &o)
             throw CommandError{2, "--topic " + o.topic + ": " + o.source + " is not a bag or flight log"};
         spec += (spec.find('?') == std::string::npos ? "?topic=" : "&topic=") + o.topic;
     }
+    // The baseline's axes of the sensor asked, by name, with their sensor: the
+    // columns a text recording is read by, and the axes --units scales. (The
+    // library reads the file itself; a malformed one is refused there.)
+    std::vector<std::pair<std::string, std::string>> baseline_axes; // (axis, sensor)
+    {
+        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+        if (j.is_object() && j.contains("axes") && j["axes"].is_array())
+            for (const auto &a : j["axes"]) {
+                const std::string sensor = a.value("sensor", std::string()); // as the library filters them
+                if (o.sensor == "all" || sensor == o.sensor)
+                    baseline_axes.emplace_back(a.value("axis", std::string()), sensor);
+            }
+    }
     // A text recording without --column: the columns the baseline's axes name, when it has them all.
     ReplayOptions replay = o.replay;
     if (replay.column.empty() && spec.rfind("iio:", 0) != 0 && spec.rfind("serial:", 0) != 0 &&
-        spec.rfind("bag:", 0) != 0 && spec != "-") {
-        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+        spec.rfind("bag:", 0) != 0 && spec != "-" && !baseline_axes.empty()) {
         const std::vector<std::string> header = read_header(spec);
         std::string list;
-        bool all = j.is_object() && j.contains("axes") && j["axes"].is_array() && !j["axes"].empty();
-        for (const auto &a : all ? j["axes"] : nlohmann::json::array()) {
-            if (o.sensor != "all" && a.value("sensor", std::string()) != o.sensor)
-                continue;
-            const std::string name = a.value("axis", std::string());
+        bool all = true;
+        for (const auto &[name, sensor] : baseline_axes) {
             all = all && std::find(header.begin(), header.end(), name) != header.end();
             list += (list.empty() ? "" : ",") + name;
         }
-        if (all && !list.empty())
+        if (all)
             replay.column = list;
     }
     Source src(spec, !o.fast, replay);
@@ -585,17 +594,14 @@ int run_monitor(const MonitorOptions &o)
     }
     // --units deg/s scales the gyro axes only (an accelerometer's are m/s^2 as the baseline's).
     std::vector<double> to_si(axes, 1.0);
-    if (o.units == "deg/s") {
-        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (o.units == "deg/s")
         for (std::size_t a = 0; a < axes; ++a) {
             bool gyro = true;
-            if (j.is_object() && j.contains("axes") && j["axes"].is_array())
-                for (const auto &x : j["axes"])
-                    if (x.value("axis", std::string()) == gyrf_monitor_axis_name(m, a))
-                        gyro = x.value("sensor", std::string("gyroscope")) == "gyroscope";
+            for (const auto &[name, sensor] : baseline_axes)
+                if (name == gyrf_monitor_axis_name(m, a))
+                    gyro = sensor != "accelerometer";
             to_si[a] = gyro ? M_PI / 180.0 : 1.0;
         }
-    }
     g_stop = false;
     struct sigaction sa {};
     sa.sa_handler = on_signal;
