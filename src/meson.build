@@ -13,6 +13,8 @@ core_sources = files(
   'core/ar/identify.cpp',
   'core/ar/ar_families.cpp',
   'core/allan/octave_chain.cpp',
+  'core/allan/all_tau.cpp',
+  'core/util/autocorrelation.cpp',
   'core/allan/statistics.cpp',
   'core/allan/confidence.cpp',
   'core/allan/noise_terms.cpp',

@@ -44,6 +44,12 @@ dataflash_test = executable('test-dataflash', 'unit/test_dataflash.cpp',
   cpp_args: ['-DGYRF_DATAFLASH_DIR="' + fixture_dir / 'dataflash' + '"'],
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('dataflash', dataflash_test, env: test_env, protocol: 'tap', suite: 'unit')
+# The all-tau OADEV sums by FFT against the direct sums (long double), on real records too.
+all_tau_test = executable('test-all-tau', 'unit/test_all_tau.cpp',
+  cpp_args: ['-DGYRF_DATA_DIR="' + meson.project_source_root() / 'data' + '"',
+             '-DGYRF_REFERENCE_DIR="' + meson.current_source_dir() / 'reference' / 'allan' + '"'],
+  dependencies: [gyrf_core_dep, cmocka_dep, dependency('zlib')])
+test('all-tau', all_tau_test, env: test_env, protocol: 'tap', suite: ['unit', 'threads'], timeout: 300)
 sources_test = executable('test-sources', 'unit/test_sources.cpp',
   dependencies: [gyrf_core_dep, cmocka_dep])
 test('sources', sources_test, env: test_env, protocol: 'tap', suite: 'unit')

@@ -1,5 +1,6 @@
 #include "allan/analysis.hpp"
 
+#include "allan/all_tau.hpp"
 #include "allan/confidence.hpp"
 #include "util/error.hpp"
 #include "util/hot_loops.hpp"
@@ -17,6 +18,15 @@ namespace gyrf::core {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// OADEV's sums come from allan/all_tau (every factor to the largest at once,
+// O(N log N)) rather than a pass each when there are at least 64 factors and
+// their passes would cost more: measured on 1e6 samples, the FFT sums to
+// m = 1e5 took 0.16 s, the passes 0.56 ns a term, so past about 250 N
+// terms. Below 2^16 samples both cost a few ms and every set of 64 factors or
+// more goes through the FFT (the Stable32 all-tau tables among them).
+constexpr std::size_t kAllTauMinFactors = 64;
+constexpr double kAllTauMinTermsPerSample = 250.0;
+constexpr std::size_t kAllTauAlwaysBelow = 65536;
 
 // Whether every one of y[0..n) is finite and within +-limit (a NaN fails the
 // comparison): one vectorised pass; the element-by-element loop that names
@@ -119,7 +129,30 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     const SideWork noise_ids{lag1_factors.size(), [&](std::size_t k) {
                                  lag1_alpha[k] = identify_noise(angle, lag1_factors[k], tau0, hadamard, kNaN);
                              }};
-    if (stat == AllanStat::oadev) {
+    const bool all_at_once = stat == AllanStat::oadev && factors.size() >= kAllTauMinFactors &&
+                             (terms >= kAllTauMinTermsPerSample * static_cast<double>(N) || N < kAllTauAlwaysBelow);
+    if (all_at_once) {
+        // Many taus (an all-tau or dense per-decade set): every factor's sum
+        // at once by FFT (allan/all_tau), those whose estimated error is too
+        // large for it summed directly, beside the noise identifications.
+        const AllTauSums fast = oadev_sums_all(angle, *std::max_element(factors.begin(), factors.end()));
+        std::vector<std::size_t> direct;
+        batch.resize(factors.size());
+        for (std::size_t i = 0; i < factors.size(); ++i) {
+            const std::size_t m = factors[i];
+            batch_index[m] = i;
+            if (fast.rel_error[m] <= kAllTauTolerance) {
+                const double terms_m = static_cast<double>(N - 2 * m), tau = static_cast<double>(m) * tau0;
+                batch[i] = {std::sqrt(fast.sum[m] / (2.0 * terms_m * tau * tau)), terms_m};
+            } else {
+                direct.push_back(m);
+            }
+        }
+        const unsigned side_threads = N >= 100000 ? hw : threads;
+        const std::vector<DevPoint> summed = oadev_many(angle, direct, tau0, side_threads, noise_ids);
+        for (std::size_t k = 0; k < direct.size(); ++k)
+            batch[batch_index[direct[k]]] = summed[k];
+    } else if (stat == AllanStat::oadev) {
         batch = oadev_many(angle, factors, tau0, threads, noise_ids);
         for (std::size_t i = 0; i < factors.size(); ++i)
             batch_index[factors[i]] = i;
