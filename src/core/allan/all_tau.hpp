@@ -39,11 +39,13 @@ struct AllTauSums {
     std::vector<double> rel_error;
 };
 
-// S(m) for m = 1 .. M of the angle series x[0 .. N), 2 M <= N - 1.
-// Allocates O(N) working memory (the transform of about N + 2 M points); on
-// up to two threads (the autocorrelation and the ends' sums side by side),
-// with results that do not depend on them. Throws Error (no_memory) from
-// allocation. Pure otherwise; any thread.
-AllTauSums oadev_sums_all(const AngleSeries &x, std::size_t M);
+// S(m) for m = 1 .. M of the angle series x[0 .. N), 2 M <= N - 1, and the
+// side work (statistics.hpp: each run(k) once, in any thread) once a thread
+// is free of the sums. Allocates about 16 (N + 2 M) bytes of working memory
+// (the transform of about N + 2 M points, on huge pages); on up to two
+// threads (the autocorrelation and the ends' sums side by side, then the side
+// work), with results that do not depend on them. Throws std::bad_alloc, and
+// what the side work throws. Pure otherwise; any thread.
+AllTauSums oadev_sums_all(const AngleSeries &x, std::size_t M, const SideWork &side = {});
 
 } // namespace gyrf::core

@@ -5,12 +5,13 @@
 #include "util/error.hpp"
 #include "util/hot_loops.hpp"
 #include "util/huge_pages.hpp"
+#include "util/two_halves.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <string>
 #include <thread>
 
@@ -27,6 +28,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kAllTauMinFactors = 64;
 constexpr double kAllTauMinTermsPerSample = 250.0;
 constexpr std::size_t kAllTauAlwaysBelow = 65536;
+// From this many taus on, the EDFs and intervals are taken on two threads,
+// and the two readings of the noise terms side by side.
+constexpr std::size_t kParallelIntervals = 4096;
 
 // Whether every one of y[0..n) is finite and within +-limit (a NaN fails the
 // comparison): one vectorised pass; the element-by-element loop that names
@@ -107,7 +111,6 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     // more, against about 0.1 ms to start the threads; the octave taus of
     // 1e7 samples: OADEV 181 -> 153 ms, MDEV 465 -> 300 ms on 2 cores).
     std::vector<DevPoint> batch;
-    std::map<std::size_t, std::size_t> batch_index;
     const auto order = static_cast<std::size_t>(allan_stat_info(stat).difference_order);
     double terms = 0.0;
     for (std::size_t m : factors)
@@ -119,8 +122,21 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
     // and factor-2 passes are a third of the analysis), in increasing m, the
     // order of decreasing cost.
     std::vector<std::size_t> ascending(factors);
-    std::sort(ascending.begin(), ascending.end());
-    ascending.erase(std::unique(ascending.begin(), ascending.end()), ascending.end());
+    const bool increasing = std::adjacent_find(factors.begin(), factors.end(), std::greater_equal<>()) == factors.end();
+    if (!increasing) {
+        std::sort(ascending.begin(), ascending.end());
+        ascending.erase(std::unique(ascending.begin(), ascending.end()), ascending.end());
+    }
+    // Each factor's place among the ascending ones (vectors, not maps: an
+    // all-tau set of 1e7 samples has 1e6 factors), and where the OADEV batch
+    // holds each ascending factor (npos: not in it; the last of duplicates).
+    constexpr std::size_t npos = ~std::size_t(0);
+    std::vector<std::size_t> rank(factors.size());
+    for (std::size_t i = 0; i < factors.size(); ++i)
+        rank[i] = increasing ? i
+                             : static_cast<std::size_t>(std::lower_bound(ascending.begin(), ascending.end(), factors[i]) -
+                                                        ascending.begin());
+    std::vector<std::size_t> batch_of(ascending.size(), npos);
     std::vector<std::size_t> lag1_factors;
     for (std::size_t m : ascending)
         if (lag1_identifiable(N, m))
@@ -135,12 +151,12 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
         // Many taus (an all-tau or dense per-decade set): every factor's sum
         // at once by FFT (allan/all_tau), those whose estimated error is too
         // large for it summed directly, beside the noise identifications.
-        const AllTauSums fast = oadev_sums_all(angle, *std::max_element(factors.begin(), factors.end()));
+        const AllTauSums fast = oadev_sums_all(angle, ascending.back(), noise_ids);
         std::vector<std::size_t> direct;
         batch.resize(factors.size());
         for (std::size_t i = 0; i < factors.size(); ++i) {
             const std::size_t m = factors[i];
-            batch_index[m] = i;
+            batch_of[rank[i]] = i;
             if (fast.rel_error[m] <= kAllTauTolerance) {
                 const double terms_m = static_cast<double>(N - 2 * m), tau = static_cast<double>(m) * tau0;
                 batch[i] = {std::sqrt(fast.sum[m] / (2.0 * terms_m * tau * tau)), terms_m};
@@ -148,69 +164,92 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
                 direct.push_back(m);
             }
         }
-        const unsigned side_threads = N >= 100000 ? hw : threads;
-        const std::vector<DevPoint> summed = oadev_many(angle, direct, tau0, side_threads, noise_ids);
-        for (std::size_t k = 0; k < direct.size(); ++k)
-            batch[batch_index[direct[k]]] = summed[k];
+        const std::vector<DevPoint> summed = oadev_many(angle, direct, tau0, threads);
+        for (std::size_t k = 0; k < direct.size(); ++k) {
+            const auto j = static_cast<std::size_t>(std::lower_bound(ascending.begin(), ascending.end(), direct[k]) - ascending.begin());
+            batch[batch_of[j]] = summed[k];
+        }
     } else if (stat == AllanStat::oadev) {
         batch = oadev_many(angle, factors, tau0, threads, noise_ids);
         for (std::size_t i = 0; i < factors.size(); ++i)
-            batch_index[factors[i]] = i;
+            batch_of[rank[i]] = i;
     } else {
         batch = deviations_many(stat, angle, factors, tau0, threads, noise_ids);
     }
-    auto oadev_variance = [&](std::size_t m) { // for the B1 fallback
-        if (const auto it = batch_index.find(m); it != batch_index.end())
-            return batch[it->second].dev * batch[it->second].dev;
+    auto oadev_variance = [&](std::size_t j) { // for the B1 fallback, ascending[j]
+        if (batch_of[j] != npos)
+            return batch[batch_of[j]].dev * batch[batch_of[j]].dev;
+        const std::size_t m = ascending[j];
         const std::size_t mo = std::min(m, max_averaging_factor(AllanStat::oadev, N));
         const double d = allan_deviation(AllanStat::oadev, angle, mo, tau0).dev;
         return d * d;
     };
-    std::map<std::size_t, int> alpha_of, fit_alpha_of;
+    std::vector<int> alpha_of(ascending.size()), fit_alpha_of(ascending.size()); // by ascending index
     int previous_alpha = 0, previous_lag1_alpha = 0;
     std::size_t next_lag1 = 0;
-    for (std::size_t m : ascending) {
+    for (std::size_t j = 0; j < ascending.size(); ++j) {
+        const std::size_t m = ascending[j];
         const bool lag1 = lag1_identifiable(N, m);
         if (lag1)
             previous_alpha = lag1_alpha[next_lag1++]; // lag1_factors is this loop's lag-1 part, in order
-        else if (alpha_of.empty() || (N + m - 1) / m >= kMinB1Averages)
-            previous_alpha = identify_noise(angle, m, tau0, hadamard, oadev_variance(m));
-        alpha_of[m] = previous_alpha;
+        else if (j == 0 || (N + m - 1) / m >= kMinB1Averages)
+            previous_alpha = identify_noise(angle, m, tau0, hadamard, oadev_variance(j));
+        alpha_of[j] = previous_alpha;
         // The noise-term fit models each point's variance from its EDF, so it
         // takes the noise type only from the lag-1 ACF and carries the last
         // one to longer taus: one B1 misreading on a random walk (alpha +1,
         // EDF 214 instead of ~7) otherwise pins the fit to that point.
-        if (lag1 || fit_alpha_of.empty())
+        if (lag1 || j == 0)
             previous_lag1_alpha = previous_alpha;
-        fit_alpha_of[m] = previous_lag1_alpha;
+        fit_alpha_of[j] = previous_lag1_alpha;
     }
-    for (std::size_t fi = 0; fi < factors.size(); ++fi) {
+    // Each tau's EDF and interval (Boost's chi-squared quantiles, a few us a
+    // tau): on two threads for a long set (an all-tau run of 1e7 samples has
+    // 1e6), even and odd taus apart (the same values whichever thread).
+    const std::size_t count = factors.size();
+    std::vector<int> alphas(count);
+    for (std::size_t fi = 0; fi < count; ++fi)
+        alphas[fi] = alpha_of[rank[fi]];
+    std::vector<double> edfs(count, kNaN), los(count, kNaN), his(count, kNaN);
+    auto intervals = [&](std::size_t first) {
+        for (std::size_t fi = first; fi < count; fi += 2) {
+            try {
+                edfs[fi] = equivalent_dof(stat, alphas[fi], factors[fi], N);
+                if (edfs[fi] > 0.0 && std::isfinite(edfs[fi]))
+                    chi2_interval(batch[fi].dev, edfs[fi], settings.level, los[fi], his[fi]);
+            } catch (const Error &) {
+                // EDF undefined for this (alpha, m, N): the interval stays NaN.
+            }
+        }
+    };
+    if (count >= kParallelIntervals) {
+        run_halves([&] { intervals(0); }, [&] { intervals(1); });
+    } else {
+        intervals(0);
+        intervals(1);
+    }
+    for (std::vector<double> *v : {&r->af, &r->tau, &r->dev, &r->count, &r->alpha, &r->edf, &r->lo, &r->hi, &r->simple})
+        v->reserve(count);
+    for (std::size_t fi = 0; fi < count; ++fi) {
         const std::size_t m = factors[fi];
         const DevPoint &p = batch[fi];
-        const int alpha = alpha_of[m];
-        double edf = kNaN, lo = kNaN, hi = kNaN;
-        try {
-            edf = equivalent_dof(stat, alpha, m, N);
-            if (edf > 0.0 && std::isfinite(edf))
-                chi2_interval(p.dev, edf, settings.level, lo, hi);
-        } catch (const Error &) {
-            // EDF undefined for this (alpha, m, N): the interval stays NaN.
-        }
         r->af.push_back(static_cast<double>(m));
         r->tau.push_back(static_cast<double>(m) * tau0);
         r->dev.push_back(p.dev);
         r->count.push_back(p.count);
-        r->alpha.push_back(alpha);
-        r->edf.push_back(edf);
-        r->lo.push_back(lo);
-        r->hi.push_back(hi);
+        r->alpha.push_back(alphas[fi]);
+        r->edf.push_back(edfs[fi]);
+        r->lo.push_back(los[fi]);
+        r->hi.push_back(his[fi]);
         r->simple.push_back(p.count > 0 ? p.dev / std::sqrt(p.count) : kNaN);
     }
     std::vector<double> fit_edf, fit_alpha;
+    fit_edf.reserve(count);
+    fit_alpha.reserve(count);
     for (std::size_t i = 0; i < factors.size(); ++i) {
-        const int alpha = fit_alpha_of[factors[i]];
+        const int alpha = fit_alpha_of[rank[i]];
         double edf = r->edf[i];
-        if (alpha != alpha_of[factors[i]]) {
+        if (alpha != alpha_of[rank[i]]) {
             try {
                 edf = equivalent_dof(stat, alpha, factors[i], N);
             } catch (const Error &) {
@@ -225,9 +264,20 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
         return kernel_correlation(stat, a, b, factors[i], N);
     };
     const TermResponse response = term_response(stat, tau0, static_cast<double>(N - 1) * tau0);
-    r->fit = fit_noise_model(r->tau, r->dev, fit_edf, fit_alpha, r->lo, r->hi, static_cast<double>(N - 1) * tau0,
-                                   response, edf_of, correlation_of);
-    r->slopes = slope_noise_terms(r->tau, r->dev, r->edf, r->lo, r->hi, response);
+    // The two readings of the terms read the same arrays and write their own
+    // results: side by side for a long set (0.3 and 0.2 s for the 1e6 taus of
+    // an all-tau run of 1e7 samples).
+    auto fit = [&] {
+        r->fit = fit_noise_model(r->tau, r->dev, fit_edf, fit_alpha, r->lo, r->hi, static_cast<double>(N - 1) * tau0,
+                                 response, edf_of, correlation_of);
+    };
+    auto slopes = [&] { r->slopes = slope_noise_terms(r->tau, r->dev, r->edf, r->lo, r->hi, response); };
+    if (count >= kParallelIntervals) {
+        run_halves(fit, slopes);
+    } else {
+        fit();
+        slopes();
+    }
     return r;
 }
 

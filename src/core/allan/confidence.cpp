@@ -311,7 +311,10 @@ double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t 
 
 void chi2_interval(double dev, double edf, double level, double &low, double &high)
 {
-    const boost::math::chi_squared_distribution<double> chi2(edf);
+    // In double throughout (Boost's default promotes to long double: 3.4x
+    // the time, quantiles within 1e-15 relative of these).
+    using InDouble = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+    const boost::math::chi_squared_distribution<double, InDouble> chi2(edf);
     const double tail = 0.5 * (1.0 - level);
     const double q_lo = boost::math::quantile(chi2, tail);
     const double q_hi = boost::math::quantile(boost::math::complement(chi2, tail));

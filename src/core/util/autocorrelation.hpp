@@ -7,8 +7,8 @@
 // twiddles and faulting in its buffers. A long transform is therefore split
 // into rows and columns of about sqrt(P) points each (the four-step
 // algorithm: two passes of short, in-cache transforms, a twiddle
-// multiplication between them, and blocked transposes), on buffers backed
-// by huge pages.
+// multiplication between them, and blocked transposes in place), the real
+// series packed two values to a complex one (half the work and memory).
 #pragma once
 
 #include <cstddef>
@@ -20,11 +20,16 @@ namespace gyrf::core {
 // the sizes Eigen's transform takes in radix 2-5 passes.
 std::size_t fft_size(std::size_t want);
 
+// The size P (doubles) of the buffer autocorrelation_in_place needs for L
+// values and lags lags: about L + lags (P = 2 Q^2 >= L + lags, Q a transform size).
+std::size_t autocorrelation_size(std::size_t L, std::size_t lags);
+
 // R[k] = sum_{t < L - k} u[t] u[t + k] for k < lags (linear: no wrap; 0
-// where k >= L) of u[0 .. L). The absolute error of each R[k] is about
-// eps sqrt(log2 P) R[0] (P about L + lags the transform's size). Allocates
-// about 32 (L + lags) bytes of working memory; throws std::bad_alloc. Pure;
-// any thread.
-std::vector<double> autocorrelation(const double *u, std::size_t L, std::size_t lags);
+// where k >= L), where buffer[0 .. P) holds u[0 .. L) then zeros, P =
+// autocorrelation_size(L, lags). The buffer is overwritten (the transform
+// runs in it: no other memory of its size). The absolute error of each R[k]
+// is about eps sqrt(log2 P) R[0]. Throws std::bad_alloc (small tables).
+// Pure; any thread.
+void autocorrelation_in_place(double *buffer, std::size_t P, std::size_t L, std::size_t lags, double *R);
 
 } // namespace gyrf::core
