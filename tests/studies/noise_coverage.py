@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Coverage of the noise-term intervals over many synthetic seeds.
 
-Usage: noise_coverage.py SEEDS [FIRST_SEED [CONFIG]]   (Debian's python3 with
-numpy; PYTHONPATH=build/bindings/python)
+Usage: noise_coverage.py SEEDS [FIRST_SEED [CONFIG [STAT]]]   (Debian's python3
+with numpy; PYTHONPATH=build/bindings/python; STAT a gyrf.allan statistic,
+default oadev)
 
 CONFIG "long" (default): the five-term gyro of tests/cli/test-noise-terms.py,
 2^21 samples at 100 Hz (noise_generator.gyro, seeds 1000.. in docs/allan.md).
@@ -32,6 +33,7 @@ import noise_generator  # noqa: E402
 
 seeds = int(sys.argv[1])
 config = sys.argv[3] if len(sys.argv) > 3 else "long"
+stat = sys.argv[4] if len(sys.argv) > 4 else "oadev"
 if config == "long":
     truth, rate = noise_generator.TRUTH, noise_generator.RATE
     first = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
@@ -51,14 +53,14 @@ z = {k: [] for k in truth}
 resolved = {k: [] for k in truth}
 bounded = {k: [] for k in truth}  # the truth is under the reported upper bound
 for s in range(first, first + seeds):
-    r = gyrf.allan(record(s), rate)
+    r = gyrf.allan(record(s), rate, stat=stat)
     for k, t in truth.items():
         value, sigma = r.noise[k]
         ok, upper = r.noise_bounds[k]
         z[k].append((value - t) / sigma)
         resolved[k].append(ok)
         bounded[k].append(bool(t <= upper) if not ok else abs(value - t) <= sigma)
-print(f"{seeds} seeds from {first}, config {config}")
+print(f"{seeds} seeds from {first}, config {config}, {stat}")
 for k in truth:
     v, ok = np.array(z[k]), np.array(resolved[k])
     print(f"{k}: z mean {v[ok].mean() if ok.any() else float('nan'):+.2f} sd {v[ok].std(ddof=1) if ok.sum() > 1 else float('nan'):.2f} "

@@ -162,6 +162,39 @@ void test_drifting_records(void **)
     assert_true(o_line.worst <= 1e-9);
 }
 
+// Short records (every factor to (N - 1) / 2, the divide and conquer's
+// smallest sizes), a constant record (every sum zero: nothing may be kept as
+// an FFT sum) and a record at the library's input bound (1e150: the products
+// overflow, and no overflowed sum may be kept).
+void test_edges(void **)
+{
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> normal;
+    for (std::size_t n : {2u, 3u, 4u, 5u, 17u, 130u, 257u, 1000u}) {
+        std::vector<double> y(n);
+        for (double &v : y)
+            v = normal(rng);
+        const AngleSeries x = angle_of(y, 1.0);
+        const Outcome o = compare(x, (x.size() - 1) / 2, ("white, N = " + std::to_string(x.size())).c_str());
+        assert_true(o.worst <= 1e-9);
+    }
+    const AngleSeries flat = angle_of(std::vector<double>(5000, 3.0), 0.01);
+    const AllTauSums zero = gyrf::core::oadev_sums_all(flat, 500);
+    for (std::size_t m = 1; m <= 500; ++m)
+        assert_false(zero.rel_error[m] <= kAllTauTolerance);
+    std::vector<double> huge(5000);
+    for (double &v : huge)
+        v = 1e150 * normal(rng);
+    AngleSeries big(huge.size() + 1);
+    big[0] = 0.0;
+    for (std::size_t k = 0; k < huge.size(); ++k)
+        big[k + 1] = big[k] + huge[k];
+    const AllTauSums overflowed = gyrf::core::oadev_sums_all(big, 500);
+    for (std::size_t m = 1; m <= 500; ++m)
+        if (overflowed.rel_error[m] <= kAllTauTolerance)
+            assert_true(std::isfinite(overflowed.sum[m]));
+}
+
 } // namespace
 
 int main()
@@ -170,6 +203,7 @@ int main()
         cmocka_unit_test(test_real_gyro),
         cmocka_unit_test(test_real_ocxo),
         cmocka_unit_test(test_drifting_records),
+        cmocka_unit_test(test_edges),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
