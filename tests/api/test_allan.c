@@ -358,6 +358,75 @@ static void test_mdev_long_factors_equal_direct_sums(void **state)
  * in chains of four), against the definition summed directly in long double
  * from the mean-removed rate: NIST SP 1065 eq. (10), sigma^2 = sum_i
  * (x_{i+2m} - 2 x_{i+m} + x_i)^2 / (2 m^2 tau0^2 (N - 2m)). */
+/* The all-tau set (every factor to T/10 of 2e5 samples: the FFT path of
+ * allan/all_tau) against the same factors asked 50 at a time in explicit
+ * lists (under 64 factors: one direct pass each), through the API: equal
+ * deviations to 1e-9 relative, the same noise types, EDFs and intervals to
+ * the same relative difference, and the same counts. The record drifts: a
+ * bias, a ramp and a rate random walk on white noise. */
+static void test_all_tau_path_equals_direct_path(void **state)
+{
+    (void)state;
+    enum { n = 200000, M = n / 10, chunk = 50 };
+    double *y = malloc(n * sizeof *y);
+    assert_non_null(y);
+    rng_state = 11u;
+    double walk = 0.0;
+    for (int i = 0; i < n; ++i) {
+        walk += 1e-3 * gauss();
+        y[i] = 250.0 + 1e-5 * i + walk + gauss();
+    }
+    gyrf_allan *all = analyse(y, n, 100.0, GYRF_ALLAN_TAUS_ALL);
+    static double af[M], dev[M], lo[M], hi[M], edf[M], alpha[M], count[M];
+    size_t k = 0;
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_AF, af, M, &k), GYRF_OK);
+    assert_int_equal(k, M);
+    size_t k2 = 0;
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_DEV, dev, M, &k2), GYRF_OK);
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_CI_LOW, lo, M, &k2), GYRF_OK);
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_CI_HIGH, hi, M, &k2), GYRF_OK);
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_EDF, edf, M, &k2), GYRF_OK);
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_ALPHA, alpha, M, &k2), GYRF_OK);
+    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_COUNT, count, M, &k2), GYRF_OK);
+    gyrf_allan_destroy(all);
+    double worst = 0.0;
+    size_t alpha_differs = 0;
+    /* Every 97th chunk of 50 consecutive factors and the first one. */
+    for (size_t first = 0; first < M; first += chunk * 97) {
+        double want[chunk], d[chunk], l[chunk], h[chunk], e[chunk], al[chunk], c[chunk];
+        for (size_t j = 0; j < chunk; ++j)
+            want[j] = af[first + j];
+        gyrf_allan *a = NULL;
+        assert_int_equal(gyrf_allan_create(&a), GYRF_OK);
+        assert_int_equal(gyrf_allan_set_param(a, GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_EXPLICIT), GYRF_OK);
+        assert_int_equal(gyrf_allan_set_taus(a, want, chunk), GYRF_OK);
+        assert_int_equal(gyrf_allan_compute(a, y, n, 100.0), GYRF_OK);
+        size_t kk = 0;
+        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_DEV, d, chunk, &kk), GYRF_OK);
+        assert_int_equal(kk, chunk);
+        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_CI_LOW, l, chunk, &kk), GYRF_OK);
+        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_CI_HIGH, h, chunk, &kk), GYRF_OK);
+        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_EDF, e, chunk, &kk), GYRF_OK);
+        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_ALPHA, al, chunk, &kk), GYRF_OK);
+        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_COUNT, c, chunk, &kk), GYRF_OK);
+        gyrf_allan_destroy(a);
+        for (size_t j = 0; j < chunk; ++j) {
+            const size_t i = first + j;
+            const double rel = fabs(dev[i] - d[j]) / d[j];
+            worst = rel > worst ? rel : worst;
+            assert_true(rel <= 1e-9);
+            assert_true(count[i] == c[j]);
+            alpha_differs += alpha[i] != al[j];
+            assert_true(fabs(edf[i] - e[j]) <= 1e-12 * e[j]);
+            assert_true(fabs(lo[i] - l[j]) <= 1e-9 * l[j] && fabs(hi[i] - h[j]) <= 1e-9 * h[j]);
+        }
+    }
+    printf("# all-tau path against explicit lists of 50: worst deviation difference %.2g, %zu noise types differ\n",
+           worst, alpha_differs);
+    assert_int_equal(alpha_differs, 0);
+    free(y);
+}
+
 static void test_oadev_large_record_equals_direct_sums(void **state)
 {
     (void)state;
@@ -583,6 +652,7 @@ int main(void)
         cmocka_unit_test(test_tau_sets),
         cmocka_unit_test(test_mdev_long_factors_equal_direct_sums),
         cmocka_unit_test(test_oadev_large_record_equals_direct_sums),
+        cmocka_unit_test(test_all_tau_path_equals_direct_path),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_edf_and_interval_shape),
     };
