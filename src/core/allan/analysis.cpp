@@ -9,11 +9,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <thread>
+#include <unordered_map>
 
 namespace gyrf::core {
 
@@ -259,9 +261,29 @@ std::unique_ptr<AllanResult> AllanAnalysis::run(const double *x, std::size_t n, 
         fit_edf.push_back(edf);
         fit_alpha.push_back(alpha);
     }
-    const EdfOf edf_of = [&](int alpha, std::size_t i) { return equivalent_dof(stat, alpha, factors[i], N); };
+    // The fit asks for the same EDFs and kernel correlations at every
+    // iteration of every weighted fit (Greenhall's kernels were 40 % of a
+    // short record's analysis): each (noise types, tau) computed once. Only
+    // the fit's thread reads these.
+    std::unordered_map<std::uint64_t, double> edf_memo, correlation_memo;
+    auto memo_key = [](int a, int b, std::size_t i) {
+        return (static_cast<std::uint64_t>(i) << 8) | (static_cast<std::uint64_t>(a + 2) << 4) | static_cast<std::uint64_t>(b + 2);
+    };
+    const EdfOf edf_of = [&](int alpha, std::size_t i) {
+        const std::uint64_t key = memo_key(alpha, 0, i);
+        if (const auto it = edf_memo.find(key); it != edf_memo.end())
+            return it->second;
+        const double edf = equivalent_dof(stat, alpha, factors[i], N); // may throw: then nothing is kept
+        edf_memo.emplace(key, edf);
+        return edf;
+    };
     const CorrelationOf correlation_of = [&](int a, int b, std::size_t i) {
-        return kernel_correlation(stat, a, b, factors[i], N);
+        const std::uint64_t key = memo_key(a, b, i);
+        if (const auto it = correlation_memo.find(key); it != correlation_memo.end())
+            return it->second;
+        const double kappa = kernel_correlation(stat, a, b, factors[i], N);
+        correlation_memo.emplace(key, kappa);
+        return kappa;
     };
     const TermResponse response = term_response(stat, tau0, static_cast<double>(N - 1) * tau0);
     // The two readings of the terms read the same arrays and write their own
