@@ -12,6 +12,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <string>
 
 namespace gyrf::core {
@@ -233,6 +236,26 @@ double equivalent_dof(AllanStat stat, int alpha, std::size_t m_, std::size_t N_)
 // flicker-PM kernel of an unmodified variance has no such form: kappa = 1
 // there, the upper bound (Cauchy-Schwarz), which is what taking the sd of the
 // mixture as the share-weighted sum of the components' sds assumes.
+namespace {
+double kernel_correlation_uncached(AllanStat stat, int alpha_a, int alpha_b, std::size_t m_, std::size_t N_);
+
+// The kernel correlations already computed in this process, by (statistic,
+// noise types, m, N): a lot of thousands of records of one length, or a
+// monitor re-reading the same window, asks for the same few hundred; each
+// costs thousands of kernel evaluations (about a quarter of a short record's
+// analysis). Bounded: emptied when it reaches kMemoSize entries.
+struct CorrelationMemo {
+    static constexpr std::size_t kMemoSize = 1u << 16;
+    std::mutex lock;
+    std::map<std::tuple<int, int, int, std::size_t, std::size_t>, double> values;
+};
+CorrelationMemo &correlation_memo()
+{
+    static CorrelationMemo memo;
+    return memo;
+}
+} // namespace
+
 double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t m_, std::size_t N_)
 {
     for (int a : {alpha_a, alpha_b})
@@ -240,6 +263,24 @@ double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t 
             fail(ErrorKind::invalid_argument, "noise exponent alpha must be in -2..2, got " + std::to_string(a));
     if (alpha_a == alpha_b)
         return 1.0;
+    const auto full_key = std::make_tuple(static_cast<int>(stat), alpha_a, alpha_b, m_, N_);
+    CorrelationMemo &memo = correlation_memo();
+    {
+        const std::lock_guard<std::mutex> hold(memo.lock);
+        if (const auto it = memo.values.find(full_key); it != memo.values.end())
+            return it->second;
+    }
+    const double kappa = kernel_correlation_uncached(stat, alpha_a, alpha_b, m_, N_);
+    const std::lock_guard<std::mutex> hold(memo.lock);
+    if (memo.values.size() >= CorrelationMemo::kMemoSize)
+        memo.values.clear();
+    memo.values.emplace(full_key, kappa);
+    return kappa;
+}
+
+namespace {
+double kernel_correlation_uncached(AllanStat stat, int alpha_a, int alpha_b, std::size_t m_, std::size_t N_)
+{
     const AllanStatInfo &info = allan_stat_info(stat);
     // TOTDEV's EDF comes from SP 1065's lines, not from these kernels: its
     // components are taken to decorrelate as in the overlapping Allan
@@ -308,6 +349,7 @@ double kernel_correlation(AllanStat stat, int alpha_a, int alpha_b, std::size_t 
     const double bb = integral([&](double t) { return std::pow(sz(t, Fs, alpha_b, d), 2); });
     return aa > 0 && bb > 0 ? std::clamp(ab / std::sqrt(aa * bb), -1.0, 1.0) : 1.0;
 }
+} // namespace
 
 void chi2_interval(double dev, double edf, double level, double &low, double &high)
 {
