@@ -197,7 +197,7 @@ GYRF_API gyrf_status gyrf_allan_set_taus(gyrf_allan *a, const double *m, size_t 
  * before the call returns. OADEV of 64 factors or more whose passes would
  * cost more than about 250 n terms (every tau, or a dense per-decade set;
  * any such set below 65536 samples) has all its sums at once by FFT
- * (O(n log n), two threads, about 16 (n + 2 m_max) bytes of working memory),
+ * (O(n log n), two threads, about 8 (n + 2 m_max) + 200 m_max bytes of working memory),
  * each equal to the direct sum to 1e-9 relative; a factor whose estimated
  * error is larger is summed directly. Since 0.1. */
 GYRF_API gyrf_status gyrf_allan_compute(gyrf_allan *a, const double *x, size_t n, double rate_hz) GYRF_NOEXCEPT;

@@ -8,12 +8,12 @@
 #include <unsupported/Eigen/FFT>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <complex>
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <atomic>
 #include <system_error>
 #include <thread>
 

@@ -27,8 +27,9 @@ namespace gyrf::core {
 // Estimated relative error above which a factor's FFT sum is not used
 // (the caller sums it directly). The comparison with the direct sums
 // (tests/unit/test_all_tau.cpp) asks 1e-9; the estimate overstates the
-// error measured on white, flicker, random-walk and ramp records by
-// 10-1000x, so this leaves two or more orders of margin.
+// error measured on the test's records (a real gyro, a real OCXO, a rate
+// random walk, a bias with a ramp, an angle on a steep line, white noise) by
+// 12x or more, so this leaves three orders of margin.
 constexpr double kAllTauTolerance = 1e-11;
 
 struct AllTauSums {
@@ -41,8 +42,9 @@ struct AllTauSums {
 
 // S(m) for m = 1 .. M of the angle series x[0 .. N), 2 M <= N - 1, and the
 // side work (statistics.hpp: each run(k) once, in any thread) once a thread
-// is free of the sums. Allocates about 16 (N + 2 M) bytes of working memory
-// (the transform of about N + 2 M points, on huge pages); on up to two
+// is free of the sums. Allocates about 8 (N + 2 M) + 200 M bytes of working
+// memory (the transform of about N + 2 M points, the ends' sums; on huge
+// pages); on up to two
 // threads (the autocorrelation and the ends' sums side by side, then the side
 // work), with results that do not depend on them. Throws std::bad_alloc, and
 // what the side work throws. Pure otherwise; any thread.

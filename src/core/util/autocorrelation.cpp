@@ -1,7 +1,5 @@
 #include "util/autocorrelation.hpp"
 
-#include "util/default_init.hpp"
-#include "util/huge_pages.hpp"
 
 #include <unsupported/Eigen/FFT>
 
