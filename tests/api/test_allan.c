@@ -358,6 +358,21 @@ static void test_mdev_long_factors_equal_direct_sums(void **state)
  * in chains of four), against the definition summed directly in long double
  * from the mean-removed rate: NIST SP 1065 eq. (10), sigma^2 = sum_i
  * (x_{i+2m} - 2 x_{i+m} + x_i)^2 / (2 m^2 tau0^2 (N - 2m)). */
+/* The deviations, intervals, EDFs, noise types and counts of an analysis
+ * with exactly n taus. */
+static void per_tau_arrays(const gyrf_allan *a, size_t n, double *dev, double *lo, double *hi, double *edf,
+                           double *alpha, double *count)
+{
+    const gyrf_allan_array which[] = {GYRF_ALLAN_DEV, GYRF_ALLAN_CI_LOW, GYRF_ALLAN_CI_HIGH, GYRF_ALLAN_EDF,
+                                      GYRF_ALLAN_ALPHA, GYRF_ALLAN_COUNT};
+    double *into[] = {dev, lo, hi, edf, alpha, count};
+    for (size_t w = 0; w < 6; ++w) {
+        size_t k = 0;
+        assert_int_equal(gyrf_allan_get_array(a, which[w], into[w], n, &k), GYRF_OK);
+        assert_int_equal(k, n);
+    }
+}
+
 /* The all-tau set (every factor to T/10 of 2e5 samples: the FFT path of
  * allan/all_tau) against the same factors asked 50 at a time in explicit
  * lists (under 64 factors: one direct pass each), through the API: equal
@@ -381,13 +396,7 @@ static void test_all_tau_path_equals_direct_path(void **state)
     size_t k = 0;
     assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_AF, af, M, &k), GYRF_OK);
     assert_int_equal(k, M);
-    size_t k2 = 0;
-    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_DEV, dev, M, &k2), GYRF_OK);
-    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_CI_LOW, lo, M, &k2), GYRF_OK);
-    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_CI_HIGH, hi, M, &k2), GYRF_OK);
-    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_EDF, edf, M, &k2), GYRF_OK);
-    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_ALPHA, alpha, M, &k2), GYRF_OK);
-    assert_int_equal(gyrf_allan_get_array(all, GYRF_ALLAN_COUNT, count, M, &k2), GYRF_OK);
+    per_tau_arrays(all, M, dev, lo, hi, edf, alpha, count);
     gyrf_allan_destroy(all);
     double worst = 0.0;
     size_t alpha_differs = 0;
@@ -401,14 +410,7 @@ static void test_all_tau_path_equals_direct_path(void **state)
         assert_int_equal(gyrf_allan_set_param(a, GYRF_ALLAN_PARAM_TAUS, GYRF_ALLAN_TAUS_EXPLICIT), GYRF_OK);
         assert_int_equal(gyrf_allan_set_taus(a, want, chunk), GYRF_OK);
         assert_int_equal(gyrf_allan_compute(a, y, n, 100.0), GYRF_OK);
-        size_t kk = 0;
-        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_DEV, d, chunk, &kk), GYRF_OK);
-        assert_int_equal(kk, chunk);
-        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_CI_LOW, l, chunk, &kk), GYRF_OK);
-        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_CI_HIGH, h, chunk, &kk), GYRF_OK);
-        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_EDF, e, chunk, &kk), GYRF_OK);
-        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_ALPHA, al, chunk, &kk), GYRF_OK);
-        assert_int_equal(gyrf_allan_get_array(a, GYRF_ALLAN_COUNT, c, chunk, &kk), GYRF_OK);
+        per_tau_arrays(a, chunk, d, l, h, e, al, c);
         gyrf_allan_destroy(a);
         for (size_t j = 0; j < chunk; ++j) {
             const size_t i = first + j;
