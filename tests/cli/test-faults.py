@@ -236,56 +236,65 @@ os.close(slave)
 
 # A serial sender that writes 10 lines every 100 ms: one stamp per sample,
 # and the recording reads back by its time stamps at the sender's rate.
-master, slave = pty.openpty()
+# A timing test on a shared machine: when the first 4 s recording misses,
+# it is taken once more (the CI's package stage compiles beside this suite;
+# a 5.2 % miss was seen there once in three runs), and each attempt is said.
 import termios, tty  # noqa: E401,E402
-tty.setraw(slave)
-stop = threading.Event()
 
 
-sent = []  # the sender's own send times (monotonic s): the rate the recording must show
+def serial_bursts(attempt):
+    master, slave = pty.openpty()
+    tty.setraw(slave)
+    stop = threading.Event()
+    sent = []  # the sender's own send times (monotonic s): the rate the recording must show
+
+    def bursts():
+        k = 0
+        while not stop.is_set():
+            os.write(master, "".join(f"{(k + i) % 17},0.5,-0.5\n" for i in range(10)).encode())
+            sent.append(time.monotonic())
+            k += 10
+            time.sleep(0.1)
+
+    th = threading.Thread(target=bursts)
+    th.start()
+    rec = os.path.join(tmp, f"bursts{attempt}.csv")
+    r = gyrf("record", f"serial:{os.ttyname(slave)}?proto=ascii", "--out", rec, "--duration", "4s", timeout=30)
+    stop.set()
+    th.join()
+    lines = open(rec).read().splitlines()
+    stamps = [float(l.split(",")[0]) for l in lines if l and l[0].isdigit()]
+    distinct = len(set(stamps))
+    a = gyrf("allan", rec, "--time-column", "t", "--column", "x", "--json")
+    rate = json.loads(a.stdout)["rate_hz"] if a.returncode == 0 else 0
+    # Not the nominal 100 Hz: the sender's sleeps overshoot on a loaded machine,
+    # and then its samples are fewer. The truth is the sender's own time line:
+    # the least-squares slope of its send times against the burst index, 10
+    # samples a burst (its median interval is not: under load the sender falls
+    # behind by tens of ms many times over, a slower rate and no gap). A stall of
+    # the sender over 2.5 intervals (0.8 s was seen in CI while packages were
+    # installed beside the suite) is a hole the tool takes out as a gap, so the
+    # index skips the bursts that would have fit in it.
+    index, k = [], 0
+    for i, s_t in enumerate(sent):
+        if i:
+            step = s_t - sent[i - 1]
+            k += round(step / 0.1) if step > 0.25 else 1
+        index.append(k)
+    sender_rate = 10 / statistics.linear_regression(index, sent).slope if len(sent) > 2 else float("nan")
+    os.close(master)
+    os.close(slave)
+    ok = r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate / sender_rate - 1) < 0.05
+    what = (f"serial bursts (attempt {attempt}): {len(stamps)} samples, {distinct} distinct stamps, read back at "
+            f"{rate:.1f} Hz (the sender's send times: {sender_rate:.1f} Hz)")
+    return ok, what, (r.stderr + a.stderr).decode()[-300:]
 
 
-def bursts():
-    k = 0
-    while not stop.is_set():
-        os.write(master, "".join(f"{(k + i) % 17},0.5,-0.5\n" for i in range(10)).encode())
-        sent.append(time.monotonic())
-        k += 10
-        time.sleep(0.1)
-
-
-th = threading.Thread(target=bursts)
-th.start()
-rec = os.path.join(tmp, "bursts.csv")
-r = gyrf("record", f"serial:{os.ttyname(slave)}?proto=ascii", "--out", rec, "--duration", "4s", timeout=30)
-stop.set()
-th.join()
-lines = open(rec).read().splitlines()
-stamps = [float(l.split(",")[0]) for l in lines if l and l[0].isdigit()]
-distinct = len(set(stamps))
-a = gyrf("allan", rec, "--time-column", "t", "--column", "x", "--json")
-rate = json.loads(a.stdout)["rate_hz"] if a.returncode == 0 else 0
-# Not the nominal 100 Hz: the sender's sleeps overshoot on a loaded machine,
-# and then its samples are fewer. The truth is the sender's own time line:
-# the least-squares slope of its send times against the burst index, 10
-# samples a burst (its median interval is not: under load the sender falls
-# behind by tens of ms many times over, a slower rate and no gap). A stall of
-# the sender over 2.5 intervals (0.8 s was seen in CI while packages were
-# installed beside the suite) is a hole the tool takes out as a gap, so the
-# index skips the bursts that would have fit in it.
-index, k = [], 0
-for i, s_t in enumerate(sent):
-    if i:
-        step = s_t - sent[i - 1]
-        k += round(step / 0.1) if step > 0.25 else 1
-    index.append(k)
-sender_rate = 10 / statistics.linear_regression(index, sent).slope if len(sent) > 2 else float("nan")
-report(r.returncode == 0 and len(stamps) > 300 and distinct == len(stamps) and abs(rate / sender_rate - 1) < 0.05,
-       f"serial bursts: {len(stamps)} samples, {distinct} distinct stamps, read back at {rate:.1f} Hz "
-       f"(the sender's send times: {sender_rate:.1f} Hz)",
-       (r.stderr + a.stderr).decode()[-300:])
-os.close(master)
-os.close(slave)
+ok, what, err = serial_bursts(1)
+if not ok:
+    print(f"# {what}: missed, taken once more", flush=True)
+    ok, what, err = serial_bursts(2)
+report(ok, what, err)
 
 # --- Time jumps: bounded work, counted in steps ----------------------------
 rows = ["t,gx"] + [f"{k / 10!r},{random.gauss(0, 1)!r}" for k in range(100)] + \
